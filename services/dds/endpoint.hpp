@@ -1,0 +1,211 @@
+#pragma once
+/// Typed writer and reader for swarmtwin's topics: the topic name and QoS come from the type
+/// (TopicTraits), every vendor call is checked, and every wait is bounded.
+
+#include "services/common/error.hpp"
+#include "services/dds/check.hpp"
+#include "services/dds/participant.hpp"
+#include "services/dds/qos.hpp"
+#include "services/dds/topic_traits.hpp"
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace swarmtwin::dds {
+
+namespace detail {
+/// Counts matches and wakes waiters; used by both endpoint kinds.
+class MatchWaiter {
+ public:
+  void Set(int count) {
+    {
+      std::lock_guard lock(mutex_);
+      count_ = count;
+    }
+    cv_.notify_all();
+  }
+  bool WaitFor(int at_least, std::chrono::milliseconds timeout) {
+    std::unique_lock lock(mutex_);
+    return cv_.wait_for(lock, timeout, [&] { return count_ >= at_least; });
+  }
+  int count() const {
+    std::lock_guard lock(mutex_);
+    return count_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  int count_{0};
+};
+
+std::string TopicLabel(TopicId topic);
+}  // namespace detail
+
+/// Writes samples of T on its topic. Thread-safe (Fast DDS writers are).
+template <typename T>
+class Writer final : private eprosima::fastdds::dds::DataWriterListener {
+ public:
+  explicit Writer(Participant& participant)
+      : Writer(participant, WriterQos(TopicTraits<T>::kTopic)) {}
+  Writer(Participant& participant, const eprosima::fastdds::dds::DataWriterQos& qos)
+      : participant_(participant), type_(new typename TopicTraits<T>::PubSubType()) {
+    const std::string name(TopicName(TopicTraits<T>::kTopic));
+    auto* topic = participant.TopicFor(name, type_);
+    writer_ = CheckCreated(participant.publisher()->create_datawriter(
+                               topic, qos, this, eprosima::fastdds::dds::StatusMask::all()),
+                           "create_datawriter(" + name + ")");
+  }
+  ~Writer() override {
+    if (participant_.publisher()->delete_datawriter(writer_) !=
+        eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      std::fprintf(stderr, "swarmtwin: delete_datawriter failed\n");
+    }
+  }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  /// @throws swarmtwin::Error (kMiddleware) if Fast DDS refuses the sample.
+  void Write(const T& sample) {
+    if (!writer_->write(const_cast<T*>(&sample))) {
+      throw Error(ErrorCode::kMiddleware, "write(" + detail::TopicLabel(TopicTraits<T>::kTopic) +
+                                              ") failed: the writer refused the sample");
+    }
+  }
+  /// True when every matched reliable reader acknowledged everything written so far.
+  bool WaitForAcknowledgments(std::chrono::milliseconds timeout) {
+    const auto code = writer_->wait_for_acknowledgments(ToDuration(timeout));
+    if (code == eprosima::fastrtps::types::ReturnCode_t::RETCODE_TIMEOUT) return false;
+    CheckDds(code, "wait_for_acknowledgments(" + detail::TopicLabel(TopicTraits<T>::kTopic) + ")");
+    return true;
+  }
+  /// True once at least n readers matched within the timeout.
+  bool WaitForMatch(std::size_t n, std::chrono::milliseconds timeout) {
+    return matches_.WaitFor(static_cast<int>(n), timeout);
+  }
+  int matched() const { return matches_.count(); }
+  eprosima::fastdds::dds::DataWriter* get() const { return writer_; }
+
+ private:
+  static eprosima::fastrtps::Duration_t ToDuration(std::chrono::milliseconds ms) {
+    return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ms.count() / 1000),
+                                          static_cast<uint32_t>((ms.count() % 1000) * 1'000'000));
+  }
+  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                              const eprosima::fastdds::dds::PublicationMatchedStatus& info) override {
+    matches_.Set(info.current_count);
+  }
+
+  Participant& participant_;
+  eprosima::fastdds::dds::TypeSupport type_;
+  eprosima::fastdds::dds::DataWriter* writer_{nullptr};
+  detail::MatchWaiter matches_;
+};
+
+/// Reads samples of T from its topic. Either pass a callback (called from a middleware thread for
+/// each valid sample; exceptions are caught, logged and counted) or call Take()/WaitForData().
+template <typename T>
+class Reader final : private eprosima::fastdds::dds::DataReaderListener {
+ public:
+  using Callback = std::function<void(const T&, const eprosima::fastdds::dds::SampleInfo&)>;
+
+  explicit Reader(Participant& participant, Callback callback = {})
+      : Reader(participant, ReaderQos(TopicTraits<T>::kTopic), std::move(callback)) {}
+  Reader(Participant& participant, const eprosima::fastdds::dds::DataReaderQos& qos,
+         Callback callback)
+      : participant_(participant),
+        type_(new typename TopicTraits<T>::PubSubType()),
+        callback_(std::move(callback)) {
+    const std::string name(TopicName(TopicTraits<T>::kTopic));
+    auto* topic = participant.TopicFor(name, type_);
+    reader_ = CheckCreated(participant.subscriber()->create_datareader(
+                               topic, qos, this, eprosima::fastdds::dds::StatusMask::all()),
+                           "create_datareader(" + name + ")");
+  }
+  ~Reader() override {
+    // Stop callbacks before the members they use go away.
+    reader_->set_listener(nullptr);
+    if (participant_.subscriber()->delete_datareader(reader_) !=
+        eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      std::fprintf(stderr, "swarmtwin: delete_datareader failed\n");
+    }
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  /// Every valid sample available now, oldest first.
+  std::vector<T> Take() {
+    std::vector<T> out;
+    T sample;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (true) {
+      const auto code = reader_->take_next_sample(&sample, &info);
+      if (code == eprosima::fastrtps::types::ReturnCode_t::RETCODE_NO_DATA) break;
+      CheckDds(code, "take_next_sample(" + detail::TopicLabel(TopicTraits<T>::kTopic) + ")");
+      if (info.valid_data) out.push_back(sample);
+    }
+    return out;
+  }
+  /// Waits until data is available or the timeout passes; true if data is available.
+  bool WaitForData(std::chrono::milliseconds timeout) {
+    std::unique_lock lock(data_mutex_);
+    return data_cv_.wait_for(lock, timeout, [&] {
+      return reader_->get_unread_count() > 0;
+    });
+  }
+  bool WaitForMatch(std::size_t n, std::chrono::milliseconds timeout) {
+    return matches_.WaitFor(static_cast<int>(n), timeout);
+  }
+  int matched() const { return matches_.count(); }
+  std::uint64_t callback_failures() const { return callback_failures_; }
+  eprosima::fastdds::dds::DataReader* get() const { return reader_; }
+
+ private:
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+    if (!callback_) {
+      { std::lock_guard lock(data_mutex_); }
+      data_cv_.notify_all();
+      return;
+    }
+    T sample;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader->take_next_sample(&sample, &info) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      try {
+        callback_(sample, info);
+      } catch (const std::exception& e) {  // nothing may escape into middleware threads
+        ++callback_failures_;
+        std::fprintf(stderr, "swarmtwin: handler for %s failed: %s\n",
+                     detail::TopicLabel(TopicTraits<T>::kTopic).c_str(), e.what());
+      }
+    }
+  }
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& info) override {
+    matches_.Set(info.current_count);
+  }
+
+  Participant& participant_;
+  eprosima::fastdds::dds::TypeSupport type_;
+  Callback callback_;
+  eprosima::fastdds::dds::DataReader* reader_{nullptr};
+  detail::MatchWaiter matches_;
+  std::mutex data_mutex_;
+  std::condition_variable data_cv_;
+  std::atomic<std::uint64_t> callback_failures_{0};
+};
+
+}  // namespace swarmtwin::dds

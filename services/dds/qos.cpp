@@ -1,0 +1,106 @@
+#include "services/dds/qos.hpp"
+
+#include "services/common/error.hpp"
+
+namespace swarmtwin::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+constexpr std::int32_t kKeyedInstances = 4096;
+constexpr std::int32_t kSampleHistoryPerRobot = 4096;  // batches a robot keeps for late joiners
+constexpr std::int32_t kKeepAllBound = 1024;
+
+template <typename Qos>
+void ApplyCommon(Qos& qos, const TopicQos& t) {
+  qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  qos.durability().kind =
+      t.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = t.keep_all ? fdds::KEEP_ALL_HISTORY_QOS : fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = t.depth;
+  qos.resource_limits().max_instances = t.max_instances;
+  qos.resource_limits().max_samples_per_instance = t.depth;
+  qos.resource_limits().max_samples = t.max_instances * t.depth;
+  // Allocate as samples arrive instead of preallocating max_samples payloads of the maximum size.
+  qos.resource_limits().allocated_samples = std::min<std::int32_t>(t.depth, 64);
+  qos.endpoint().history_memory_policy =
+      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  if (t.large_data) {
+    qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
+  }
+  // Data sharing lost samples in reliable mode on this platform (DESIGN.md §5): keep it off.
+  qos.data_sharing().off();
+}
+}  // namespace
+
+std::string_view TopicName(TopicId topic) {
+  switch (topic) {
+    case TopicId::kRobotState: return "swarmtwin/robot/state";
+    case TopicId::kSamples: return "swarmtwin/robot/samples";
+    case TopicId::kSourceReport: return "swarmtwin/robot/source_report";
+    case TopicId::kNiche: return "swarmtwin/swarm/niche";
+    case TopicId::kConfirmedSource: return "swarmtwin/twin/source";
+    case TopicId::kStatus: return "swarmtwin/twin/status";
+    case TopicId::kCoverageTile: return "swarmtwin/twin/coverage_tile";
+    case TopicId::kCommand: return "swarmtwin/mission/command";
+    case TopicId::kQueryRequest: return "swarmtwin/query/request";
+    case TopicId::kQueryReply: return "swarmtwin/query/reply";
+  }
+  SWARMTWIN_DEMAND(false);
+}
+
+TopicQos QosOf(TopicId topic) {
+  switch (topic) {
+    case TopicId::kRobotState:
+      return {.transient_local = true, .keep_all = false, .depth = 1,
+              .max_instances = kKeyedInstances, .liveliness_lease_s = 10};
+    case TopicId::kSamples:
+      return {.transient_local = true, .keep_all = false, .depth = kSampleHistoryPerRobot,
+              .max_instances = kKeyedInstances};
+    case TopicId::kSourceReport:
+      return {.transient_local = true, .keep_all = true, .depth = kKeepAllBound, .max_instances = 1};
+    case TopicId::kNiche:
+      return {.transient_local = false, .keep_all = true, .depth = kKeepAllBound, .max_instances = 1};
+    case TopicId::kConfirmedSource:
+      return {.transient_local = true, .keep_all = false, .depth = 1, .max_instances = 256};
+    case TopicId::kStatus:
+      return {.transient_local = true, .keep_all = false, .depth = 1, .max_instances = 16};
+    case TopicId::kCoverageTile:
+      return {.transient_local = true, .keep_all = false, .depth = 1,
+              .max_instances = kKeyedInstances};
+    case TopicId::kCommand:
+      return {.transient_local = false, .keep_all = true, .depth = 256, .max_instances = 1};
+    case TopicId::kQueryRequest:
+      return {.transient_local = false, .keep_all = true, .depth = kKeepAllBound, .max_instances = 1,
+              .liveliness_lease_s = 0, .large_data = false};
+    case TopicId::kQueryReply:
+      return {.transient_local = false, .keep_all = true, .depth = kKeepAllBound, .max_instances = 1,
+              .liveliness_lease_s = 0, .large_data = true};
+  }
+  SWARMTWIN_DEMAND(false);
+}
+
+fdds::DataWriterQos WriterQos(TopicId topic) {
+  const TopicQos t = QosOf(topic);
+  fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
+  ApplyCommon(qos, t);
+  if (t.liveliness_lease_s > 0) {
+    qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+    qos.liveliness().lease_duration = eprosima::fastrtps::Duration_t(t.liveliness_lease_s, 0);
+    qos.liveliness().announcement_period =
+        eprosima::fastrtps::Duration_t(t.liveliness_lease_s / 4, 0);
+  }
+  // Repair losses fast: the 3 s default heartbeat stalls reliable bursts.
+  qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100'000'000);
+  if (t.large_data) qos.publish_mode().kind = fdds::ASYNCHRONOUS_PUBLISH_MODE;
+  return qos;
+}
+
+fdds::DataReaderQos ReaderQos(TopicId topic) {
+  const TopicQos t = QosOf(topic);
+  fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+  ApplyCommon(qos, t);
+  return qos;
+}
+
+}  // namespace swarmtwin::dds

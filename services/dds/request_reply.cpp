@@ -1,0 +1,96 @@
+#include "services/dds/request_reply.hpp"
+
+#include <random>
+
+namespace swarmtwin::dds {
+
+std::string QueryKindName(msg::QueryKind kind) {
+  switch (kind) {
+    case msg::QUERY_KIND_STATUS: return "STATUS";
+    case msg::QUERY_KIND_ROBOTS: return "ROBOTS";
+    case msg::QUERY_KIND_SOURCES: return "SOURCES";
+    case msg::QUERY_KIND_CERTAINTY_AT: return "CERTAINTY_AT";
+    case msg::QUERY_KIND_REGION_COVERAGE: return "REGION_COVERAGE";
+    case msg::QUERY_KIND_LEAST_COVERED: return "LEAST_COVERED";
+    case msg::QUERY_KIND_MAP_EXPORT: return "MAP_EXPORT";
+    case msg::QUERY_KIND_COMMAND: return "COMMAND";
+  }
+  return "kind " + std::to_string(static_cast<int>(kind));
+}
+
+namespace {
+std::uint32_t RandomClientId() {
+  // Client ids only need to differ between concurrent clients; not part of any mission result.
+  std::random_device device;
+  std::uint32_t id = 0;
+  while (id == 0) id = device();
+  return id;
+}
+}  // namespace
+
+QueryClient::QueryClient(Participant& participant, std::uint32_t client_id)
+    : client_id_(client_id != 0 ? client_id : RandomClientId()),
+      writer_(participant),
+      reader_(participant, [this](const msg::QueryReply& reply, const auto&) { OnReply(reply); }) {}
+
+std::uint64_t QueryClient::ignored_replies() const {
+  std::lock_guard lock(mutex_);
+  return ignored_;
+}
+
+void QueryClient::OnReply(const msg::QueryReply& reply) {
+  {
+    std::lock_guard lock(mutex_);
+    auto it = pending_.find(reply.request_id());
+    if (reply.client_id() != client_id_ || it == pending_.end()) {
+      ++ignored_;
+      return;
+    }
+    it->second[reply.chunk_index()] = reply;
+  }
+  cv_.notify_all();
+}
+
+std::vector<msg::QueryReply> QueryClient::Request(msg::QueryRequest request,
+                                                  std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  const std::string what = QueryKindName(request.kind()) + " query";
+  auto remaining = [&] {
+    return std::chrono::duration_cast<std::chrono::milliseconds>(
+        std::max(deadline - std::chrono::steady_clock::now(), std::chrono::steady_clock::duration{}));
+  };
+  if (!writer_.WaitForMatch(1, remaining()) || !reader_.WaitForMatch(1, remaining())) {
+    throw Error(ErrorCode::kTimeout,
+                "no twin answered the " + what + " within " + std::to_string(timeout.count()) +
+                    " ms: no swarmtwin-twin matched on DDS domain " +
+                    std::to_string(DefaultDomainId()) + " (is it running, with the same profile?)");
+  }
+  std::uint64_t id = 0;
+  {
+    std::lock_guard lock(mutex_);
+    id = next_request_id_++;
+    pending_[id];
+  }
+  request.client_id(client_id_);
+  request.request_id(id);
+  writer_.Write(request);
+
+  std::unique_lock lock(mutex_);
+  const bool complete = cv_.wait_until(lock, deadline, [&] {
+    const auto& chunks = pending_[id];
+    return !chunks.empty() && chunks.size() >= chunks.begin()->second.chunk_count();
+  });
+  auto chunks = std::move(pending_[id]);
+  pending_.erase(id);
+  if (!complete) {
+    throw Error(ErrorCode::kTimeout, "the twin did not complete its reply to the " + what +
+                                         " (request " + std::to_string(id) + ") within " +
+                                         std::to_string(timeout.count()) + " ms");
+  }
+  std::vector<msg::QueryReply> out;
+  out.reserve(chunks.size());
+  for (auto& [index, reply] : chunks) out.push_back(std::move(reply));
+  return out;
+}
+
+}  // namespace swarmtwin::dds

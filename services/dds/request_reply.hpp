@@ -1,0 +1,47 @@
+#pragma once
+/// The client side of swarmtwin's request/reply (idl/README.md): correlation by client_id and
+/// request_id, chunked replies reassembled, replies for other clients ignored, bounded waits.
+
+#include "services/dds/endpoint.hpp"
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <vector>
+
+namespace swarmtwin::dds {
+
+std::string QueryKindName(msg::QueryKind kind);
+
+/// Thread-safe: several threads may issue requests through one client.
+class QueryClient {
+ public:
+  /// client_id 0 picks a random non-zero id.
+  explicit QueryClient(Participant& participant, std::uint32_t client_id = 0);
+
+  /// Sends request (its client_id and request_id are filled in) and returns every chunk of the
+  /// reply in chunk_index order. An error reply is returned as it is (check error_code).
+  /// @throws swarmtwin::Error (kTimeout) naming the query if no twin matched or the reply did not
+  /// complete within timeout.
+  std::vector<msg::QueryReply> Request(msg::QueryRequest request, std::chrono::milliseconds timeout);
+
+  std::uint32_t client_id() const { return client_id_; }
+  std::uint64_t ignored_replies() const;
+
+ private:
+  void OnReply(const msg::QueryReply& reply);
+
+  std::uint32_t client_id_;
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::uint64_t next_request_id_{1};
+  std::uint64_t ignored_{0};
+  // request_id -> chunk_index -> reply, for requests in flight.
+  std::map<std::uint64_t, std::map<std::uint32_t, msg::QueryReply>> pending_;
+  Writer<msg::QueryRequest> writer_;
+  Reader<msg::QueryReply> reader_;
+};
+
+}  // namespace swarmtwin::dds

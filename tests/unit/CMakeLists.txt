@@ -1,0 +1,3 @@
+add_subdirectory(dds)
+add_subdirectory(services)
+add_subdirectory(twin)
