@@ -65,6 +65,7 @@ class CoverageMap {
   /// surface too large for the octree at this resolution.
   CoverageMap(const Surface& surface, const CoverageMapParams& params);
   ~CoverageMap();
+  /// A moved-from map may only be assigned to or destroyed.
   CoverageMap(CoverageMap&&) noexcept;
   CoverageMap& operator=(CoverageMap&&) noexcept;
   /// A deep copy (a replica).

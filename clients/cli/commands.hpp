@@ -1,0 +1,66 @@
+#pragma once
+/// The CLI's subcommands. Each prints to stdout (tables, or JSON with --json) and returns the
+/// process exit code; failures throw swarmtwin::Error, which main() maps to an exit code
+/// (see ExitCodeFor).
+
+#include "clients/cli/twin_client.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace swarmtwin::cli {
+
+/// The CLI's exit codes (documented in --help).
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitFailed = 1,       ///< the twin refused the request, the mission ABORTED, a file failed
+  kExitBadArguments = 2, ///< the command line (CLI11) or an input file named on it is wrong
+  kExitNoTwin = 3,       ///< no twin answered in time
+  kExitInterrupted = 130,
+};
+
+/// kTimeout -> 3; TwinRefused -> 1; kInvalidArgument / kNotFound from local inputs -> 2; else 1.
+int ExitCodeFor(const Error& error);
+
+struct GlobalOptions {
+  ConnectOptions connect;
+  bool json{false};
+  bool timeout_given{false};  ///< --timeout was on the command line
+};
+
+int RunStatus(const GlobalOptions& options);
+int RunRobots(const GlobalOptions& options);
+int RunSources(const GlobalOptions& options);
+int RunCoverageAt(const GlobalOptions& options, double u_m, double v_m);
+int RunCoverageRegion(const GlobalOptions& options, double u0_m, double u1_m, double v0_m, double v1_m);
+int RunCoverageLeast(const GlobalOptions& options, std::uint32_t k, double window_m);
+int RunMapExport(const GlobalOptions& options, const std::string& file);
+
+struct MapShowOptions {
+  bool ascii{false};     ///< force ASCII shades even on a terminal
+  int columns{0};        ///< 0: the terminal's width ($COLUMNS, else the tty's, else 80)
+};
+int RunMapShow(const GlobalOptions& options, const MapShowOptions& show);
+
+/// command is "start", "pause", "resume" or "abort" (CLI11 checks).
+int RunCommand(const GlobalOptions& options, const std::string& command);
+
+struct WatchOptions {
+  bool until_complete{false};
+  double interval_s{1.0};  ///< least time between lines when not on a terminal
+};
+int RunWatch(const GlobalOptions& options, const WatchOptions& watch);
+
+struct ReportOptions {
+  std::string sim_result_file;
+  std::string scenario_file;
+  std::string out_dir;
+};
+int RunReport(const GlobalOptions& options, const ReportOptions& report);
+
+/// Writes bytes to path atomically: a temporary file in the same folder, flushed, then renamed.
+/// @throws swarmtwin::Error (kMiddleware) naming the path if any step fails.
+void WriteFileAtomically(const std::string& path, const std::string& bytes);
+
+}  // namespace swarmtwin::cli

@@ -1,0 +1,84 @@
+#pragma once
+/// The CLI's connection to a running twin: one DDS participant (profile and domain from the
+/// command line or the environment) and one QueryClient, with typed calls for every QueryKind.
+/// Every call is bounded by the timeout given at construction.
+
+#include "services/dds/participant.hpp"
+#include "services/common/error.hpp"
+#include "services/dds/request_reply.hpp"
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace swarmtwin::cli {
+
+/// An error reply of the twin (error_code != 0): code and message are the twin's.
+class TwinRefused : public Error {
+ public:
+  using Error::Error;
+};
+
+/// How to reach the twin. Empty / negative fields fall back to the environment
+/// ($SWARMTWIN_DDS_PROFILE, $SWARMTWIN_DOMAIN_ID) and then to the loopback defaults.
+struct ConnectOptions {
+  std::string profile_file;
+  int domain_id{-1};
+  std::chrono::milliseconds timeout{std::chrono::seconds(5)};
+};
+
+/// The domain id that options resolve to.
+/// @throws swarmtwin::Error (kInvalidArgument) if $SWARMTWIN_DOMAIN_ID is malformed.
+int ResolvedDomain(const ConnectOptions& options);
+/// The profile file that options resolve to.
+std::string ResolvedProfile(const ConnectOptions& options);
+/// "DDS domain 0 (profile /path/fastdds-loopback.xml)": names where the CLI looked.
+std::string DescribeConnection(const ConnectOptions& options);
+
+/// Not thread-safe (one command uses it from one thread).
+class TwinClient {
+ public:
+  /// Creates the participant. @throws swarmtwin::Error (kNotFound, kMiddleware) as
+  /// dds::Participant.
+  explicit TwinClient(const ConnectOptions& options);
+  ~TwinClient();
+
+  msg::MissionStatus Status();
+  /// Every robot the twin knows, with `robots_lost` folded in as the parallel vector `lost`.
+  struct Robots {
+    std::vector<msg::RobotState> robots;
+    std::vector<bool> lost;
+  };
+  Robots RobotList();
+  std::vector<msg::ConfirmedSource> Sources();
+  /// certainty_known and certainty of the CERTAINTY_AT reply.
+  struct Certainty {
+    bool known{false};
+    double certainty{0.0};
+  };
+  Certainty CertaintyAt(double u_m, double v_m);
+  msg::RegionCoverage RegionCoverage(double u_min_m, double u_max_m, double v_min_m, double v_max_m);
+  /// window_m 0: the twin's default window.
+  std::vector<msg::RegionCoverage> LeastCovered(std::uint32_t k, double window_m);
+  /// The MAP_EXPORT chunks concatenated in chunk order: an OctoMap .ot file.
+  std::string MapExport();
+  /// Applies a command; returns the status after it.
+  msg::MissionStatus Command(msg::CommandKind kind);
+
+  swarmtwin::dds::Participant& participant() { return *participant_; }
+  const ConnectOptions& options() const { return options_; }
+
+ private:
+  /// Sends the request and returns every chunk.
+  /// @throws swarmtwin::Error (kTimeout) naming the query and where the CLI looked, when no twin
+  /// answered in time; TwinRefused (the reply's code) with the twin's message for an error reply.
+  std::vector<msg::QueryReply> Ask(msg::QueryRequest request);
+
+  ConnectOptions options_;
+  std::unique_ptr<swarmtwin::dds::Participant> participant_;
+  std::unique_ptr<swarmtwin::dds::QueryClient> client_;
+};
+
+}  // namespace swarmtwin::cli

@@ -1,0 +1,28 @@
+#pragma once
+/// Names and JSON forms of the wire types, for the CLI's tables and its --json output. The JSON
+/// field names follow the IDL's, with enums as their short names ("RUNNING", "PSO").
+
+#include "services/dds/topic_traits.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace swarmtwin::cli {
+
+/// "PENDING", "RUNNING", "PAUSED", "COMPLETE", "ABORTED" (or "phase N" for a foreign value).
+std::string PhaseName(msg::MissionPhase phase);
+/// "RW", "PSO", "DW", "CA", "NICHE", "PAUSED", "DONE" (or "state N").
+std::string StateName(msg::ControlState state);
+/// The short name of control state index i in [0, 7).
+std::string StateNameAt(std::size_t i);
+
+nlohmann::json ToJson(const msg::MissionStatus& status);
+nlohmann::json ToJson(const msg::RobotState& robot, bool lost);
+nlohmann::json ToJson(const msg::ConfirmedSource& source);
+nlohmann::json ToJson(const msg::RegionCoverage& region);
+
+/// "1:02:03" for 3723 s; "-" for a negative time.
+std::string FormatDuration(double seconds);
+
+}  // namespace swarmtwin::cli

@@ -1,0 +1,16 @@
+# The inspection algorithm (paper Algorithm 1): pure C++, no DDS, no JSON.
+add_library(swarmtwin_controller
+  controller.cpp controller.hpp
+  directed_walk.cpp directed_walk.hpp
+  levy_walk.cpp levy_walk.hpp
+  motion.cpp motion.hpp
+  path_planner.cpp path_planner.hpp
+  peak_bracket.cpp peak_bracket.hpp
+  potential_field.cpp potential_field.hpp
+  pso.cpp pso.hpp
+  swarm_messages.hpp)
+add_library(swarmtwin::controller ALIAS swarmtwin_controller)
+target_include_directories(swarmtwin_controller PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(swarmtwin_controller
+  PUBLIC swarmtwin::common swarmtwin::surface swarmtwin::coverage Eigen3::Eigen
+  PRIVATE swarmtwin::warnings)

@@ -1,0 +1,593 @@
+#include "services/controller/controller.hpp"
+
+#include "services/common/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <utility>
+
+namespace swarmtwin {
+namespace {
+
+void RequireFinitePositive(double value, const std::string& name) {
+  if (!std::isfinite(value) || value <= 0.0) {
+    throw Error(ErrorCode::kInvalidArgument, "ControllerParams::" + name +
+                                                 ": expected a finite number > 0, got " +
+                                                 std::to_string(value));
+  }
+}
+
+void RequireFiniteNonNegative(double value, const std::string& name) {
+  if (!std::isfinite(value) || value < 0.0) {
+    throw Error(ErrorCode::kInvalidArgument, "ControllerParams::" + name +
+                                                 ": expected a finite number >= 0, got " +
+                                                 std::to_string(value));
+  }
+}
+
+void RequireAtLeast(int value, int minimum, const std::string& name) {
+  if (value < minimum) {
+    throw Error(ErrorCode::kInvalidArgument, "ControllerParams::" + name +
+                                                 ": expected an integer >= " +
+                                                 std::to_string(minimum) + ", got " +
+                                                 std::to_string(value));
+  }
+}
+
+bool IsWalkingState(ControlState state) {
+  return state == ControlState::kRandomWalk || state == ControlState::kDirectedWalk;
+}
+
+int StepsFor(double distance_m, double step_m) {
+  return static_cast<int>(std::ceil(distance_m / step_m));
+}
+
+}  // namespace
+
+void ControllerParams::Validate() const {
+  motion.Validate();
+  levy.Validate();
+  pso.Validate();
+  directed_walk.Validate();
+  planner.Validate();
+  collision.Validate();
+  RequireFiniteNonNegative(cue.background_mps2, "cue.background_mps2");
+  RequireFiniteNonNegative(cue.noise_sigma_mps2, "cue.noise_sigma_mps2");
+  RequireFinitePositive(cue.k_sigma, "cue.k_sigma");
+  if (!(cue.threshold_mps2() > 0.0)) {
+    throw Error(ErrorCode::kInvalidArgument,
+                "ControllerParams::cue: threshold background + k_sigma * noise must be > 0, got " +
+                    std::to_string(cue.threshold_mps2()));
+  }
+  RequireAtLeast(niche.recruit_retry_steps, 1, "niche.recruit_retry_steps");
+  RequireAtLeast(niche.approach_timeout_steps, 1, "niche.approach_timeout_steps");
+  RequireFinitePositive(niche.approach_arrival_radius_m, "niche.approach_arrival_radius_m");
+  RequireAtLeast(niche.max_pso_steps, 1, "niche.max_pso_steps");
+  RequireFinitePositive(confirmation.radius_m, "confirmation.radius_m");
+  confirmation.bracket.Validate();
+  RequireFiniteNonNegative(exclusion_radius_m, "exclusion_radius_m");
+  if (!std::isfinite(coverage_threshold) || coverage_threshold <= 0.0 || coverage_threshold > 1.0) {
+    throw Error(ErrorCode::kInvalidArgument,
+                "ControllerParams::coverage_threshold: expected a number in (0, 1], got " +
+                    std::to_string(coverage_threshold));
+  }
+}
+
+Controller::Controller(RobotId id, const Surface& surface, ControllerParams params,
+                       std::uint64_t seed)
+    : id_(id),
+      surface_(surface),
+      params_(std::move(params)),
+      rng_(seed),
+      niche_bracket_(params_.confirmation.bracket),
+      planner_(surface, params_.planner) {
+  params_.Validate();
+  if (params_.wait_for_start) {
+    started_ = false;
+    mode_ = ControlState::kPaused;
+    reported_ = ControlState::kPaused;
+  }
+  last_mode_ = mode_;
+}
+
+ControllerOutput Controller::Step(const RobotObservation& observation, const SwarmInbox& inbox,
+                                  const CoverageMap& replica) {
+  if (!std::isfinite(observation.time_s) || !observation.uv_S.allFinite() ||
+      !std::isfinite(observation.heading_rad) || !std::isfinite(observation.amplitude_mps2)) {
+    throw Error(ErrorCode::kInvalidArgument,
+                "Controller::Step: observation of robot " + std::to_string(id_.value()) +
+                    " must be finite (time, uv, heading, amplitude)");
+  }
+  if (last_time_s_ && observation.time_s < *last_time_s_) {
+    throw Error(ErrorCode::kInvalidArgument,
+                "Controller::Step: time must not decrease, got " +
+                    std::to_string(observation.time_s) + " after " +
+                    std::to_string(*last_time_s_));
+  }
+  AccountTime(observation.time_s);
+  uv_S_ = observation.uv_S;
+  heading_rad_ = observation.heading_rad;
+  time_s_ = observation.time_s;
+
+  ControllerOutput out;
+  out.outbox.robot_id = id_;
+  HandlePeerStates(inbox.states);
+  HandleCommands(inbox.commands, out);
+  HandleDeclarations(inbox.declarations, replica, out);
+  if (IsActive()) {
+    HandleSamples(inbox.samples);
+    HandleNicheMessages(inbox.niche_messages, out);
+  }
+  if (IsActive() && replica.covered_fraction() >= params_.coverage_threshold) {
+    LeaveNiche(out);
+    mode_ = ControlState::kDone;
+  }
+
+  reported_ = mode_;
+  bool ca_active = false;
+  if (IsActive()) {
+    UpdateMode(observation, replica, out);
+    std::vector<Uv> peers_uv_S;
+    peers_uv_S.reserve(peers_.size());
+    for (const auto& [peer_id, peer] : peers_) peers_uv_S.push_back(peer.uv_S);
+    const RepulsionSum repulsion = TotalRepulsion(surface_, uv_S_, peers_uv_S, params_.collision);
+    ca_active = repulsion.active_terms > 0;
+    Uv velocity_S = ModeVelocity(ca_active);
+    if (ca_active) {
+      velocity_S += repulsion.velocity_S;
+      reported_ = ControlState::kCollisionAvoidance;
+    } else {
+      reported_ = mode_;
+    }
+    out.command = CommandForVelocity(heading_rad_, velocity_S, params_.motion);
+    out.outbox.samples.push_back(
+        Sample{id_, sample_seq_++, time_s_, uv_S_, observation.amplitude_mps2});
+  } else {
+    reported_ = mode_;
+  }
+
+  PeerState state;
+  state.robot_id = id_;
+  state.seq = state_seq_++;
+  state.time_s = time_s_;
+  state.uv_S = uv_S_;
+  state.heading_rad = heading_rad_;
+  state.state = reported_;
+  state.niche_partner = partner_;
+  state.seconds_per_state = seconds_;
+  out.outbox.state = state;
+
+  last_mode_ = mode_;
+  last_ca_ = ca_active;
+  last_uv_S_ = uv_S_;
+  return out;
+}
+
+void Controller::AccountTime(double time_s) {
+  if (last_time_s_) seconds_[static_cast<std::size_t>(reported_)] += time_s - *last_time_s_;
+  last_time_s_ = time_s;
+}
+
+bool Controller::IsActive() const {
+  return mode_ != ControlState::kPaused && mode_ != ControlState::kDone;
+}
+
+bool Controller::IsFree() const {
+  return IsWalkingState(mode_) && !partner_ && !pending_recruit_;
+}
+
+void Controller::HandleCommands(const std::vector<MissionCommand>& commands,
+                                ControllerOutput& out) {
+  for (const MissionCommand& command : commands) {
+    switch (command.kind) {
+      case MissionCommandKind::kStart:
+        if (!started_) {
+          started_ = true;
+          mode_ = ControlState::kRandomWalk;
+          walk_steps_left_ = 0;
+        }
+        break;
+      case MissionCommandKind::kPause:
+        if (IsActive()) {
+          mode_before_pause_ = mode_;
+          mode_ = ControlState::kPaused;
+        }
+        break;
+      case MissionCommandKind::kResume:
+        if (started_ && mode_ == ControlState::kPaused) mode_ = mode_before_pause_;
+        break;
+      case MissionCommandKind::kAbort:
+        if (mode_ != ControlState::kDone) {
+          LeaveNiche(out);
+          mode_ = ControlState::kDone;
+        }
+        break;
+    }
+  }
+}
+
+void Controller::HandlePeerStates(const std::vector<PeerState>& states) {
+  for (const PeerState& peer : states) {
+    if (peer.robot_id == id_) continue;
+    auto it = peers_.find(peer.robot_id);
+    if (it == peers_.end()) {
+      peers_.emplace(peer.robot_id, peer);
+    } else if (peer.seq >= it->second.seq) {
+      it->second = peer;
+    }
+  }
+}
+
+void Controller::HandleDeclarations(const std::vector<SourceDeclaration>& declarations,
+                                    const CoverageMap& replica, ControllerOutput& out) {
+  for (const SourceDeclaration& declaration : declarations) {
+    if (!seen_declarations_.insert({declaration.robot_id, declaration.seq}).second) continue;
+    known_sources_.push_back(declaration);
+    if (!IsActive()) continue;
+    const bool member = std::find(declaration.niche_members.begin(),
+                                  declaration.niche_members.end(),
+                                  id_) != declaration.niche_members.end();
+    if (member && partner_ && *partner_ == declaration.robot_id) {
+      // Our niche's initiator declared the source: the niche is done, re-initialise by DW.
+      ClearNiche();
+      EnterDirectedWalk(replica);
+      continue;
+    }
+    const bool localising_it =
+        (mode_ == ControlState::kPso &&
+         surface_.Distance(pbest_.uv_S, declaration.uv_S) <= params_.exclusion_radius_m) ||
+        (mode_ == ControlState::kNicheApproach &&
+         surface_.Distance(goal_uv_S_, declaration.uv_S) <= params_.exclusion_radius_m);
+    if (localising_it) {
+      // Someone else declared the peak we were climbing: it is not found twice.
+      LeaveNiche(out);
+      EnterDirectedWalk(replica);
+    }
+  }
+}
+
+void Controller::HandleSamples(const std::vector<Sample>& samples) {
+  if (!partner_) return;
+  // The niche is local: a partner's readings far from our peak (e.g. taken near another source
+  // on its way here) must not become the niche's best.
+  const Uv& reference_S = mode_ == ControlState::kPso ? pbest_.uv_S : goal_uv_S_;
+  for (const Sample& sample : samples) {
+    if (sample.robot_id != *partner_) continue;
+    if (surface_.Distance(sample.uv_S, reference_S) > params_.exclusion_radius_m) continue;
+    if (!partner_best_) {
+      partner_best_ = BestReading{sample.uv_S, sample.amplitude_mps2};
+    } else {
+      TrackBest(*partner_best_, sample.uv_S, sample.amplitude_mps2);
+    }
+    if (initiator_) niche_bracket_.Add(surface_, sample.uv_S, sample.amplitude_mps2);
+  }
+}
+
+void Controller::HandleNicheMessages(const std::vector<NicheMessage>& messages,
+                                     ControllerOutput& out) {
+  std::vector<const NicheMessage*> requests;
+  for (const NicheMessage& message : messages) {
+    if (message.to != id_ || message.from == id_) continue;
+    switch (message.kind) {
+      case NicheMessageKind::kRequest:
+        requests.push_back(&message);
+        break;
+      case NicheMessageKind::kAccept:
+        if (mode_ == ControlState::kPso && initiator_ && !partner_ && pending_recruit_ &&
+            *pending_recruit_ == message.from && message.niche_id == niche_id_) {
+          partner_ = message.from;
+          partner_best_.reset();
+                  pending_recruit_.reset();
+        } else {
+          // A late or stale acceptance: tell the robot it is not needed.
+          SendNiche(NicheMessageKind::kRelease, message.from, message.niche_id, uv_S_, out);
+        }
+        break;
+      case NicheMessageKind::kDecline:
+        if (pending_recruit_ && *pending_recruit_ == message.from && message.niche_id == niche_id_) {
+          declined_.insert(message.from);
+          pending_recruit_.reset();
+          recruit_wait_steps_ = params_.niche.recruit_retry_steps;  // ask the next one now
+        }
+        break;
+      case NicheMessageKind::kRelease:
+        if (partner_ && *partner_ == message.from && message.niche_id == niche_id_) {
+          if (initiator_ && mode_ == ControlState::kPso) {
+            // The recruit gave up; keep climbing and recruit another neighbour.
+            declined_.insert(message.from);
+            partner_.reset();
+            partner_best_.reset();
+                      recruit_wait_steps_ = params_.niche.recruit_retry_steps;
+          } else {
+            ClearNiche();
+            EnterRandomWalk();
+          }
+        }
+        break;
+    }
+  }
+  if (requests.empty()) return;
+  // Accept the nearest requester if free (ties: lower id, the inbox order); decline the others.
+  const NicheMessage* chosen = nullptr;
+  if (IsFree()) {
+    double best_distance = std::numeric_limits<double>::infinity();
+    for (const NicheMessage* request : requests) {
+      const auto peer = peers_.find(request->from);
+      const Uv& where_S = peer != peers_.end() ? peer->second.uv_S : request->target_uv_S;
+      const double distance = surface_.Distance(uv_S_, where_S);
+      if (distance < best_distance) {
+        best_distance = distance;
+        chosen = request;
+      }
+    }
+  }
+  for (const NicheMessage* request : requests) {
+    if (request == chosen) continue;
+    SendNiche(NicheMessageKind::kDecline, request->from, request->niche_id, uv_S_, out);
+  }
+  if (chosen == nullptr) return;
+  partner_ = chosen->from;
+  partner_best_.reset();
+  niche_id_ = chosen->niche_id;
+  initiator_ = false;
+  mode_ = ControlState::kNicheApproach;
+  goal_uv_S_ = chosen->target_uv_S;
+  goal_steps_left_ = params_.niche.approach_timeout_steps;
+  planner_.SetGoal(goal_uv_S_);
+  SendNiche(NicheMessageKind::kAccept, chosen->from, chosen->niche_id, chosen->target_uv_S, out);
+}
+
+bool Controller::NearDeclaredSource(const Uv& uv_S) const {
+  for (const SourceDeclaration& source : known_sources_) {
+    if (surface_.Distance(uv_S, source.uv_S) <= params_.exclusion_radius_m) return true;
+  }
+  return false;
+}
+
+bool Controller::NearActiveNiche(const Uv& uv_S) const {
+  for (const auto& [peer_id, peer] : peers_) {
+    if (partner_ && peer_id == *partner_) continue;
+    const bool localising = peer.state == ControlState::kPso || peer.niche_partner.has_value();
+    if (localising && peer.niche_partner != id_ &&
+        surface_.Distance(uv_S, peer.uv_S) <= params_.exclusion_radius_m) {
+      return true;
+    }
+  }
+  return false;
+}
+
+bool Controller::CueDetected(double amplitude_mps2) const {
+  return amplitude_mps2 > params_.cue.threshold_mps2() && !NearDeclaredSource(uv_S_) &&
+         !NearActiveNiche(uv_S_);
+}
+
+void Controller::TrackBest(BestReading& best, const Uv& uv_S, double amplitude_mps2) {
+  if (amplitude_mps2 > best.amplitude_mps2) best = BestReading{uv_S, amplitude_mps2};
+}
+
+bool Controller::YieldsToOtherNiche() const {
+  const std::uint32_t own_lowest = partner_ ? std::min(id_.value(), partner_->value()) : id_.value();
+  for (const auto& [peer_id, peer] : peers_) {
+    if (partner_ && peer_id == *partner_) continue;
+    if (peer.niche_partner == id_) continue;
+    const bool in_niche = peer.state == ControlState::kPso ||
+                          (peer.niche_partner && peer.state == ControlState::kCollisionAvoidance);
+    if (!in_niche) continue;
+    if (surface_.Distance(peer.uv_S, pbest_.uv_S) > params_.exclusion_radius_m) continue;
+    const std::uint32_t other_lowest =
+        peer.niche_partner ? std::min(peer_id.value(), peer.niche_partner->value())
+                           : peer_id.value();
+    if (other_lowest < own_lowest) return true;
+  }
+  return false;
+}
+
+bool Controller::ConfirmationHolds() const {
+  if (!initiator_ || !partner_ || !partner_best_) return false;
+  return surface_.Distance(pbest_.uv_S, partner_best_->uv_S) <= params_.confirmation.radius_m &&
+         niche_bracket_.Complete(surface_);
+}
+
+void Controller::UpdateMode(const RobotObservation& observation, const CoverageMap& replica,
+                            ControllerOutput& out) {
+  const double amplitude = observation.amplitude_mps2;
+  switch (mode_) {
+    case ControlState::kRandomWalk:
+    case ControlState::kDirectedWalk:
+      if (CueDetected(amplitude)) {
+        EnterPso(amplitude, /*initiator=*/true, out);
+      } else if (mode_ == ControlState::kDirectedWalk &&
+                 (surface_.Distance(uv_S_, goal_uv_S_) <= params_.directed_walk.arrival_radius_m ||
+                  goal_steps_left_ <= 0)) {
+        EnterRandomWalk();
+      }
+      break;
+    case ControlState::kNicheApproach: {
+      // Only the cue of the niche's own peak counts: on its way a recruit may cross another
+      // source's cue, which it must not start climbing.
+      const double to_target_m = surface_.Distance(uv_S_, goal_uv_S_);
+      if ((CueDetected(amplitude) && to_target_m <= params_.exclusion_radius_m) ||
+          to_target_m <= params_.niche.approach_arrival_radius_m) {
+        EnterPso(amplitude, /*initiator=*/false, out);
+      } else if (goal_steps_left_ <= 0) {
+        LeaveNiche(out);
+        EnterRandomWalk();
+      }
+      break;
+    }
+    case ControlState::kPso: {
+      TrackBest(pbest_, uv_S_, amplitude);
+      if (initiator_) niche_bracket_.Add(surface_, uv_S_, amplitude);
+      ++pso_steps_;
+      if (NearDeclaredSource(pbest_.uv_S)) {
+        // Climbing a peak that is already declared: re-initialise as after a declaration.
+        LeaveNiche(out);
+        EnterDirectedWalk(replica);
+        break;
+      }
+      if (pso_steps_ > params_.niche.max_pso_steps || (initiator_ && YieldsToOtherNiche())) {
+        LeaveNiche(out);
+        EnterRandomWalk();
+        break;
+      }
+      if (ConfirmationHolds()) {
+        Declare(replica, out);
+        break;
+      }
+      if (initiator_ && !partner_) {
+        ++recruit_wait_steps_;
+        if (recruit_wait_steps_ >= params_.niche.recruit_retry_steps) {
+          pending_recruit_.reset();
+          Recruit(out);
+        }
+      }
+      break;
+    }
+    default:
+      break;
+  }
+}
+
+Uv Controller::ModeVelocity(bool ca_active) {
+  const double step_m = params_.motion.max_step_m;
+  switch (mode_) {
+    case ControlState::kRandomWalk: {
+      // A new walk when the current one is used up, and after a CA episode (the old heading
+      // led into the wall, obstacle or robot).
+      if (walk_steps_left_ <= 0 || (last_ca_ && !ca_active)) StartWalkSegment();
+      --walk_steps_left_;
+      return step_m * HeadingVector(walk_heading_rad_);
+    }
+    case ControlState::kDirectedWalk:
+    case ControlState::kNicheApproach: {
+      --goal_steps_left_;
+      const Uv aim_S = planner_.NextWaypoint(uv_S_).value_or(goal_uv_S_);
+      return LimitLength(surface_.Displacement(uv_S_, aim_S), step_m);
+    }
+    case ControlState::kPso: {
+      const Uv v_prev_S = (last_mode_ == ControlState::kPso && last_uv_S_)
+                              ? surface_.Displacement(*last_uv_S_, uv_S_)
+                              : Uv::Zero();
+      const BestReading& gbest =
+          (partner_best_ && partner_best_->amplitude_mps2 > pbest_.amplitude_mps2) ? *partner_best_
+                                                                                   : pbest_;
+      Uv velocity_S = PsoVelocity(params_.pso, v_prev_S, surface_.Displacement(uv_S_, pbest_.uv_S),
+                                  surface_.Displacement(uv_S_, gbest.uv_S), rng_);
+      velocity_S = LimitLength(velocity_S, step_m);
+      if (velocity_S.norm() < params_.pso.min_step_m) {
+        // Exploration step in a uniformly random direction (the body turns towards it by at most
+        // max_turn_rad per step): keeping the current heading would explore only along one line.
+        std::uniform_real_distribution<double> direction(-std::numbers::pi, std::numbers::pi);
+        velocity_S = params_.pso.min_step_m * HeadingVector(direction(rng_));
+      }
+      return velocity_S;
+    }
+    default:
+      return Uv::Zero();
+  }
+}
+
+void Controller::StartWalkSegment() {
+  std::uniform_real_distribution<double> heading(0.0, 2.0 * std::numbers::pi);
+  walk_heading_rad_ = heading(rng_);
+  const double length_m = SampleLevyLength(params_.levy, rng_);
+  const double turn_rad = std::abs(WrapAngle(walk_heading_rad_ - heading_rad_));
+  walk_steps_left_ = StepsFor(length_m, params_.motion.max_step_m) +
+                     StepsFor(turn_rad, params_.motion.max_turn_rad);
+}
+
+void Controller::EnterRandomWalk() {
+  mode_ = ControlState::kRandomWalk;
+  walk_steps_left_ = 0;
+}
+
+void Controller::EnterDirectedWalk(const CoverageMap& replica) {
+  const std::optional<Uv> goal_S =
+      ChooseDirectedWalkGoal(replica, params_.directed_walk, rng_);
+  if (!goal_S) {
+    EnterRandomWalk();
+    return;
+  }
+  mode_ = ControlState::kDirectedWalk;
+  goal_uv_S_ = *goal_S;
+  planner_.SetGoal(goal_uv_S_);
+  const double length_m =
+      planner_.PathLength(uv_S_).value_or(surface_.Distance(uv_S_, goal_uv_S_));
+  goal_steps_left_ = static_cast<int>(std::ceil(params_.directed_walk.timeout_factor *
+                                                StepsFor(length_m, params_.motion.max_step_m))) +
+                     10;
+}
+
+void Controller::EnterPso(double amplitude_mps2, bool initiator, ControllerOutput& out) {
+  mode_ = ControlState::kPso;
+  pbest_ = BestReading{uv_S_, amplitude_mps2};
+  pso_steps_ = 0;
+  if (!initiator) return;  // a recruit keeps its niche
+  initiator_ = true;
+  niche_bracket_.Reset();
+  niche_bracket_.Add(surface_, uv_S_, amplitude_mps2);
+  niche_id_ = (static_cast<std::uint64_t>(id_.value()) << 32) | ++niche_counter_;
+  partner_.reset();
+  partner_best_.reset();
+  declined_.clear();
+  pending_recruit_.reset();
+  Recruit(out);
+}
+
+void Controller::Recruit(ControllerOutput& out) {
+  recruit_wait_steps_ = 0;
+  std::optional<RobotId> nearest;
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (const auto& [peer_id, peer] : peers_) {
+    if (!IsWalkingState(peer.state) || peer.niche_partner || declined_.count(peer_id) > 0) {
+      continue;
+    }
+    const double distance = surface_.Distance(uv_S_, peer.uv_S);
+    if (distance < best_distance) {  // peers_ is ordered by id: ties go to the lower id
+      best_distance = distance;
+      nearest = peer_id;
+    }
+  }
+  if (!nearest) return;  // nobody free: retry after recruit_retry_steps
+  pending_recruit_ = nearest;
+  SendNiche(NicheMessageKind::kRequest, *nearest, niche_id_, pbest_.uv_S, out);
+}
+
+void Controller::Declare(const CoverageMap& replica, ControllerOutput& out) {
+  SourceDeclaration declaration;
+  declaration.robot_id = id_;
+  declaration.seq = declaration_seq_++;
+  declaration.time_s = time_s_;
+  declaration.uv_S = *niche_bracket_.best_uv_S();
+  declaration.peak_mps2 = niche_bracket_.best_mps2();
+  declaration.niche_members = {id_, *partner_};
+  seen_declarations_.insert({declaration.robot_id, declaration.seq});
+  known_sources_.push_back(declaration);
+  out.outbox.declarations.push_back(declaration);
+  ClearNiche();
+  EnterDirectedWalk(replica);
+}
+
+void Controller::SendNiche(NicheMessageKind kind, RobotId to, std::uint64_t niche_id,
+                           const Uv& target_uv_S, ControllerOutput& out) {
+  out.outbox.niche_messages.push_back(
+      NicheMessage{kind, id_, to, niche_id, niche_seq_++, target_uv_S, time_s_});
+}
+
+void Controller::LeaveNiche(ControllerOutput& out) {
+  if (partner_) SendNiche(NicheMessageKind::kRelease, *partner_, niche_id_, uv_S_, out);
+  ClearNiche();
+}
+
+void Controller::ClearNiche() {
+  partner_.reset();
+  partner_best_.reset();
+  pending_recruit_.reset();
+  initiator_ = false;
+  declined_.clear();
+}
+
+}  // namespace swarmtwin

@@ -1,0 +1,219 @@
+#pragma once
+/// The inspection algorithm of the paper (Algorithm 1) for one robot: Lévy random walk (RW),
+/// cue detection, multi-modal PSO in two-robot niches, source confirmation and declaration,
+/// directed walk (DW) to the least covered area, collision avoidance (CA) by potential fields,
+/// termination at the coverage threshold, operator pause/resume/abort.
+///
+/// The controller sees only what a real robot has: its own pose and reading, the messages of the
+/// swarm (SwarmInbox) and its coverage replica. It is stepped once per gait cycle and returns the
+/// step to execute and the messages to publish. Thread-compatible, not thread-safe.
+
+#include "services/common/control_state.hpp"
+#include "services/common/id.hpp"
+#include "services/controller/directed_walk.hpp"
+#include "services/controller/levy_walk.hpp"
+#include "services/controller/motion.hpp"
+#include "services/controller/path_planner.hpp"
+#include "services/controller/peak_bracket.hpp"
+#include "services/controller/potential_field.hpp"
+#include "services/controller/pso.hpp"
+#include "services/controller/swarm_messages.hpp"
+#include "twin/model/coverage_map.hpp"
+#include "twin/model/surface.hpp"
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <random>
+#include <set>
+#include <vector>
+
+namespace swarmtwin {
+
+/// Cue detection: a reading above background + k_sigma · noise is a cue. The robot is calibrated
+/// with the endemic background and its own sensor noise (the scenario loader copies them from the
+/// field and sensor). k_sigma = 20 puts the threshold at 1.2e-4 m/s² for the paper-sized field: a
+/// source (5e-4 m/s² peak) is picked up within ~1.8 σ of it (≈0.6 m around, ≈1.3 m along the
+/// cylinder), close enough that PSO climbs it in a few dozen steps, and a false cue from noise
+/// alone is a 20 σ event.
+struct CueParams {
+  double background_mps2{2e-5};
+  double noise_sigma_mps2{5e-6};
+  double k_sigma{20.0};
+  double threshold_mps2() const { return background_mps2 + k_sigma * noise_sigma_mps2; }
+};
+
+/// Niche formation. Replies arrive one step after a request (lockstep), so a request that has no
+/// reply after recruit_retry_steps is dropped and the next nearest free neighbour is asked.
+struct NicheParams {
+  int recruit_retry_steps{3};
+  int approach_timeout_steps{150};        ///< 7.5 min: crossing the 4 m patch takes ~80 steps
+  double approach_arrival_radius_m{0.1};  ///< two steps from the target: start PSO anyway
+  int max_pso_steps{300};                 ///< 15 min without confirmation: abandon the niche
+};
+
+/// Source confirmation rule (checked by the niche initiator each step): the source is declared
+/// when (a) the niche's best reading (own and partner's readings since the niche formed) is
+/// bracketed — readings that are not higher lie on every side of it (PeakBracket) — and (b) both
+/// members' own best readings lie within radius_m of each other (two robots converged on the
+/// same peak independently). The declared position is the niche's best reading's position, the
+/// peak its amplitude. radius_m = 0.25: both robots on the flat top of one peak (sensor noise
+/// hides ±0.1 m around it), far less than the distance between sources.
+struct ConfirmationParams {
+  double radius_m{0.25};
+  PeakBracketParams bracket;
+};
+
+/// Every parameter of the algorithm; defaults are the paper's values where it gives them.
+struct ControllerParams {
+  MotionLimits motion;
+  LevyWalkParams levy;
+  CueParams cue;
+  PsoParams pso;
+  NicheParams niche;
+  ConfirmationParams confirmation;
+  /// Cues within this distance of a declared source, or of a robot already in a niche, are
+  /// ignored (that peak is known or being localised). It is also the niche's radius: a partner's
+  /// readings farther than this from the robot's pbest belong to another peak and are not used,
+  /// and of two niches within this distance of each other the one whose lowest member id is
+  /// higher dissolves (two niches formed on one peak in the same step). 1.0 m: about the cue
+  /// region's half-length along the cylinder at k_sigma = 20, and less than half the distance
+  /// between the paper's sources (≥ 2.2 m).
+  double exclusion_radius_m{1.0};
+  DirectedWalkParams directed_walk;
+  PathPlannerParams planner;  ///< for directed walks and niche approaches
+  CollisionAvoidanceParams collision;
+  double coverage_threshold{0.8};  ///< stop (kDone) when the replica's covered fraction reaches it
+  bool wait_for_start{false};      ///< start in kPaused until a kStart command
+  /// @throws swarmtwin::Error (kInvalidArgument) naming the offending field and its value.
+  void Validate() const;
+};
+
+/// What the robot knows about itself at the start of a step.
+struct RobotObservation {
+  double time_s{0.0};
+  Uv uv_S{0.0, 0.0};
+  double heading_rad{0.0};
+  double amplitude_mps2{0.0};  ///< its sensor's reading at uv_S
+};
+
+struct ControllerOutput {
+  MotionCommand command;  ///< the gait step to execute now
+  SwarmOutbox outbox;     ///< what to publish this step
+};
+
+/// A best reading.
+struct BestReading {
+  Uv uv_S{0.0, 0.0};
+  double amplitude_mps2{0.0};
+};
+
+class Controller {
+ public:
+  /// @throws swarmtwin::Error (kInvalidArgument) if params.Validate() throws.
+  Controller(RobotId id, const Surface& surface, ControllerParams params, std::uint64_t seed);
+
+  /// One gait cycle. replica must be built for the same surface; the caller observes every
+  /// published sample (own and peers') into it. time_s must not decrease.
+  /// @throws swarmtwin::Error (kInvalidArgument) for a non-finite observation or decreasing time.
+  ControllerOutput Step(const RobotObservation& observation, const SwarmInbox& inbox,
+                        const CoverageMap& replica);
+
+  RobotId id() const { return id_; }
+  /// The state of the last step as published (kCollisionAvoidance while CA overrides).
+  ControlState state() const { return reported_; }
+  /// The behaviour underneath CA (RW, PSO, DW, niche approach, paused, done).
+  ControlState mode() const { return mode_; }
+  std::optional<RobotId> niche_partner() const { return partner_; }
+  bool is_niche_initiator() const { return initiator_; }
+  const BestReading& pbest() const { return pbest_; }
+  /// The niche's confirmation evidence (meaningful while initiating a niche).
+  const PeakBracket& niche_bracket() const { return niche_bracket_; }
+  const std::vector<SourceDeclaration>& known_sources() const { return known_sources_; }
+  const SecondsPerState& seconds_per_state() const { return seconds_; }
+  const ControllerParams& params() const { return params_; }
+
+ private:
+  void AccountTime(double time_s);
+  void HandleCommands(const std::vector<MissionCommand>& commands, ControllerOutput& out);
+  void HandlePeerStates(const std::vector<PeerState>& states);
+  void HandleDeclarations(const std::vector<SourceDeclaration>& declarations,
+                          const CoverageMap& replica, ControllerOutput& out);
+  void HandleSamples(const std::vector<Sample>& samples);
+  void HandleNicheMessages(const std::vector<NicheMessage>& messages, ControllerOutput& out);
+  void UpdateMode(const RobotObservation& observation, const CoverageMap& replica,
+                  ControllerOutput& out);
+  Uv ModeVelocity(bool ca_active);
+
+  bool IsActive() const;
+  bool IsFree() const;
+  bool CueDetected(double amplitude_mps2) const;
+  bool NearDeclaredSource(const Uv& uv_S) const;
+  bool NearActiveNiche(const Uv& uv_S) const;
+  bool ConfirmationHolds() const;
+  bool YieldsToOtherNiche() const;
+
+  void EnterRandomWalk();
+  void EnterDirectedWalk(const CoverageMap& replica);
+  void EnterPso(double amplitude_mps2, bool initiator, ControllerOutput& out);
+  void Recruit(ControllerOutput& out);
+  void Declare(const CoverageMap& replica, ControllerOutput& out);
+  void LeaveNiche(ControllerOutput& out);
+  void ClearNiche();
+  void SendNiche(NicheMessageKind kind, RobotId to, std::uint64_t niche_id, const Uv& target_uv_S,
+                 ControllerOutput& out);
+  void StartWalkSegment();
+  static void TrackBest(BestReading& best, const Uv& uv_S, double amplitude_mps2);
+
+  RobotId id_;
+  const Surface& surface_;
+  ControllerParams params_;
+  std::mt19937_64 rng_;
+
+  ControlState mode_{ControlState::kRandomWalk};
+  ControlState reported_{ControlState::kRandomWalk};
+  ControlState mode_before_pause_{ControlState::kRandomWalk};
+  bool started_{true};
+  SecondsPerState seconds_{};
+  std::optional<double> last_time_s_;
+  ControlState last_mode_{ControlState::kRandomWalk};
+  bool last_ca_{false};
+  std::optional<Uv> last_uv_S_;
+
+  // What the robot is doing this step.
+  Uv uv_S_{0.0, 0.0};
+  double heading_rad_{0.0};
+  double time_s_{0.0};
+
+  std::uint64_t state_seq_{0};
+  std::uint64_t sample_seq_{0};
+  std::uint64_t declaration_seq_{0};
+  std::uint64_t niche_seq_{0};
+  std::uint64_t niche_counter_{0};
+
+  std::map<RobotId, PeerState> peers_;
+  std::vector<SourceDeclaration> known_sources_;
+  std::set<std::pair<RobotId, std::uint64_t>> seen_declarations_;
+
+  // RW: the current walk as a heading and a budget of gait steps.
+  double walk_heading_rad_{0.0};
+  int walk_steps_left_{0};
+  // DW and niche approach: a goal and a budget of gait steps.
+  Uv goal_uv_S_{0.0, 0.0};
+  int goal_steps_left_{0};
+
+  // PSO and niche.
+  BestReading pbest_;
+  int pso_steps_{0};
+  std::optional<RobotId> partner_;
+  std::optional<BestReading> partner_best_;
+  PeakBracket niche_bracket_;
+  WavefrontPlanner planner_;
+  std::uint64_t niche_id_{0};
+  bool initiator_{false};
+  std::optional<RobotId> pending_recruit_;
+  int recruit_wait_steps_{0};
+  std::set<RobotId> declined_;
+};
+
+}  // namespace swarmtwin

@@ -1,0 +1,103 @@
+#include "services/controller/peak_bracket.hpp"
+
+#include "services/common/error.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+namespace swarmtwin {
+
+void PeakBracketParams::Validate() const {
+  if (sectors < 3 || sectors > 32) {
+    throw Error(ErrorCode::kInvalidArgument,
+                "PeakBracketParams::sectors: expected an integer in [3, 32], got " +
+                    std::to_string(sectors));
+  }
+  if (!std::isfinite(probe_min_m) || probe_min_m <= 0.0) {
+    throw Error(ErrorCode::kInvalidArgument,
+                "PeakBracketParams::probe_min_m: expected a finite number > 0, got " +
+                    std::to_string(probe_min_m));
+  }
+  if (!std::isfinite(probe_max_m) || probe_max_m <= probe_min_m) {
+    throw Error(ErrorCode::kInvalidArgument,
+                "PeakBracketParams::probe_max_m: expected a finite number > probe_min_m (" +
+                    std::to_string(probe_min_m) + "), got " + std::to_string(probe_max_m));
+  }
+  if (!std::isfinite(improvement_margin_mps2) || improvement_margin_mps2 < 0.0) {
+    throw Error(ErrorCode::kInvalidArgument,
+                "PeakBracketParams::improvement_margin_mps2: expected a finite number >= 0, got " +
+                    std::to_string(improvement_margin_mps2));
+  }
+  if (!std::isfinite(lower_margin_mps2) || lower_margin_mps2 < 0.0) {
+    throw Error(ErrorCode::kInvalidArgument,
+                "PeakBracketParams::lower_margin_mps2: expected a finite number >= 0, got " +
+                    std::to_string(lower_margin_mps2));
+  }
+  if (!std::isfinite(blocked_clearance_m) || blocked_clearance_m < 0.0) {
+    throw Error(ErrorCode::kInvalidArgument,
+                "PeakBracketParams::blocked_clearance_m: expected a finite number >= 0, got " +
+                    std::to_string(blocked_clearance_m));
+  }
+}
+
+void PeakBracket::Reset() {
+  best_uv_S_.reset();
+  best_mps2_ = 0.0;
+  mask_ = 0;
+}
+
+int PeakBracket::SectorOf(const Uv& d_S) const {
+  double angle = std::atan2(d_S.y(), d_S.x());
+  if (angle < 0.0) angle += 2.0 * std::numbers::pi;
+  const int sector = static_cast<int>(angle / (2.0 * std::numbers::pi) * params_.sectors);
+  return sector >= params_.sectors ? params_.sectors - 1 : sector;
+}
+
+void PeakBracket::Add(const Surface& surface, const Uv& uv_S, double amplitude_mps2) {
+  if (!best_uv_S_ || amplitude_mps2 > best_mps2_ + params_.improvement_margin_mps2) {
+    best_uv_S_ = uv_S;
+    best_mps2_ = amplitude_mps2;
+    mask_ = 0;
+    return;
+  }
+  if (amplitude_mps2 > best_mps2_) {
+    best_uv_S_ = uv_S;
+    best_mps2_ = amplitude_mps2;
+    return;
+  }
+  if (amplitude_mps2 >= best_mps2_ - params_.lower_margin_mps2) return;
+  const Uv d_S = surface.Displacement(*best_uv_S_, uv_S);
+  const double distance = d_S.norm();
+  if (distance < params_.probe_min_m || distance > params_.probe_max_m) return;
+  mask_ |= 1u << SectorOf(d_S);
+}
+
+bool PeakBracket::Blocked(const Surface& surface, int sector) const {
+  const double angle = (sector + 0.5) * 2.0 * std::numbers::pi / params_.sectors;
+  const Uv probe_S = surface.Normalize(*best_uv_S_ + 2.0 * params_.probe_min_m *
+                                                         Uv(std::cos(angle), std::sin(angle)));
+  if (!surface.IsInspectable(probe_S)) return true;
+  if (surface.WallDistance(probe_S) < params_.blocked_clearance_m) return true;
+  for (const RectUv& obstacle : surface.obstacles()) {
+    if ((obstacle.NearestPoint(probe_S) - probe_S).norm() < params_.blocked_clearance_m) {
+      return true;
+    }
+  }
+  return false;
+}
+
+bool PeakBracket::Complete(const Surface& surface) const {
+  if (!best_uv_S_) return false;
+  int probed = 0;
+  for (int sector = 0; sector < params_.sectors; ++sector) {
+    if ((mask_ & (1u << sector)) != 0) {
+      ++probed;
+    } else if (!Blocked(surface, sector)) {
+      return false;
+    }
+  }
+  return 2 * probed >= params_.sectors;
+}
+
+}  // namespace swarmtwin

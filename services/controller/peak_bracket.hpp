@@ -1,0 +1,70 @@
+#pragma once
+/// Source confirmation evidence: is the best reading of a niche a peak? It is, once readings
+/// clearly lower than it have been taken on every side of it.
+
+#include "twin/model/surface.hpp"
+
+#include <cstdint>
+#include <optional>
+
+namespace swarmtwin {
+
+/// Defaults and why:
+/// - sectors = 6: a lower reading in each 60° sector around the best rules out a slope in any
+///   direction (on a slope, the uphill sector keeps producing higher readings, which move the
+///   best).
+/// - probe_min_m = 0.05 (one gait step), probe_max_m = 0.4: readings in this ring count; farther
+///   ones say little about this point.
+/// - improvement_margin_mps2 = 5e-6 (one noise σ of the paper's sensor): a reading must beat the
+///   best by more than this to reset the sectors (smaller gains move the best, keep the sectors).
+/// - lower_margin_mps2 = 1e-5 (two noise σ): a sector counts only for a reading lower than the
+///   best by more than this. The best is the maximum of many noisy readings, so it is biased
+///   upwards by a σ or two; without a margin, readings a step uphill on a slope often fail to
+///   beat it and a slope passes for a peak. At the paper's peaks the field drops by 2σ within
+///   0.1 m across and 0.14 m along the cylinder, inside the ring.
+/// - blocked_clearance_m = 0.05: a sector whose probe point (2 · probe_min_m out) is off the
+///   patch, in an obstacle or closer than this to a wall or obstacle cannot be probed and counts
+///   as bracketed, so that sources next to walls can be confirmed; but at least half the sectors
+///   must hold a real lower reading (an obstacle's corner can shadow a slope into a false peak).
+struct PeakBracketParams {
+  int sectors{6};
+  double probe_min_m{0.05};
+  double probe_max_m{0.4};
+  double improvement_margin_mps2{5e-6};
+  double lower_margin_mps2{1e-5};
+  double blocked_clearance_m{0.05};
+  /// @throws swarmtwin::Error (kInvalidArgument) naming the field: sectors in [3, 32],
+  /// 0 < probe_min_m < probe_max_m, margins and clearance finite and >= 0.
+  void Validate() const;
+};
+
+/// Tracks the best of a stream of readings and which sectors around it hold a clearly lower reading. Thread-compatible.
+class PeakBracket {
+ public:
+  explicit PeakBracket(const PeakBracketParams& params) : params_(params) {}
+
+  /// Forgets everything.
+  void Reset();
+  /// Feeds one reading taken at uv_S. A reading above the best by more than the margin becomes
+  /// the best and clears the sectors; a smaller gain moves the best there and keeps them.
+  void Add(const Surface& surface, const Uv& uv_S, double amplitude_mps2);
+  /// True if every sector holds a lower reading or is blocked by a wall or obstacle, and at
+  /// least half of them hold a lower reading.
+  bool Complete(const Surface& surface) const;
+
+  const std::optional<Uv>& best_uv_S() const { return best_uv_S_; }
+  double best_mps2() const { return best_mps2_; }
+  std::uint32_t sector_mask() const { return mask_; }
+  /// The sector (0 .. sectors-1, counter-clockwise from +u) of direction d_S.
+  int SectorOf(const Uv& d_S) const;
+
+ private:
+  bool Blocked(const Surface& surface, int sector) const;
+
+  PeakBracketParams params_;
+  std::optional<Uv> best_uv_S_;
+  double best_mps2_{0.0};
+  std::uint32_t mask_{0};
+};
+
+}  // namespace swarmtwin

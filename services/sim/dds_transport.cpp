@@ -1,0 +1,128 @@
+#include "services/sim/dds_transport.hpp"
+
+#include "services/common/error.hpp"
+
+#include <thread>
+
+namespace swarmtwin::sim {
+
+DdsSwarmTransport::DdsSwarmTransport(dds::Participant& participant, const Surface& surface,
+                                     const std::vector<RobotId>& local_robots,
+                                     DdsTransportOptions options)
+    : surface_(surface),
+      context_{.surface = &surface, .mission_id = options.mission_id},
+      options_(options),
+      local_(local_robots.begin(), local_robots.end()),
+      router_(local_robots),
+      state_writer_(participant),
+      sample_writer_(participant),
+      report_writer_(participant),
+      niche_writer_(participant),
+      state_reader_(participant),
+      sample_reader_(participant),
+      report_reader_(participant),
+      niche_reader_(participant),
+      command_reader_(participant) {}
+
+void DdsSwarmTransport::Publish(const SwarmOutbox& outbox) {
+  const RobotId robot = outbox.robot_id;
+  if (!outbox.samples.empty()) {
+    samples_sent_[robot] += outbox.samples.size();
+    for (std::size_t i = 0; i < outbox.samples.size(); i += msg::MAX_SAMPLES_PER_BATCH) {
+      const auto end = std::min(outbox.samples.size(), i + msg::MAX_SAMPLES_PER_BATCH);
+      const std::vector<Sample> part(outbox.samples.begin() + static_cast<std::ptrdiff_t>(i),
+                                     outbox.samples.begin() + static_cast<std::ptrdiff_t>(end));
+      sample_writer_.Write(ToMsg(robot, batch_seq_[robot]++, part, context_));
+      ++published_;
+    }
+  }
+  if (outbox.state) {
+    state_writer_.Write(ToMsg(*outbox.state, samples_sent_[robot], context_));
+    ++published_;
+  }
+  for (const auto& declaration : outbox.declarations) {
+    report_writer_.Write(ToMsg(declaration, context_));
+    ++published_;
+  }
+  for (const auto& message : outbox.niche_messages) {
+    niche_writer_.Write(ToMsg(message, context_));
+    ++published_;
+  }
+}
+
+void DdsSwarmTransport::Drain() {
+  auto arrived = [&](RobotId sender) -> SwarmOutbox& {
+    if (local_.count(sender)) ++received_local_;
+    SwarmOutbox& outbox = arrived_[sender];
+    outbox.robot_id = sender;
+    return outbox;
+  };
+  for (const auto& wire : sample_reader_.Take()) {
+    auto samples = FromMsg(wire);
+    auto& outbox = arrived(RobotId(wire.robot_id()));
+    outbox.samples.insert(outbox.samples.end(), samples.begin(), samples.end());
+  }
+  for (const auto& wire : state_reader_.Take()) {
+    const auto state = FromMsg(wire);
+    if (!state) {
+      ++dropped_;
+      if (local_.count(RobotId(wire.robot_id()))) ++received_local_;
+      continue;
+    }
+    // Keep-last semantics: a newer state replaces an older one not yet delivered.
+    arrived(state->robot_id).state = *state;
+  }
+  for (const auto& wire : report_reader_.Take()) {
+    const auto declaration = FromMsg(wire);
+    auto& outbox = arrived(RobotId(wire.robot_id()));
+    if (declaration) outbox.declarations.push_back(*declaration);
+  }
+  for (const auto& wire : niche_reader_.Take()) {
+    const auto message = FromMsg(wire);
+    if (!message) {
+      ++dropped_;
+      if (local_.count(RobotId(wire.from_robot()))) ++received_local_;
+      continue;
+    }
+    arrived(message->from).niche_messages.push_back(*message);
+  }
+  for (const auto& wire : command_reader_.Take()) {
+    if (const auto command = FromMsg(wire)) {
+      commands_.push_back(*command);
+    } else {
+      ++dropped_;
+    }
+  }
+}
+
+void DdsSwarmTransport::EndStep(std::int64_t step) {
+  const auto deadline = std::chrono::steady_clock::now() + options_.delivery_timeout;
+  Drain();
+  while (received_local_ < published_) {
+    if (std::chrono::steady_clock::now() >= deadline) {
+      throw Error(ErrorCode::kTimeout,
+                  "DdsSwarmTransport: step " + std::to_string(step) + ": only " +
+                      std::to_string(received_local_) + " of " + std::to_string(published_) +
+                      " messages came back through DDS within " +
+                      std::to_string(options_.delivery_timeout.count()) + " ms");
+    }
+    state_reader_.WaitForData(std::chrono::milliseconds(1));
+    Drain();
+  }
+  for (auto& [sender, outbox] : arrived_) router_.Publish(outbox);
+  arrived_.clear();
+  router_.EndStep(step);
+  for (const auto& command : commands_) router_.InjectCommand(command);
+  commands_.clear();
+}
+
+SwarmInbox DdsSwarmTransport::Collect(RobotId robot) { return router_.Collect(robot); }
+
+bool DdsSwarmTransport::WaitForAcknowledgments(std::chrono::milliseconds timeout) {
+  return state_writer_.WaitForAcknowledgments(timeout) &&
+         sample_writer_.WaitForAcknowledgments(timeout) &&
+         report_writer_.WaitForAcknowledgments(timeout) &&
+         niche_writer_.WaitForAcknowledgments(timeout);
+}
+
+}  // namespace swarmtwin::sim

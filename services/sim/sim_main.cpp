@@ -1,0 +1,139 @@
+// swarmtwin-sim: a simulated swarm running the paper's inspection algorithm over DDS.
+#include "services/dds/shutdown.hpp"
+#include "services/scenario/scenario.hpp"
+#include "services/sim/dds_transport.hpp"
+#include "services/sim/mission.hpp"
+#include "services/sim/result_json.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace swarmtwin::sim {
+namespace {
+
+struct Options {
+  std::string scenario_path;
+  std::uint32_t mission_id{1};
+  std::optional<std::uint64_t> seed;
+  std::optional<int> robots;
+  std::optional<double> real_time_factor;
+  std::optional<double> time_limit_s;
+  std::string result_path;
+  double wait_for_twin_s{0.0};
+  double linger_s{0.0};
+  double progress_every_s{300.0};
+};
+
+void WriteResult(const MissionResult& result, const std::string& path) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << ToJson(result).dump(1) << "\n";
+    if (!out) throw Error(ErrorCode::kInternal, "cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+int Run(const Options& options) {
+  Scenario scenario = LoadScenarioFile(options.scenario_path);
+  MissionConfig config = scenario.config;
+  if (options.seed) config.mission.seed = *options.seed;
+  if (options.robots) config.mission.robot_count = *options.robots;
+  if (options.real_time_factor) config.mission.real_time_factor = *options.real_time_factor;
+  if (options.time_limit_s) config.mission.time_limit_s = *options.time_limit_s;
+  config.mission.Validate();
+  const auto surface = BuildSurface(scenario);
+  const auto field = BuildField(scenario, *surface);
+
+  std::vector<RobotId> robots;
+  for (int i = 1; i <= config.mission.robot_count; ++i) robots.emplace_back(static_cast<std::uint32_t>(i));
+
+  dds::Participant participant(dds::ParticipantOptions{.name = "swarmtwin-sim"});
+  if (options.wait_for_twin_s > 0.0) {
+    dds::Reader<msg::MissionStatus> status(participant);
+    if (!status.WaitForMatch(1, std::chrono::milliseconds(static_cast<int64_t>(options.wait_for_twin_s * 1000)))) {
+      throw Error(ErrorCode::kTimeout, "no twin (swarmtwin/twin/status writer) appeared on domain " +
+                                           std::to_string(participant.domain_id()) + " within " +
+                                           std::to_string(options.wait_for_twin_s) + " s");
+    }
+  }
+  DdsSwarmTransport transport(participant, *surface, robots,
+                              DdsTransportOptions{.mission_id = options.mission_id});
+  Mission mission(*surface, *field, config, transport);
+  double next_progress_s = 0.0;
+  mission.SetTickHook([&](const TickReport& tick) {
+    if (tick.time_s >= next_progress_s) {
+      std::fprintf(stderr, "swarmtwin-sim: t = %7.0f s, coverage %5.1f %%\n", tick.time_s,
+                   100.0 * tick.covered_fraction);
+      next_progress_s += options.progress_every_s;
+    }
+  });
+  std::fprintf(stderr, "swarmtwin-sim: scenario '%s', %d robots, seed %llu, mission %u, domain %d\n",
+               scenario.name.c_str(), config.mission.robot_count,
+               static_cast<unsigned long long>(config.mission.seed), options.mission_id,
+               participant.domain_id());
+  const auto wall_start = std::chrono::steady_clock::now();
+  while (!ShutdownSignal::requested() && mission.Step()) {
+    if (config.mission.real_time_factor > 0.0) {
+      const auto due = wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                        std::chrono::duration<double>(mission.time_s() / config.mission.real_time_factor));
+      std::this_thread::sleep_until(due);
+    }
+  }
+  const MissionResult result = mission.Result();
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  std::fprintf(stderr,
+               "swarmtwin-sim: %s at t = %.0f s (coverage %.1f %%, %zu/%zu sources found), "
+               "%.2f s wall, %.0fx real time\n",
+               ShutdownSignal::requested() ? "interrupted" : "finished", result.end_time_s,
+               100.0 * result.final_covered_fraction,
+               static_cast<std::size_t>(std::count_if(result.sources.begin(), result.sources.end(),
+                                                      [](const auto& s) { return s.found; })),
+               result.sources.size(), wall_s, result.end_time_s / std::max(wall_s, 1e-9));
+  if (!options.result_path.empty()) WriteResult(result, options.result_path);
+  if (!transport.WaitForAcknowledgments(std::chrono::seconds(10))) {
+    std::fprintf(stderr, "swarmtwin-sim: not every reader acknowledged the last samples within 10 s\n");
+  }
+  if (options.linger_s > 0.0) {
+    ShutdownSignal::WaitFor(std::chrono::milliseconds(static_cast<int64_t>(options.linger_s * 1000)));
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace swarmtwin::sim
+
+int main(int argc, char** argv) {
+  swarmtwin::ShutdownSignal::Install();
+  swarmtwin::sim::Options options;
+  CLI::App app{
+      "swarmtwin-sim: simulated inchworm robots inspecting a surface with the paper's algorithm\n"
+      "(Lévy walk, PSO with two-robot niches, directed walk, potential-field collision avoidance),\n"
+      "in lockstep simulated time, publishing on the IDL topics exactly what real robots would."};
+  app.add_option("--scenario", options.scenario_path, "scenario JSON")->required()->check(CLI::ExistingFile);
+  app.add_option("--mission-id", options.mission_id, "mission id written on every sample")->capture_default_str();
+  app.add_option("--seed", options.seed, "override the scenario's seed");
+  app.add_option("--robots", options.robots, "override the number of robots")->check(CLI::Range(1, 1000));
+  app.add_option("--real-time-factor", options.real_time_factor,
+                 "simulated seconds per wall second (0: as fast as possible)")->check(CLI::Range(0.0, 1e6));
+  app.add_option("--time-limit", options.time_limit_s, "mission time limit, s")->check(CLI::Range(1.0, 1e7));
+  app.add_option("--result", options.result_path, "write the mission result as JSON to this file");
+  app.add_option("--wait-for-twin", options.wait_for_twin_s,
+                 "wait up to this many seconds for a twin before starting (0: do not wait)")
+      ->capture_default_str();
+  app.add_option("--linger", options.linger_s,
+                 "keep the robots' writers (and their history) alive this long after the mission")
+      ->capture_default_str();
+  app.add_option("--progress-every", options.progress_every_s, "mission seconds between progress lines")
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return swarmtwin::sim::Run(options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "swarmtwin-sim: %s\n", e.what());
+    return 1;
+  }
+}

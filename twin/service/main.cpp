@@ -1,0 +1,71 @@
+// swarmtwin-twin: the twin service of one mission. See twin/service/README.md.
+#include "services/dds/shutdown.hpp"
+#include "services/scenario/scenario.hpp"
+#include "twin/service/twin_service.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+
+using namespace swarmtwin;
+
+int main(int argc, char** argv) {
+  ShutdownSignal::Install();
+  CLI::App app{
+      "swarmtwin-twin: the digital twin of one inspection mission. Ingests robot states, vibration\n"
+      "samples and source reports over DDS; keeps the coverage certainty map (OctoMap), confirmed\n"
+      "sources and robot registry; publishes mission status, sources and coverage tiles; answers\n"
+      "queries; checkpoints to --state-dir and resumes from it. Stops on SIGINT/SIGTERM."};
+  std::string scenario_path;
+  std::uint32_t mission_id = 1;
+  std::string state_dir;
+  bool no_restore = false;
+  double checkpoint_period_s = 10.0;
+  double lease_s = 5.0;
+  app.add_option("--scenario", scenario_path, "scenario JSON (surface, obstacles, coverage map, ground truth)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--mission-id", mission_id, "mission id; records of other missions are rejected")
+      ->capture_default_str();
+  app.add_option("--state-dir", state_dir, "folder for checkpoints (none: no checkpoints)");
+  app.add_flag("--no-restore", no_restore, "start empty even if --state-dir holds checkpoints");
+  app.add_option("--checkpoint-period", checkpoint_period_s, "seconds between checkpoints")
+      ->check(CLI::Range(0.1, 3600.0))
+      ->capture_default_str();
+  app.add_option("--lease", lease_s, "seconds of silence after which a robot is LOST")
+      ->check(CLI::Range(0.1, 3600.0))
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    const Scenario scenario = LoadScenarioFile(scenario_path);
+    const auto surface = BuildSurface(scenario);
+    TwinModelParams params;
+    params.mission_id = MissionId(mission_id);
+    params.coverage = scenario.config.coverage;
+    params.completion_coverage = scenario.config.controller.coverage_threshold;
+    params.ground_truth_uv_S = scenario.config.mission.ground_truth_uv_S;
+    params.robots.lease = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(lease_s));
+
+    twin::TwinServiceOptions options;
+    if (!state_dir.empty()) options.state_dir = state_dir;
+    options.restore = !no_restore;
+    options.checkpoint_period = std::chrono::milliseconds(static_cast<int64_t>(checkpoint_period_s * 1000));
+
+    swarmtwin::dds::Participant participant(swarmtwin::dds::ParticipantOptions{.name = "swarmtwin-twin"});
+    twin::TwinService service(participant, *surface, params, options);
+    const MissionStatus status = service.status();
+    std::fprintf(stderr,
+                 "swarmtwin-twin: mission %u, scenario '%s', %zu coverage cells, domain %d; "
+                 "waiting for robots\n",
+                 mission_id, scenario.name.c_str(), status.total_cells, participant.domain_id());
+    service.RunUntilShutdown();
+    std::fprintf(stderr, "swarmtwin-twin: stopped (signal %d), coverage %.1f %%\n",
+                 ShutdownSignal::signal_number(), 100.0 * service.status().coverage_fraction);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "swarmtwin-twin: %s\n", e.what());
+    return 1;
+  }
+}

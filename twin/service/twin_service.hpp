@@ -1,0 +1,70 @@
+#pragma once
+/// The twin service: the DDS adapter around TwinModel. It ingests robot states, sample batches and
+/// source reports of any vendor's robots; publishes mission status (on change and at 1 Hz),
+/// confirmed sources and changed coverage tiles (at a bounded rate); answers queries; forwards
+/// operator commands to the robots; and checkpoints the model (periodically and on shutdown),
+/// resuming from the newest checkpoint at start. Every listener callback locks one mutex around
+/// the model, so the model sees one call at a time.
+
+#include "services/dds/endpoint.hpp"
+#include "twin/model/checkpoint.hpp"
+#include "twin/model/twin_model.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+
+namespace swarmtwin::twin {
+
+struct TwinServiceOptions {
+  /// Folder of checkpoints; none: the service keeps no checkpoints.
+  std::optional<std::filesystem::path> state_dir;
+  bool restore{true};  ///< resume from the newest checkpoint in state_dir
+  std::chrono::milliseconds checkpoint_period{std::chrono::seconds(10)};
+  /// Status is published on change, checked this often, and at least once per keepalive.
+  std::chrono::milliseconds status_check_period{std::chrono::milliseconds(50)};
+  std::chrono::milliseconds status_keepalive{std::chrono::seconds(1)};
+  /// Changed tiles are published at most this often (dashboards need no more than a few Hz).
+  std::chrono::milliseconds tile_period{std::chrono::milliseconds(250)};
+};
+
+/// Counts of what the adapter did (the model keeps the ingest counters).
+struct TwinServiceCounters {
+  std::atomic<std::uint64_t> batches{0};
+  std::atomic<std::uint64_t> queries{0};
+  std::atomic<std::uint64_t> query_errors{0};
+  std::atomic<std::uint64_t> commands{0};
+  std::atomic<std::uint64_t> status_published{0};
+  std::atomic<std::uint64_t> tiles_published{0};
+  std::atomic<std::uint64_t> checkpoints{0};
+};
+
+class TwinService {
+ public:
+  /// Restores from the newest checkpoint (if asked), then starts reading. `participant` and
+  /// `surface` must outlive the service.
+  TwinService(dds::Participant& participant, const Surface& surface, TwinModelParams params,
+              TwinServiceOptions options);
+  ~TwinService();
+
+  /// Publishes status, sources and tiles, expires leases and checkpoints, until ShutdownSignal;
+  /// then writes a last checkpoint and returns.
+  void RunUntilShutdown();
+  /// One pass of the periodic work, at wall time `now`.
+  void Poll(std::chrono::steady_clock::time_point now);
+  /// Writes a checkpoint now (if a state dir is set).
+  void Checkpoint();
+
+  MissionStatus status() const;
+  const TwinServiceCounters& counters() const { return counters_; }
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+  TwinServiceCounters counters_;
+};
+
+}  // namespace swarmtwin::twin
