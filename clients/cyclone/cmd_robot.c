@@ -161,7 +161,8 @@ int RunRobot(Args* args) {
     const uint64_t n = sample_count - first < batch ? sample_count - first : batch;
     double heading_rad = 0.0;
     message.samples._length = (uint32_t)n;
-    message.batch_seq = first / batch + 1;
+    // Sequence numbers count from 0, as the twin expects of every robot (no gap before the first).
+    message.batch_seq = first / batch;
     for (uint64_t k = 0; k < n; ++k) {
       const uint64_t i = first + k;
       // Samples spread evenly along the path by arc length, first and last on its ends.
@@ -169,7 +170,7 @@ int RunRobot(Args* args) {
       swarmtwin_msg_VibrationSample* sample = &message.samples._buffer[k];
       double uv[2];
       PointAt(&path, s, uv, &heading_rad);
-      sample->seq = i + 1;
+      sample->seq = i;
       sample->mission_time_s = (double)i * period_s;
       sample->uv.u_m = uv[0];
       sample->uv.v_m = uv[1];

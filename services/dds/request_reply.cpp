@@ -73,13 +73,30 @@ std::vector<msg::QueryReply> QueryClient::Request(msg::QueryRequest request,
   }
   request.client_id(client_id_);
   request.request_id(id);
-  writer_.Write(request);
 
+  // A volatile request written right after discovery can reach the twin before the twin's reply
+  // writer has matched this reader, and the reply is then lost. So a request with no reply yet is
+  // written again (same request_id) after a growing interval; the twin answers a repeated request
+  // from its cache, never twice.
+  auto resend_after = std::chrono::milliseconds(100);
   std::unique_lock lock(mutex_);
-  const bool complete = cv_.wait_until(lock, deadline, [&] {
+  auto complete_now = [&] {
     const auto& chunks = pending_[id];
     return !chunks.empty() && chunks.size() >= chunks.begin()->second.chunk_count();
-  });
+  };
+  bool complete = false;
+  while (!complete && std::chrono::steady_clock::now() < deadline) {
+    lock.unlock();
+    writer_.Write(request);
+    lock.lock();
+    const auto wake = std::min(deadline, std::chrono::steady_clock::now() + resend_after);
+    complete = cv_.wait_until(lock, wake, complete_now);
+    if (!pending_[id].empty()) {
+      // The twin answered; the rest of the chunks are on their way.
+      complete = cv_.wait_until(lock, deadline, complete_now);
+    }
+    resend_after *= 2;
+  }
   auto chunks = std::move(pending_[id]);
   pending_.erase(id);
   if (!complete) {

@@ -22,6 +22,7 @@ struct Options {
   std::optional<double> real_time_factor;
   std::optional<double> time_limit_s;
   std::string result_path;
+  std::string replica_path;
   double wait_for_twin_s{0.0};
   double linger_s{0.0};
   double progress_every_s{300.0};
@@ -94,6 +95,7 @@ int Run(const Options& options) {
                                                       [](const auto& s) { return s.found; })),
                result.sources.size(), wall_s, result.end_time_s / std::max(wall_s, 1e-9));
   if (!options.result_path.empty()) WriteResult(result, options.result_path);
+  if (!options.replica_path.empty()) mission.replica().WriteOtFile(options.replica_path);
   if (!transport.WaitForAcknowledgments(std::chrono::seconds(10))) {
     std::fprintf(stderr, "swarmtwin-sim: not every reader acknowledged the last samples within 10 s\n");
   }
@@ -121,6 +123,8 @@ int main(int argc, char** argv) {
                  "simulated seconds per wall second (0: as fast as possible)")->check(CLI::Range(0.0, 1e6));
   app.add_option("--time-limit", options.time_limit_s, "mission time limit, s")->check(CLI::Range(1.0, 1e7));
   app.add_option("--result", options.result_path, "write the mission result as JSON to this file");
+  app.add_option("--replica-out", options.replica_path,
+                 "write the robots' coverage replica as an OctoMap .ot file at the end");
   app.add_option("--wait-for-twin", options.wait_for_twin_s,
                  "wait up to this many seconds for a twin before starting (0: do not wait)")
       ->capture_default_str();

@@ -1,1 +1,7 @@
-# (targets of this folder)
+# Whole missions, in process (no DDS): the paper's scenarios end to end.
+add_executable(inprocess_mission_test inprocess_mission_test.cpp)
+target_link_libraries(inprocess_mission_test PRIVATE swarmtwin::scenario GTest::gtest
+  GTest::gtest_main swarmtwin::warnings)
+target_compile_definitions(inprocess_mission_test PRIVATE SWARMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME inprocess_mission_test COMMAND inprocess_mission_test)
+set_tests_properties(inprocess_mission_test PROPERTIES LABELS e2e TIMEOUT 120)

@@ -5,3 +5,8 @@ swarmtwin_add_isolated_test(dds_roundtrip_test LABEL integration TIMEOUT 180
   SOURCES dds_roundtrip_test.cpp
   LIBS swarmtwin::dds swarmtwin::test_support)
 add_dependencies(dds_roundtrip_test dds_peer)
+
+swarmtwin_add_isolated_test(twin_sim_test LABEL integration TIMEOUT 600
+  SOURCES twin_sim_test.cpp
+  LIBS swarmtwin::test_twin_client swarmtwin::test_support swarmtwin::scenario)
+add_dependencies(twin_sim_test swarmtwin-twin swarmtwin-sim)

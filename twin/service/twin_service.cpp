@@ -5,6 +5,7 @@
 #include "twin/service/conversions.hpp"
 
 #include <array>
+#include <map>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -220,6 +221,17 @@ class TwinService::Impl {
   }
 
   void OnQuery(const msg::QueryRequest& request) {
+    {
+      // A client repeats a request it got no reply to: answer it from the cache, never twice.
+      std::lock_guard lock(answered_mutex_);
+      const auto it = answered_.find(request.client_id());
+      if (it != answered_.end() && request.request_id() <= it->second.request_id) {
+        if (request.request_id() == it->second.request_id) {
+          for (const auto& reply : it->second.replies) reply_writer_.Write(reply);
+        }
+        return;
+      }
+    }
     ++counters_.queries;
     std::vector<msg::QueryReply> replies;
     try {
@@ -231,7 +243,18 @@ class TwinService::Impl {
     }
     if (replies.front().error_code() != 0) ++counters_.query_errors;
     for (auto& reply : replies) reply_writer_.Write(reply);
+    std::lock_guard lock(answered_mutex_);
+    if (answered_.size() >= kMaxAnsweredClients) answered_.clear();
+    answered_[request.client_id()] = {request.request_id(), std::move(replies)};
   }
+
+  struct Answered {
+    std::uint64_t request_id{0};
+    std::vector<msg::QueryReply> replies;
+  };
+  static constexpr std::size_t kMaxAnsweredClients = 64;  // bounds the memory of cached map exports
+  std::mutex answered_mutex_;
+  std::map<std::uint32_t, Answered> answered_;  // the last answer to each client
 
   static msg::QueryReply BaseReply(const msg::QueryRequest& request) {
     msg::QueryReply reply;

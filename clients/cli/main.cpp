@@ -1,0 +1,190 @@
+// swarmtwin: the operator CLI of the swarmtwin digital twin. See clients/cli/README.md.
+#include "clients/cli/commands.hpp"
+#include "services/dds/shutdown.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <iostream>
+
+using namespace swarmtwin;
+using namespace swarmtwin::cli;
+
+namespace {
+constexpr const char* kDescription =
+    "swarmtwin: the operator's command line for a running swarmtwin digital twin.\n"
+    "\n"
+    "The twin (swarmtwin-twin) keeps the authoritative picture of an inspection mission: the\n"
+    "coverage certainty map of the spacecraft surface, the failure sources the robots confirmed and\n"
+    "every robot's state. This tool asks it over DDS (the same loopback profile and domain as the\n"
+    "twin: $SWARMTWIN_DDS_PROFILE, $SWARMTWIN_DOMAIN_ID, or --profile / --domain) and prints tables,\n"
+    "or JSON with --json. Surface coordinates are metres: u = arc length around the cylinder,\n"
+    "v = axial position.";
+
+constexpr const char* kFooter =
+    "\nExamples:\n"
+    "  swarmtwin status                      phase, coverage, sources, robots of the mission\n"
+    "  swarmtwin watch --until-complete      live progress; exits 0 at COMPLETE, 1 if ABORTED\n"
+    "  swarmtwin robots --json               every robot's state as JSON\n"
+    "  swarmtwin sources                     the confirmed failure sources\n"
+    "  swarmtwin coverage at 2.0 3.0         certainty of the cell at u = 2 m, v = 3 m\n"
+    "  swarmtwin coverage region 0 1 0 1     coverage of the square u, v in [0, 1] m\n"
+    "  swarmtwin coverage least --k 3        the 3 least covered 0.5 m windows\n"
+    "  swarmtwin map export coverage.ot      the coverage map as an OctoMap file (octovis, convert_octree)\n"
+    "  swarmtwin map show                    the unrolled surface as a heat map in the terminal\n"
+    "  swarmtwin command pause               pause the robots (resume, abort, start likewise)\n"
+    "  swarmtwin report --sim-result missions/x/sim-result.json \\\n"
+    "      --scenario config/scenarios/scenario-1.json --out missions/x\n"
+    "                                        report.json, coverage.ot, surface.svg and tables\n"
+    "\n"
+    "Run 'swarmtwin COMMAND --help' for a command's options. Global options (--json, --timeout,\n"
+    "--domain, --profile) may stand before or after the command.\n"
+    "\n"
+    "Exit codes: 0 ok; 1 the twin refused the request (its message is printed), the mission was\n"
+    "ABORTED (watch --until-complete), or a file could not be written; 2 bad arguments or input\n"
+    "files; 3 no twin answered within --timeout; 130 interrupted.\n";
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{kDescription, "swarmtwin"};
+  app.footer(kFooter);
+  app.require_subcommand(1);
+  app.fallthrough();
+
+  GlobalOptions global;
+  double timeout_s = 5.0;
+  std::string profile;
+  int domain = -1;
+  app.add_flag("--json", global.json, "print JSON instead of tables (watch: one JSON object per line)");
+  auto* timeout_option =
+      app.add_option("--timeout", timeout_s,
+                     "seconds to wait for the twin's answer (watch: bounds the whole watch)")
+          ->check(CLI::Range(0.01, 1e6))
+          ->capture_default_str();
+  app.add_option("--domain", domain, "DDS domain id (default: $SWARMTWIN_DOMAIN_ID, else 0)")
+      ->check(CLI::Range(0, 232));
+  app.add_option("--profile", profile,
+                 "Fast DDS XML profile (default: $SWARMTWIN_DDS_PROFILE, else config/dds/fastdds-loopback.xml)")
+      ->check(CLI::ExistingFile);
+
+  auto* status = app.add_subcommand("status", "mission phase, coverage, sources, robots and sample counters");
+  status->footer("\nExample: swarmtwin status --json");
+
+  WatchOptions watch;
+  auto* watch_cmd = app.add_subcommand(
+      "watch",
+      "live progress: a bar towards the coverage threshold, sources found, robots by control\n"
+      "state, lost robots, mission time and phase. Redrawn in place on a terminal; one plain line\n"
+      "per update when piped. Without --timeout it runs until Ctrl-C (and reports no twin if no\n"
+      "status arrives within 5 s)");
+  watch_cmd->add_flag("--until-complete", watch.until_complete,
+                      "exit 0 when the mission is COMPLETE, 1 when it is ABORTED");
+  watch_cmd->add_option("--interval", watch.interval_s, "least seconds between plain lines when piped")
+      ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
+  watch_cmd->footer("\nExample: swarmtwin watch --until-complete --timeout 3600");
+
+  auto* robots = app.add_subcommand("robots", "every robot the twin knows: state, position, partner, link");
+  robots->footer("\nExample: swarmtwin robots");
+  auto* sources = app.add_subcommand("sources", "the failure sources the twin confirmed");
+  sources->footer("\nExample: swarmtwin sources --json");
+
+  auto* map = app.add_subcommand("map", "the coverage map: export it, or show it in the terminal");
+  map->require_subcommand(1);
+  std::string map_file;
+  auto* map_export = map->add_subcommand(
+      "export", "write the coverage map as an OctoMap .ot file (atomically: a temporary file, then renamed)");
+  map_export->add_option("FILE", map_file, "output file, e.g. coverage.ot")->required();
+  map_export->footer("\nExample: swarmtwin map export coverage.ot && convert_octree coverage.ot copy.ot");
+  MapShowOptions show;
+  auto* map_show = map->add_subcommand(
+      "show",
+      "the unrolled surface as a heat map (u right, v up): ANSI 256-colour blocks on a terminal,\n"
+      "ASCII shades \" .:-=+*#%@\" when piped; from the twin's coverage tile topic");
+  map_show->add_flag("--ascii", show.ascii, "ASCII shades even on a terminal");
+  map_show->add_option("--columns", show.columns, "width to fit (default: the terminal's, else 80)")
+      ->check(CLI::Range(20, 1000));
+  map_show->footer("\nExample: swarmtwin map show --ascii | less");
+
+  auto* coverage = app.add_subcommand("coverage", "coverage certainty at a point, of a region, least covered");
+  coverage->require_subcommand(1);
+  double u = 0.0, v = 0.0;
+  auto* at = coverage->add_subcommand("at", "certainty of the coverage cell at surface point (U, V) metres");
+  at->add_option("U", u, "u (m), arc length")->required();
+  at->add_option("V", v, "v (m), axial position")->required();
+  at->footer("\nExample: swarmtwin coverage at 2.0 3.0");
+  double u0 = 0.0, u1 = 0.0, v0 = 0.0, v1 = 0.0;
+  auto* region = coverage->add_subcommand("region", "covered fraction and mean certainty of u in [U0, U1], v in [V0, V1]");
+  region->add_option("U0", u0, "u min (m)")->required();
+  region->add_option("U1", u1, "u max (m)")->required();
+  region->add_option("V0", v0, "v min (m)")->required();
+  region->add_option("V1", v1, "v max (m)")->required();
+  region->footer("\nExample: swarmtwin coverage region 0 2 0 2");
+  std::uint32_t k = 5;
+  double window_m = 0.0;
+  auto* least = coverage->add_subcommand("least", "the k least covered square windows, least first");
+  least->add_option("--k", k, "how many windows")->check(CLI::Range(1, 64))->capture_default_str();
+  least->add_option("--window", window_m, "window edge in metres (default: the twin's, 0.5 m)")
+      ->check(CLI::Range(0.01, 1000.0));
+  least->footer("\nExample: swarmtwin coverage least --k 3 --window 1.0");
+
+  std::string action;
+  auto* command = app.add_subcommand(
+      "command", "send a mission command: pause or resume the robots, abort the mission, start it");
+  command->add_option("ACTION", action, "pause, resume, abort or start")
+      ->required()
+      ->check(CLI::IsMember({"pause", "resume", "abort", "start"}));
+  command->footer("\nExample: swarmtwin command pause; swarmtwin command resume");
+
+  ReportOptions report;
+  auto* report_cmd = app.add_subcommand(
+      "report",
+      "the mission report: queries the twin (status, sources, robots, map), sets it against the\n"
+      "scenario's ground truth and the simulator's result, writes DIR/report.json, DIR/coverage.ot\n"
+      "and DIR/surface.svg, and prints tables");
+  report_cmd->add_option("--sim-result", report.sim_result_file, "swarmtwin-sim --result file (JSON)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  report_cmd->add_option("--scenario", report.scenario_file, "the mission's scenario file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  report_cmd->add_option("--out", report.out_dir, "output folder (created if missing)")->required();
+  report_cmd->footer(
+      "\nExample: swarmtwin report --sim-result sim-result.json --scenario config/scenarios/scenario-1.json --out out");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitBadArguments;
+  }
+
+  global.connect.timeout = std::chrono::milliseconds(static_cast<long long>(std::ceil(timeout_s * 1000.0)));
+  global.timeout_given = timeout_option->count() > 0;
+  global.connect.profile_file = profile;
+  global.connect.domain_id = domain;
+
+  // watch stops cleanly on Ctrl-C; the signal mask must be set before DDS starts its threads.
+  if (*watch_cmd) ShutdownSignal::Install();
+
+  try {
+    if (*status) return RunStatus(global);
+    if (*watch_cmd) return RunWatch(global, watch);
+    if (*robots) return RunRobots(global);
+    if (*sources) return RunSources(global);
+    if (*map_export) return RunMapExport(global, map_file);
+    if (*map_show) return RunMapShow(global, show);
+    if (*at) return RunCoverageAt(global, u, v);
+    if (*region) return RunCoverageRegion(global, u0, u1, v0, v1);
+    if (*least) return RunCoverageLeast(global, k, window_m);
+    if (*command) return RunCommand(global, action);
+    if (*report_cmd) return RunReport(global, report);
+  } catch (const Error& e) {
+    std::cerr << "swarmtwin: " << e.what() << '\n';
+    return ExitCodeFor(e);
+  } catch (const std::exception& e) {
+    std::cerr << "swarmtwin: " << e.what() << '\n';
+    return kExitFailed;
+  }
+  std::cerr << "swarmtwin: no command given (see --help)\n";
+  return kExitBadArguments;
+}

@@ -1,0 +1,186 @@
+// swarmtwin watch: live mission progress from the twin's status and source topics.
+#include "clients/cli/commands.hpp"
+#include "clients/cli/text_table.hpp"
+#include "clients/cli/wire_json.hpp"
+#include "services/dds/endpoint.hpp"
+#include "services/dds/shutdown.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <clocale>
+#include <cmath>
+#include <iostream>
+#include <langinfo.h>
+#include <map>
+#include <optional>
+
+namespace swarmtwin::cli {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+// A terminal is redrawn at most this often: smooth to the eye, cheap on a slow link.
+constexpr auto kRedrawPeriod = std::chrono::milliseconds(200);
+// Without --timeout, watch waits this long for a first status before it reports no twin.
+constexpr auto kDefaultFirstStatusWait = std::chrono::seconds(5);
+constexpr int kBarWidth = 40;
+
+bool Utf8Terminal() {
+  std::setlocale(LC_CTYPE, "");
+  const std::string codeset = nl_langinfo(CODESET);
+  return codeset == "UTF-8" || codeset == "utf8";
+}
+
+std::string ProgressBar(double fraction, double threshold, bool utf8) {
+  const double progress = threshold > 0.0 ? std::clamp(fraction / threshold, 0.0, 1.0) : 0.0;
+  const int filled = static_cast<int>(std::floor(progress * kBarWidth));
+  std::string bar = "[";
+  for (int i = 0; i < kBarWidth; ++i) bar += i < filled ? (utf8 ? "\u2588" : "#") : (utf8 ? "\u00b7" : ".");
+  return bar + "]";
+}
+
+// "RW 5  PSO 2  ..." for the terminal block, "RW=5 PSO=2 ..." for plain lines.
+std::string StatesText(const msg::MissionStatus& s, bool spaced) {
+  std::string out;
+  for (std::size_t i = 0; i < kControlStateCount; ++i) {
+    out += (i ? (spaced ? "  " : " ") : "") + StateNameAt(i) + (spaced ? " " : "=") +
+           std::to_string(s.robots_by_state()[i]);
+  }
+  return out;
+}
+
+std::vector<std::string> Block(const msg::MissionStatus& s,
+                               const std::map<std::uint32_t, msg::ConfirmedSource>& sources, bool utf8) {
+  const double threshold = s.coverage_threshold();
+  std::vector<std::string> lines;
+  lines.push_back(Format("mission %u  %-8s  mission time %s (%.0f s)", s.mission_id(), PhaseName(s.phase()).c_str(),
+                         FormatDuration(s.elapsed_s()).c_str(), s.elapsed_s()));
+  lines.push_back(Format("coverage %s %5.1f %% of %.0f %% threshold (%3.0f %% of the way)",
+                         ProgressBar(s.coverage_fraction(), threshold, utf8).c_str(),
+                         100.0 * s.coverage_fraction(), 100.0 * threshold,
+                         threshold > 0.0 ? 100.0 * std::min(1.0, s.coverage_fraction() / threshold) : 0.0));
+  lines.push_back(Format("robots   %u alive, %u lost   ", s.robots_alive(), s.robots_lost()) + StatesText(s, true));
+  std::string found = Format("sources  %u confirmed", s.sources_confirmed());
+  for (const auto& [id, src] : sources) {
+    found += Format("  #%u (%.2f, %.2f) at %.0f s", id, src.uv().u_m(), src.uv().v_m(), src.time_found_s());
+  }
+  lines.push_back(found);
+  return lines;
+}
+
+std::string Line(const msg::MissionStatus& s) {
+  return Format("t=%.1fs phase=%s coverage=%.1f%%/%.0f%% sources=%u robots=%u lost=%u ", s.elapsed_s(),
+                PhaseName(s.phase()).c_str(), 100.0 * s.coverage_fraction(), 100.0 * s.coverage_threshold(),
+                s.sources_confirmed(), s.robots_alive(), s.robots_lost()) +
+         StatesText(s, false);
+}
+}  // namespace
+
+int RunWatch(const GlobalOptions& options, const WatchOptions& watch) {
+  const auto start = Clock::now();
+  const std::optional<Clock::time_point> deadline =
+      options.timeout_given ? std::optional(start + options.connect.timeout) : std::nullopt;
+  const auto first_status_deadline =
+      deadline ? *deadline : start + std::chrono::duration_cast<Clock::duration>(kDefaultFirstStatusWait);
+  const bool tty = isatty(STDOUT_FILENO) && !options.json;
+  const bool utf8 = tty && Utf8Terminal();
+  const auto interval = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(std::max(0.0, watch.interval_s)));
+
+  swarmtwin::dds::ParticipantOptions participant_options;
+  participant_options.profile_file = options.connect.profile_file;
+  participant_options.domain_id = options.connect.domain_id;
+  participant_options.name = "swarmtwin-cli-watch";
+  swarmtwin::dds::Participant participant(participant_options);
+  swarmtwin::dds::Reader<msg::MissionStatus> status_reader(participant);
+  swarmtwin::dds::Reader<msg::ConfirmedSource> source_reader(participant);
+
+  std::optional<msg::MissionStatus> status;
+  std::map<std::uint32_t, msg::ConfirmedSource> sources;
+  std::optional<msg::MissionPhase> shown_phase;
+  Clock::time_point last_print{};
+  int drawn_lines = 0;
+  bool changed = false;
+
+  auto print = [&] {
+    if (!status) return;
+    if (options.json) {
+      json line = ToJson(*status);
+      json list = json::array();
+      for (const auto& [id, s] : sources) list.push_back(ToJson(s));
+      line["sources"] = list;
+      std::cout << line.dump() << std::endl;
+    } else if (tty) {
+      const auto lines = Block(*status, sources, utf8);
+      if (drawn_lines > 0) std::cout << "\x1b[" << drawn_lines << "F";  // back to the block's start
+      for (const auto& l : lines) std::cout << "\x1b[2K" << l << '\n';
+      std::cout.flush();
+      drawn_lines = static_cast<int>(lines.size());
+    } else {
+      std::cout << Line(*status) << std::endl;
+    }
+    last_print = Clock::now();
+    shown_phase = status->phase();
+    changed = false;
+  };
+
+  while (true) {
+    status_reader.WaitForData(std::chrono::milliseconds(100));
+    for (auto& s : status_reader.Take()) {
+      status = std::move(s);
+      changed = true;
+    }
+    for (auto& s : source_reader.Take()) {
+      const bool is_new = sources.find(s.source_id()) == sources.end();
+      if (is_new && !tty && !options.json && status) {
+        std::cout << Format("source %u confirmed at (%.3f, %.3f) m, mission time %.1f s, by %zu robot(s)",
+                            s.source_id(), s.uv().u_m(), s.uv().v_m(), s.time_found_s(), s.confirmed_by().size())
+                  << std::endl;
+      }
+      sources[s.source_id()] = std::move(s);
+      changed = true;
+    }
+    const auto now = Clock::now();
+    if (!status && now >= first_status_deadline) {
+      const double waited_s = std::chrono::duration<double>(now - start).count();
+      throw Error(ErrorCode::kTimeout,
+                  Format("no twin status arrived on swarmtwin/twin/status within %.1f s: no swarmtwin-twin "
+                         "publishes on ", waited_s) +
+                      DescribeConnection(options.connect) + " (is it running, with the same profile?)");
+    }
+    if (status) {
+      const bool phase_changed = !shown_phase || *shown_phase != status->phase();
+      const auto period = tty ? std::chrono::duration_cast<Clock::duration>(kRedrawPeriod) : interval;
+      if (changed && (phase_changed || now - last_print >= period)) print();
+      const auto phase = status->phase();
+      if (watch.until_complete && phase == msg::MISSION_PHASE_COMPLETE) {
+        if (changed) print();
+        return kExitOk;
+      }
+      if (watch.until_complete && phase == msg::MISSION_PHASE_ABORTED) {
+        if (changed) print();
+        std::cerr << "swarmtwin: watch: mission " << status->mission_id() << " was ABORTED\n";
+        return kExitFailed;
+      }
+    }
+    if (ShutdownSignal::requested()) {
+      if (changed) print();
+      return kExitInterrupted;
+    }
+    if (deadline && now >= *deadline) {
+      if (changed) print();
+      if (watch.until_complete) {
+        throw Error(ErrorCode::kTimeout,
+                    Format("watch --until-complete: the mission was not complete after the --timeout of %.1f s "
+                           "(phase %s)",
+                           std::chrono::duration<double>(options.connect.timeout).count(),
+                           status ? PhaseName(status->phase()).c_str() : "unknown"));
+      }
+      return kExitOk;
+    }
+  }
+}
+
+}  // namespace swarmtwin::cli

@@ -1,0 +1,23 @@
+#pragma once
+/// Test helpers that talk to a running swarmtwin-twin through the project's own DDS runtime.
+
+#include "services/dds/request_reply.hpp"
+#include "twin/model/coverage_map.hpp"
+
+#include <chrono>
+#include <string>
+
+namespace swarmtwin::test {
+
+/// The twin's status; throws swarmtwin::Error on timeout or an error reply.
+msg::MissionStatus QueryStatus(dds::QueryClient& client,
+                               std::chrono::milliseconds timeout = std::chrono::seconds(5));
+/// The twin's coverage map as .ot bytes (chunks reassembled).
+std::string ExportMap(dds::QueryClient& client,
+                      std::chrono::milliseconds timeout = std::chrono::seconds(10));
+/// A map of `surface` raised from .ot bytes.
+CoverageMap MapFromOt(const Surface& surface, const CoverageMapParams& params, const std::string& ot);
+/// Number of cells whose certainties differ by more than tolerance (the maps must match in cells).
+std::size_t DifferingCells(const CoverageMap& a, const CoverageMap& b, double tolerance = 1e-9);
+
+}  // namespace swarmtwin::test

@@ -1,0 +1,102 @@
+#include "services/controller/peak_bracket.hpp"
+
+#include "services/common/error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace swarmtwin {
+namespace {
+
+Uv Around(const Uv& centre, double radius, double angle) {
+  return centre + radius * Uv(std::cos(angle), std::sin(angle));
+}
+
+double Peak(const Uv& uv) { return 5e-4 * std::exp(-(uv - Uv(2.0, 2.0)).squaredNorm() / 0.02); }
+
+TEST(PeakBracketTest, PeakIsCompleteOnceEverySectorHasALowerReading) {
+  const PlaneSurface surface(4.0, 4.0);
+  PeakBracket bracket(PeakBracketParams{});
+  bracket.Add(surface, Uv(2.0, 2.0), Peak(Uv(2.0, 2.0)));
+  for (int sector = 0; sector < 6; ++sector) {
+    EXPECT_FALSE(bracket.Complete(surface)) << sector;
+    const Uv uv = Around(Uv(2.0, 2.0), 0.2, (sector + 0.5) * std::numbers::pi / 3.0);
+    bracket.Add(surface, uv, Peak(uv));
+  }
+  EXPECT_TRUE(bracket.Complete(surface));
+  EXPECT_EQ(bracket.sector_mask(), 0x3fu);
+  EXPECT_EQ(*bracket.best_uv_S(), Uv(2.0, 2.0));
+}
+
+TEST(PeakBracketTest, SlopeIsNeverComplete) {
+  const PlaneSurface surface(4.0, 4.0);
+  PeakBracket bracket(PeakBracketParams{});
+  const auto slope = [](const Uv& uv) { return 1e-4 + 1e-3 * uv.x(); };
+  bracket.Add(surface, Uv(2.0, 2.0), slope(Uv(2.0, 2.0)));
+  for (int round = 0; round < 3; ++round) {
+    for (int sector = 0; sector < 6; ++sector) {
+      const Uv uv = Around(*bracket.best_uv_S(), 0.1, (sector + 0.5) * std::numbers::pi / 3.0);
+      bracket.Add(surface, uv, slope(uv));
+    }
+  }
+  EXPECT_FALSE(bracket.Complete(surface));
+  EXPECT_GT(bracket.best_uv_S()->x(), 2.1);  // the best moved uphill
+}
+
+TEST(PeakBracketTest, ReadingsWithinTheLowerMarginDoNotCount) {
+  const PlaneSurface surface(4.0, 4.0);
+  PeakBracket bracket(PeakBracketParams{});  // lower margin 1e-5
+  bracket.Add(surface, Uv(2.0, 2.0), 1e-4);
+  bracket.Add(surface, Uv(2.1, 2.0), 1e-4 - 5e-6);
+  EXPECT_EQ(bracket.sector_mask(), 0u);
+  bracket.Add(surface, Uv(2.1, 2.0), 1e-4 - 2e-5);
+  EXPECT_EQ(bracket.sector_mask(), 1u);
+}
+
+TEST(PeakBracketTest, ReadingsOutsideTheRingDoNotCount) {
+  const PlaneSurface surface(4.0, 4.0);
+  PeakBracket bracket(PeakBracketParams{});  // ring [0.05, 0.4] m
+  bracket.Add(surface, Uv(2.0, 2.0), 1e-4);
+  bracket.Add(surface, Uv(2.02, 2.0), 1e-5);
+  bracket.Add(surface, Uv(2.5, 2.0), 1e-5);
+  EXPECT_EQ(bracket.sector_mask(), 0u);
+}
+
+TEST(PeakBracketTest, ClearImprovementResetsTheSectors) {
+  const PlaneSurface surface(4.0, 4.0);
+  PeakBracket bracket(PeakBracketParams{});
+  bracket.Add(surface, Uv(2.0, 2.0), 1e-4);
+  bracket.Add(surface, Uv(2.1, 2.0), 5e-5);
+  ASSERT_NE(bracket.sector_mask(), 0u);
+  bracket.Add(surface, Uv(1.9, 2.0), 2e-4);
+  EXPECT_EQ(bracket.sector_mask(), 0u);
+  EXPECT_EQ(*bracket.best_uv_S(), Uv(1.9, 2.0));
+}
+
+TEST(PeakBracketTest, SectorsBlockedByAWallCountButHalfMustBeProbed) {
+  const PlaneSurface surface(4.0, 4.0);
+  PeakBracket bracket(PeakBracketParams{});
+  const Uv best(2.0, 0.05);  // 5 cm from the v = 0 wall: the three lower sectors are blocked
+  bracket.Add(surface, best, 1e-4);
+  bracket.Add(surface, Around(best, 0.2, 0.5), 5e-5);
+  bracket.Add(surface, Around(best, 0.2, 1.5), 5e-5);
+  EXPECT_FALSE(bracket.Complete(surface));
+  bracket.Add(surface, Around(best, 0.2, 2.6), 5e-5);
+  EXPECT_TRUE(bracket.Complete(surface));
+}
+
+TEST(PeakBracketTest, ValidateRejectsInvertedRing) {
+  PeakBracketParams params;
+  params.probe_max_m = 0.01;
+  try {
+    params.Validate();
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("probe_max_m"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace swarmtwin
