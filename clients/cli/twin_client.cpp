@@ -58,7 +58,7 @@ std::vector<msg::QueryReply> TwinClient::Ask(msg::QueryRequest request) {
     const ErrorCode error =
         code >= 1 && code <= 5 ? static_cast<ErrorCode>(code) : ErrorCode::kInternal;
     throw TwinRefused(error, "the twin refused the " + what + " query (" + ToString(error) +
-                           "): " + first.error_msg());
+                           "): " + first.error_msg().to_string());
   }
   return replies;
 }

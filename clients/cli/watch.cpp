@@ -3,6 +3,7 @@
 #include "clients/cli/text_table.hpp"
 #include "clients/cli/wire_json.hpp"
 #include "services/dds/endpoint.hpp"
+#include "services/common/control_state.hpp"
 #include "services/dds/shutdown.hpp"
 
 #include <unistd.h>

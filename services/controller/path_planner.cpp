@@ -43,7 +43,7 @@ WavefrontPlanner::WavefrontPlanner(const Surface& surface, const PathPlannerPara
   nv_ = std::max(1, static_cast<int>(std::ceil(surface_.v_length_m() / params_.cell_m)));
   free_.assign(static_cast<std::size_t>(nu_) * nv_, false);
   for (int iv = 0; iv < nv_; ++iv) {
-    for (int iu = 0; iu < nu_; ++iu) free_[Index(iu, iv)] = PointClear(Centre(iu, iv));
+    for (int iu = 0; iu < nu_; ++iu) free_[Index(iu, iv)] = ClearanceAt(Centre(iu, iv)) >= params_.clearance_m;
   }
   distance_.assign(free_.size(), kInfinity);
 }
@@ -53,13 +53,13 @@ Uv WavefrontPlanner::Centre(int iu, int iv) const {
             std::min((iv + 0.5) * params_.cell_m, surface_.v_length_m()));
 }
 
-bool WavefrontPlanner::PointClear(const Uv& uv_S) const {
-  if (!surface_.IsInspectable(uv_S)) return false;
-  if (surface_.WallDistance(uv_S) < params_.clearance_m) return false;
+double WavefrontPlanner::ClearanceAt(const Uv& uv_S) const {
+  if (!surface_.IsInspectable(uv_S)) return -1.0;
+  double clearance = surface_.WallDistance(uv_S);
   for (const RectUv& obstacle : surface_.obstacles()) {
-    if ((obstacle.NearestPoint(uv_S) - uv_S).norm() < params_.clearance_m) return false;
+    clearance = std::min(clearance, (obstacle.NearestPoint(uv_S) - uv_S).norm());
   }
-  return true;
+  return clearance;
 }
 
 std::vector<int> WavefrontPlanner::Neighbours(int cell) const {
@@ -148,13 +148,12 @@ bool WavefrontPlanner::SetGoal(const Uv& goal_S) {
   return true;
 }
 
-bool WavefrontPlanner::SegmentClear(const Uv& a_S, const Uv& b_S) const {
+bool WavefrontPlanner::SegmentClear(const Uv& a_S, const Uv& b_S, double clearance_m) const {
   const Uv d_S = surface_.Displacement(a_S, b_S);
   const int checks = std::max(1, static_cast<int>(std::ceil(d_S.norm() / (0.5 * params_.cell_m))));
   for (int i = 1; i <= checks; ++i) {
-    if (!PointClear(surface_.Normalize(a_S + d_S * (static_cast<double>(i) / checks)))) {
-      return false;
-    }
+    const Uv uv_S = surface_.Normalize(a_S + d_S * (static_cast<double>(i) / checks));
+    if (ClearanceAt(uv_S) < clearance_m) return false;
   }
   return true;
 }
@@ -168,23 +167,32 @@ std::optional<double> WavefrontPlanner::PathLength(const Uv& uv_S) const {
 
 std::optional<Uv> WavefrontPlanner::NextWaypoint(const Uv& uv_S) const {
   if (!goal_S_) return std::nullopt;
+  // A robot already inside the margin (e.g. pushed there by collision avoidance) may move on
+  // as long as it gets no closer.
+  const double clearance_m =
+      std::max(0.0, std::min(params_.clearance_m, ClearanceAt(uv_S) - 0.01));
   // The goal in plain sight: head straight for it (the grid path would only approximate it).
-  if (SegmentClear(uv_S, *goal_S_)) return *goal_S_;
-  std::optional<int> cell = FreeCellNear(uv_S, /*need_distance=*/true);
-  if (!cell) return std::nullopt;
+  if (SegmentClear(uv_S, *goal_S_, clearance_m)) return *goal_S_;
+  const std::optional<int> start = FreeCellNear(uv_S, /*need_distance=*/true);
+  if (!start) return std::nullopt;
+  std::vector<int> path{*start};
   double travelled = 0.0;
-  int current = *cell;
-  while (travelled < params_.lookahead_m && distance_[current] > 0.0) {
-    int next = current;
-    for (const int candidate : Neighbours(current)) {
+  while (travelled < params_.lookahead_m && distance_[path.back()] > 0.0) {
+    int next = path.back();
+    for (const int candidate : Neighbours(path.back())) {
       if (distance_[candidate] < distance_[next]) next = candidate;
     }
-    if (next == current) break;
-    travelled += distance_[current] - distance_[next];
-    current = next;
+    if (next == path.back()) break;
+    travelled += distance_[path.back()] - distance_[next];
+    path.push_back(next);
   }
-  if (distance_[current] == 0.0) return *goal_S_;
-  return Centre(current % nu_, current / nu_);
+  for (auto it = path.rbegin(); it != path.rend(); ++it) {
+    const Uv centre_S = Centre(*it % nu_, *it / nu_);
+    if (SegmentClear(uv_S, centre_S, clearance_m)) {
+      return distance_[*it] == 0.0 && SegmentClear(uv_S, *goal_S_, 0.0) ? *goal_S_ : centre_S;
+    }
+  }
+  return Centre(*start % nu_, *start / nu_);
 }
 
 }  // namespace swarmtwin

@@ -36,8 +36,9 @@ class WavefrontPlanner {
   /// there is no free cell within 0.5 m of the goal; NextWaypoint then returns nullopt.
   bool SetGoal(const Uv& goal_S);
   /// Where to head from uv_S: the goal itself if the straight segment to it keeps clearance,
-  /// else the point lookahead_m along the planned path. nullopt if no goal is set or uv_S is not
-  /// connected to it.
+  /// else the farthest point of the planned path within lookahead_m that is in line of sight
+  /// (the segment keeps the clearance, or the robot's current clearance if it is already
+  /// closer). nullopt if no goal is set or uv_S is not connected to it.
   std::optional<Uv> NextWaypoint(const Uv& uv_S) const;
   /// Length of the planned path from uv_S to the goal, if connected.
   std::optional<double> PathLength(const Uv& uv_S) const;
@@ -51,8 +52,9 @@ class WavefrontPlanner {
   Uv Centre(int iu, int iv) const;
   /// The cell of uv_S, or the nearest free cell within 0.5 m of it (nullopt if none).
   std::optional<int> FreeCellNear(const Uv& uv_S, bool need_distance) const;
-  bool SegmentClear(const Uv& a_S, const Uv& b_S) const;
-  bool PointClear(const Uv& uv_S) const;
+  bool SegmentClear(const Uv& a_S, const Uv& b_S, double clearance_m) const;
+  /// Distance to the nearest wall or obstacle; negative off the patch or inside an obstacle.
+  double ClearanceAt(const Uv& uv_S) const;
   std::vector<int> Neighbours(int cell) const;
 
   const Surface& surface_;

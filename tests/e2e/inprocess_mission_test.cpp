@@ -48,7 +48,9 @@ void CheckScenario(const std::string& file, int seeds) {
     EXPECT_TRUE(result.AllSourcesFound());
     for (const SourceOutcome& source : result.sources) {
       EXPECT_TRUE(source.found) << source.truth_uv_S.transpose();
-      if (source.found) EXPECT_LE(source.error_m, kMaxErrorM) << source.truth_uv_S.transpose();
+      if (source.found) {
+        EXPECT_LE(source.error_m, kMaxErrorM) << source.truth_uv_S.transpose();
+      }
     }
     EXPECT_EQ(result.unmatched_declarations, 0);
   }

@@ -1,0 +1,232 @@
+#include "services/experiments/report.hpp"
+
+#include <algorithm>
+#include <string>
+
+namespace swarmtwin::experiments {
+namespace {
+
+std::string Number(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.9g", value);
+  return buffer;
+}
+
+std::string Optional(const std::optional<double>& value) { return value ? Number(*value) : ""; }
+
+std::string Bool(bool value) { return value ? "1" : "0"; }
+
+std::string StateName(std::size_t k) { return std::string(ToString(kReportedStates[k])); }
+
+std::string UvText(const Uv& uv_S) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "(%.2f, %.2f)", uv_S.x(), uv_S.y());
+  return buffer;
+}
+
+std::size_t MaxSources(const CampaignResult& result) {
+  std::size_t n = 0;
+  for (const auto& s : result.scenarios) n = std::max(n, s.summary.truth_uv_S.size());
+  return n;
+}
+
+nlohmann::json SummaryJson(const std::optional<Summary>& s) {
+  if (!s) return {{"count", 0}};
+  return {{"count", s->count},   {"mean", s->mean}, {"min", s->min},
+          {"q1", s->q1},         {"median", s->median}, {"q3", s->q3},
+          {"max", s->max},       {"whisker_low", s->whisker_low},
+          {"whisker_high", s->whisker_high}, {"outliers", s->outliers}};
+}
+
+nlohmann::json RateJson(const Rate& r) {
+  return {{"successes", r.successes}, {"trials", r.trials}, {"fraction", r.fraction()}};
+}
+
+nlohmann::json OptionalJson(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json TrialJson(const TrialMetrics& t) {
+  nlohmann::json sources = nlohmann::json::array();
+  for (const SourceMetrics& s : t.sources) {
+    sources.push_back({{"truth_uv", {s.truth_uv_S.x(), s.truth_uv_S.y()}},
+                       {"found", s.found},
+                       {"error_m", s.found ? nlohmann::json(s.error_m) : nlohmann::json(nullptr)},
+                       {"time_found_s", s.found ? nlohmann::json(s.time_found_s) : nlohmann::json(nullptr)}});
+  }
+  nlohmann::json seconds = nlohmann::json::object();
+  for (std::size_t k = 0; k < kReportedStates.size(); ++k) {
+    nlohmann::json per_robot = nlohmann::json::array();
+    for (const auto& row : t.robot_seconds) per_robot.push_back(row[k]);
+    seconds[StateName(k)] = per_robot;
+  }
+  return {{"seed", t.seed},
+          {"robots", t.robots},
+          {"ticks", t.ticks},
+          {"end_time_s", t.end_time_s},
+          {"all_robots_done", t.all_robots_done},
+          {"time_to_threshold_s", OptionalJson(t.time_to_threshold_s)},
+          {"threshold_to_bound_ratio", OptionalJson(t.threshold_to_bound_ratio)},
+          {"final_covered_fraction", t.final_covered_fraction},
+          {"all_sources_found", t.all_sources_found()},
+          {"stuck_robots", t.stuck_robots},
+          {"longest_still_ticks", t.longest_still_ticks},
+          {"duplicate_declarations", t.duplicate_declarations},
+          {"unmatched_declarations", t.unmatched_declarations},
+          {"sources", sources},
+          {"seconds_in_state_per_robot", seconds}};
+}
+
+void SummaryRow(std::ostream& out, const std::string& scenario, const std::string& metric,
+                const std::optional<Summary>& s) {
+  out << scenario << ',' << metric << ',';
+  if (!s) {
+    out << "0,,,,,,,\n";
+    return;
+  }
+  out << s->count << ',' << Number(s->mean) << ',' << Number(s->min) << ',' << Number(s->q1) << ','
+      << Number(s->median) << ',' << Number(s->q3) << ',' << Number(s->max) << '\n';
+}
+
+void TableRow(std::FILE* out, const std::string& label, const std::optional<Summary>& s) {
+  if (!s) {
+    std::fprintf(out, "  %-34s %4d %10s %10s %10s %10s\n", label.c_str(), 0, "-", "-", "-", "-");
+    return;
+  }
+  std::fprintf(out, "  %-34s %4zu %10.4g %10.4g %10.4g %10.4g\n", label.c_str(), s->count, s->mean,
+               s->median, s->min, s->max);
+}
+
+}  // namespace
+
+void WriteTrialsCsv(std::ostream& out, const CampaignResult& result) {
+  const std::size_t sources = MaxSources(result);
+  out << "scenario,seed,robots,ticks,end_time_s,all_robots_done,time_to_threshold_s,"
+         "coverage_lower_bound_s,threshold_to_bound_ratio,final_covered_fraction,all_sources_found,"
+         "threshold_reached,stuck_robots,longest_still_ticks,no_robot_stuck,duplicate_declarations,"
+         "unmatched_declarations";
+  for (std::size_t k = 1; k <= sources; ++k) {
+    out << ",source" << k << "_found,source" << k << "_error_m,source" << k << "_time_found_s";
+  }
+  for (std::size_t k = 0; k < kReportedStates.size(); ++k) out << ",seconds_" << StateName(k);
+  out << '\n';
+  for (const ScenarioCampaign& campaign : result.scenarios) {
+    for (const TrialMetrics& t : campaign.trials) {
+      out << t.scenario << ',' << t.seed << ',' << t.robots << ',' << t.ticks << ','
+          << Number(t.end_time_s) << ',' << Bool(t.all_robots_done) << ','
+          << Optional(t.time_to_threshold_s) << ',' << Number(t.coverage_lower_bound_s) << ','
+          << Optional(t.threshold_to_bound_ratio) << ',' << Number(t.final_covered_fraction) << ','
+          << Bool(t.all_sources_found()) << ',' << Bool(t.threshold_reached()) << ','
+          << t.stuck_robots << ',' << t.longest_still_ticks << ',' << Bool(t.no_robot_stuck()) << ','
+          << t.duplicate_declarations << ',' << t.unmatched_declarations;
+      for (std::size_t k = 0; k < sources; ++k) {
+        if (k >= t.sources.size()) {
+          out << ",,,";
+          continue;
+        }
+        const SourceMetrics& s = t.sources[k];
+        out << ',' << Bool(s.found) << ',' << (s.found ? Number(s.error_m) : "") << ','
+            << (s.found ? Number(s.time_found_s) : "");
+      }
+      for (std::size_t k = 0; k < kReportedStates.size(); ++k) out << ',' << Number(t.mean_seconds_in(k));
+      out << '\n';
+    }
+  }
+}
+
+void WriteSummaryCsv(std::ostream& out, const CampaignResult& result) {
+  out << "scenario,metric,count,mean,min,q1,median,q3,max\n";
+  for (const ScenarioCampaign& campaign : result.scenarios) {
+    const ScenarioSummary& s = campaign.summary;
+    for (std::size_t k = 0; k < s.error_m.size(); ++k) {
+      SummaryRow(out, s.scenario, "error_m_S" + std::to_string(k + 1), s.error_m[k]);
+    }
+    for (std::size_t k = 0; k < s.time_found_s.size(); ++k) {
+      SummaryRow(out, s.scenario, "time_found_s_S" + std::to_string(k + 1), s.time_found_s[k]);
+    }
+    SummaryRow(out, s.scenario, "time_to_threshold_s", s.time_to_threshold_s);
+    SummaryRow(out, s.scenario, "threshold_to_bound_ratio", s.threshold_to_bound_ratio);
+    for (std::size_t k = 0; k < kReportedStates.size(); ++k) {
+      SummaryRow(out, s.scenario, "seconds_" + StateName(k), s.seconds_in_state[k]);
+    }
+  }
+}
+
+nlohmann::json ToJson(const CampaignResult& result, const CampaignOptions& options) {
+  nlohmann::json j;
+  j["options"] = {{"trials", options.trials},
+                  {"seed0", options.seed0},
+                  {"stuck_still_ticks", options.stuck.still_ticks},
+                  {"stuck_still_distance_m", options.stuck.still_distance_m}};
+  j["scenarios"] = nlohmann::json::array();
+  for (const ScenarioCampaign& campaign : result.scenarios) {
+    const ScenarioSummary& s = campaign.summary;
+    nlohmann::json sources = nlohmann::json::array();
+    for (std::size_t k = 0; k < s.truth_uv_S.size(); ++k) {
+      sources.push_back({{"truth_uv", {s.truth_uv_S[k].x(), s.truth_uv_S[k].y()}},
+                         {"error_m", SummaryJson(s.error_m[k])},
+                         {"time_found_s", SummaryJson(s.time_found_s[k])}});
+    }
+    nlohmann::json states = nlohmann::json::object();
+    for (std::size_t k = 0; k < kReportedStates.size(); ++k) {
+      states[StateName(k)] = SummaryJson(s.seconds_in_state[k]);
+    }
+    nlohmann::json trials = nlohmann::json::array();
+    for (const TrialMetrics& t : campaign.trials) trials.push_back(TrialJson(t));
+    j["scenarios"].push_back(
+        {{"scenario", s.scenario},
+         {"path", campaign.path},
+         {"trials", s.trials},
+         {"robots", s.robots},
+         {"coverage_lower_bound",
+          {{"seconds", s.bound.seconds()},
+           {"coverage_threshold", s.bound.coverage_threshold},
+           {"inspectable_area_m2", s.bound.inspectable_area_m2},
+           {"robot_count", s.bound.robot_count},
+           {"sweep_width_m", s.bound.sweep_width_m},
+           {"speed_mps", s.bound.speed_mps}}},
+         {"success",
+          {{"all_sources_found", RateJson(s.all_sources_found)},
+           {"threshold_reached", RateJson(s.threshold_reached)},
+           {"no_robot_stuck", RateJson(s.no_robot_stuck)}}},
+         {"longest_still_ticks", s.longest_still_ticks},
+         {"sources", sources},
+         {"time_to_threshold_s", SummaryJson(s.time_to_threshold_s)},
+         {"threshold_to_bound_ratio", SummaryJson(s.threshold_to_bound_ratio)},
+         {"seconds_in_state_per_robot", states},
+         {"trial_results", trials}});
+  }
+  return j;
+}
+
+void PrintTables(std::FILE* out, const CampaignResult& result) {
+  for (const ScenarioCampaign& campaign : result.scenarios) {
+    const ScenarioSummary& s = campaign.summary;
+    const TrialMetrics& first = campaign.trials.front();
+    std::fprintf(out, "\n== %s: %d trials (seeds %llu..%llu), %d robots ==\n", s.scenario.c_str(),
+                 s.trials, static_cast<unsigned long long>(first.seed),
+                 static_cast<unsigned long long>(campaign.trials.back().seed), s.robots);
+    std::fprintf(out, "  success: all sources found %zu/%zu, threshold reached %zu/%zu, "
+                      "no robot stuck %zu/%zu (longest still run %d ticks)\n",
+                 s.all_sources_found.successes, s.all_sources_found.trials,
+                 s.threshold_reached.successes, s.threshold_reached.trials,
+                 s.no_robot_stuck.successes, s.no_robot_stuck.trials, s.longest_still_ticks);
+    std::fprintf(out, "  coverage lower bound %.1f s = %.2f x %.2f m2 / (%d x %.4f m x %.5f m/s)\n",
+                 s.bound.seconds(), s.bound.coverage_threshold, s.bound.inspectable_area_m2,
+                 s.bound.robot_count, s.bound.sweep_width_m, s.bound.speed_mps);
+    std::fprintf(out, "  %-34s %4s %10s %10s %10s %10s\n", "metric", "n", "mean", "median", "min", "max");
+    for (std::size_t k = 0; k < s.truth_uv_S.size(); ++k) {
+      TableRow(out, "error S" + std::to_string(k + 1) + " " + UvText(s.truth_uv_S[k]) + " [m]", s.error_m[k]);
+    }
+    for (std::size_t k = 0; k < s.truth_uv_S.size(); ++k) {
+      TableRow(out, "time to find S" + std::to_string(k + 1) + " [s]", s.time_found_s[k]);
+    }
+    TableRow(out, "time to coverage threshold [s]", s.time_to_threshold_s);
+    TableRow(out, "  ratio to lower bound", s.threshold_to_bound_ratio);
+    for (std::size_t k = 0; k < kReportedStates.size(); ++k) {
+      TableRow(out, "time in " + StateName(k) + " per robot [s]", s.seconds_in_state[k]);
+    }
+  }
+}
+
+}  // namespace swarmtwin::experiments
