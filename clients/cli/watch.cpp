@@ -81,10 +81,11 @@ std::string Line(const msg::MissionStatus& s) {
 
 int RunWatch(const GlobalOptions& options, const WatchOptions& watch) {
   const auto start = Clock::now();
-  const std::optional<Clock::time_point> deadline =
-      options.timeout_given ? std::optional(start + options.connect.timeout) : std::nullopt;
+  // Without --timeout the watch has no end but the mission's (or Ctrl-C).
+  const bool bounded = options.timeout_given;
+  const Clock::time_point deadline = bounded ? start + options.connect.timeout : Clock::time_point::max();
   const auto first_status_deadline =
-      deadline ? *deadline : start + std::chrono::duration_cast<Clock::duration>(kDefaultFirstStatusWait);
+      bounded ? deadline : start + std::chrono::duration_cast<Clock::duration>(kDefaultFirstStatusWait);
   const bool tty = isatty(STDOUT_FILENO) && !options.json;
   const bool utf8 = tty && Utf8Terminal();
   const auto interval = std::chrono::duration_cast<Clock::duration>(
@@ -170,7 +171,7 @@ int RunWatch(const GlobalOptions& options, const WatchOptions& watch) {
       if (changed) print();
       return kExitInterrupted;
     }
-    if (deadline && now >= *deadline) {
+    if (bounded && now >= deadline) {
       if (changed) print();
       if (watch.until_complete) {
         throw Error(ErrorCode::kTimeout,
