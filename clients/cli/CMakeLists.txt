@@ -3,6 +3,7 @@
 add_library(swarmtwin_cli_core STATIC
   commands.cpp commands.hpp
   heat_map.cpp heat_map.hpp
+  inbox.hpp
   report.cpp report.hpp
   sim_result.cpp sim_result.hpp
   surface_svg.cpp surface_svg.hpp

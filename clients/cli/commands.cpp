@@ -1,6 +1,7 @@
 #include "clients/cli/commands.hpp"
 
 #include "clients/cli/heat_map.hpp"
+#include "clients/cli/inbox.hpp"
 #include "clients/cli/report.hpp"
 #include "clients/cli/sim_result.hpp"
 #include "clients/cli/surface_svg.hpp"
@@ -294,12 +295,11 @@ int RunMapShow(const GlobalOptions& options, const MapShowOptions& show) {
   // new tile came for kQuiet (250 ms: the twin publishes changed tiles every 250 ms, and history
   // replay on loopback takes milliseconds).
   constexpr auto kQuiet = std::chrono::milliseconds(250);
-  swarmtwin::dds::Reader<msg::CoverageTile> reader(twin.participant());
+  Inbox<msg::CoverageTile> inbox(twin.participant());
   std::map<std::uint32_t, msg::CoverageTile> tiles;
   auto last_new = Clock::now();
   while (Clock::now() < deadline) {
-    reader.WaitForData(std::chrono::milliseconds(50));
-    for (auto& tile : reader.Take()) {
+    for (auto& tile : inbox.WaitAndTake(std::chrono::milliseconds(50))) {
       if (tile.mission_id() != status.mission_id()) continue;
       tiles[tile.tile_id()] = std::move(tile);
       last_new = Clock::now();

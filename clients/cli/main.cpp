@@ -71,18 +71,21 @@ int main(int argc, char** argv) {
   status->footer("\nExample: swarmtwin status --json");
 
   WatchOptions watch;
-  auto* watch_cmd = app.add_subcommand(
-      "watch",
-      "live progress: a bar towards the coverage threshold, sources found, robots by control\n"
-      "state, lost robots, mission time and phase. Redrawn in place on a terminal; one plain line\n"
-      "per update when piped. Without --timeout it runs until Ctrl-C (and reports no twin if no\n"
-      "status arrives within 5 s)");
+  auto* watch_cmd = app.add_subcommand("watch", "live mission progress until Ctrl-C, --timeout or --until-complete");
   watch_cmd->add_flag("--until-complete", watch.until_complete,
                       "exit 0 when the mission is COMPLETE, 1 when it is ABORTED");
   watch_cmd->add_option("--interval", watch.interval_s, "least seconds between plain lines when piped")
       ->check(CLI::Range(0.0, 3600.0))
       ->capture_default_str();
-  watch_cmd->footer("\nExample: swarmtwin watch --until-complete --timeout 3600");
+  watch_cmd->footer(
+      "\nShows a bar towards the coverage threshold, the sources found, the robots by control state,\n"
+      "lost robots, the mission time and the phase, from the twin's status and source topics.\n"
+      "On a terminal the block is redrawn in place; piped, it prints one plain line per update (at\n"
+      "most one per --interval, and at every phase change and new source); --json prints one JSON\n"
+      "object per update. --timeout bounds the whole watch (exit 3 if --until-complete did not see\n"
+      "the end by then); without it the watch runs on, but reports no twin (exit 3) if no status\n"
+      "arrives within 5 s.\n"
+      "\nExample: swarmtwin watch --until-complete --timeout 3600");
 
   auto* robots = app.add_subcommand("robots", "every robot the twin knows: state, position, partner, link");
   robots->footer("\nExample: swarmtwin robots");
@@ -97,14 +100,16 @@ int main(int argc, char** argv) {
   map_export->add_option("FILE", map_file, "output file, e.g. coverage.ot")->required();
   map_export->footer("\nExample: swarmtwin map export coverage.ot && convert_octree coverage.ot copy.ot");
   MapShowOptions show;
-  auto* map_show = map->add_subcommand(
-      "show",
-      "the unrolled surface as a heat map (u right, v up): ANSI 256-colour blocks on a terminal,\n"
-      "ASCII shades \" .:-=+*#%@\" when piped; from the twin's coverage tile topic");
+  auto* map_show = map->add_subcommand("show", "the unrolled surface as a heat map in the terminal");
   map_show->add_flag("--ascii", show.ascii, "ASCII shades even on a terminal");
   map_show->add_option("--columns", show.columns, "width to fit (default: the terminal's, else 80)")
       ->check(CLI::Range(20, 1000));
-  map_show->footer("\nExample: swarmtwin map show --ascii | less");
+  map_show->footer(
+      "\nu runs right, v up, two characters per 10 cm cell. On a terminal: ANSI 256-colour blocks\n"
+      "(dark purple = never seen, yellow = certain); piped or with --ascii: the shades \" .:-=+*#%@\"\n"
+      "for certainty 0 to 1 and XX for obstacles. Read from the twin's coverage tile topic\n"
+      "(transient-local: the whole map arrives at once). --json prints the raster instead.\n"
+      "\nExample: swarmtwin map show --ascii | less");
 
   auto* coverage = app.add_subcommand("coverage", "coverage certainty at a point, of a region, least covered");
   coverage->require_subcommand(1);
@@ -137,11 +142,7 @@ int main(int argc, char** argv) {
   command->footer("\nExample: swarmtwin command pause; swarmtwin command resume");
 
   ReportOptions report;
-  auto* report_cmd = app.add_subcommand(
-      "report",
-      "the mission report: queries the twin (status, sources, robots, map), sets it against the\n"
-      "scenario's ground truth and the simulator's result, writes DIR/report.json, DIR/coverage.ot\n"
-      "and DIR/surface.svg, and prints tables");
+  auto* report_cmd = app.add_subcommand("report", "the mission report: report.json, coverage.ot, surface.svg and tables");
   report_cmd->add_option("--sim-result", report.sim_result_file, "swarmtwin-sim --result file (JSON)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -150,6 +151,11 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   report_cmd->add_option("--out", report.out_dir, "output folder (created if missing)")->required();
   report_cmd->footer(
+      "\nQueries the running twin (status, sources, robots, map export) and sets what it knows against\n"
+      "the scenario's ground truth and the simulator's result: sources found vs true (position, error,\n"
+      "time found), the time to the coverage threshold, the time in each control state per robot and\n"
+      "summed. Writes DIR/report.json, DIR/coverage.ot (the twin's OctoMap) and DIR/surface.svg (the\n"
+      "unrolled surface: coverage, obstacles, robot tracks, true and found sources), and prints tables.\n"
       "\nExample: swarmtwin report --sim-result sim-result.json --scenario config/scenarios/scenario-1.json --out out");
 
   try {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdarg>
 #include <cstdio>
+#include <cstdlib>
 #include <ostream>
 
 namespace swarmtwin::cli {
@@ -16,10 +17,14 @@ std::size_t Width(const std::string& s) {
       std::count_if(s.begin(), s.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
 }
 
+// A number, optionally followed by a percent sign ("12.5", "-3", "80.0 %"): right-aligned.
 bool LooksNumeric(const std::string& s) {
-  if (s.empty()) return false;
-  const char c = s.front();
-  return (c >= '0' && c <= '9') || ((c == '-' || c == '+' || c == '.') && s.size() > 1);
+  std::string text = s;
+  while (!text.empty() && (text.back() == '%' || text.back() == ' ')) text.pop_back();
+  if (text.empty()) return false;
+  char* end = nullptr;
+  std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size();
 }
 }  // namespace
 

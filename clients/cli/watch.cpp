@@ -1,5 +1,6 @@
 // swarmtwin watch: live mission progress from the twin's status and source topics.
 #include "clients/cli/commands.hpp"
+#include "clients/cli/inbox.hpp"
 #include "clients/cli/text_table.hpp"
 #include "clients/cli/wire_json.hpp"
 #include "services/dds/endpoint.hpp"
@@ -96,8 +97,8 @@ int RunWatch(const GlobalOptions& options, const WatchOptions& watch) {
   participant_options.domain_id = options.connect.domain_id;
   participant_options.name = "swarmtwin-cli-watch";
   swarmtwin::dds::Participant participant(participant_options);
-  swarmtwin::dds::Reader<msg::MissionStatus> status_reader(participant);
-  swarmtwin::dds::Reader<msg::ConfirmedSource> source_reader(participant);
+  Inbox<msg::MissionStatus> status_inbox(participant);
+  Inbox<msg::ConfirmedSource> source_inbox(participant);
 
   std::optional<msg::MissionStatus> status;
   std::map<std::uint32_t, msg::ConfirmedSource> sources;
@@ -129,12 +130,11 @@ int RunWatch(const GlobalOptions& options, const WatchOptions& watch) {
   };
 
   while (true) {
-    status_reader.WaitForData(std::chrono::milliseconds(100));
-    for (auto& s : status_reader.Take()) {
+    for (auto& s : status_inbox.WaitAndTake(std::chrono::milliseconds(100))) {
       status = std::move(s);
       changed = true;
     }
-    for (auto& s : source_reader.Take()) {
+    for (auto& s : source_inbox.Take()) {
       const bool is_new = sources.find(s.source_id()) == sources.end();
       if (is_new && !tty && !options.json && status) {
         std::cout << Format("source %u confirmed at (%.3f, %.3f) m, mission time %.1f s, by %zu robot(s)",

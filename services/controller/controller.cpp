@@ -1,13 +1,13 @@
 #include "services/controller/controller.hpp"
 
-#include "services/common/error.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <string>
 #include <utility>
+
+#include "services/common/error.hpp"
 
 namespace swarmtwin {
 namespace {
@@ -30,10 +30,9 @@ void RequireFiniteNonNegative(double value, const std::string& name) {
 
 void RequireAtLeast(int value, int minimum, const std::string& name) {
   if (value < minimum) {
-    throw Error(ErrorCode::kInvalidArgument, "ControllerParams::" + name +
-                                                 ": expected an integer >= " +
-                                                 std::to_string(minimum) + ", got " +
-                                                 std::to_string(value));
+    throw Error(ErrorCode::kInvalidArgument,
+                "ControllerParams::" + name + ": expected an integer >= " +
+                    std::to_string(minimum) + ", got " + std::to_string(value));
   }
 }
 
@@ -97,15 +96,14 @@ ControllerOutput Controller::Step(const RobotObservation& observation, const Swa
                                   const CoverageMap& replica) {
   if (!std::isfinite(observation.time_s) || !observation.uv_S.allFinite() ||
       !std::isfinite(observation.heading_rad) || !std::isfinite(observation.amplitude_mps2)) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "Controller::Step: observation of robot " + std::to_string(id_.value()) +
-                    " must be finite (time, uv, heading, amplitude)");
+    throw Error(ErrorCode::kInvalidArgument, "Controller::Step: observation of robot " +
+                                                 std::to_string(id_.value()) +
+                                                 " must be finite (time, uv, heading, amplitude)");
   }
   if (last_time_s_ && observation.time_s < *last_time_s_) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "Controller::Step: time must not decrease, got " +
-                    std::to_string(observation.time_s) + " after " +
-                    std::to_string(*last_time_s_));
+    throw Error(ErrorCode::kInvalidArgument, "Controller::Step: time must not decrease, got " +
+                                                 std::to_string(observation.time_s) + " after " +
+                                                 std::to_string(*last_time_s_));
   }
   AccountTime(observation.time_s);
   uv_S_ = observation.uv_S;
@@ -175,9 +173,7 @@ bool Controller::IsActive() const {
   return mode_ != ControlState::kPaused && mode_ != ControlState::kDone;
 }
 
-bool Controller::IsFree() const {
-  return IsWalkingState(mode_) && !partner_ && !pending_recruit_;
-}
+bool Controller::IsFree() const { return IsWalkingState(mode_) && !partner_ && !pending_recruit_; }
 
 void Controller::HandleCommands(const std::vector<MissionCommand>& commands,
                                 ControllerOutput& out) {
@@ -227,9 +223,9 @@ void Controller::HandleDeclarations(const std::vector<SourceDeclaration>& declar
     if (!seen_declarations_.insert({declaration.robot_id, declaration.seq}).second) continue;
     known_sources_.push_back(declaration);
     if (!IsActive()) continue;
-    const bool member = std::find(declaration.niche_members.begin(),
-                                  declaration.niche_members.end(),
-                                  id_) != declaration.niche_members.end();
+    const bool member =
+        std::find(declaration.niche_members.begin(), declaration.niche_members.end(), id_) !=
+        declaration.niche_members.end();
     if (member && partner_ && *partner_ == declaration.robot_id) {
       // Our niche's initiator declared the source: the niche is done, re-initialise by DW.
       ClearNiche();
@@ -280,14 +276,15 @@ void Controller::HandleNicheMessages(const std::vector<NicheMessage>& messages,
             *pending_recruit_ == message.from && message.niche_id == niche_id_) {
           partner_ = message.from;
           partner_best_.reset();
-                  pending_recruit_.reset();
+          pending_recruit_.reset();
         } else {
           // A late or stale acceptance: tell the robot it is not needed.
           SendNiche(NicheMessageKind::kRelease, message.from, message.niche_id, uv_S_, out);
         }
         break;
       case NicheMessageKind::kDecline:
-        if (pending_recruit_ && *pending_recruit_ == message.from && message.niche_id == niche_id_) {
+        if (pending_recruit_ && *pending_recruit_ == message.from &&
+            message.niche_id == niche_id_) {
           declined_.insert(message.from);
           pending_recruit_.reset();
           recruit_wait_steps_ = params_.niche.recruit_retry_steps;  // ask the next one now
@@ -300,7 +297,7 @@ void Controller::HandleNicheMessages(const std::vector<NicheMessage>& messages,
             declined_.insert(message.from);
             partner_.reset();
             partner_best_.reset();
-                      recruit_wait_steps_ = params_.niche.recruit_retry_steps;
+            recruit_wait_steps_ = params_.niche.recruit_retry_steps;
           } else {
             ClearNiche();
             EnterRandomWalk();
@@ -369,7 +366,8 @@ void Controller::TrackBest(BestReading& best, const Uv& uv_S, double amplitude_m
 }
 
 bool Controller::YieldsToOtherNiche() const {
-  const std::uint32_t own_lowest = partner_ ? std::min(id_.value(), partner_->value()) : id_.value();
+  const std::uint32_t own_lowest =
+      partner_ ? std::min(id_.value(), partner_->value()) : id_.value();
   for (const auto& [peer_id, peer] : peers_) {
     if (partner_ && peer_id == *partner_) continue;
     if (peer.niche_partner == id_) continue;
@@ -377,9 +375,9 @@ bool Controller::YieldsToOtherNiche() const {
                           (peer.niche_partner && peer.state == ControlState::kCollisionAvoidance);
     if (!in_niche) continue;
     if (surface_.Distance(peer.uv_S, pbest_.uv_S) > params_.exclusion_radius_m) continue;
-    const std::uint32_t other_lowest =
-        peer.niche_partner ? std::min(peer_id.value(), peer.niche_partner->value())
-                           : peer_id.value();
+    const std::uint32_t other_lowest = peer.niche_partner
+                                           ? std::min(peer_id.value(), peer.niche_partner->value())
+                                           : peer_id.value();
     if (other_lowest < own_lowest) return true;
   }
   return false;
@@ -505,8 +503,7 @@ void Controller::EnterRandomWalk() {
 }
 
 void Controller::EnterDirectedWalk(const CoverageMap& replica) {
-  const std::optional<Uv> goal_S =
-      ChooseDirectedWalkGoal(replica, params_.directed_walk, rng_);
+  const std::optional<Uv> goal_S = ChooseDirectedWalkGoal(replica, params_.directed_walk, rng_);
   if (!goal_S) {
     EnterRandomWalk();
     return;
@@ -514,8 +511,7 @@ void Controller::EnterDirectedWalk(const CoverageMap& replica) {
   mode_ = ControlState::kDirectedWalk;
   goal_uv_S_ = *goal_S;
   planner_.SetGoal(goal_uv_S_);
-  const double length_m =
-      planner_.PathLength(uv_S_).value_or(surface_.Distance(uv_S_, goal_uv_S_));
+  const double length_m = planner_.PathLength(uv_S_).value_or(surface_.Distance(uv_S_, goal_uv_S_));
   goal_steps_left_ = static_cast<int>(std::ceil(params_.directed_walk.timeout_factor *
                                                 StepsFor(length_m, params_.motion.max_step_m))) +
                      10;

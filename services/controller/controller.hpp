@@ -8,6 +8,13 @@
 /// swarm (SwarmInbox) and its coverage replica. It is stepped once per gait cycle and returns the
 /// step to execute and the messages to publish. Thread-compatible, not thread-safe.
 
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <random>
+#include <set>
+#include <vector>
+
 #include "services/common/control_state.hpp"
 #include "services/common/id.hpp"
 #include "services/controller/directed_walk.hpp"
@@ -20,13 +27,6 @@
 #include "services/controller/swarm_messages.hpp"
 #include "twin/model/coverage_map.hpp"
 #include "twin/model/surface.hpp"
-
-#include <cstdint>
-#include <map>
-#include <optional>
-#include <random>
-#include <set>
-#include <vector>
 
 namespace swarmtwin {
 
@@ -54,9 +54,9 @@ struct NicheParams {
 
 /// Source confirmation rule (checked by the niche initiator each step): the source is declared
 /// when (a) the niche's best reading (own and partner's readings since the niche formed) is
-/// bracketed — readings that are not higher lie on every side of it (PeakBracket) — and (b) both
-/// members' own best readings lie within radius_m of each other (two robots converged on the
-/// same peak independently). The declared position is the niche's best reading's position, the
+/// bracketed — clearly lower readings lie on every side of it (see PeakBracket) — and (b)
+/// both members' own best readings lie within radius_m of each other (two robots converged on
+/// the same peak independently). The declared position is the niche's best reading's position, the
 /// peak its amplitude. radius_m = 0.25: both robots on the flat top of one peak (sensor noise
 /// hides ±0.1 m around it), far less than the distance between sources.
 struct ConfirmationParams {

@@ -1,10 +1,10 @@
 #include "services/controller/directed_walk.hpp"
 
-#include "services/common/error.hpp"
-
 #include <cmath>
 #include <limits>
 #include <string>
+
+#include "services/common/error.hpp"
 
 namespace swarmtwin {
 namespace {
@@ -70,7 +70,8 @@ std::size_t SpinRoulette(const std::vector<double>& odds, double u01) {
 
 bool HasClearance(const Surface& surface, const Uv& uv_S, double clearance_m) {
   if (!surface.IsInspectable(uv_S)) return false;
-  if (!surface.wraps_u() && (uv_S.x() < clearance_m || uv_S.x() > surface.u_length_m() - clearance_m)) {
+  if (!surface.wraps_u() &&
+      (uv_S.x() < clearance_m || uv_S.x() > surface.u_length_m() - clearance_m)) {
     return false;
   }
   if (uv_S.y() < clearance_m || uv_S.y() > surface.v_length_m() - clearance_m) return false;
@@ -91,7 +92,8 @@ std::optional<Uv> ChooseDirectedWalkGoal(const CoverageMap& replica,
   if (odds[SpinRoulette(odds, spin)] <= 0.0) return std::nullopt;  // everything covered
   const RectUv& region = windows[SpinRoulette(odds, spin)].region;
   const Surface& surface = replica.surface();
-  const Uv centre_S(0.5 * (region.u_min_m + region.u_max_m), 0.5 * (region.v_min_m + region.v_max_m));
+  const Uv centre_S(0.5 * (region.u_min_m + region.u_max_m),
+                    0.5 * (region.v_min_m + region.v_max_m));
   if (HasClearance(surface, centre_S, params.goal_clearance_m)) return centre_S;
   std::optional<Uv> best;
   double best_distance = std::numeric_limits<double>::infinity();

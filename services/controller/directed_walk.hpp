@@ -3,12 +3,12 @@
 /// sliding window over the coverage replica ranks areas; a roulette wheel picks one with odds
 /// that grow quadratically with how uncovered it is.
 
-#include "twin/model/coverage_map.hpp"
-
 #include <cstddef>
 #include <optional>
 #include <random>
 #include <vector>
+
+#include "twin/model/coverage_map.hpp"
 
 namespace swarmtwin {
 

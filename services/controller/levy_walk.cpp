@@ -1,10 +1,10 @@
 #include "services/controller/levy_walk.hpp"
 
-#include "services/common/error.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <string>
+
+#include "services/common/error.hpp"
 
 namespace swarmtwin {
 void LevyWalkParams::Validate() const {

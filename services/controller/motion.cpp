@@ -1,11 +1,11 @@
 #include "services/controller/motion.hpp"
 
-#include "services/common/error.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
+
+#include "services/common/error.hpp"
 
 namespace swarmtwin {
 

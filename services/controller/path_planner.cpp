@@ -1,7 +1,5 @@
 #include "services/controller/path_planner.hpp"
 
-#include "services/common/error.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -9,6 +7,8 @@
 #include <queue>
 #include <string>
 #include <utility>
+
+#include "services/common/error.hpp"
 
 namespace swarmtwin {
 namespace {
@@ -20,9 +20,9 @@ constexpr double kSearchRadiusM = 0.5;
 
 void PathPlannerParams::Validate() const {
   if (!std::isfinite(cell_m) || cell_m <= 0.0) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "PathPlannerParams::cell_m: expected a finite number > 0, got " +
-                    std::to_string(cell_m));
+    throw Error(
+        ErrorCode::kInvalidArgument,
+        "PathPlannerParams::cell_m: expected a finite number > 0, got " + std::to_string(cell_m));
   }
   if (!std::isfinite(clearance_m) || clearance_m < 0.0) {
     throw Error(ErrorCode::kInvalidArgument,
@@ -43,7 +43,8 @@ WavefrontPlanner::WavefrontPlanner(const Surface& surface, const PathPlannerPara
   nv_ = std::max(1, static_cast<int>(std::ceil(surface_.v_length_m() / params_.cell_m)));
   free_.assign(static_cast<std::size_t>(nu_) * nv_, false);
   for (int iv = 0; iv < nv_; ++iv) {
-    for (int iu = 0; iu < nu_; ++iu) free_[Index(iu, iv)] = ClearanceAt(Centre(iu, iv)) >= params_.clearance_m;
+    for (int iu = 0; iu < nu_; ++iu)
+      free_[Index(iu, iv)] = ClearanceAt(Centre(iu, iv)) >= params_.clearance_m;
   }
   distance_.assign(free_.size(), kInfinity);
 }
@@ -169,8 +170,7 @@ std::optional<Uv> WavefrontPlanner::NextWaypoint(const Uv& uv_S) const {
   if (!goal_S_) return std::nullopt;
   // A robot already inside the margin (e.g. pushed there by collision avoidance) may move on
   // as long as it gets no closer.
-  const double clearance_m =
-      std::max(0.0, std::min(params_.clearance_m, ClearanceAt(uv_S) - 0.01));
+  const double clearance_m = std::max(0.0, std::min(params_.clearance_m, ClearanceAt(uv_S) - 0.01));
   // The goal in plain sight: head straight for it (the grid path would only approximate it).
   if (SegmentClear(uv_S, *goal_S_, clearance_m)) return *goal_S_;
   const std::optional<int> start = FreeCellNear(uv_S, /*need_distance=*/true);

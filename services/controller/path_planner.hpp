@@ -5,10 +5,10 @@
 /// approaches follow a wavefront planner: a grid Dijkstra distance-to-goal field over cells with
 /// clearance, descended from the robot's cell.
 
-#include "twin/model/surface.hpp"
-
 #include <optional>
 #include <vector>
+
+#include "twin/model/surface.hpp"
 
 namespace swarmtwin {
 

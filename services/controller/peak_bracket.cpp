@@ -1,10 +1,10 @@
 #include "services/controller/peak_bracket.hpp"
 
-#include "services/common/error.hpp"
-
 #include <cmath>
 #include <numbers>
 #include <string>
+
+#include "services/common/error.hpp"
 
 namespace swarmtwin {
 

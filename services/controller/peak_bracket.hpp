@@ -2,10 +2,10 @@
 /// Source confirmation evidence: is the best reading of a niche a peak? It is, once readings
 /// clearly lower than it have been taken on every side of it.
 
-#include "twin/model/surface.hpp"
-
 #include <cstdint>
 #include <optional>
+
+#include "twin/model/surface.hpp"
 
 namespace swarmtwin {
 
@@ -38,7 +38,8 @@ struct PeakBracketParams {
   void Validate() const;
 };
 
-/// Tracks the best of a stream of readings and which sectors around it hold a clearly lower reading. Thread-compatible.
+/// Tracks the best of a stream of readings and which sectors around it hold a clearly lower
+/// reading. Thread-compatible.
 class PeakBracket {
  public:
   explicit PeakBracket(const PeakBracketParams& params) : params_(params) {}

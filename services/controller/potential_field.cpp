@@ -1,9 +1,9 @@
 #include "services/controller/potential_field.hpp"
 
-#include "services/common/error.hpp"
-
 #include <cmath>
 #include <string>
+
+#include "services/common/error.hpp"
 
 namespace swarmtwin {
 namespace {
@@ -15,9 +15,10 @@ void ValidateKind(const RepulsionParams& params, const char* kind) {
                                                  std::to_string(params.weight));
   }
   if (!std::isfinite(params.threshold_m) || params.threshold_m <= 0.0) {
-    throw Error(ErrorCode::kInvalidArgument, std::string("CollisionAvoidanceParams::") + kind +
-                                                 ".threshold_m: expected a finite number > 0, got " +
-                                                 std::to_string(params.threshold_m));
+    throw Error(ErrorCode::kInvalidArgument,
+                std::string("CollisionAvoidanceParams::") + kind +
+                    ".threshold_m: expected a finite number > 0, got " +
+                    std::to_string(params.threshold_m));
   }
 }
 

@@ -2,9 +2,9 @@
 /// Collision avoidance by artificial potential fields (paper §4, eq. 2): every wall, obstacle and
 /// other robot closer than its kind's threshold adds a repulsion term to the robot's velocity.
 
-#include "twin/model/surface.hpp"
-
 #include <vector>
+
+#include "twin/model/surface.hpp"
 
 namespace swarmtwin {
 

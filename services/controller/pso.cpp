@@ -1,9 +1,9 @@
 #include "services/controller/pso.hpp"
 
-#include "services/common/error.hpp"
-
 #include <cmath>
 #include <string>
+
+#include "services/common/error.hpp"
 
 namespace swarmtwin {
 namespace {

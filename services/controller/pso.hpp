@@ -2,9 +2,9 @@
 /// The multi-modal PSO velocity update of the paper (eq. 1), one particle = one robot, in the
 /// (u, v) plane, velocities in metres per gait step.
 
-#include "twin/model/surface.hpp"
-
 #include <random>
+
+#include "twin/model/surface.hpp"
 
 namespace swarmtwin {
 

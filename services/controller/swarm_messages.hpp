@@ -3,14 +3,14 @@
 /// converts them to and from the IDL types; the in-process transport moves them as they are.
 /// All positions are surface coordinates uv_S in metres, all times mission time in seconds.
 
+#include <cstdint>
+#include <optional>
+#include <vector>
+
 #include "services/common/control_state.hpp"
 #include "services/common/id.hpp"
 #include "services/common/mission_command.hpp"
 #include "twin/model/surface.hpp"
-
-#include <cstdint>
-#include <optional>
-#include <vector>
 
 namespace swarmtwin {
 
@@ -18,10 +18,10 @@ namespace swarmtwin {
 /// niche recruitment and by the twin).
 struct PeerState {
   RobotId robot_id;
-  std::uint64_t seq{0};       ///< per-robot, +1 per published state
+  std::uint64_t seq{0};  ///< per-robot, +1 per published state
   double time_s{0.0};
   Uv uv_S{0.0, 0.0};
-  double heading_rad{0.0};    ///< in the (u, v) plane, from +u towards +v
+  double heading_rad{0.0};                        ///< in the (u, v) plane, from +u towards +v
   ControlState state{ControlState::kRandomWalk};  ///< the state of the step just taken
   std::optional<RobotId> niche_partner;           ///< set while in a two-robot niche
   SecondsPerState seconds_per_state{};            ///< cumulative mission seconds per state
@@ -30,7 +30,7 @@ struct PeerState {
 /// One vibration reading: the peak acceleration amplitude a robot sensed at uv_S.
 struct Sample {
   RobotId robot_id;
-  std::uint64_t seq{0};       ///< per-robot, +1 per sample
+  std::uint64_t seq{0};  ///< per-robot, +1 per sample
   double time_s{0.0};
   Uv uv_S{0.0, 0.0};
   double amplitude_mps2{0.0};
@@ -38,19 +38,19 @@ struct Sample {
 
 /// A confirmed failure source, declared by the niche that localised it.
 struct SourceDeclaration {
-  RobotId robot_id;           ///< the declaring robot
-  std::uint64_t seq{0};       ///< per-robot, +1 per declaration
+  RobotId robot_id;      ///< the declaring robot
+  std::uint64_t seq{0};  ///< per-robot, +1 per declaration
   double time_s{0.0};
-  Uv uv_S{0.0, 0.0};          ///< best estimate of the source position
-  double peak_mps2{0.0};      ///< highest amplitude the niche sensed
+  Uv uv_S{0.0, 0.0};      ///< best estimate of the source position
+  double peak_mps2{0.0};  ///< highest amplitude the niche sensed
   std::vector<RobotId> niche_members;
 };
 
 enum class NicheMessageKind : int {
-  kRequest = 0,   ///< from the robot that entered PSO to the neighbour it recruits
-  kAccept = 1,    ///< the recruit joins the niche
-  kDecline = 2,   ///< the recruit is busy
-  kRelease = 3,   ///< the niche is dissolved without a declaration
+  kRequest = 0,  ///< from the robot that entered PSO to the neighbour it recruits
+  kAccept = 1,   ///< the recruit joins the niche
+  kDecline = 2,  ///< the recruit is busy
+  kRelease = 3,  ///< the niche is dissolved without a declaration
 };
 
 /// Robot-to-robot niche negotiation. Every robot may see every niche message; a robot acts only

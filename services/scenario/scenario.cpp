@@ -1,9 +1,5 @@
 #include "services/scenario/scenario.hpp"
 
-#include "services/common/error.hpp"
-
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -11,10 +7,13 @@
 #include <fstream>
 #include <initializer_list>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
 #include <string>
 #include <utility>
+
+#include "services/common/error.hpp"
 
 namespace swarmtwin {
 namespace {
@@ -22,7 +21,8 @@ namespace {
 using nlohmann::json;
 
 [[noreturn]] void Fail(const std::string& path, const std::string& message) {
-  throw Error(ErrorCode::kInvalidArgument, (path.empty() ? std::string("/") : path) + ": " + message);
+  throw Error(ErrorCode::kInvalidArgument,
+              (path.empty() ? std::string("/") : path) + ": " + message);
 }
 
 std::string Got(const json& value) {
@@ -66,7 +66,8 @@ class Object {
                                      [&](const char* name) { return key == name; });
       if (!known) {
         std::string expected;
-        for (const char* name : allowed) expected += (expected.empty() ? "" : ", ") + std::string(name);
+        for (const char* name : allowed)
+          expected += (expected.empty() ? "" : ", ") + std::string(name);
         Fail(PathOf(key), "unknown key (expected one of: " + expected + ")");
       }
     }
@@ -167,7 +168,8 @@ void ParseSurface(const Object& root, Scenario& scenario) {
   const std::string kind_path = root.PathOf("surface") + "/kind";
   std::string kind = "cylinder";
   if (item->is_object() && item->contains("kind")) {
-    if (!(*item)["kind"].is_string()) Fail(kind_path, "expected \"cylinder\" or \"plane\", got " + Got((*item)["kind"]));
+    if (!(*item)["kind"].is_string())
+      Fail(kind_path, "expected \"cylinder\" or \"plane\", got " + Got((*item)["kind"]));
     kind = (*item)["kind"].get<std::string>();
   }
   SurfaceSpec& spec = scenario.surface;
@@ -242,8 +244,8 @@ void ParseSources(const Object& root, Scenario& scenario) {
     }
     for (std::size_t j = 0; j < scenario.obstacles.size(); ++j) {
       if (scenario.obstacles[j].Contains(parsed.uv_S)) {
-        Fail(source.PathOf("uv_m"), "source " + UvText(parsed.uv_S) + " lies inside /obstacles/" +
-                                        std::to_string(j));
+        Fail(source.PathOf("uv_m"),
+             "source " + UvText(parsed.uv_S) + " lies inside /obstacles/" + std::to_string(j));
       }
     }
     parsed.peak_mps2 = source.Number("peak_mps2", defaults.peak_mps2, Positive(100.0));
@@ -260,12 +262,13 @@ void ParseField(const Object& root, const std::string& base_dir, Scenario& scena
                      {"model", "background_mps2", "obstacle_transmission", "grid_file"});
   const std::string model = field.String("model").value_or("gaussian");
   if (model != "gaussian" && model != "gridded") {
-    Fail(field.PathOf("model"), "expected \"gaussian\" or \"gridded\", got " + Got(*field.Find("model")));
+    Fail(field.PathOf("model"),
+         "expected \"gaussian\" or \"gridded\", got " + Got(*field.Find("model")));
   }
   scenario.field.background_mps2 =
       field.Number("background_mps2", scenario.field.background_mps2, Closed(0.0, 100.0));
-  scenario.field.obstacle_transmission = field.Number(
-      "obstacle_transmission", scenario.field.obstacle_transmission, Closed(0.0, 1.0));
+  scenario.field.obstacle_transmission =
+      field.Number("obstacle_transmission", scenario.field.obstacle_transmission, Closed(0.0, 1.0));
   const std::optional<std::string> grid_file = field.String("grid_file");
   if (model == "gaussian" && grid_file) {
     Fail(field.PathOf("grid_file"), "only allowed with \"model\": \"gridded\"");
@@ -307,9 +310,9 @@ void ParseRobots(const Object& root, Scenario& scenario) {
   MissionConfig& config = scenario.config;
   const json* item = root.Find("robots");
   if (item == nullptr) return;
-  const Object robots(*item, root.PathOf("robots"),
-                      {"count", "seed", "start_uv_m", "start_clearance_m", "start_separation_m",
-                       "body"});
+  const Object robots(
+      *item, root.PathOf("robots"),
+      {"count", "seed", "start_uv_m", "start_clearance_m", "start_separation_m", "body"});
   MissionParams& mission = config.mission;
   mission.robot_count = static_cast<int>(robots.Integer("count", mission.robot_count, 1, 1000));
   mission.seed = robots.Unsigned("seed", mission.seed);
@@ -352,16 +355,17 @@ void ParseController(const Object& root, Scenario& scenario) {
   ControllerParams& params = scenario.config.controller;
   const json* item = root.Find("controller");
   if (item == nullptr) return;
-  const Object controller(*item, root.PathOf("controller"),
-                          {"levy", "cue", "pso", "niche", "confirmation", "exclusion_radius_m",
-                           "directed_walk", "collision_avoidance", "coverage_threshold",
-                           "wait_for_start"});
+  const Object controller(
+      *item, root.PathOf("controller"),
+      {"levy", "cue", "pso", "niche", "confirmation", "exclusion_radius_m", "directed_walk",
+       "collision_avoidance", "coverage_threshold", "wait_for_start"});
   if (const json* levy_item = controller.Find("levy")) {
     const Object levy(*levy_item, controller.PathOf("levy"),
                       {"exponent_mu", "min_length_m", "max_length_m"});
     params.levy.exponent_mu =
         levy.Number("exponent_mu", params.levy.exponent_mu, Range{1.0, 3.0, true, false});
-    params.levy.min_length_m = levy.Number("min_length_m", params.levy.min_length_m, Positive(100.0));
+    params.levy.min_length_m =
+        levy.Number("min_length_m", params.levy.min_length_m, Positive(100.0));
     params.levy.max_length_m = levy.Number("max_length_m", params.levy.max_length_m,
                                            Range{params.levy.min_length_m, 1000.0, true, false});
   }
@@ -398,17 +402,17 @@ void ParseController(const Object& root, Scenario& scenario) {
     n.max_pso_steps = static_cast<int>(niche.Integer("max_pso_steps", n.max_pso_steps, 1, 1000000));
   }
   if (const json* confirmation_item = controller.Find("confirmation")) {
-    const Object confirmation(*confirmation_item, controller.PathOf("confirmation"),
-                              {"radius_m", "sectors", "probe_min_m", "probe_max_m",
-                               "improvement_margin_mps2", "lower_margin_mps2",
-                               "blocked_clearance_m"});
+    const Object confirmation(
+        *confirmation_item, controller.PathOf("confirmation"),
+        {"radius_m", "sectors", "probe_min_m", "probe_max_m", "improvement_margin_mps2",
+         "lower_margin_mps2", "blocked_clearance_m"});
     ConfirmationParams& c = params.confirmation;
     PeakBracketParams& b = c.bracket;
     c.radius_m = confirmation.Number("radius_m", c.radius_m, Positive(10.0));
     b.sectors = static_cast<int>(confirmation.Integer("sectors", b.sectors, 3, 32));
     b.probe_min_m = confirmation.Number("probe_min_m", b.probe_min_m, Positive(10.0));
-    b.probe_max_m = confirmation.Number("probe_max_m", b.probe_max_m,
-                                        Range{b.probe_min_m, 100.0, true, false});
+    b.probe_max_m =
+        confirmation.Number("probe_max_m", b.probe_max_m, Range{b.probe_min_m, 100.0, true, false});
     b.improvement_margin_mps2 = confirmation.Number("improvement_margin_mps2",
                                                     b.improvement_margin_mps2, Closed(0.0, 100.0));
     b.lower_margin_mps2 =
@@ -425,8 +429,8 @@ void ParseController(const Object& root, Scenario& scenario) {
     DirectedWalkParams& d = params.directed_walk;
     d.window_m = dw.Number("window_m", d.window_m, Positive(100.0));
     d.stride_m = dw.Number("stride_m", d.stride_m, Positive(100.0));
-    d.candidate_windows = static_cast<std::size_t>(
-        dw.Integer("candidate_windows", static_cast<std::int64_t>(d.candidate_windows), 1, 1000000));
+    d.candidate_windows = static_cast<std::size_t>(dw.Integer(
+        "candidate_windows", static_cast<std::int64_t>(d.candidate_windows), 1, 1000000));
     d.odds_exponent = dw.Number("odds_exponent", d.odds_exponent, Positive(10.0));
     d.arrival_radius_m = dw.Number("arrival_radius_m", d.arrival_radius_m, Positive(10.0));
     d.goal_clearance_m = dw.Number("goal_clearance_m", d.goal_clearance_m, Closed(0.0, 10.0));
@@ -456,8 +460,8 @@ void ParseMission(const Object& root, Scenario& scenario) {
       m.Number("real_time_factor", mission.real_time_factor, Closed(0.0, 1e6));
   mission.coverage_record_period_s =
       m.Number("coverage_record_period_s", mission.coverage_record_period_s, Positive(1e6));
-  mission.track_every_ticks = static_cast<int>(
-      m.Integer("track_every_ticks", mission.track_every_ticks, 1, 1000000000));
+  mission.track_every_ticks =
+      static_cast<int>(m.Integer("track_every_ticks", mission.track_every_ticks, 1, 1000000000));
   mission.source_match_radius_m =
       m.Number("source_match_radius_m", mission.source_match_radius_m, Positive(100.0));
 }
@@ -529,11 +533,11 @@ Scenario LoadScenarioFile(const std::string& path) {
 std::unique_ptr<Surface> BuildSurface(const Scenario& scenario) {
   std::unique_ptr<Surface> surface;
   if (scenario.surface.kind == "plane") {
-    surface = std::make_unique<PlaneSurface>(scenario.surface.u_length_m, scenario.surface.v_length_m);
+    surface =
+        std::make_unique<PlaneSurface>(scenario.surface.u_length_m, scenario.surface.v_length_m);
   } else {
-    surface = std::make_unique<CylinderSurface>(scenario.surface.radius_m,
-                                                scenario.surface.u_length_m,
-                                                scenario.surface.v_length_m);
+    surface = std::make_unique<CylinderSurface>(
+        scenario.surface.radius_m, scenario.surface.u_length_m, scenario.surface.v_length_m);
   }
   for (const RectUv& obstacle : scenario.obstacles) surface->AddObstacle(obstacle);
   return surface;

@@ -6,15 +6,15 @@
 /// defaults to the value documented on the params struct it fills. See README.md for the keys.
 /// JSON stays inside this component: nothing in this header names nlohmann.
 
-#include "services/sim/mission.hpp"
-#include "twin/model/surface.hpp"
-#include "twin/model/vibration_field.hpp"
-
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "services/sim/mission.hpp"
+#include "twin/model/surface.hpp"
+#include "twin/model/vibration_field.hpp"
 
 namespace swarmtwin {
 
@@ -33,7 +33,7 @@ struct Scenario {
   std::string description;
   SurfaceSpec surface;
   std::vector<RectUv> obstacles;
-  GaussianFieldParams field;                 ///< sources = ground truth (model "gaussian")
+  GaussianFieldParams field;                   ///< sources = ground truth (model "gaussian")
   std::optional<std::string> grid_field_path;  ///< model "gridded": resolved file path
   MissionConfig config;
 };

@@ -51,6 +51,12 @@ void DdsSwarmTransport::Publish(const SwarmOutbox& outbox) {
 }
 
 void DdsSwarmTransport::Drain() {
+  // Messages of another mission on the same domain are not for this swarm.
+  auto foreign = [&](std::uint32_t mission_id) {
+    if (mission_id == context_.mission_id) return false;
+    ++dropped_;
+    return true;
+  };
   auto arrived = [&](RobotId sender) -> SwarmOutbox& {
     if (local_.count(sender)) ++received_local_;
     SwarmOutbox& outbox = arrived_[sender];
@@ -58,11 +64,13 @@ void DdsSwarmTransport::Drain() {
     return outbox;
   };
   for (const auto& wire : sample_reader_.Take()) {
+    if (foreign(wire.mission_id())) continue;
     auto samples = FromMsg(wire);
     auto& outbox = arrived(RobotId(wire.robot_id()));
     outbox.samples.insert(outbox.samples.end(), samples.begin(), samples.end());
   }
   for (const auto& wire : state_reader_.Take()) {
+    if (foreign(wire.mission_id())) continue;
     const auto state = FromMsg(wire);
     if (!state) {
       ++dropped_;
@@ -73,11 +81,13 @@ void DdsSwarmTransport::Drain() {
     arrived(state->robot_id).state = *state;
   }
   for (const auto& wire : report_reader_.Take()) {
+    if (foreign(wire.mission_id())) continue;
     const auto declaration = FromMsg(wire);
     auto& outbox = arrived(RobotId(wire.robot_id()));
     if (declaration) outbox.declarations.push_back(*declaration);
   }
   for (const auto& wire : niche_reader_.Take()) {
+    if (foreign(wire.mission_id())) continue;
     const auto message = FromMsg(wire);
     if (!message) {
       ++dropped_;
@@ -87,6 +97,7 @@ void DdsSwarmTransport::Drain() {
     arrived(message->from).niche_messages.push_back(*message);
   }
   for (const auto& wire : command_reader_.Take()) {
+    if (foreign(wire.mission_id())) continue;
     if (const auto command = FromMsg(wire)) {
       commands_.push_back(*command);
     } else {

@@ -43,7 +43,8 @@ class DdsSwarmTransport final : public SwarmTransport {
 
   /// True once every reliable reader (the twin among them) acknowledged all that was written.
   bool WaitForAcknowledgments(std::chrono::milliseconds timeout);
-  /// Messages received that were malformed (an enumerator out of range) and dropped.
+  /// Messages received that were malformed (an enumerator out of range) or of another mission,
+  /// and dropped.
   std::uint64_t dropped() const { return dropped_; }
 
  private:

@@ -1,8 +1,8 @@
 #include "services/sim/in_process_transport.hpp"
 
-#include "services/common/error.hpp"
-
 #include <string>
+
+#include "services/common/error.hpp"
 
 namespace swarmtwin {
 

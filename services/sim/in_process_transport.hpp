@@ -4,10 +4,10 @@
 /// receives its own messages). For tests and experiment runners, and as the router inside the DDS
 /// transport (which also publishes the messages of remote robots through it). Not thread-safe.
 
-#include "services/sim/swarm_transport.hpp"
-
 #include <map>
 #include <vector>
+
+#include "services/sim/swarm_transport.hpp"
 
 namespace swarmtwin {
 

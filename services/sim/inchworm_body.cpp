@@ -1,11 +1,11 @@
 #include "services/sim/inchworm_body.hpp"
 
-#include "services/common/error.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
+
+#include "services/common/error.hpp"
 
 namespace swarmtwin {
 namespace {
@@ -72,10 +72,10 @@ InchwormBody::InchwormBody(const Surface& surface, const VibrationField& field, 
 double InchwormBody::Sense() { return sensor_.Read(uv_S_); }
 
 StepOutcome InchwormBody::Execute(const MotionCommand& command) {
-  const double turn_rad = std::isfinite(command.turn_rad)
-                              ? std::clamp(command.turn_rad, -params_.max_turn_rad,
-                                           params_.max_turn_rad)
-                              : 0.0;
+  const double turn_rad =
+      std::isfinite(command.turn_rad)
+          ? std::clamp(command.turn_rad, -params_.max_turn_rad, params_.max_turn_rad)
+          : 0.0;
   heading_rad_ = std::remainder(heading_rad_ + turn_rad, 2.0 * std::numbers::pi);
   const double step_m =
       std::isfinite(command.step_m) ? std::clamp(command.step_m, 0.0, params_.step_length_m) : 0.0;

@@ -4,11 +4,11 @@
 /// amplitude at its own position through a seeded VibrationSensor.
 /// Thread-compatible, not thread-safe.
 
+#include <cstdint>
+
 #include "services/controller/motion.hpp"
 #include "twin/model/surface.hpp"
 #include "twin/model/vibration_field.hpp"
-
-#include <cstdint>
 
 namespace swarmtwin {
 
@@ -17,7 +17,7 @@ namespace swarmtwin {
 struct BodyParams {
   double step_length_m{0.05};
   double max_turn_rad{0.8};
-  double gait_cycle_s{3.0};     ///< one simulation tick
+  double gait_cycle_s{3.0};  ///< one simulation tick
   /// The body's centre keeps this distance from walls and obstacles: half the 2 cm body width
   /// plus 1 cm for the swing of the feet.
   double clearance_m{0.02};

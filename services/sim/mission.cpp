@@ -1,7 +1,5 @@
 #include "services/sim/mission.hpp"
 
-#include "services/common/error.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -11,6 +9,8 @@
 #include <string>
 #include <thread>
 #include <utility>
+
+#include "services/common/error.hpp"
 
 namespace swarmtwin {
 namespace {
@@ -59,6 +59,13 @@ void MissionParams::Validate() const {
                 "MissionParams::robot_count: expected an integer in [1, 1000], got " +
                     std::to_string(robot_count));
   }
+  for (const RobotId& robot : local_robots) {
+    if (robot.value() < 1 || static_cast<int>(robot.value()) > robot_count) {
+      throw Error(ErrorCode::kInvalidArgument,
+                  "MissionParams::local_robots: robot id " + std::to_string(robot.value()) +
+                      " is outside [1, " + std::to_string(robot_count) + "]");
+    }
+  }
   if (!start_uv_S.empty() && static_cast<int>(start_uv_S.size()) != robot_count) {
     throw Error(ErrorCode::kInvalidArgument,
                 "MissionParams::start_uv_S: expected none or one per robot (" +
@@ -76,8 +83,9 @@ void MissionParams::Validate() const {
   }
   for (const Uv& uv_S : ground_truth_uv_S) {
     if (!uv_S.allFinite()) {
-      throw Error(ErrorCode::kInvalidArgument,
-                  "MissionParams::ground_truth_uv_S: expected finite positions, got " + UvText(uv_S));
+      throw Error(
+          ErrorCode::kInvalidArgument,
+          "MissionParams::ground_truth_uv_S: expected finite positions, got " + UvText(uv_S));
     }
   }
   RequirePositive(source_match_radius_m, "source_match_radius_m");
@@ -152,22 +160,32 @@ Mission::Mission(const Surface& surface, const VibrationField& field, MissionCon
   config_.mission.Validate();
   config_.body.Validate();
   config_.controller.Validate();
-  starts_ = DrawStartPoses(surface_, config_.mission, config_.body.clearance_m);
-  const auto count = static_cast<std::size_t>(config_.mission.robot_count);
-  std::vector<RobotId> ids;
-  for (std::size_t i = 0; i < count; ++i) ids.emplace_back(static_cast<std::uint32_t>(i + 1));
+  // Every process draws the start poses of the whole swarm, so that the same seed places each
+  // robot at the same spot wherever it is simulated.
+  const std::vector<StartPose> all_starts =
+      DrawStartPoses(surface_, config_.mission, config_.body.clearance_m);
+  local_ = config_.mission.local_robots;
+  if (local_.empty()) {
+    for (int i = 1; i <= config_.mission.robot_count; ++i) local_.emplace_back(static_cast<std::uint32_t>(i));
+  }
+  std::sort(local_.begin(), local_.end());
+  local_.erase(std::unique(local_.begin(), local_.end()), local_.end());
   if (transport_ == nullptr) {
-    owned_transport_ = std::make_unique<InProcessTransport>(ids);
+    owned_transport_ = std::make_unique<InProcessTransport>(local_);
     transport_ = owned_transport_.get();
   }
+  const std::size_t count = local_.size();
   controllers_.reserve(count);
   bodies_.reserve(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    controllers_.emplace_back(ids[i], surface_, config_.controller,
-                              DeriveSeed(config_.mission.seed, i + 1, kControllerStream));
+  for (const RobotId& id : local_) {
+    const std::size_t index = id.value();  // 1-based: seeds are derived from the robot id
+    const StartPose& start = all_starts[index - 1];
+    starts_.push_back(start);
+    controllers_.emplace_back(id, surface_, config_.controller,
+                              DeriveSeed(config_.mission.seed, index, kControllerStream));
     bodies_.emplace_back(surface_, field, config_.body, config_.sensor,
-                         DeriveSeed(config_.mission.seed, i + 1, kSensorStream), starts_[i].uv_S,
-                         starts_[i].heading_rad);
+                         DeriveSeed(config_.mission.seed, index, kSensorStream), start.uv_S,
+                         start.heading_rad);
   }
   outboxes_.resize(count);
   tracks_.resize(count);
@@ -183,6 +201,7 @@ bool Mission::Step() {
   for (std::size_t i = 0; i < controllers_.size(); ++i) {
     InchwormBody& body = bodies_[i];
     const SwarmInbox inbox = transport_->Collect(controllers_[i].id());
+    ObserveRemote(inbox);
     RobotObservation observation;
     observation.time_s = now_s;
     observation.uv_S = body.uv_S();
@@ -209,11 +228,29 @@ bool Mission::Step() {
     hook_(report);
   }
   ++tick_;
-  const bool all_done = std::all_of(controllers_.begin(), controllers_.end(), [](const auto& c) {
-    return c.mode() == ControlState::kDone;
-  });
+  const bool all_done = std::all_of(controllers_.begin(), controllers_.end(),
+                                    [](const auto& c) { return c.mode() == ControlState::kDone; });
   finished_ = all_done || time_s() >= config_.mission.time_limit_s;
   return true;
+}
+
+bool Mission::IsLocal(RobotId robot) const {
+  return std::binary_search(local_.begin(), local_.end(), robot);
+}
+
+void Mission::ObserveRemote(const SwarmInbox& inbox) {
+  // Local robots' samples and declarations are taken from their outboxes after each tick; only
+  // robots simulated elsewhere reach this process through the inboxes.
+  if (local_.size() == static_cast<std::size_t>(config_.mission.robot_count)) return;
+  for (const Sample& sample : inbox.samples) {
+    if (!IsLocal(sample.robot_id) && surface_.IsInspectable(sample.uv_S)) replica_.Observe(sample.uv_S);
+  }
+  for (const SourceDeclaration& declaration : inbox.declarations) {
+    if (!IsLocal(declaration.robot_id) &&
+        remote_declarations_.emplace(declaration.robot_id, declaration.seq).second) {
+      declarations_.push_back(declaration);
+    }
+  }
 }
 
 void Mission::Record(double time_s) {
@@ -227,9 +264,9 @@ void Mission::Record(double time_s) {
   }
   if (tick_ % config_.mission.track_every_ticks == 0) {
     for (std::size_t i = 0; i < controllers_.size(); ++i) {
-      tracks_[i].push_back(TrackPoint{time_s, outboxes_[i].state ? outboxes_[i].state->uv_S
-                                                                  : bodies_[i].uv_S(),
-                                      controllers_[i].state()});
+      tracks_[i].push_back(
+          TrackPoint{time_s, outboxes_[i].state ? outboxes_[i].state->uv_S : bodies_[i].uv_S(),
+                     controllers_[i].state()});
     }
   }
 }
@@ -239,9 +276,9 @@ MissionResult Mission::Run() {
   const double factor = config_.mission.real_time_factor;
   while (Step()) {
     if (factor > 0.0) {
-      std::this_thread::sleep_until(
-          wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                           std::chrono::duration<double>(time_s() / factor)));
+      std::this_thread::sleep_until(wall_start +
+                                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                        std::chrono::duration<double>(time_s() / factor)));
     }
   }
   return Result();
@@ -252,8 +289,9 @@ MissionResult Mission::Result() const {
   result.seed = config_.mission.seed;
   result.ticks = tick_;
   result.end_time_s = time_s();
-  result.all_robots_done = std::all_of(controllers_.begin(), controllers_.end(),
-                                       [](const auto& c) { return c.mode() == ControlState::kDone; });
+  result.all_robots_done = std::all_of(controllers_.begin(), controllers_.end(), [](const auto& c) {
+    return c.mode() == ControlState::kDone;
+  });
   result.time_to_threshold_s = time_to_threshold_s_;
   result.final_covered_fraction = replica_.covered_fraction();
   result.declarations = declarations_;

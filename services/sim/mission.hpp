@@ -10,6 +10,14 @@
 /// One map instead of N is purely a saving.
 /// Thread-compatible, not thread-safe.
 
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <set>
+#include <utility>
+#include <vector>
+
 #include "services/common/control_state.hpp"
 #include "services/common/id.hpp"
 #include "services/controller/controller.hpp"
@@ -21,24 +29,18 @@
 #include "twin/model/surface.hpp"
 #include "twin/model/vibration_field.hpp"
 
-#include <cstdint>
-#include <functional>
-#include <memory>
-#include <optional>
-#include <vector>
-
 namespace swarmtwin {
 
 struct MissionParams {
-  int robot_count{8};                 ///< the paper's swarm
-  std::uint64_t seed{1};              ///< start poses, controllers' and sensors' randomness
+  int robot_count{8};     ///< the paper's swarm
+  std::uint64_t seed{1};  ///< start poses, controllers' and sensors' randomness
   /// Explicit start positions (robot i at start_uv_S[i]); empty: drawn from the seed, uniformly
   /// over the patch with start_clearance_m from walls and obstacles and start_separation_m
   /// between robots (outside every collision-avoidance threshold).
   std::vector<Uv> start_uv_S;
   double start_clearance_m{0.2};
   double start_separation_m{0.3};
-  double time_limit_s{14400.0};       ///< 4 h of mission time
+  double time_limit_s{14400.0};  ///< 4 h of mission time
   /// 0: as fast as possible; f > 0: f simulated seconds per wall-clock second.
   double real_time_factor{0.0};
   double coverage_record_period_s{30.0};  ///< sampling period of MissionResult::coverage
@@ -47,6 +49,10 @@ struct MissionParams {
   std::vector<Uv> ground_truth_uv_S;
   /// A declaration counts for the nearest ground-truth source if within this distance.
   double source_match_radius_m{0.5};
+  /// The robots this process simulates (ids in 1..robot_count); empty: all of them. The others
+  /// run elsewhere (another process, a real robot): their messages arrive through the transport,
+  /// and their samples and declarations enter the replica and the result from the inboxes.
+  std::vector<RobotId> local_robots;
   /// @throws swarmtwin::Error (kInvalidArgument) naming the field and value.
   void Validate() const;
 };
@@ -89,7 +95,7 @@ struct RobotOutcome {
 struct SourceOutcome {
   Uv truth_uv_S{0.0, 0.0};
   bool found{false};
-  Uv found_uv_S{0.0, 0.0};     ///< first matching declaration
+  Uv found_uv_S{0.0, 0.0};  ///< first matching declaration
   double error_m{0.0};
   double time_found_s{0.0};
   RobotId declared_by;
@@ -105,13 +111,13 @@ struct MissionResult {
   std::uint64_t seed{0};
   std::int64_t ticks{0};
   double end_time_s{0.0};
-  bool all_robots_done{false};         ///< false: stopped by the time limit
+  bool all_robots_done{false};  ///< false: stopped by the time limit
   std::optional<double> time_to_threshold_s;
   double final_covered_fraction{0.0};
   std::vector<SourceOutcome> sources;  ///< one per ground-truth source, in its order
   std::vector<SourceDeclaration> declarations;
-  int duplicate_declarations{0};       ///< matched a source that was already found
-  int unmatched_declarations{0};       ///< not within the match radius of any source
+  int duplicate_declarations{0};  ///< matched a source that was already found
+  int unmatched_declarations{0};  ///< not within the match radius of any source
   std::vector<RobotOutcome> robots;
   std::vector<CoveragePoint> coverage;
   bool AllSourcesFound() const;
@@ -168,7 +174,12 @@ class Mission {
   std::unique_ptr<InProcessTransport> owned_transport_;
   SwarmTransport* transport_;
   CoverageMap replica_;
-  std::vector<StartPose> starts_;
+  bool IsLocal(RobotId robot) const;
+  void ObserveRemote(const SwarmInbox& inbox);
+
+  std::vector<StartPose> starts_;  // of the local robots, in controller order
+  std::vector<RobotId> local_;     // sorted
+  std::set<std::pair<RobotId, std::uint64_t>> remote_declarations_;
   std::vector<Controller> controllers_;
   std::vector<InchwormBody> bodies_;
   std::vector<SwarmOutbox> outboxes_;

@@ -19,6 +19,7 @@ struct Options {
   std::uint32_t mission_id{1};
   std::optional<std::uint64_t> seed;
   std::optional<int> robots;
+  std::vector<std::uint32_t> local_robots;
   std::optional<double> real_time_factor;
   std::optional<double> time_limit_s;
   std::string result_path;
@@ -45,12 +46,15 @@ int Run(const Options& options) {
   if (options.robots) config.mission.robot_count = *options.robots;
   if (options.real_time_factor) config.mission.real_time_factor = *options.real_time_factor;
   if (options.time_limit_s) config.mission.time_limit_s = *options.time_limit_s;
+  for (std::uint32_t id : options.local_robots) config.mission.local_robots.emplace_back(id);
   config.mission.Validate();
   const auto surface = BuildSurface(scenario);
   const auto field = BuildField(scenario, *surface);
 
-  std::vector<RobotId> robots;
-  for (int i = 1; i <= config.mission.robot_count; ++i) robots.emplace_back(static_cast<std::uint32_t>(i));
+  std::vector<RobotId> robots = config.mission.local_robots;
+  if (robots.empty()) {
+    for (int i = 1; i <= config.mission.robot_count; ++i) robots.emplace_back(static_cast<std::uint32_t>(i));
+  }
 
   dds::Participant participant(dds::ParticipantOptions{.name = "swarmtwin-sim"});
   if (options.wait_for_twin_s > 0.0) {
@@ -72,8 +76,8 @@ int Run(const Options& options) {
       next_progress_s += options.progress_every_s;
     }
   });
-  std::fprintf(stderr, "swarmtwin-sim: scenario '%s', %d robots, seed %llu, mission %u, domain %d\n",
-               scenario.name.c_str(), config.mission.robot_count,
+  std::fprintf(stderr, "swarmtwin-sim: scenario '%s', %zu of %d robots, seed %llu, mission %u, domain %d\n",
+               scenario.name.c_str(), robots.size(), config.mission.robot_count,
                static_cast<unsigned long long>(config.mission.seed), options.mission_id,
                participant.domain_id());
   const auto wall_start = std::chrono::steady_clock::now();
@@ -119,6 +123,10 @@ int main(int argc, char** argv) {
   app.add_option("--mission-id", options.mission_id, "mission id written on every sample")->capture_default_str();
   app.add_option("--seed", options.seed, "override the scenario's seed");
   app.add_option("--robots", options.robots, "override the number of robots")->check(CLI::Range(1, 1000));
+  app.add_option("--robot-id", options.local_robots,
+                 "simulate only these robots (repeatable; default: all). Run one process per robot, "
+                 "each with the same scenario and seed and a real-time factor, for a swarm of "
+                 "separate robot processes; their missions are then not lockstep, as with real robots.");
   app.add_option("--real-time-factor", options.real_time_factor,
                  "simulated seconds per wall second (0: as fast as possible)")->check(CLI::Range(0.0, 1e6));
   app.add_option("--time-limit", options.time_limit_s, "mission time limit, s")->check(CLI::Range(1.0, 1e7));

@@ -2,10 +2,10 @@
 /// The seam between the lockstep simulation and whatever carries the swarm's messages: an
 /// in-process queue for tests and experiment runners, DDS for the distributed simulator.
 
+#include <cstdint>
+
 #include "services/common/id.hpp"
 #include "services/controller/swarm_messages.hpp"
-
-#include <cstdint>
 
 namespace swarmtwin {
 

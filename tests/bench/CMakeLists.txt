@@ -7,3 +7,41 @@ target_link_libraries(swarmtwin_bench_coverage PRIVATE
   swarmtwin::coverage benchmark::benchmark benchmark::benchmark_main swarmtwin::warnings)
 target_compile_features(swarmtwin_bench_coverage PRIVATE cxx_std_20)
 # --- (end) ---
+
+# --- DDS benchmarks and the campaign's DDS check (experiments) (begin) ---
+if(SWARMTWIN_BUILD_BENCHMARKS)
+  # The load generator: plays many robots publishing sample batches; measures any receiver that
+  # answers the STATUS query.
+  add_executable(swarmtwin_bench_loadgen loadgen.cpp bench_stats.hpp)
+  set_target_properties(swarmtwin_bench_loadgen PROPERTIES OUTPUT_NAME swarmtwin-loadgen)
+  target_link_libraries(swarmtwin_bench_loadgen PRIVATE swarmtwin::sim_dds swarmtwin::scenario
+    CLI11::CLI11 nlohmann_json::nlohmann_json swarmtwin::warnings)
+
+  # The baseline receiver: the twin's readers without the twin.
+  add_executable(swarmtwin_bench_raw_sink raw_sink.cpp)
+  set_target_properties(swarmtwin_bench_raw_sink PROPERTIES OUTPUT_NAME swarmtwin-raw-sink)
+  target_link_libraries(swarmtwin_bench_raw_sink PRIVATE swarmtwin::dds CLI11::CLI11 swarmtwin::warnings)
+
+  # The driver: starts twin, sink, load generator, ddsperf and the simulator; prints the tables.
+  add_executable(swarmtwin_bench_dds dds_bench.cpp bench_stats.hpp)
+  set_target_properties(swarmtwin_bench_dds PROPERTIES OUTPUT_NAME swarmtwin-bench-dds)
+  target_link_libraries(swarmtwin_bench_dds PRIVATE swarmtwin::test_support swarmtwin::simcore
+    swarmtwin::scenario CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads swarmtwin::warnings)
+  target_compile_definitions(swarmtwin_bench_dds PRIVATE
+    SWARMTWIN_BINARY_DIR="${PROJECT_BINARY_DIR}" SWARMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(swarmtwin_bench_dds swarmtwin_bench_loadgen swarmtwin_bench_raw_sink swarmtwin-twin
+    swarmtwin-sim)
+
+  # Everything scripts/bench builds.
+  add_custom_target(swarmtwin_benchmarks DEPENDS swarmtwin_bench_dds swarmtwin_bench_coverage)
+endif()
+
+# The campaign's in-process trials are the missions a DDS run gives: swarmtwin-campaign reruns the
+# first seed with swarmtwin-sim (robots over Fast DDS, in a private namespace) and exits 3 on any
+# difference in the time to threshold or a source's found / error / time.
+add_test(NAME campaign_dds_check
+  COMMAND ${SWARMTWIN_ISOLATED} $<TARGET_FILE:swarmtwin_campaign>
+    --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/scenario-1-short.json --trials 1 --seed0 3
+    --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/campaign-dds-check --dds-check $<TARGET_FILE:swarmtwin-sim>)
+set_tests_properties(campaign_dds_check PROPERTIES LABELS e2e TIMEOUT 300)
+# --- (end) ---

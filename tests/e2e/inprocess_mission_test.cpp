@@ -3,12 +3,12 @@
 // the 80 % coverage threshold is reached within the mission's time limit and every ground-truth
 // source is found within kMaxErrorM, with no declaration away from a source. Prints a table.
 
-#include "services/scenario/scenario.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <string>
+
+#include "services/scenario/scenario.hpp"
 
 namespace swarmtwin {
 namespace {

@@ -167,3 +167,22 @@ TEST_F(TwinSimTest, TwinKilledMidMissionAndRestartedEndsWithTheSameMap) {
   restarted->Signal(SIGTERM);
   EXPECT_EQ(restarted->WaitExit(20s), 0);
 }
+
+TEST_F(TwinSimTest, RobotsInSeparateProcessesCompleteTheMissionTogether) {
+  auto twin = StartTwin("twin.log", /*restore=*/false);
+  std::vector<std::unique_ptr<test::ChildProcess>> robots;
+  for (const auto& ids : std::vector<std::vector<std::string>>{{"1", "2"}, {"3"}, {"4"}}) {
+    std::vector<std::string> argv{kSim, "--scenario", kScenario, "--wait-for-twin", "30",
+                                  "--real-time-factor", "400", "--linger", "5"};
+    for (const auto& id : ids) argv.insert(argv.end(), {"--robot-id", id});
+    robots.push_back(std::make_unique<test::ChildProcess>(argv, dir_ + "/sim-" + ids.front() + ".log"));
+  }
+  for (auto& robot : robots) EXPECT_EQ(robot->WaitExit(180s), 0) << robot->Output();
+  sdds::QueryClient client(participant_);
+  const auto status = test::QueryStatus(client);
+  EXPECT_EQ(status.phase(), msg::MISSION_PHASE_COMPLETE);
+  EXPECT_GE(status.coverage_fraction(), 0.8);
+  EXPECT_EQ(status.robots_alive() + status.robots_lost(), 4u);
+  // Every process saw the others' samples: each stopped at the threshold, not at the time limit.
+  for (auto& robot : robots) EXPECT_NE(robot->Output().find("coverage 8"), std::string::npos) << robot->Output();
+}

@@ -4,3 +4,4 @@ add_subdirectory(twin)
 
 add_test(NAME layering COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering.sh)
 set_tests_properties(layering PROPERTIES LABELS unit)
+add_subdirectory(experiments)

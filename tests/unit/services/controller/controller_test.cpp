@@ -1,11 +1,11 @@
 #include "services/controller/controller.hpp"
 
-#include "services/common/error.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
+
+#include "services/common/error.hpp"
 
 namespace swarmtwin {
 namespace {
@@ -144,8 +144,8 @@ TEST_F(ControllerTest, FreeRobotAcceptsTheNearestRequesterAndDeclinesTheOthers) 
 TEST_F(ControllerTest, CueNearADeclaredSourceIsIgnored) {
   Controller controller(RobotId(1), surface_, ControllerParams{}, 1);
   SwarmInbox inbox;
-  inbox.declarations = {SourceDeclaration{RobotId(5), 0, 0.0, Uv(2.0, 2.0), 5e-4,
-                                          {RobotId(5), RobotId(6)}}};
+  inbox.declarations = {
+      SourceDeclaration{RobotId(5), 0, 0.0, Uv(2.0, 2.0), 5e-4, {RobotId(5), RobotId(6)}}};
   controller.Step(At(0.0, Uv(2.5, 2.0), kCue), inbox, replica_);
   EXPECT_EQ(controller.mode(), ControlState::kRandomWalk);
   ASSERT_EQ(controller.known_sources().size(), 1u);
@@ -167,8 +167,8 @@ TEST_F(ControllerTest, DeclarationOfTheClimbedPeakEndsThePsoWithADirectedWalk) {
   controller.Step(At(0.0, Uv(2.0, 2.0), kCue), {}, replica_);
   ASSERT_EQ(controller.mode(), ControlState::kPso);
   SwarmInbox inbox;
-  inbox.declarations = {SourceDeclaration{RobotId(5), 0, 0.0, Uv(2.2, 2.1), 5e-4,
-                                          {RobotId(5), RobotId(6)}}};
+  inbox.declarations = {
+      SourceDeclaration{RobotId(5), 0, 0.0, Uv(2.2, 2.1), 5e-4, {RobotId(5), RobotId(6)}}};
   controller.Step(At(3.0, Uv(2.0, 2.0), kCue), inbox, replica_);
   EXPECT_EQ(controller.mode(), ControlState::kDirectedWalk);
 }

@@ -1,12 +1,12 @@
 #include "services/controller/levy_walk.hpp"
 
-#include "services/common/error.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
 #include <vector>
+
+#include "services/common/error.hpp"
 
 namespace swarmtwin {
 namespace {
@@ -57,7 +57,8 @@ TEST(LevyWalkTest, SampledLengthsFollowThePowerLaw) {
 }
 
 TEST(LevyWalkTest, SmallerExponentGivesLongerWalks) {
-  EXPECT_GT(LevyMeanLength(LevyWalkParams{1.5, 0.1, 4.0}), LevyMeanLength(LevyWalkParams{2.0, 0.1, 4.0}));
+  EXPECT_GT(LevyMeanLength(LevyWalkParams{1.5, 0.1, 4.0}),
+            LevyMeanLength(LevyWalkParams{2.0, 0.1, 4.0}));
 }
 
 TEST(LevyWalkTest, ValidateRejectsBadExponentAndBounds) {

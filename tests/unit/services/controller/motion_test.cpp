@@ -35,7 +35,8 @@ TEST(MotionTest, LimitsHoldForRandomVelocities) {
   std::uniform_real_distribution<double> component(-0.5, 0.5);
   std::uniform_real_distribution<double> heading(-4.0, 4.0);
   for (int i = 0; i < 10000; ++i) {
-    const MotionCommand c = CommandForVelocity(heading(rng), Uv(component(rng), component(rng)), limits);
+    const MotionCommand c =
+        CommandForVelocity(heading(rng), Uv(component(rng), component(rng)), limits);
     EXPECT_LE(std::abs(c.turn_rad), limits.max_turn_rad + 1e-12);
     EXPECT_GE(c.step_m, 0.0);
     EXPECT_LE(c.step_m, limits.max_step_m);

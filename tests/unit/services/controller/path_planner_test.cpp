@@ -1,8 +1,8 @@
 #include "services/controller/path_planner.hpp"
 
-#include "services/common/error.hpp"
-
 #include <gtest/gtest.h>
+
+#include "services/common/error.hpp"
 
 namespace swarmtwin {
 namespace {

@@ -1,11 +1,11 @@
 #include "services/controller/peak_bracket.hpp"
 
-#include "services/common/error.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
+
+#include "services/common/error.hpp"
 
 namespace swarmtwin {
 namespace {

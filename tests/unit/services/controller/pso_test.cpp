@@ -1,10 +1,10 @@
 #include "services/controller/pso.hpp"
 
-#include "services/common/error.hpp"
-
 #include <gtest/gtest.h>
 
 #include <random>
+
+#include "services/common/error.hpp"
 
 namespace swarmtwin {
 namespace {

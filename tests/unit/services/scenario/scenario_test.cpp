@@ -1,15 +1,14 @@
 #include "services/scenario/scenario.hpp"
 
-#include "services/common/error.hpp"
-
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
-#include <unistd.h>
+#include "services/common/error.hpp"
 
 namespace swarmtwin {
 namespace {
@@ -170,8 +169,8 @@ TEST(ScenarioTest, ParamsAreFilledFromTheFile) {
 }
 
 TEST(ScenarioTest, GriddedFieldPathResolvesAgainstTheFilesFolder) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("swarmtwin_scenario_test_" + std::to_string(::getpid()));
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("swarmtwin_scenario_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   {
     std::ofstream grid(dir / "grid.txt");
@@ -197,8 +196,8 @@ TEST(ScenarioTest, MissingFileIsNotFoundAndFileErrorsNameTheFile) {
     EXPECT_EQ(e.code(), ErrorCode::kNotFound);
     EXPECT_NE(std::string(e.what()).find("/nonexistent/scenario.json"), std::string::npos);
   }
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / ("swarmtwin_bad_" + std::to_string(::getpid()) + ".json");
+  const std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                     ("swarmtwin_bad_" + std::to_string(::getpid()) + ".json");
   {
     std::ofstream file(path);
     file << R"({"name": "x", "robots": {"count": 0}})";

@@ -1,12 +1,12 @@
 #include "services/sim/inchworm_body.hpp"
 
-#include "services/common/error.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <random>
+
+#include "services/common/error.hpp"
 
 namespace swarmtwin {
 namespace {

@@ -1,0 +1,128 @@
+// swarmtwin-campaign: the paper's experiments (§6, Fig. 6) as a campaign of in-process missions.
+// See services/experiments/README.md.
+#include "services/common/error.hpp"
+#include "services/experiments/box_plot_svg.hpp"
+#include "services/experiments/campaign.hpp"
+#include "services/experiments/dds_check.hpp"
+#include "services/experiments/report.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace swarmtwin::experiments {
+namespace {
+
+struct Options {
+  std::vector<std::string> scenarios;
+  CampaignOptions campaign;
+  std::string out_dir{"campaign-out"};
+  std::string dds_check_sim;
+  double dds_check_timeout_s{600.0};
+  bool quiet{false};
+};
+
+template <typename Write>
+void WriteFile(const std::string& path, Write write) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    write(out);
+    if (!out) throw Error(ErrorCode::kInternal, "cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+int Run(const Options& options) {
+  std::vector<CampaignScenario> scenarios;
+  for (const std::string& path : options.scenarios) scenarios.push_back({path, LoadScenarioFile(path)});
+  std::fprintf(stderr, "swarmtwin-campaign: %zu scenario(s) x %d trials, seeds %llu..%llu\n",
+               scenarios.size(), options.campaign.trials,
+               static_cast<unsigned long long>(options.campaign.seed0),
+               static_cast<unsigned long long>(options.campaign.seed0 +
+                                               static_cast<std::uint64_t>(options.campaign.trials) - 1));
+  const CampaignResult result = RunCampaign(
+      scenarios, options.campaign, [&](const TrialMetrics& t, int done, int total) {
+        if (options.quiet) return;
+        std::fprintf(stderr,
+                     "swarmtwin-campaign: [%d/%d] %s seed %llu: coverage time %s s, %s sources, "
+                     "%d stuck\n",
+                     done, total, t.scenario.c_str(), static_cast<unsigned long long>(t.seed),
+                     t.time_to_threshold_s ? std::to_string(static_cast<int>(*t.time_to_threshold_s)).c_str() : "-",
+                     t.all_sources_found() ? "all" : "NOT all", t.stuck_robots);
+      });
+
+  std::filesystem::create_directories(options.out_dir);
+  const std::string dir = options.out_dir;
+  WriteFile(dir + "/campaign.csv", [&](std::ostream& out) { WriteTrialsCsv(out, result); });
+  WriteFile(dir + "/campaign_summary.csv", [&](std::ostream& out) { WriteSummaryCsv(out, result); });
+  WriteFile(dir + "/campaign.json", [&](std::ostream& out) { out << ToJson(result, options.campaign).dump(1) << "\n"; });
+  WriteFile(dir + "/fig6.svg", [&](std::ostream& out) {
+    WriteBoxPlotSvg(out, "swarmtwin campaign: paper Fig. 6 metrics", Fig6Rows(result));
+  });
+  PrintTables(stdout, result);
+  std::printf("\nwall %.1f s with %d worker(s): %.0f mission seconds, %.0fx real time overall\n",
+              result.wall_s, result.jobs, result.simulated_s, result.simulated_s / std::max(result.wall_s, 1e-9));
+  std::printf("wrote %s/campaign.csv, campaign_summary.csv, campaign.json, fig6.svg\n", dir.c_str());
+
+  if (options.dds_check_sim.empty()) return 0;
+  int mismatches = 0;
+  std::printf("\nDDS check: swarmtwin-sim (robots over Fast DDS) vs in process, first seed of each scenario\n");
+  for (std::size_t s = 0; s < result.scenarios.size(); ++s) {
+    const TrialMetrics& trial = result.scenarios[s].trials.front();
+    const DdsCheckResult check = CheckAgainstDds(
+        options.dds_check_sim, result.scenarios[s].path, trial, dir,
+        std::chrono::seconds(static_cast<std::int64_t>(options.dds_check_timeout_s)));
+    std::printf("  %s seed %llu: %s (time to threshold %s s, %zu sources compared, sim %.1f s wall)\n",
+                check.scenario.c_str(), static_cast<unsigned long long>(check.seed),
+                check.identical() ? "identical" : "DIFFERENT",
+                trial.time_to_threshold_s ? std::to_string(*trial.time_to_threshold_s).c_str() : "-",
+                trial.sources.size(), check.sim_wall_s);
+    for (const std::string& d : check.differences) std::printf("    %s\n", d.c_str());
+    if (!check.identical()) ++mismatches;
+  }
+  return mismatches == 0 ? 0 : 3;
+}
+
+}  // namespace
+}  // namespace swarmtwin::experiments
+
+int main(int argc, char** argv) {
+  swarmtwin::experiments::Options options;
+  CLI::App app{
+      "swarmtwin-campaign: the paper's experiments. Runs M trials of each scenario (seeds seed0 ..\n"
+      "seed0+M-1) in process on a thread pool, prints the Fig. 6 metrics per scenario and writes\n"
+      "DIR/campaign.csv (one row per trial), campaign_summary.csv, campaign.json and fig6.svg."};
+  app.add_option("--scenario", options.scenarios, "scenario JSON (repeat for several)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--trials", options.campaign.trials, "trials per scenario")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
+  app.add_option("--seed0", options.campaign.seed0, "seed of the first trial")->capture_default_str();
+  app.add_option("--jobs", options.campaign.jobs, "worker threads (0: one per hardware thread)")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
+  app.add_option("--out", options.out_dir, "output folder")->capture_default_str();
+  app.add_option("--stuck-ticks", options.campaign.stuck.still_ticks,
+                 "a robot still for this many consecutive ticks (not PAUSED/DONE) is stuck")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app.add_option("--dds-check", options.dds_check_sim,
+                 "path of swarmtwin-sim: rerun the first seed of each scenario over DDS and compare "
+                 "(exit 3 if different); run inside tests/isolated.sh")
+      ->check(CLI::ExistingFile);
+  app.add_option("--dds-check-timeout", options.dds_check_timeout_s, "seconds per simulator run")
+      ->check(CLI::Range(1.0, 86400.0))
+      ->capture_default_str();
+  app.add_flag("--quiet", options.quiet, "no line per finished trial");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return swarmtwin::experiments::Run(options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "swarmtwin-campaign: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,370 @@
+// swarmtwin-bench-dds: the DDS benchmarks of BENCHMARKS.md, each printing a table of numbers
+// measured by this run (nothing is a constant):
+//   ingest   twin ingest throughput vs a raw Fast DDS sink (same load generator, same run)
+//   ddsperf  Cyclone's ddsperf on loopback: what DDS itself carries on this machine
+//   latency  write -> twin status reflects it, p50 / p99, at 1k and 10k samples/s
+//   scale    8, 100, 1000 robot ids: does the twin keep up, and its memory
+//   sim      simulator speed, Scenario I: in process, over DDS, over DDS with a twin
+// Runs every process inside the namespace it is started in; it refuses to run where a network
+// interface other than loopback exists (start it through tests/isolated.sh, as scripts/bench does).
+// A benchmark never fails on a number: the exit code is non-zero only if a process could not run.
+#include "bench_stats.hpp"
+#include "services/scenario/scenario.hpp"
+#include "services/sim/mission.hpp"
+#include "tests/support/process.hpp"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+namespace swarmtwin::bench {
+namespace {
+
+namespace stest = swarmtwin::test;
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+struct Options {
+  std::string bin_dir{SWARMTWIN_BINARY_DIR};
+  std::string source_dir{SWARMTWIN_SOURCE_DIR};
+  std::set<std::string> only;
+  int reps{3};
+  double duration_s{5.0};
+  std::string out_json;
+  bool allow_host_network{false};
+};
+
+struct Paths {
+  std::string twin, sim, loadgen, sink, scenario1, work;
+};
+
+std::string LoadAverage() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  in >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
+std::vector<std::string> NonLoopbackInterfaces() {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator("/sys/class/net")) {
+    if (entry.path().filename() != "lo") names.push_back(entry.path().filename());
+  }
+  return names;
+}
+
+nlohmann::json LastJsonLine(const std::string& output) {
+  std::istringstream in(output);
+  std::string json_line;
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line.front() == '{') json_line = line;
+  }
+  if (json_line.empty()) throw Error(ErrorCode::kInternal, "no JSON result in output:\n" + output);
+  return nlohmann::json::parse(json_line);
+}
+
+// A receiver process (twin or raw sink) for one run; stopped with SIGTERM when destroyed.
+class Receiver {
+ public:
+  Receiver(const Paths& p, const std::string& kind, const std::string& tag)
+      : process_(kind == "twin" ? std::vector<std::string>{p.twin, "--scenario", p.scenario1, "--mission-id", "1"}
+                                : std::vector<std::string>{p.sink, "--mission-id", "1"},
+                 p.work + "/" + tag + "-" + kind + ".log") {}
+  ~Receiver() {
+    if (process_.running()) {
+      process_.Signal(SIGTERM);
+      process_.WaitExit(20s);
+    }
+  }
+  int pid() const { return process_.pid(); }
+
+ private:
+  stest::ChildProcess process_;
+};
+
+nlohmann::json RunLoadgen(const Paths& p, const std::vector<std::string>& extra, const std::string& tag,
+                          std::chrono::milliseconds timeout) {
+  std::vector<std::string> argv{p.loadgen, "--scenario", p.scenario1};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  stest::ChildProcess loadgen(argv, p.work + "/" + tag + "-loadgen.log");
+  const auto code = loadgen.WaitExit(timeout);
+  if (code != 0) {
+    throw Error(ErrorCode::kInternal, "swarmtwin-loadgen (" + tag + ") failed: " + loadgen.Output());
+  }
+  return LastJsonLine(loadgen.Output());
+}
+
+double Median(std::vector<double> v) { return Percentile(std::move(v), 0.5); }
+
+// ---------------------------------------------------------------------------------------------
+nlohmann::json Ingest(const Paths& p, const Options& o) {
+  std::printf("\n== a. ingest throughput: twin vs raw Fast DDS sink (loadgen: 8 robots, batches of 256, "
+              "as fast as it can, %.0f s; %d alternating repetitions) ==\n", o.duration_s, o.reps);
+  std::printf("  load average before: %s\n", LoadAverage().c_str());
+  std::printf("  %-4s %-9s %14s %14s %10s %9s %9s\n", "rep", "receiver", "offered [S/s]", "taken [S/s]",
+              "drain [s]", "complete", "ratio");
+  nlohmann::json runs = nlohmann::json::array();
+  std::vector<double> sink_rates, twin_rates, ratios;
+  for (int rep = 1; rep <= o.reps; ++rep) {
+    double sink_rate = 0.0;
+    for (const std::string kind : {"sink", "twin"}) {
+      const std::string tag = "ingest-" + std::to_string(rep) + "-" + kind;
+      Receiver receiver(p, kind, tag);
+      const nlohmann::json r = RunLoadgen(
+          p, {"--robots", "8", "--batch", "256", "--rate", "0", "--duration", std::to_string(o.duration_s),
+              "--drain-timeout", "60"},
+          tag, 120s);
+      const double rate = r["delivered_rate"].get<double>();
+      std::string ratio = "";
+      if (kind == "sink") {
+        sink_rate = rate;
+        sink_rates.push_back(rate);
+      } else {
+        twin_rates.push_back(rate);
+        ratios.push_back(rate / sink_rate);
+        char buffer[32];
+        std::snprintf(buffer, sizeof buffer, "%.3f", rate / sink_rate);
+        ratio = buffer;
+      }
+      std::printf("  %-4d %-9s %14.0f %14.0f %10.2f %9s %9s\n", rep, kind.c_str(), r["offered_rate"].get<double>(),
+                  rate, r["drain_s"].get<double>(), r["complete"].get<bool>() ? "yes" : "NO", ratio.c_str());
+      std::fflush(stdout);
+      runs.push_back({{"rep", rep}, {"receiver", kind}, {"result", r}});
+    }
+  }
+  const auto spread = [](const std::vector<double>& v) {
+    return v.empty() ? 0.0 : (*std::max_element(v.begin(), v.end()) - *std::min_element(v.begin(), v.end())) / Median(v);
+  };
+  std::printf("  median: sink %.0f S/s, twin %.0f S/s, twin/sink %.3f (target >= 0.9); twin vs 100k S/s target: %.2fx\n",
+              Median(sink_rates), Median(twin_rates), Median(ratios), Median(twin_rates) / 1e5);
+  std::printf("  noise: (max - min) / median over repetitions: sink %.0f %%, twin %.0f %%, ratio %.0f %%\n",
+              100 * spread(sink_rates), 100 * spread(twin_rates), 100 * spread(ratios));
+  std::printf("  load average after: %s\n", LoadAverage().c_str());
+  return {{"runs", runs},
+          {"median_sink_rate", Median(sink_rates)},
+          {"median_twin_rate", Median(twin_rates)},
+          {"median_ratio", Median(ratios)}};
+}
+
+// ---------------------------------------------------------------------------------------------
+nlohmann::json Ddsperf(const Paths& p, const Options& o) {
+  const std::string ddsperf = "/usr/bin/ddsperf";
+  std::printf("\n== a'. reference: Cyclone DDS ddsperf, reliable, loopback UDP, %.0f s per size ==\n", o.duration_s);
+  if (!std::filesystem::exists(ddsperf)) {
+    std::printf("  %s not found (package cyclonedds-tools): skipped\n", ddsperf.c_str());
+    return nullptr;
+  }
+  setenv("CYCLONEDDS_URI", ("file://" + p.scenario1.substr(0, p.scenario1.find("/config/")) +
+                            "/config/dds/cyclonedds-loopback.xml").c_str(), 1);
+  // 16404 bytes is one full VibrationSampleBatch (256 samples of 64 bytes and its 20-byte header);
+  // 64 bytes is one sample.
+  std::printf("  %-12s %16s %18s %14s\n", "size [B]", "messages [k/s]", "samples eq. [S/s]", "lost");
+  const std::regex line(R"(size (\d+) total (\d+) lost (\d+) delta (\d+) lost (\d+) rate ([0-9.]+) kS/s)");
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& [size, samples_per_message] : std::vector<std::pair<int, int>>{{16404, 256}, {64, 1}}) {
+    const std::string tag = "ddsperf-" + std::to_string(size);
+    const std::string duration = std::to_string(static_cast<int>(o.duration_s) + 1);
+    stest::ChildProcess sub({ddsperf, "-D", duration, "sub"}, p.work + "/" + tag + "-sub.log");
+    const auto [code, pub_output] = stest::RunCommand(
+        {ddsperf, "-D", std::to_string(static_cast<int>(o.duration_s)), "-Qminmatch:1", "-Qinitwait:10", "pub",
+         "size", std::to_string(size)},
+        std::chrono::seconds(static_cast<int>(o.duration_s) + 20));
+    sub.WaitExit(std::chrono::seconds(static_cast<int>(o.duration_s) + 20));
+    std::vector<double> rates;
+    std::uint64_t lost = 0;
+    const std::string text = sub.Output();
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), line); it != std::sregex_iterator(); ++it) {
+      rates.push_back(std::stod((*it)[6]));
+      lost = std::stoull((*it)[3]);
+    }
+    if (!rates.empty()) rates.erase(rates.begin());  // the first second includes discovery
+    if (code != 0 || rates.empty()) {
+      std::printf("  %-12d ddsperf gave no rate (pub exit %d); see %s/%s-sub.log\n", size, code, p.work.c_str(), tag.c_str());
+      continue;
+    }
+    const double kmsg = Median(rates);
+    std::printf("  %-12d %16.1f %18.0f %14llu\n", size, kmsg, kmsg * 1000.0 * samples_per_message,
+                static_cast<unsigned long long>(lost));
+    out.push_back({{"size", size}, {"median_kmsg_per_s", kmsg}, {"per_second_kmsg", rates}, {"lost", lost}});
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+nlohmann::json Latency(const Paths& p, const Options& o) {
+  std::printf("\n== b. latency: write -> receiver's samples_accepted includes it (8 robots, batches of 10, "
+              "a probe every 10 ms, %.0f s) ==\n", o.duration_s);
+  std::printf("  by query: the next STATUS reply that counts the probed batch (includes the reply's way back);\n"
+              "  by topic: the twin's swarmtwin/twin/status sample that counts it (published on change, checked every 50 ms)\n");
+  std::printf("  %-10s %-9s %8s %12s %12s %12s %12s %12s\n", "rate [S/s]", "receiver", "probes", "query p50",
+              "query p99", "topic p50", "topic p99", "RTT p50");
+  nlohmann::json out = nlohmann::json::array();
+  for (const int rate : {1000, 10000}) {
+    for (const std::string kind : {"sink", "twin"}) {
+      const std::string tag = "latency-" + std::to_string(rate) + "-" + kind;
+      Receiver receiver(p, kind, tag);
+      const nlohmann::json r = RunLoadgen(
+          p, {"--robots", "8", "--batch", "10", "--rate", std::to_string(rate), "--duration",
+              std::to_string(o.duration_s), "--probe-ms", "10", "--monitor-ms", "100"},
+          tag, 120s);
+      const auto& q = r["latency_query_ms"];
+      const auto& t = r["latency_status_topic_ms"];
+      const bool topic = t["count"].get<int>() > 0;
+      char topic50[32] = "-", topic99[32] = "-";
+      if (topic) {
+        std::snprintf(topic50, sizeof topic50, "%.2f ms", t["p50"].get<double>());
+        std::snprintf(topic99, sizeof topic99, "%.2f ms", t["p99"].get<double>());
+      }
+      std::printf("  %-10d %-9s %8d %9.3f ms %9.3f ms %12s %12s %9.3f ms\n", rate, kind.c_str(), q["count"].get<int>(),
+                  q["p50"].get<double>(), q["p99"].get<double>(), topic50, topic99,
+                  r["query_rtt_ms"]["p50"].get<double>());
+      std::fflush(stdout);
+      out.push_back({{"rate", rate}, {"receiver", kind}, {"result", r}});
+    }
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+nlohmann::json Scale(const Paths& p, const Options& o) {
+  const double duration = std::max(o.duration_s, 6.0);
+  std::printf("\n== c. scale: robot ids at 20000 samples/s in batches of 10, %.0f s, twin vs raw sink ==\n", duration);
+  std::printf("  backlog = samples written - samples the receiver counted, from status queries every 100 ms\n");
+  std::printf("  %-7s %-9s %12s %12s %12s %12s %10s %10s %10s\n", "robots", "receiver", "taken [S/s]",
+              "backlog 1st", "backlog 2nd", "at end", "drain [s]", "RSS [MiB]", "HWM [MiB]");
+  nlohmann::json out = nlohmann::json::array();
+  for (const int robots : {8, 100, 1000}) {
+    for (const std::string kind : {"sink", "twin"}) {
+      const std::string tag = "scale-" + std::to_string(robots) + "-" + kind;
+      Receiver receiver(p, kind, tag);
+      const nlohmann::json r = RunLoadgen(
+          p, {"--robots", std::to_string(robots), "--batch", "10", "--rate", "20000", "--duration",
+              std::to_string(duration), "--monitor-ms", "100", "--drain-timeout", "30"},
+          tag, 180s);
+      const auto memory = ReadProcessMemory(receiver.pid()).value_or(ProcessMemory{});
+      std::printf("  %-7d %-9s %12.0f %12.0f %12.0f %12.0f %10.2f %10.1f %10.1f\n", robots, kind.c_str(),
+                  r["delivered_rate"].get<double>(), r["backlog_first_half_mean"].get<double>(),
+                  r["backlog_second_half_mean"].get<double>(), r["backlog_at_publish_end"].get<double>(),
+                  r["drain_s"].get<double>(), memory.vm_rss_mib, memory.vm_hwm_mib);
+      std::fflush(stdout);
+      out.push_back({{"robots", robots}, {"receiver", kind}, {"result", r},
+                     {"vm_rss_mib", memory.vm_rss_mib}, {"vm_hwm_mib", memory.vm_hwm_mib}});
+    }
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+std::optional<double> SimFactor(const std::string& output) {
+  const std::regex factor(R"(finished at t = ([0-9.]+) s .*, ([0-9.]+) s wall, ([0-9.]+)x real time)");
+  std::smatch m;
+  if (!std::regex_search(output, m, factor)) return std::nullopt;
+  return std::stod(m[3]);
+}
+
+nlohmann::json SimSpeed(const Paths& p, const Options& o) {
+  std::printf("\n== d. simulator speed: Scenario I, 8 robots, seed 1, simulated s per wall s (%d repetitions) ==\n", o.reps);
+  const Scenario scenario = LoadScenarioFile(p.scenario1);
+  std::vector<double> in_process, dds, dds_twin;
+  for (int rep = 1; rep <= o.reps; ++rep) {
+    {
+      const auto surface = BuildSurface(scenario);
+      const auto field = BuildField(scenario, *surface);
+      const auto start = Clock::now();
+      Mission mission(*surface, *field, scenario.config);
+      const MissionResult result = mission.Run();
+      in_process.push_back(result.end_time_s / std::chrono::duration<double>(Clock::now() - start).count());
+    }
+    for (const bool with_twin : {false, true}) {
+      const std::string tag = "sim-" + std::to_string(rep) + (with_twin ? "-twin" : "-alone");
+      std::optional<Receiver> twin;
+      std::vector<std::string> argv{p.sim, "--scenario", p.scenario1, "--seed", "1", "--progress-every", "1e9"};
+      if (with_twin) {
+        twin.emplace(p, "twin", tag);
+        argv.insert(argv.end(), {"--wait-for-twin", "30"});
+      }
+      const auto [code, output] = stest::RunCommand(argv, 300s);
+      const auto factor = SimFactor(output);
+      if (code != 0 || !factor) throw Error(ErrorCode::kInternal, "swarmtwin-sim (" + tag + ") failed: " + output);
+      (with_twin ? dds_twin : dds).push_back(*factor);
+    }
+  }
+  const double base = Median(in_process);
+  std::printf("  %-32s %12s %12s %12s %14s\n", "mode", "median [x]", "min [x]", "max [x]", "vs in process");
+  const auto row = [&](const char* name, const std::vector<double>& v) {
+    std::printf("  %-32s %12.0f %12.0f %12.0f %14.2f\n", name, Median(v), *std::min_element(v.begin(), v.end()),
+                *std::max_element(v.begin(), v.end()), Median(v) / base);
+  };
+  row("in process (no DDS)", in_process);
+  row("over DDS, no twin", dds);
+  row("over DDS, with twin (target 500x)", dds_twin);
+  std::fflush(stdout);
+  return {{"in_process", in_process}, {"dds", dds}, {"dds_with_twin", dds_twin}};
+}
+
+int Run(const Options& o) {
+  const auto interfaces = NonLoopbackInterfaces();
+  if (!interfaces.empty() && !o.allow_host_network) {
+    std::fprintf(stderr,
+                 "swarmtwin-bench-dds: network interface %s besides lo: run me inside a private network "
+                 "namespace (tests/isolated.sh), as scripts/bench does\n",
+                 interfaces.front().c_str());
+    return 2;
+  }
+  Paths p;
+  p.twin = o.bin_dir + "/twin/service/swarmtwin-twin";
+  p.sim = o.bin_dir + "/services/sim/swarmtwin-sim";
+  p.loadgen = o.bin_dir + "/tests/bench/swarmtwin-loadgen";
+  p.sink = o.bin_dir + "/tests/bench/swarmtwin-raw-sink";
+  p.scenario1 = o.source_dir + "/config/scenarios/scenario-1.json";
+  p.work = stest::MakeTempDir("swarmtwin-bench");
+  for (const std::string& exe : {p.twin, p.sim, p.loadgen, p.sink}) {
+    if (!std::filesystem::exists(exe)) {
+      std::fprintf(stderr, "swarmtwin-bench-dds: %s is not built\n", exe.c_str());
+      return 2;
+    }
+  }
+  std::printf("swarmtwin-bench-dds: %u hardware threads, load average %s, logs in %s\n",
+              std::thread::hardware_concurrency(), LoadAverage().c_str(), p.work.c_str());
+  const auto want = [&](const char* name) { return o.only.empty() || o.only.count(name) > 0; };
+  nlohmann::json out;
+  if (want("ingest")) out["ingest"] = Ingest(p, o);
+  if (want("ddsperf")) out["ddsperf"] = Ddsperf(p, o);
+  if (want("latency")) out["latency"] = Latency(p, o);
+  if (want("scale")) out["scale"] = Scale(p, o);
+  if (want("sim")) out["sim"] = SimSpeed(p, o);
+  if (!o.out_json.empty()) std::ofstream(o.out_json) << out.dump(1) << "\n";
+  return 0;
+}
+
+}  // namespace
+}  // namespace swarmtwin::bench
+
+int main(int argc, char** argv) {
+  swarmtwin::bench::Options o;
+  CLI::App app{"swarmtwin-bench-dds: DDS benchmarks (ingest, ddsperf, latency, scale, sim); prints tables"};
+  std::vector<std::string> only;
+  app.add_option("--only", only, "benchmarks to run: ingest ddsperf latency scale sim (default: all)")
+      ->check(CLI::IsMember({"ingest", "ddsperf", "latency", "scale", "sim"}));
+  app.add_option("--reps", o.reps, "repetitions of ingest and sim")->check(CLI::Range(1, 20))->capture_default_str();
+  app.add_option("--duration", o.duration_s, "seconds of load per run")->check(CLI::Range(1.0, 60.0))->capture_default_str();
+  app.add_option("--bin-dir", o.bin_dir, "build folder")->capture_default_str();
+  app.add_option("--json", o.out_json, "also write every measurement to this JSON file");
+  app.add_flag("--allow-host-network", o.allow_host_network,
+               "run even though a non-loopback interface exists (the profiles are loopback-only)");
+  CLI11_PARSE(app, argc, argv);
+  o.only.insert(only.begin(), only.end());
+  try {
+    return swarmtwin::bench::Run(o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "swarmtwin-bench-dds: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,380 @@
+// swarmtwin-loadgen: a load generator for the twin's ingest benchmarks (BENCHMARKS.md). It plays
+// many robots at once: one DataWriter per topic (as swarmtwin-sim does) publishes, round robin over
+// the robot ids, VibrationSampleBatch messages of valid samples (seeded random walks in 5 cm steps
+// on the scenario's surface, clear of obstacles, amplitudes from the scenario's field) at a target
+// rate or as fast as it can, for a bounded time, plus one RobotState per robot and second. Any
+// receiver that answers the STATUS query with samples_accepted (swarmtwin-twin, swarmtwin-raw-sink)
+// is measured the same way: a monitor thread queries the status every --monitor-ms, and optional
+// latency probes time a write until the receiver's count includes it (by query, and by the
+// receiver's status topic where it publishes one). Prints one JSON object on stdout.
+#include "bench_stats.hpp"
+#include "services/dds/endpoint.hpp"
+#include "services/dds/request_reply.hpp"
+#include "services/scenario/scenario.hpp"
+#include "services/sim/dds_conversions.hpp"
+#include "services/sim/inchworm_body.hpp"
+#include "services/sim/mission.hpp"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdio>
+#include <deque>
+#include <mutex>
+#include <numbers>
+#include <random>
+#include <thread>
+
+namespace swarmtwin::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace sdds = swarmtwin::dds;
+
+struct Options {
+  std::string scenario_path;
+  int robots{8};
+  std::uint32_t robot_id_base{1};
+  double rate{0.0};  // samples/s over all robots; 0: as fast as possible
+  double duration_s{5.0};
+  int batch{256};
+  std::uint32_t mission_id{1};
+  std::uint64_t seed{1};
+  double wait_s{30.0};
+  int monitor_ms{20};
+  double drain_timeout_s{30.0};
+  int probe_ms{0};  // 0: no latency probes
+  double state_hz{1.0};
+};
+
+// Positions each robot cycles through: a 1024-step walk is 51 m of track, plenty to spread
+// samples over the patch, and small enough (64 kB per robot) for 1000 robots.
+constexpr std::size_t kRingSteps = 1024;
+constexpr double kStepM = 0.05;       // the paper's inchworm step
+constexpr double kMaxTurnRad = 0.8;   // and its steering limit
+constexpr double kClearanceM = 0.02;  // BodyParams::clearance_m
+
+std::vector<msg::VibrationSample> Walk(const Surface& surface, const VibrationField& field,
+                                       std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, surface.u_length_m());
+  std::uniform_real_distribution<double> v(0.0, surface.v_length_m());
+  std::uniform_real_distribution<double> turn(-kMaxTurnRad, kMaxTurnRad);
+  std::uniform_real_distribution<double> heading0(-std::numbers::pi, std::numbers::pi);
+  Uv uv(u(rng), v(rng));
+  while (!BodyFits(surface, uv, kClearanceM)) uv = Uv(u(rng), v(rng));
+  double heading = heading0(rng);
+  std::vector<msg::VibrationSample> ring;
+  for (std::size_t i = 0; i < kRingSteps; ++i) {
+    msg::VibrationSample s;
+    const Eigen::Vector3d p_W = surface.PointAt(uv);
+    s.p_W().x(p_W.x());
+    s.p_W().y(p_W.y());
+    s.p_W().z(p_W.z());
+    s.uv().u_m(uv.x());
+    s.uv().v_m(uv.y());
+    s.amplitude_mps2(field.AmplitudeAt(uv));
+    ring.push_back(s);
+    heading += turn(rng);
+    for (int attempt = 0; attempt < 16; ++attempt) {
+      const Uv next = surface.Normalize(uv + kStepM * Uv(std::cos(heading), std::sin(heading)));
+      if (BodyFits(surface, next, kClearanceM)) {
+        uv = next;
+        break;
+      }
+      heading += std::numbers::pi / 2.0 + turn(rng);
+    }
+  }
+  return ring;
+}
+
+struct Probe {
+  Clock::time_point written;
+  std::uint64_t target{0};  // accepted count that includes the probed batch
+};
+
+// Pending probes resolved by a growing counter; thread-safe.
+class ProbeSet {
+ public:
+  void Add(const Probe& p) {
+    std::lock_guard lock(mutex_);
+    pending_.push_back(p);
+  }
+  void Resolve(std::uint64_t accepted, Clock::time_point at) {
+    std::lock_guard lock(mutex_);
+    while (!pending_.empty() && pending_.front().target <= accepted) {
+      latencies_ms_.push_back(std::chrono::duration<double, std::milli>(at - pending_.front().written).count());
+      pending_.pop_front();
+    }
+  }
+  bool pending() const {
+    std::lock_guard lock(mutex_);
+    return !pending_.empty();
+  }
+  nlohmann::json Json() const {
+    std::lock_guard lock(mutex_);
+    return {{"count", latencies_ms_.size()},
+            {"unresolved", pending_.size()},
+            {"p50", Percentile(latencies_ms_, 0.50)},
+            {"p90", Percentile(latencies_ms_, 0.90)},
+            {"p99", Percentile(latencies_ms_, 0.99)},
+            {"max", Percentile(latencies_ms_, 1.0)}};
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::deque<Probe> pending_;
+  std::vector<double> latencies_ms_;
+};
+
+struct MonitorPoint {
+  double t_s{0.0};           // since the first write
+  std::uint64_t sent{0};     // samples written when the query was sent
+  std::uint64_t accepted{0}; // receiver's count minus its count at the start
+};
+
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+int Run(const Options& o) {
+  const Scenario scenario = LoadScenarioFile(o.scenario_path);
+  const auto surface = BuildSurface(scenario);
+  const auto field = BuildField(scenario, *surface);
+  std::vector<std::vector<msg::VibrationSample>> rings;
+  for (int r = 0; r < o.robots; ++r) {
+    std::mt19937_64 rng(DeriveSeed(o.seed, static_cast<std::uint64_t>(r + 1), 77));
+    rings.push_back(Walk(*surface, *field, rng));
+  }
+
+  sdds::Participant participant(sdds::ParticipantOptions{.name = "swarmtwin-loadgen"});
+  sdds::Writer<msg::VibrationSampleBatch> sample_writer(participant);
+  sdds::Writer<msg::RobotState> state_writer(participant);
+  sdds::QueryClient client(participant);
+  ProbeSet query_probes;
+  ProbeSet status_probes;
+  std::atomic<std::uint64_t> accepted0{0};
+  std::atomic<bool> started{false};
+  sdds::Reader<msg::MissionStatus> status_reader(participant, [&](const msg::MissionStatus& s, const auto&) {
+    if (!started || s.mission_id() != o.mission_id) return;
+    const std::uint64_t total = s.samples_accepted();
+    status_probes.Resolve(total >= accepted0 ? total - accepted0 : 0, Clock::now());
+  });
+
+  const auto wait = std::chrono::milliseconds(static_cast<std::int64_t>(o.wait_s * 1000));
+  if (!sample_writer.WaitForMatch(1, wait)) {
+    throw Error(ErrorCode::kTimeout, "no reader of swarmtwin/robot/samples matched within " +
+                                         std::to_string(o.wait_s) + " s");
+  }
+  const auto status = [&](std::chrono::milliseconds timeout) {
+    msg::QueryRequest request;
+    request.kind(msg::QUERY_KIND_STATUS);
+    const auto replies = client.Request(request, timeout);
+    if (replies.front().error_code() != 0) {
+      throw Error(ErrorCode::kInternal, "STATUS query failed: " + replies.front().error_msg().to_string());
+    }
+    return replies.front().status().samples_accepted();
+  };
+  accepted0 = status(wait);
+  started = true;
+
+  std::atomic<std::uint64_t> sent{0};
+  std::atomic<bool> publishing{true};
+  std::atomic<bool> stop_monitor{false};
+  std::mutex monitor_mutex;
+  std::condition_variable monitor_cv;
+  std::vector<MonitorPoint> points;
+  std::vector<double> rtt_ms;
+  std::uint64_t last_accepted = 0;
+  const Clock::time_point t0 = Clock::now();
+  Clock::time_point last_change = t0;
+  const auto period = std::chrono::milliseconds(o.monitor_ms);
+
+  std::thread monitor([&] {
+    while (!stop_monitor) {
+      {
+        std::unique_lock lock(monitor_mutex);
+        monitor_cv.wait_for(lock, period, [&] { return stop_monitor.load() || query_probes.pending(); });
+      }
+      if (stop_monitor) break;
+      const std::uint64_t sent_now = sent;
+      const auto request_at = Clock::now();
+      std::uint64_t total = 0;
+      try {
+        total = status(std::chrono::seconds(5));
+      } catch (const Error& e) {
+        std::fprintf(stderr, "swarmtwin-loadgen: %s\n", e.what());
+        continue;
+      }
+      const auto reply_at = Clock::now();
+      const std::uint64_t accepted = total >= accepted0 ? total - accepted0 : 0;
+      query_probes.Resolve(accepted, reply_at);
+      std::lock_guard lock(monitor_mutex);
+      rtt_ms.push_back(std::chrono::duration<double, std::milli>(reply_at - request_at).count());
+      points.push_back({Seconds(reply_at - t0), sent_now, accepted});
+      if (accepted != last_accepted || points.size() == 1) {
+        last_accepted = accepted;
+        last_change = reply_at;
+      }
+      monitor_cv.notify_all();
+    }
+  });
+
+  // Publish.
+  const sim::WireContext ctx{surface.get(), o.mission_id};
+  std::vector<std::uint64_t> sample_seq(static_cast<std::size_t>(o.robots), 0);
+  std::vector<std::uint64_t> batch_seq(static_cast<std::size_t>(o.robots), 0);
+  std::vector<std::uint64_t> state_seq(static_cast<std::size_t>(o.robots), 0);
+  std::vector<std::uint64_t> robot_sent(static_cast<std::size_t>(o.robots), 0);
+  msg::VibrationSampleBatch batch;
+  batch.mission_id(o.mission_id);
+  batch.samples().resize(static_cast<std::size_t>(o.batch));
+  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.duration_s));
+  const auto probe_period = std::chrono::milliseconds(o.probe_ms);
+  auto next_probe = t0;
+  auto next_states = t0;
+  std::uint64_t batches = 0;
+  std::uint64_t states = 0;
+  for (std::uint64_t k = 0;; ++k) {
+    if (o.rate > 0.0) {
+      const auto due = t0 + std::chrono::duration_cast<Clock::duration>(
+                                std::chrono::duration<double>(static_cast<double>(k) * o.batch / o.rate));
+      if (due >= deadline) break;
+      std::this_thread::sleep_until(due);
+    }
+    auto now = Clock::now();
+    if (now >= deadline) break;
+    const double time_s = Seconds(now - t0);
+    if (now >= next_states) {
+      for (int r = 0; r < o.robots; ++r) {
+        PeerState state;
+        state.robot_id = RobotId(o.robot_id_base + static_cast<std::uint32_t>(r));
+        state.seq = state_seq[static_cast<std::size_t>(r)]++;
+        state.time_s = time_s;
+        const auto& here = rings[static_cast<std::size_t>(r)][sample_seq[static_cast<std::size_t>(r)] % kRingSteps];
+        state.uv_S = Uv(here.uv().u_m(), here.uv().v_m());
+        state.seconds_per_state[0] = time_s;
+        state_writer.Write(sim::ToMsg(state, robot_sent[static_cast<std::size_t>(r)], ctx));
+        ++states;
+      }
+      next_states += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / o.state_hz));
+    }
+    const auto r = static_cast<std::size_t>(k % static_cast<std::uint64_t>(o.robots));
+    batch.robot_id(o.robot_id_base + static_cast<std::uint32_t>(r));
+    batch.batch_seq(batch_seq[r]++);
+    for (auto& s : batch.samples()) {
+      const std::uint64_t seq = sample_seq[r]++;
+      s = rings[r][seq % kRingSteps];
+      s.seq(seq);
+      s.mission_time_s(time_s);
+    }
+    const auto written = Clock::now();
+    sample_writer.Write(batch);
+    robot_sent[r] += static_cast<std::uint64_t>(o.batch);
+    const std::uint64_t total_sent = sent += static_cast<std::uint64_t>(o.batch);
+    ++batches;
+    if (o.probe_ms > 0 && written >= next_probe) {
+      query_probes.Add({written, total_sent});
+      status_probes.Add({written, total_sent});
+      next_probe += probe_period;
+      monitor_cv.notify_all();
+    }
+  }
+  const auto publish_end = Clock::now();
+  publishing = false;
+
+  // Drain: until the receiver counted every sample, or its count stalled for kStall (samples were
+  // lost), or the drain timeout.
+  constexpr auto kStall = std::chrono::seconds(3);
+  const auto drain_deadline = publish_end + std::chrono::duration_cast<Clock::duration>(
+                                                std::chrono::duration<double>(o.drain_timeout_s));
+  {
+    std::unique_lock lock(monitor_mutex);
+    monitor_cv.wait_until(lock, drain_deadline, [&] {
+      return last_accepted >= sent.load() || Clock::now() - std::max(last_change, publish_end) > kStall;
+    });
+  }
+  stop_monitor = true;
+  monitor_cv.notify_all();
+  monitor.join();
+  // Let the status topic's last update arrive for the probes (the twin checks every 50 ms).
+  for (int i = 0; i < 20 && status_probes.pending(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+
+  const double publish_s = Seconds(publish_end - t0);
+  const std::uint64_t total_sent = sent;
+  double max_backlog = 0.0;
+  double backlog_at_end = 0.0;
+  double first_half = 0.0;
+  double second_half = 0.0;
+  int first_n = 0;
+  int second_n = 0;
+  for (const MonitorPoint& p : points) {
+    const double backlog = static_cast<double>(p.sent) - static_cast<double>(p.accepted);
+    if (p.t_s <= publish_s) {
+      max_backlog = std::max(max_backlog, backlog);
+      backlog_at_end = backlog;
+      if (p.t_s < publish_s / 2.0) {
+        first_half += backlog;
+        ++first_n;
+      } else {
+        second_half += backlog;
+        ++second_n;
+      }
+    }
+  }
+  const double delivered_s = Seconds(last_change - t0);
+  nlohmann::json out = {
+      {"robots", o.robots},
+      {"batch", o.batch},
+      {"target_rate", o.rate},
+      {"duration_s", o.duration_s},
+      {"sent_samples", total_sent},
+      {"sent_batches", batches},
+      {"sent_states", states},
+      {"publish_s", publish_s},
+      {"offered_rate", static_cast<double>(total_sent) / publish_s},
+      {"accepted_start", accepted0.load()},
+      {"delivered", last_accepted},
+      {"delivered_s", delivered_s},
+      {"delivered_rate", delivered_s > 0.0 ? static_cast<double>(last_accepted) / delivered_s : 0.0},
+      {"complete", last_accepted >= total_sent},
+      {"drain_s", std::max(0.0, delivered_s - publish_s)},
+      {"max_backlog", max_backlog},
+      {"backlog_at_publish_end", backlog_at_end},
+      {"backlog_first_half_mean", first_n > 0 ? first_half / first_n : 0.0},
+      {"backlog_second_half_mean", second_n > 0 ? second_half / second_n : 0.0},
+      {"monitor_points", points.size()},
+      {"query_rtt_ms", {{"p50", Percentile(rtt_ms, 0.5)}, {"p99", Percentile(rtt_ms, 0.99)}}},
+      {"latency_query_ms", query_probes.Json()},
+      {"latency_status_topic_ms", status_probes.Json()}};
+  std::printf("%s\n", out.dump().c_str());
+  return 0;
+}
+
+}  // namespace
+}  // namespace swarmtwin::bench
+
+int main(int argc, char** argv) {
+  swarmtwin::bench::Options o;
+  CLI::App app{"swarmtwin-loadgen: publishes vibration sample batches of many robots and measures the receiver"};
+  app.add_option("--scenario", o.scenario_path, "scenario JSON (surface, obstacles, field)")->required()->check(CLI::ExistingFile);
+  app.add_option("--robots", o.robots, "robot ids to play")->check(CLI::Range(1, 4096))->capture_default_str();
+  app.add_option("--robot-id-base", o.robot_id_base, "first robot id")->capture_default_str();
+  app.add_option("--rate", o.rate, "samples/s over all robots (0: as fast as possible)")->check(CLI::Range(0.0, 1e9))->capture_default_str();
+  app.add_option("--duration", o.duration_s, "seconds of publishing")->check(CLI::Range(0.1, 600.0))->capture_default_str();
+  app.add_option("--batch", o.batch, "samples per VibrationSampleBatch")->check(CLI::Range(1, 256))->capture_default_str();
+  app.add_option("--mission-id", o.mission_id, "mission id on every message")->capture_default_str();
+  app.add_option("--seed", o.seed, "seed of the robots' walks")->capture_default_str();
+  app.add_option("--wait", o.wait_s, "seconds to wait for the receiver")->check(CLI::Range(1.0, 600.0))->capture_default_str();
+  app.add_option("--monitor-ms", o.monitor_ms, "period of the status queries")->check(CLI::Range(1, 10000))->capture_default_str();
+  app.add_option("--drain-timeout", o.drain_timeout_s, "seconds to wait for the receiver to count everything")
+      ->check(CLI::Range(0.0, 600.0))->capture_default_str();
+  app.add_option("--probe-ms", o.probe_ms, "latency probe period (0: no probes)")->check(CLI::Range(0, 10000))->capture_default_str();
+  app.add_option("--state-hz", o.state_hz, "RobotState messages per robot and second")->check(CLI::Range(0.01, 1000.0))->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return swarmtwin::bench::Run(o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "swarmtwin-loadgen: %s\n", e.what());
+    return 1;
+  }
+}
