@@ -7,12 +7,6 @@ set(SWARMTWIN_ISOLATED ${CMAKE_CURRENT_SOURCE_DIR}/isolated.sh CACHE INTERNAL ""
 # swarmtwin_add_unit_test(NAME SOURCES ... LIBS ...): socket-free GoogleTest, one ctest per TEST.
 function(swarmtwin_add_unit_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
-  foreach(_src IN LISTS T_SOURCES)  # DEVSKIP
-    if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_src})  # DEVSKIP
-      message(WARNING "${name}: ${_src} missing, test skipped")  # DEVSKIP
-      return()  # DEVSKIP
-    endif()  # DEVSKIP
-  endforeach()  # DEVSKIP
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main swarmtwin::warnings)
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit TIMEOUT 60)
@@ -40,4 +34,6 @@ add_subdirectory(e2e)
 if(SWARMTWIN_BUILD_INTEROP)
   add_subdirectory(interop)
 endif()
-add_subdirectory(bench)
+if(SWARMTWIN_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -14,6 +14,7 @@
 #include <sys/ioctl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -80,6 +81,7 @@ int RunStatus(const GlobalOptions& options) {
     return kExitOk;
   }
   TextTable table({"mission " + std::to_string(s.mission_id()), PhaseName(s.phase())});
+  table.set_numbers_right(false);
   table.AddRow({"coverage", Format("%s (%u of %u cells), threshold %s, mean certainty %.3f",
                                    Percent(s.coverage_fraction()).c_str(), s.covered_cells(),
                                    s.total_cells(), Percent(s.coverage_threshold()).c_str(),

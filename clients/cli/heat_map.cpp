@@ -78,11 +78,11 @@ std::string RenderHeatMap(const CoverageMap::Raster& r, const HeatMapOptions& op
   const double block_m = r.pixel_m * factor;
 
   std::string out;
-  // Label a row every 0.5 m of v (or every row if rows are coarser than that).
-  const int label_every = std::max(1, static_cast<int>(std::lround(0.5 / block_m)));
+  // Label the rows that hold a multiple of 0.5 m of v with that value.
   for (int row = rows - 1; row >= 0; --row) {
-    const double v_m = (row + 0.5) * block_m;
-    out += row % label_every == 0 ? Format("%5.2f |", v_m) : std::string(kLabelWidth - 1, ' ') + "|";
+    const double v0_m = row * block_m;
+    const double mark_m = std::max(0.0, std::ceil(v0_m / 0.5 - 1e-9) * 0.5);  // no "-0.00"
+    out += mark_m < v0_m + block_m - 1e-9 ? Format("%5.2f |", mark_m) : std::string(kLabelWidth - 1, ' ') + "|";
     for (int col = 0; col < cols; ++col) out += Pixel(BlockValue(r, col, row, factor), options.ansi);
     if (options.ansi) out += kReset;
     out += '\n';
@@ -93,11 +93,12 @@ std::string RenderHeatMap(const CoverageMap::Raster& r, const HeatMapOptions& op
   const double u_length_m = r.nu * r.pixel_m;
   for (int metre = 0; metre <= static_cast<int>(u_length_m + 1e-9); ++metre) {
     const auto at = static_cast<std::size_t>(std::lround(2.0 * metre / block_m));
-    if (at < rule.size()) rule[at] = '+';
+    if (metre > 0 && at < rule.size()) rule[at] = '+';  // the corner marks u = 0
     const std::string text = std::to_string(metre);
     if (at + text.size() <= labels.size()) labels.replace(at, text.size(), text);
   }
   out += std::string(kLabelWidth - 1, ' ') + "+" + rule + "\n";
+  labels.erase(labels.find_last_not_of(' ') + 1);
   out += std::string(kLabelWidth, ' ') + labels + "  u (m)\n";
   out += Format("v (m) up, u (m) right; %.3g m per %s", block_m, factor > 1 ? "block (downsampled)" : "pixel");
   out += ".\n";

@@ -94,6 +94,7 @@ int main(int argc, char** argv) {
 
   auto* map = app.add_subcommand("map", "the coverage map: export it, or show it in the terminal");
   map->require_subcommand(1);
+  map->footer("\nExamples: swarmtwin map export coverage.ot; swarmtwin map show");
   std::string map_file;
   auto* map_export = map->add_subcommand(
       "export", "write the coverage map as an OctoMap .ot file (atomically: a temporary file, then renamed)");
@@ -113,6 +114,9 @@ int main(int argc, char** argv) {
 
   auto* coverage = app.add_subcommand("coverage", "coverage certainty at a point, of a region, least covered");
   coverage->require_subcommand(1);
+  coverage->footer(
+      "\nExamples: swarmtwin coverage at 2.0 3.0; swarmtwin coverage region 0 1 0 1;\n"
+      "          swarmtwin coverage least --k 3");
   double u = 0.0, v = 0.0;
   auto* at = coverage->add_subcommand("at", "certainty of the coverage cell at surface point (U, V) metres");
   at->add_option("U", u, "u (m), arc length")->required();

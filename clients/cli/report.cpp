@@ -212,6 +212,7 @@ void PrintReport(const json& report, std::ostream& out) {
       << scenario.at("name").get<std::string>() << " (" << scenario.at("file").get<std::string>()
       << ")\n";
   TextTable overview({"what", "value"});
+  overview.set_numbers_right(false);
   overview.AddRow({"phase", mission.at("phase").get<std::string>()});
   overview.AddRow({"seed", std::to_string(mission.at("seed").get<std::uint64_t>())});
   overview.AddRow({"mission time (twin)", Fixed(mission.at("elapsed_s"), "%.1f s")});

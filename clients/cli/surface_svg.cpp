@@ -12,6 +12,7 @@ namespace swarmtwin::cli {
 namespace {
 // Plot scale: the longer side of the patch is 600 px, so a 4 m patch is 150 px per metre.
 constexpr double kPlotPx = 600.0;
+// Margins: room for the title (top), tick labels and axis names (left, bottom), the legend (right).
 constexpr double kLeftPx = 80.0;
 constexpr double kTopPx = 60.0;
 constexpr double kLegendPx = 250.0;

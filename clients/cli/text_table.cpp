@@ -43,7 +43,7 @@ void TextTable::Print(std::ostream& out, const std::string& title) const {
     std::string text;
     for (std::size_t c = 0; c < cells.size(); ++c) {
       const std::string pad(widths[c] - Width(cells[c]), ' ');
-      const bool right = !header && LooksNumeric(cells[c]);
+      const bool right = !header && numbers_right_ && LooksNumeric(cells[c]);
       if (c > 0) text += "  ";
       text += right ? pad + cells[c] : cells[c] + (c + 1 < cells.size() ? pad : "");
     }

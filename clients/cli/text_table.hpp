@@ -15,10 +15,13 @@ class TextTable {
   /// Writes the table with two spaces between columns; a title line first if not empty.
   void Print(std::ostream& out, const std::string& title = {}) const;
   bool empty() const { return rows_.empty(); }
+  /// Numbers are right-aligned unless this is off (key/value tables read better left-aligned).
+  void set_numbers_right(bool right) { numbers_right_ = right; }
 
  private:
   std::vector<std::string> header_;
   std::vector<std::vector<std::string>> rows_;
+  bool numbers_right_{true};
 };
 
 /// printf-style formatting into a std::string.

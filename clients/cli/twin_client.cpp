@@ -44,10 +44,14 @@ std::vector<msg::QueryReply> TwinClient::Ask(msg::QueryRequest request) {
     const double seconds = static_cast<double>(options_.timeout.count()) / 1000.0;
     char budget[32];
     std::snprintf(budget, sizeof budget, "%g s", seconds);
-    throw Error(ErrorCode::kTimeout, "no twin answered the " + what + " query on " +
-                                         DescribeConnection(options_) + " within " + budget +
-                                         " (is swarmtwin-twin running on that domain and profile?): " +
-                                         e.what());
+    // QueryClient names the environment's domain; this names the one actually used.
+    const bool matched = std::string(e.what()).find("did not complete") != std::string::npos;
+    throw Error(ErrorCode::kTimeout,
+                matched ? "a twin on " + DescribeConnection(options_) + " did not complete its reply to the " +
+                              what + " query within " + budget
+                        : "no twin answered the " + what + " query on " + DescribeConnection(options_) +
+                              " within " + budget +
+                              " (is swarmtwin-twin running, on that domain and with that profile?)");
   }
   if (replies.empty()) {
     throw Error(ErrorCode::kInternal, "the twin sent no reply chunk to the " + what + " query");

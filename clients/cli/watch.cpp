@@ -27,7 +27,12 @@ using nlohmann::json;
 constexpr auto kRedrawPeriod = std::chrono::milliseconds(200);
 // Without --timeout, watch waits this long for a first status before it reports no twin.
 constexpr auto kDefaultFirstStatusWait = std::chrono::seconds(5);
+// 40 characters: the block's widest line stays under 100 columns.
 constexpr int kBarWidth = 40;
+// A status that counts more confirmed sources than have arrived on the source topic is held back
+// this long, so that a line never shows a count without the sources (both topics are
+// transient-local and replay within milliseconds on loopback).
+constexpr auto kSourceWait = std::chrono::seconds(1);
 
 bool Utf8Terminal() {
   std::setlocale(LC_CTYPE, "");
@@ -106,7 +111,9 @@ int RunWatch(const GlobalOptions& options, const WatchOptions& watch) {
   Clock::time_point last_print{};
   int drawn_lines = 0;
   bool changed = false;
+  Clock::time_point first_status_at{};
 
+  std::string last_line;  // piped output repeats no line (the twin re-sends status at 1 Hz)
   auto print = [&] {
     if (!status) return;
     if (options.json) {
@@ -114,7 +121,9 @@ int RunWatch(const GlobalOptions& options, const WatchOptions& watch) {
       json list = json::array();
       for (const auto& [id, s] : sources) list.push_back(ToJson(s));
       line["sources"] = list;
-      std::cout << line.dump() << std::endl;
+      const std::string text = line.dump();
+      if (text != last_line) std::cout << text << std::endl;
+      last_line = text;
     } else if (tty) {
       const auto lines = Block(*status, sources, utf8);
       if (drawn_lines > 0) std::cout << "\x1b[" << drawn_lines << "F";  // back to the block's start
@@ -122,7 +131,9 @@ int RunWatch(const GlobalOptions& options, const WatchOptions& watch) {
       std::cout.flush();
       drawn_lines = static_cast<int>(lines.size());
     } else {
-      std::cout << Line(*status) << std::endl;
+      const std::string text = Line(*status);
+      if (text != last_line) std::cout << text << std::endl;
+      last_line = text;
     }
     last_print = Clock::now();
     shown_phase = status->phase();
@@ -131,6 +142,7 @@ int RunWatch(const GlobalOptions& options, const WatchOptions& watch) {
 
   while (true) {
     for (auto& s : status_inbox.WaitAndTake(std::chrono::milliseconds(100))) {
+      if (!status) first_status_at = Clock::now();
       status = std::move(s);
       changed = true;
     }
@@ -155,7 +167,9 @@ int RunWatch(const GlobalOptions& options, const WatchOptions& watch) {
     if (status) {
       const bool phase_changed = !shown_phase || *shown_phase != status->phase();
       const auto period = tty ? std::chrono::duration_cast<Clock::duration>(kRedrawPeriod) : interval;
-      if (changed && (phase_changed || now - last_print >= period)) print();
+      const bool sources_pending =
+          status->sources_confirmed() > sources.size() && now - first_status_at < kSourceWait;
+      if (changed && !sources_pending && (phase_changed || now - last_print >= period)) print();
       const auto phase = status->phase();
       if (watch.until_complete && phase == msg::MISSION_PHASE_COMPLETE) {
         if (changed) print();

@@ -18,13 +18,13 @@
 #endif
 
 // The numbers of idl/README.md: keyed topics allow 4096 instances (robots, tiles, requests), a
-// robot keeps 4096 sample batches for late joiners, KEEP_ALL topics are bounded at 1024 samples
-// (mission commands at 256). The highest domain id whose RTPS ports still fit in 16 bits is 232.
+// robot keeps 4096 sample batches for late joiners, KEEP_ALL topics are bounded at 1024 samples,
+// mission commands keep the last 64 for late joiners. The highest domain id whose RTPS ports still fit in 16 bits is 232.
 enum {
   kKeyedInstances = 4096,
   kSampleHistoryPerRobot = 4096,
   kKeepAllBound = 1024,
-  kCommandBound = 256,
+  kCommandHistory = 64,
   kRobotLeaseS = 10,
   kMaxDomainId = 232,
 };
@@ -70,7 +70,7 @@ const TopicSpec kTopics[kTopicCount] = {
     SPEC("swarmtwin/twin/coverage_tile", CoverageTile, CoverageTileJson, FillCoverageTile,
          true, false, 1, kKeyedInstances, 0),
     SPEC("swarmtwin/mission/command", MissionCommand, MissionCommandJson, FillMissionCommand,
-         false, true, kCommandBound, 1, 0),
+         true, false, kCommandHistory, 1, 0),
     SPEC("swarmtwin/query/request", QueryRequest, QueryRequestJson, FillQueryRequest,
          false, true, kKeepAllBound, kKeyedInstances, 0),
     SPEC("swarmtwin/query/reply", QueryReply, QueryReplyJson, FillQueryReply,

@@ -56,13 +56,9 @@
             </leaseAnnouncement>
           </discovery_config>
         </builtin>
-        <defaultUnicastLocatorList>
-          <locator>
-            <udpv4>
-              <address>127.0.0.1</address>
-            </udpv4>
-          </locator>
-        </defaultUnicastLocatorList>
+        <!-- No defaultUnicastLocatorList: user data then gets a locator of each transport, so
+             participants on this host exchange data over shared memory, and the UDP locator (on
+             127.0.0.1 only, by the whitelist) serves vendors without Fast DDS's SHM. -->
       </rtps>
     </participant>
   </profiles>

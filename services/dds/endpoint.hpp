@@ -12,6 +12,7 @@
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include <atomic>
@@ -160,10 +161,16 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
   }
   /// Waits until data is available or the timeout passes; true if data is available.
   bool WaitForData(std::chrono::milliseconds timeout) {
+    // Never call into the reader while holding data_mutex_: Fast DDS holds the reader's own
+    // lock while it calls on_data_available, which takes data_mutex_ (lock order inversion).
+    std::uint64_t seen = 0;
+    {
+      std::lock_guard lock(data_mutex_);
+      seen = notifications_;
+    }
+    if (reader_->get_unread_count() > 0) return true;
     std::unique_lock lock(data_mutex_);
-    return data_cv_.wait_for(lock, timeout, [&] {
-      return reader_->get_unread_count() > 0;
-    });
+    return data_cv_.wait_for(lock, timeout, [&] { return notifications_ != seen; });
   }
   bool WaitForMatch(std::size_t n, std::chrono::milliseconds timeout) {
     return matches_.WaitFor(static_cast<int>(n), timeout);
@@ -175,22 +182,28 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
  private:
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     if (!callback_) {
-      { std::lock_guard lock(data_mutex_); }
+      {
+        std::lock_guard lock(data_mutex_);
+        ++notifications_;
+      }
       data_cv_.notify_all();
       return;
     }
-    T sample;
-    eprosima::fastdds::dds::SampleInfo info;
-    while (reader->take_next_sample(&sample, &info) ==
-           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      try {
-        callback_(sample, info);
-      } catch (const std::exception& e) {  // nothing may escape into middleware threads
-        ++callback_failures_;
-        std::fprintf(stderr, "swarmtwin: handler for %s failed: %s\n",
-                     detail::TopicLabel(TopicTraits<T>::kTopic).c_str(), e.what());
+    // Take everything available in one call (one per sample costs a lock round trip each).
+    eprosima::fastdds::dds::LoanableSequence<T> samples;
+    eprosima::fastdds::dds::SampleInfoSeq infos;
+    while (reader->take(samples, infos) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      for (eprosima::fastdds::dds::LoanableCollection::size_type i = 0; i < infos.length(); ++i) {
+        if (!infos[i].valid_data) continue;
+        try {
+          callback_(samples[i], infos[i]);
+        } catch (const std::exception& e) {  // nothing may escape into middleware threads
+          ++callback_failures_;
+          std::fprintf(stderr, "swarmtwin: handler for %s failed: %s\n",
+                       detail::TopicLabel(TopicTraits<T>::kTopic).c_str(), e.what());
+        }
       }
+      reader->return_loan(samples, infos);
     }
   }
   void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
@@ -205,6 +218,7 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
   detail::MatchWaiter matches_;
   std::mutex data_mutex_;
   std::condition_variable data_cv_;
+  std::uint64_t notifications_{0};  // guarded by data_mutex_
   std::atomic<std::uint64_t> callback_failures_{0};
 };
 

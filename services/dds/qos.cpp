@@ -10,6 +10,8 @@ namespace {
 constexpr std::int32_t kKeyedInstances = 4096;
 constexpr std::int32_t kSampleHistoryPerRobot = 4096;  // batches a robot keeps for late joiners
 constexpr std::int32_t kKeepAllBound = 1024;
+// Commands a late-matched robot or twin replays, in order (pause, resume, ... end consistent).
+constexpr std::int32_t kCommandHistory = 64;
 
 template <typename Qos>
 void ApplyCommon(Qos& qos, const TopicQos& t) {
@@ -62,14 +64,16 @@ TopicQos QosOf(TopicId topic) {
     case TopicId::kNiche:
       return {.transient_local = false, .keep_all = true, .depth = kKeepAllBound, .max_instances = 1};
     case TopicId::kConfirmedSource:
-      return {.transient_local = true, .keep_all = false, .depth = 1, .max_instances = 256};
+      return {.transient_local = true, .keep_all = false, .depth = 1,
+              .max_instances = kKeyedInstances};
     case TopicId::kStatus:
-      return {.transient_local = true, .keep_all = false, .depth = 1, .max_instances = 16};
+      return {.transient_local = true, .keep_all = false, .depth = 1,
+              .max_instances = kKeyedInstances};
     case TopicId::kCoverageTile:
       return {.transient_local = true, .keep_all = false, .depth = 1,
               .max_instances = kKeyedInstances};
     case TopicId::kCommand:
-      return {.transient_local = false, .keep_all = true, .depth = 256, .max_instances = 1};
+      return {.transient_local = true, .keep_all = false, .depth = kCommandHistory, .max_instances = 1};
     case TopicId::kQueryRequest:
       return {.transient_local = false, .keep_all = true, .depth = kKeepAllBound, .max_instances = 1,
               .liveliness_lease_s = 0, .large_data = false};

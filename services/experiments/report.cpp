@@ -81,7 +81,7 @@ void SummaryRow(std::ostream& out, const std::string& scenario, const std::strin
                 const std::optional<Summary>& s) {
   out << scenario << ',' << metric << ',';
   if (!s) {
-    out << "0,,,,,,,\n";
+    out << "0,,,,,,\n";
     return;
   }
   out << s->count << ',' << Number(s->mean) << ',' << Number(s->min) << ',' << Number(s->q1) << ','

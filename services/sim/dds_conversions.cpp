@@ -1,23 +1,9 @@
 #include "services/sim/dds_conversions.hpp"
 
+#include "services/dds/wire_geometry.hpp"
+
 namespace swarmtwin::sim {
 
-namespace {
-msg::Vec3 ToVec3(const Eigen::Vector3d& p) {
-  msg::Vec3 out;
-  out.x(p.x());
-  out.y(p.y());
-  out.z(p.z());
-  return out;
-}
-msg::SurfacePoint ToPoint(const Uv& uv) {
-  msg::SurfacePoint out;
-  out.u_m(uv.x());
-  out.v_m(uv.y());
-  return out;
-}
-Uv FromPoint(const msg::SurfacePoint& p) { return {p.u_m(), p.v_m()}; }
-}  // namespace
 
 msg::RobotState ToMsg(const PeerState& state, std::uint64_t samples_sent, const WireContext& ctx) {
   msg::RobotState out;
@@ -25,8 +11,8 @@ msg::RobotState ToMsg(const PeerState& state, std::uint64_t samples_sent, const 
   out.mission_id(ctx.mission_id);
   out.seq(state.seq);
   out.mission_time_s(state.time_s);
-  out.p_W(ToVec3(ctx.surface->PointAt(state.uv_S)));
-  out.uv(ToPoint(state.uv_S));
+  out.p_W(dds::ToMsg(ctx.surface->PointAt(state.uv_S)));
+  out.uv(dds::ToMsg(state.uv_S));
   out.heading_rad(state.heading_rad);
   out.state(static_cast<msg::ControlState>(state.state));
   out.niche_partner(state.niche_partner ? static_cast<std::int32_t>(state.niche_partner->value())
@@ -49,8 +35,8 @@ msg::VibrationSampleBatch ToMsg(RobotId robot, std::uint64_t batch_seq,
     msg::VibrationSample m;
     m.seq(s.seq);
     m.mission_time_s(s.time_s);
-    m.p_W(ToVec3(ctx.surface->PointAt(s.uv_S)));
-    m.uv(ToPoint(s.uv_S));
+    m.p_W(dds::ToMsg(ctx.surface->PointAt(s.uv_S)));
+    m.uv(dds::ToMsg(s.uv_S));
     m.amplitude_mps2(s.amplitude_mps2);
     out.samples().push_back(m);
   }
@@ -64,8 +50,8 @@ msg::SourceReport ToMsg(const SourceDeclaration& declaration, const WireContext&
   out.seq(declaration.seq);
   out.kind(msg::SOURCE_REPORT_KIND_CONFIRMED);
   out.mission_time_s(declaration.time_s);
-  out.p_W(ToVec3(ctx.surface->PointAt(declaration.uv_S)));
-  out.uv(ToPoint(declaration.uv_S));
+  out.p_W(dds::ToMsg(ctx.surface->PointAt(declaration.uv_S)));
+  out.uv(dds::ToMsg(declaration.uv_S));
   out.peak_mps2(declaration.peak_mps2);
   for (std::size_t i = 0; i < std::min<std::size_t>(declaration.niche_members.size(), msg::MAX_NICHE_MEMBERS); ++i) {
     out.niche_members().push_back(declaration.niche_members[i].value());
@@ -81,7 +67,7 @@ msg::NicheMessage ToMsg(const NicheMessage& message, const WireContext& ctx) {
   out.to_robot(message.to.value());
   out.niche_id(message.niche_id);
   out.seq(message.seq);
-  out.target_uv(ToPoint(message.target_uv_S));
+  out.target_uv(dds::ToMsg(message.target_uv_S));
   out.mission_time_s(message.time_s);
   return out;
 }
@@ -93,7 +79,7 @@ std::optional<PeerState> FromMsg(const msg::RobotState& state) {
   out.robot_id = RobotId(state.robot_id());
   out.seq = state.seq();
   out.time_s = state.mission_time_s();
-  out.uv_S = FromPoint(state.uv());
+  out.uv_S = dds::FromMsg(state.uv());
   out.heading_rad = state.heading_rad();
   out.state = *control_state;
   if (state.niche_partner() >= 0) {
@@ -112,7 +98,7 @@ std::vector<Sample> FromMsg(const msg::VibrationSampleBatch& batch) {
     out.push_back({.robot_id = RobotId(batch.robot_id()),
                    .seq = s.seq(),
                    .time_s = s.mission_time_s(),
-                   .uv_S = FromPoint(s.uv()),
+                   .uv_S = dds::FromMsg(s.uv()),
                    .amplitude_mps2 = s.amplitude_mps2()});
   }
   return out;
@@ -124,7 +110,7 @@ std::optional<SourceDeclaration> FromMsg(const msg::SourceReport& report) {
   out.robot_id = RobotId(report.robot_id());
   out.seq = report.seq();
   out.time_s = report.mission_time_s();
-  out.uv_S = FromPoint(report.uv());
+  out.uv_S = dds::FromMsg(report.uv());
   out.peak_mps2 = report.peak_mps2();
   for (auto id : report.niche_members()) out.niche_members.push_back(RobotId(id));
   return out;
@@ -139,7 +125,7 @@ std::optional<NicheMessage> FromMsg(const msg::NicheMessage& message) {
   out.to = RobotId(message.to_robot());
   out.niche_id = message.niche_id();
   out.seq = message.seq();
-  out.target_uv_S = FromPoint(message.target_uv());
+  out.target_uv_S = dds::FromMsg(message.target_uv());
   out.time_s = message.mission_time_s();
   return out;
 }

@@ -6,12 +6,18 @@
 //   scale    8, 100, 1000 robot ids: does the twin keep up, and its memory
 //   sim      simulator speed, Scenario I: in process, over DDS, over DDS with a twin
 // Runs every process inside the namespace it is started in; it refuses to run where a network
-// interface other than loopback exists (start it through tests/isolated.sh, as scripts/bench does).
+// interface other than loopback is up (start it through tests/isolated.sh, as scripts/bench does).
 // A benchmark never fails on a number: the exit code is non-zero only if a process could not run.
 #include "bench_stats.hpp"
+#include "services/common/error.hpp"
 #include "services/scenario/scenario.hpp"
 #include "services/sim/mission.hpp"
 #include "tests/support/process.hpp"
+
+#include <net/if.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -23,6 +29,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <thread>
 
 namespace swarmtwin::bench {
 namespace {
@@ -52,11 +59,25 @@ std::string LoadAverage() {
   return a + " " + b + " " + c;
 }
 
-std::vector<std::string> NonLoopbackInterfaces() {
+// Interfaces other than loopback that are up in this process's network namespace (/proc/net/dev
+// is per namespace; /sys/class/net is not, after unshare without a new sysfs mount). A fresh
+// namespace may hold virtual devices such as ifb0, but they are down.
+std::vector<std::string> UpNonLoopbackInterfaces() {
   std::vector<std::string> names;
-  for (const auto& entry : std::filesystem::directory_iterator("/sys/class/net")) {
-    if (entry.path().filename() != "lo") names.push_back(entry.path().filename());
+  std::ifstream dev("/proc/net/dev");
+  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+  for (std::string line; std::getline(dev, line);) {
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    std::string name = line.substr(0, colon);
+    name.erase(0, name.find_first_not_of(' '));
+    if (name == "lo") continue;
+    ifreq request{};
+    std::snprintf(request.ifr_name, IFNAMSIZ, "%s", name.c_str());
+    const bool up = fd < 0 || ioctl(fd, SIOCGIFFLAGS, &request) != 0 || (request.ifr_flags & IFF_UP) != 0;
+    if (up) names.push_back(name);
   }
+  if (fd >= 0) close(fd);
   return names;
 }
 
@@ -89,19 +110,34 @@ class Receiver {
   stest::ChildProcess process_;
 };
 
-nlohmann::json RunLoadgen(const Paths& p, const std::vector<std::string>& extra, const std::string& tag,
-                          std::chrono::milliseconds timeout) {
+// The loadgen's result; nullopt (after printing why) if it failed or printed no result. A loadgen
+// that printed its result but does not exit in time (Fast DDS teardown) is killed and its result used.
+std::optional<nlohmann::json> RunLoadgen(const Paths& p, const std::vector<std::string>& extra,
+                                         const std::string& tag, std::chrono::milliseconds timeout) {
   std::vector<std::string> argv{p.loadgen, "--scenario", p.scenario1};
   argv.insert(argv.end(), extra.begin(), extra.end());
   stest::ChildProcess loadgen(argv, p.work + "/" + tag + "-loadgen.log");
   const auto code = loadgen.WaitExit(timeout);
-  if (code != 0) {
-    throw Error(ErrorCode::kInternal, "swarmtwin-loadgen (" + tag + ") failed: " + loadgen.Output());
+  try {
+    const nlohmann::json result = LastJsonLine(loadgen.Output());
+    if (!code) std::fprintf(stderr, "swarmtwin-bench-dds: %s: loadgen did not exit after its result; killed\n", tag.c_str());
+    return result;
+  } catch (const std::exception&) {
+    std::printf("  %s: swarmtwin-loadgen %s without a result; see %s/%s-loadgen.log\n", tag.c_str(),
+                code ? ("exited " + std::to_string(*code)).c_str() : "timed out", p.work.c_str(), tag.c_str());
+    return std::nullopt;
   }
-  return LastJsonLine(loadgen.Output());
 }
 
 double Median(std::vector<double> v) { return Percentile(std::move(v), 0.5); }
+
+// A number of a loadgen result for a table cell; "-" for null (nothing measured).
+std::string Cell(const nlohmann::json& value, const char* format = "%.0f") {
+  if (value.is_null()) return "-";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, format, value.get<double>());
+  return buffer;
+}
 
 // ---------------------------------------------------------------------------------------------
 nlohmann::json Ingest(const Paths& p, const Options& o) {
@@ -113,14 +149,16 @@ nlohmann::json Ingest(const Paths& p, const Options& o) {
   nlohmann::json runs = nlohmann::json::array();
   std::vector<double> sink_rates, twin_rates, ratios;
   for (int rep = 1; rep <= o.reps; ++rep) {
-    double sink_rate = 0.0;
+    double sink_rate = 0.0;  // of this repetition; 0 if its run failed
     for (const std::string kind : {"sink", "twin"}) {
       const std::string tag = "ingest-" + std::to_string(rep) + "-" + kind;
       Receiver receiver(p, kind, tag);
-      const nlohmann::json r = RunLoadgen(
+      const auto result = RunLoadgen(
           p, {"--robots", "8", "--batch", "256", "--rate", "0", "--duration", std::to_string(o.duration_s),
-              "--drain-timeout", "60"},
-          tag, 120s);
+              "--drain-timeout", "30"},
+          tag, 90s);
+      if (!result) continue;
+      const nlohmann::json& r = *result;
       const double rate = r["delivered_rate"].get<double>();
       std::string ratio = "";
       if (kind == "sink") {
@@ -128,10 +166,12 @@ nlohmann::json Ingest(const Paths& p, const Options& o) {
         sink_rates.push_back(rate);
       } else {
         twin_rates.push_back(rate);
-        ratios.push_back(rate / sink_rate);
-        char buffer[32];
-        std::snprintf(buffer, sizeof buffer, "%.3f", rate / sink_rate);
-        ratio = buffer;
+        if (sink_rate > 0.0) {
+          ratios.push_back(rate / sink_rate);
+          char buffer[32];
+          std::snprintf(buffer, sizeof buffer, "%.3f", rate / sink_rate);
+          ratio = buffer;
+        }
       }
       std::printf("  %-4d %-9s %14.0f %14.0f %10.2f %9s %9s\n", rep, kind.c_str(), r["offered_rate"].get<double>(),
                   rate, r["drain_s"].get<double>(), r["complete"].get<bool>() ? "yes" : "NO", ratio.c_str());
@@ -210,10 +250,12 @@ nlohmann::json Latency(const Paths& p, const Options& o) {
     for (const std::string kind : {"sink", "twin"}) {
       const std::string tag = "latency-" + std::to_string(rate) + "-" + kind;
       Receiver receiver(p, kind, tag);
-      const nlohmann::json r = RunLoadgen(
+      const auto result = RunLoadgen(
           p, {"--robots", "8", "--batch", "10", "--rate", std::to_string(rate), "--duration",
-              std::to_string(o.duration_s), "--probe-ms", "10", "--monitor-ms", "100"},
-          tag, 120s);
+              std::to_string(o.duration_s), "--probe-ms", "10", "--monitor-ms", "100", "--drain-timeout", "10"},
+          tag, 60s);
+      if (!result) continue;
+      const nlohmann::json& r = *result;
       const auto& q = r["latency_query_ms"];
       const auto& t = r["latency_status_topic_ms"];
       const bool topic = t["count"].get<int>() > 0;
@@ -244,14 +286,16 @@ nlohmann::json Scale(const Paths& p, const Options& o) {
     for (const std::string kind : {"sink", "twin"}) {
       const std::string tag = "scale-" + std::to_string(robots) + "-" + kind;
       Receiver receiver(p, kind, tag);
-      const nlohmann::json r = RunLoadgen(
+      const auto result = RunLoadgen(
           p, {"--robots", std::to_string(robots), "--batch", "10", "--rate", "20000", "--duration",
-              std::to_string(duration), "--monitor-ms", "100", "--drain-timeout", "30"},
-          tag, 180s);
+              std::to_string(duration), "--monitor-ms", "100", "--drain-timeout", "20"},
+          tag, 60s);
+      if (!result) continue;
+      const nlohmann::json& r = *result;
       const auto memory = ReadProcessMemory(receiver.pid()).value_or(ProcessMemory{});
-      std::printf("  %-7d %-9s %12.0f %12.0f %12.0f %12.0f %10.2f %10.1f %10.1f\n", robots, kind.c_str(),
-                  r["delivered_rate"].get<double>(), r["backlog_first_half_mean"].get<double>(),
-                  r["backlog_second_half_mean"].get<double>(), r["backlog_at_publish_end"].get<double>(),
+      std::printf("  %-7d %-9s %12.0f %12s %12s %12.0f %10.2f %10.1f %10.1f\n", robots, kind.c_str(),
+                  r["delivered_rate"].get<double>(), Cell(r["backlog_first_half_mean"]).c_str(),
+                  Cell(r["backlog_second_half_mean"]).c_str(), r["backlog_at_publish_end"].get<double>(),
                   r["drain_s"].get<double>(), memory.vm_rss_mib, memory.vm_hwm_mib);
       std::fflush(stdout);
       out.push_back({{"robots", robots}, {"receiver", kind}, {"result", r},
@@ -310,10 +354,10 @@ nlohmann::json SimSpeed(const Paths& p, const Options& o) {
 }
 
 int Run(const Options& o) {
-  const auto interfaces = NonLoopbackInterfaces();
+  const auto interfaces = UpNonLoopbackInterfaces();
   if (!interfaces.empty() && !o.allow_host_network) {
     std::fprintf(stderr,
-                 "swarmtwin-bench-dds: network interface %s besides lo: run me inside a private network "
+                 "swarmtwin-bench-dds: network interface %s is up besides lo: run me inside a private network "
                  "namespace (tests/isolated.sh), as scripts/bench does\n",
                  interfaces.front().c_str());
     return 2;

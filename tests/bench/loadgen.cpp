@@ -8,6 +8,7 @@
 // latency probes time a write until the receiver's count includes it (by query, and by the
 // receiver's status topic where it publishes one). Prints one JSON object on stdout.
 #include "bench_stats.hpp"
+#include "services/common/error.hpp"
 #include "services/dds/endpoint.hpp"
 #include "services/dds/request_reply.hpp"
 #include "services/scenario/scenario.hpp"
@@ -130,7 +131,7 @@ class ProbeSet {
 
 struct MonitorPoint {
   double t_s{0.0};           // since the first write
-  std::uint64_t sent{0};     // samples written when the query was sent
+  std::uint64_t sent{0};     // samples written when the reply arrived
   std::uint64_t accepted{0}; // receiver's count minus its count at the start
 };
 
@@ -196,7 +197,6 @@ int Run(const Options& o) {
         monitor_cv.wait_for(lock, period, [&] { return stop_monitor.load() || query_probes.pending(); });
       }
       if (stop_monitor) break;
-      const std::uint64_t sent_now = sent;
       const auto request_at = Clock::now();
       std::uint64_t total = 0;
       try {
@@ -210,7 +210,9 @@ int Run(const Options& o) {
       query_probes.Resolve(accepted, reply_at);
       std::lock_guard lock(monitor_mutex);
       rtt_ms.push_back(std::chrono::duration<double, std::milli>(reply_at - request_at).count());
-      points.push_back({Seconds(reply_at - t0), sent_now, accepted});
+      // Samples written by the time the reply arrived: the backlog is an upper bound (samples
+      // written while the query was in flight count as not yet taken).
+      points.push_back({Seconds(reply_at - t0), sent.load(), accepted});
       if (accepted != last_accepted || points.size() == 1) {
         last_accepted = accepted;
         last_change = reply_at;
@@ -340,13 +342,23 @@ int Run(const Options& o) {
       {"drain_s", std::max(0.0, delivered_s - publish_s)},
       {"max_backlog", max_backlog},
       {"backlog_at_publish_end", backlog_at_end},
-      {"backlog_first_half_mean", first_n > 0 ? first_half / first_n : 0.0},
-      {"backlog_second_half_mean", second_n > 0 ? second_half / second_n : 0.0},
+      // null when the receiver answered no status query in that half (it was too busy).
+      {"backlog_first_half_mean", first_n > 0 ? nlohmann::json(first_half / first_n) : nlohmann::json(nullptr)},
+      {"backlog_second_half_mean", second_n > 0 ? nlohmann::json(second_half / second_n) : nlohmann::json(nullptr)},
       {"monitor_points", points.size()},
       {"query_rtt_ms", {{"p50", Percentile(rtt_ms, 0.5)}, {"p99", Percentile(rtt_ms, 0.99)}}},
       {"latency_query_ms", query_probes.Json()},
       {"latency_status_topic_ms", status_probes.Json()}};
   std::printf("%s\n", out.dump().c_str());
+  std::fflush(stdout);
+  // Tearing down the writers and the participant after a heavy run sometimes blocked for minutes
+  // (seen in about one run in ten of scripts/bench; not diagnosed): the result is out, so a
+  // watchdog ends the process if the teardown takes longer than 5 s.
+  std::thread([] {
+    std::this_thread::sleep_for(std::chrono::seconds(5));
+    std::fprintf(stderr, "swarmtwin-loadgen: DDS teardown took longer than 5 s; exiting without it\n");
+    std::_Exit(0);
+  }).detach();
   return 0;
 }
 

@@ -12,3 +12,9 @@ swarmtwin_add_isolated_test(dds_mission_test LABEL e2e TIMEOUT 900
   LIBS swarmtwin::test_twin_client swarmtwin::test_support swarmtwin::scenario swarmtwin::sim_dds)
 add_dependencies(dds_mission_test swarmtwin-twin swarmtwin-sim)
 # --- (end) ---
+# --- mission script (cli) (begin) ---
+swarmtwin_add_isolated_test(mission_script_test LABEL e2e TIMEOUT 900
+  SOURCES mission_script_test.cpp
+  LIBS swarmtwin::scenario swarmtwin::coverage nlohmann_json::nlohmann_json swarmtwin::test_support)
+add_dependencies(mission_script_test swarmtwin_cli swarmtwin-twin swarmtwin-sim)
+# --- (end) ---

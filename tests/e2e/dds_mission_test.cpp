@@ -5,6 +5,7 @@
 #include "services/scenario/scenario.hpp"
 #include "services/sim/mission.hpp"
 #include "services/sim/result_json.hpp"
+#include "tests/support/paths.hpp"
 #include "tests/support/process.hpp"
 #include "tests/support/twin_client.hpp"
 
@@ -20,10 +21,8 @@ namespace test = swarmtwin::test;
 using namespace std::chrono_literals;
 
 namespace {
-const std::string kBin = SWARMTWIN_BINARY_DIR;
-const std::string kTwin = kBin + "/twin/service/swarmtwin-twin";
-const std::string kSim = kBin + "/services/sim/swarmtwin-sim";
-const std::string kScenarios = std::string(SWARMTWIN_SOURCE_DIR) + "/config/scenarios/";
+const std::string& kTwin = test::kTwinExecutable;
+const std::string& kSim = test::kSimExecutable;
 
 nlohmann::json ReadJson(const std::string& path) {
   std::ifstream in(path);
@@ -39,7 +38,7 @@ class DdsMission : public ::testing::TestWithParam<Case> {};
 
 TEST_P(DdsMission, ReachesTheThresholdAndFindsEverySourceAndTheTwinAgrees) {
   const Case c = GetParam();
-  const std::string scenario = kScenarios + c.scenario + ".json";
+  const std::string scenario = test::ScenarioPath(c.scenario);
   const std::string dir = test::MakeTempDir("dds-mission");
   test::ChildProcess twin({kTwin, "--scenario", scenario, "--state-dir", dir + "/state"}, dir + "/twin.log");
   test::ChildProcess sim({kSim, "--scenario", scenario, "--seed", std::to_string(c.seed), "--result",
@@ -82,7 +81,7 @@ INSTANTIATE_TEST_SUITE_P(Paper, DdsMission,
                          });
 
 TEST(DdsMissionDeterminism, SameSeedGivesTheSameMissionOverDdsAndInProcess) {
-  const std::string scenario = kScenarios + "scenario-2.json";
+  const std::string scenario = test::ScenarioPath("scenario-2");
   const std::string dir = test::MakeTempDir("determinism");
   for (const char* run : {"a", "b"}) {
     const auto [code, output] = test::RunCommand(

@@ -2,6 +2,7 @@
 // the robots' replica cell by cell, a twin started late catches up from the robots' history, and
 // a twin killed with SIGKILL and restarted from its checkpoints ends with the same map.
 #include "services/scenario/scenario.hpp"
+#include "tests/support/paths.hpp"
 #include "tests/support/process.hpp"
 #include "tests/support/twin_client.hpp"
 
@@ -19,11 +20,9 @@ namespace test = swarmtwin::test;
 using namespace std::chrono_literals;
 
 namespace {
-const std::string kBin = SWARMTWIN_BINARY_DIR;
-const std::string kTwin = kBin + "/twin/service/swarmtwin-twin";
-const std::string kSim = kBin + "/services/sim/swarmtwin-sim";
-const std::string kScenario =
-    std::string(SWARMTWIN_SOURCE_DIR) + "/config/scenarios/scenario-1-short.json";
+const std::string& kTwin = test::kTwinExecutable;
+const std::string& kSim = test::kSimExecutable;
+const std::string kScenario = test::ScenarioPath("scenario-1-short");
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

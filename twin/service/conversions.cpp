@@ -2,38 +2,6 @@
 
 namespace swarmtwin::twin {
 
-Eigen::Vector3d FromMsg(const msg::Vec3& v) { return {v.x(), v.y(), v.z()}; }
-Uv FromMsg(const msg::SurfacePoint& p) { return {p.u_m(), p.v_m()}; }
-
-msg::Vec3 ToMsg(const Eigen::Vector3d& v) {
-  msg::Vec3 out;
-  out.x(v.x());
-  out.y(v.y());
-  out.z(v.z());
-  return out;
-}
-
-msg::SurfacePoint ToMsg(const Uv& uv) {
-  msg::SurfacePoint out;
-  out.u_m(uv.x());
-  out.v_m(uv.y());
-  return out;
-}
-
-msg::SurfaceRect ToMsg(const RectUv& r) {
-  msg::SurfaceRect out;
-  out.u_min_m(r.u_min_m);
-  out.u_max_m(r.u_max_m);
-  out.v_min_m(r.v_min_m);
-  out.v_max_m(r.v_max_m);
-  return out;
-}
-
-RectUv FromMsg(const msg::SurfaceRect& r) {
-  return {.u_min_m = r.u_min_m(), .u_max_m = r.u_max_m(), .v_min_m = r.v_min_m(),
-          .v_max_m = r.v_max_m()};
-}
-
 std::optional<ControlState> ControlStateFromMsg(msg::ControlState state) {
   return ControlStateFromIndex(static_cast<int>(state));
 }

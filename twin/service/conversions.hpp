@@ -3,18 +3,15 @@
 /// Conversions never validate: the twin model's ingest checks every record it receives.
 
 #include "services/dds/topic_traits.hpp"
+#include "services/dds/wire_geometry.hpp"
 #include "twin/model/records.hpp"
 
 #include <vector>
 
 namespace swarmtwin::twin {
 
-Eigen::Vector3d FromMsg(const msg::Vec3& v);
-Uv FromMsg(const msg::SurfacePoint& p);
-msg::Vec3 ToMsg(const Eigen::Vector3d& v);
-msg::SurfacePoint ToMsg(const Uv& uv);
-msg::SurfaceRect ToMsg(const RectUv& r);
-RectUv FromMsg(const msg::SurfaceRect& r);
+using dds::FromMsg;  // geometry: services/dds/wire_geometry.hpp
+using dds::ToMsg;
 
 /// nullopt for a value outside the enum (a foreign writer's bug, rejected by the caller).
 std::optional<ControlState> ControlStateFromMsg(msg::ControlState state);
