@@ -5,6 +5,9 @@
 #include "twin/service/conversions.hpp"
 
 #include <array>
+#include <condition_variable>
+#include <deque>
+#include <thread>
 #include <map>
 #include <cmath>
 #include <cstdio>
@@ -93,30 +96,43 @@ class TwinService::Impl {
         }
       }
     }
-    // Readers last: their callbacks use everything above.
-    state_reader_ = std::make_unique<dds::Reader<msg::RobotState>>(
-        participant, [this](const msg::RobotState& s, const auto&) { OnState(s); });
-    sample_reader_ = std::make_unique<dds::Reader<msg::VibrationSampleBatch>>(
-        participant, [this](const msg::VibrationSampleBatch& b, const auto&) { OnSamples(b); });
-    report_reader_ = std::make_unique<dds::Reader<msg::SourceReport>>(
-        participant, [this](const msg::SourceReport& r, const auto&) { OnReport(r); });
-    command_reader_ = std::make_unique<dds::Reader<msg::MissionCommand>>(
-        participant, [this](const msg::MissionCommand& c, const auto& info) {
-          // The twin forwards commands to the robots on the same topic: skip its own.
-          if (info.sample_identity.writer_guid() == command_writer_.get()->guid()) return;
-          OnCommand(c);
-        });
-    request_reader_ = std::make_unique<dds::Reader<msg::QueryRequest>>(
-        participant, [this](const msg::QueryRequest& q, const auto&) { OnQuery(q); });
+    ingest_thread_ = std::thread([this] { IngestLoop(); });
+    try {
+      // Readers last: their callbacks use everything above.
+      state_reader_ = std::make_unique<dds::Reader<msg::RobotState>>(
+          participant, [this](const msg::RobotState& s, const auto&) { OnState(s); });
+      sample_reader_ = std::make_unique<dds::Reader<msg::VibrationSampleBatch>>(
+          participant, [this](const msg::VibrationSampleBatch& b, const auto&) { OnSamples(b); });
+      report_reader_ = std::make_unique<dds::Reader<msg::SourceReport>>(
+          participant, [this](const msg::SourceReport& r, const auto&) { OnReport(r); });
+      command_reader_ = std::make_unique<dds::Reader<msg::MissionCommand>>(
+          participant, [this](const msg::MissionCommand& c, const auto& info) {
+            // The twin forwards commands to the robots on the same topic: skip its own.
+            if (info.sample_identity.writer_guid() == command_writer_.get()->guid()) return;
+            OnCommand(c);
+          });
+      request_reader_ = std::make_unique<dds::Reader<msg::QueryRequest>>(
+          participant, [this](const msg::QueryRequest& q, const auto&) { OnQuery(q); });
+    } catch (...) {
+      StopIngest();  // a thread must not outlive a failed constructor
+      throw;
+    }
   }
 
   ~Impl() {
-    // Stop the callbacks before the model and writers go.
+    // Stop the callbacks before the model and writers go, then apply what is still queued.
     request_reader_.reset();
     command_reader_.reset();
     report_reader_.reset();
     sample_reader_.reset();
     state_reader_.reset();
+    StopIngest();
+  }
+
+  /// Applies every queued sample batch before returning (for the final checkpoint).
+  void FlushIngest() {
+    std::unique_lock lock(queue_mutex_);
+    queue_space_.wait(lock, [&] { return (queue_.empty() && !applying_) || stopping_; });
   }
 
   void Poll(Clock::time_point now) {
@@ -187,16 +203,69 @@ class TwinService::Impl {
     if (result.rejection) log_.Log(*result.rejection);
   }
 
+  // Samples are applied on an ingest thread of their own, so that Fast DDS's receive thread only
+  // converts and queues: it then keeps draining the transport while the map is stamped.
   void OnSamples(const msg::VibrationSampleBatch& batch) {
     ++counters_.batches;
-    const auto records = FromMsg(batch);
-    const auto now = Clock::now();
-    std::lock_guard lock(mutex_);
-    for (const auto& record : records) {
-      const IngestResult result = model_.IngestSample(record, now);
-      if (result.rejection) log_.Log(*result.rejection);
+    auto records = FromMsg(batch);
+    std::unique_lock lock(queue_mutex_);
+    // Backpressure, never loss: a full queue holds the receive thread (and so the reliable
+    // writer) back until the ingest thread catches up.
+    queue_space_.wait(lock, [&] { return queue_.size() < kMaxQueuedBatches || stopping_; });
+    if (stopping_) return;
+    queue_.push_back(std::move(records));
+    lock.unlock();
+    queue_ready_.notify_one();
+  }
+
+  void IngestLoop() {
+    while (true) {
+      std::vector<std::vector<SampleRecord>> batches;
+      {
+        std::unique_lock lock(queue_mutex_);
+        queue_ready_.wait(lock, [&] { return !queue_.empty() || stopping_; });
+        if (queue_.empty()) return;  // stopping, and everything queued was applied
+        batches.assign(std::make_move_iterator(queue_.begin()), std::make_move_iterator(queue_.end()));
+        queue_.clear();
+        applying_ = true;
+      }
+      queue_space_.notify_all();
+      {
+        const auto now = Clock::now();
+        std::lock_guard lock(mutex_);
+        for (const auto& records : batches) {
+          for (const auto& record : records) {
+            const IngestResult result = model_.IngestSample(record, now);
+            if (result.rejection) log_.Log(*result.rejection);
+          }
+        }
+      }
+      {
+        std::lock_guard lock(queue_mutex_);
+        applying_ = false;
+      }
+      queue_space_.notify_all();
     }
   }
+
+  void StopIngest() {
+    {
+      std::lock_guard lock(queue_mutex_);
+      stopping_ = true;
+    }
+    queue_ready_.notify_all();
+    queue_space_.notify_all();
+    if (ingest_thread_.joinable()) ingest_thread_.join();
+  }
+
+  static constexpr std::size_t kMaxQueuedBatches = 1024;
+  std::mutex queue_mutex_;
+  std::condition_variable queue_ready_;
+  std::condition_variable queue_space_;
+  std::deque<std::vector<SampleRecord>> queue_;
+  bool stopping_{false};
+  bool applying_{false};  // the ingest thread holds batches taken from the queue
+  std::thread ingest_thread_;
 
   void OnReport(const msg::SourceReport& wire) {
     const auto record = FromMsg(wire);
@@ -480,6 +549,7 @@ void TwinService::RunUntilShutdown() {
   while (!ShutdownSignal::WaitFor(impl_->options().status_check_period)) {
     Poll(Clock::now());
   }
+  impl_->FlushIngest();
   Poll(Clock::now());
   Checkpoint();
 }
