@@ -2,6 +2,8 @@
 
 #include "services/common/error.hpp"
 
+#include "tests/support/error_message.hpp"
+
 #include <gtest/gtest.h>
 #include <octomap/AbstractOcTree.h>
 #include <octomap/OcTree.h>
@@ -22,17 +24,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-template <typename Fn>
-std::string ErrorMessage(Fn&& fn, ErrorCode expected = ErrorCode::kInvalidArgument) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), expected);
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a swarmtwin::Error";
-  return "";
-}
+using test::ErrorMessage;
 
 std::vector<Uv> RandomInspectable(const Surface& s, int n, std::uint64_t seed) {
   std::mt19937_64 rng(seed);

@@ -3,6 +3,8 @@
 #include "services/common/error.hpp"
 
 #include <Eigen/Geometry>
+#include "tests/support/error_message.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,18 +17,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// Runs fn and returns the message of the swarmtwin::Error it throws (fails if it does not).
-template <typename Fn>
-std::string ErrorMessage(Fn&& fn, ErrorCode expected = ErrorCode::kInvalidArgument) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), expected);
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a swarmtwin::Error";
-  return "";
-}
+using test::ErrorMessage;
 
 std::vector<Uv> RandomUvs(const Surface& s, int n, std::uint64_t seed) {
   std::mt19937_64 rng(seed);

@@ -2,6 +2,8 @@
 
 #include "services/common/error.hpp"
 
+#include "tests/support/error_message.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,17 +17,7 @@
 namespace swarmtwin {
 namespace {
 
-template <typename Fn>
-std::string ErrorMessage(Fn&& fn, ErrorCode expected = ErrorCode::kInvalidArgument) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), expected);
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a swarmtwin::Error";
-  return "";
-}
+using test::ErrorMessage;
 
 // A file in the test's temporary folder, removed when the test ends.
 class TempFile {
