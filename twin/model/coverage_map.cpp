@@ -274,6 +274,34 @@ class CoverageMap::Impl {
   std::vector<double> bucket_cell_u;        // the cells' representative u, bucket by bucket
   std::vector<double> bucket_cell_v;
   std::vector<std::uint32_t> bucket_cell;   // the cells' indices
+  // Per slot: the squared distance within which a sample raises that cell, i.e. where
+  // peak · exp(-d² / 2σ²) exceeds the cell's certainty, widened by a hair so that it never hides
+  // a raise. Observe compares against it and evaluates exp only for the cells it raises (a robot
+  // stepping 5 cm raises a few of the ~30 cells in its sensor's reach).
+  std::vector<double> bucket_raise_d2;
+  std::vector<std::uint32_t> slot_of_cell;
+  double two_sigma2{1.0};
+  double peak{1.0};
+
+  double RaiseWithinD2(double value) const {
+    if (value <= 0.0) return std::numeric_limits<double>::infinity();
+    if (value >= peak) return -1.0;  // no sample raises it
+    const double d2 = -two_sigma2 * std::log(value / peak);
+    return d2 * (1.0 + 1e-9) + 1e-12 * two_sigma2;
+  }
+  /// The one place a cell's certainty rises: flat array, tree node, raise bound and the running
+  /// totals together.
+  bool Raise(std::size_t i, double value, double threshold, std::size_t& covered_cells,
+             double& certainty_sum) {
+    const double old = certainty[i];
+    if (!(value > old)) return false;
+    certainty[i] = value;
+    certainty_sum += value - old;
+    if (old < threshold && value >= threshold) ++covered_cells;
+    nodes[i]->setLogOdds(StoredLogOdds(value));
+    bucket_raise_d2[slot_of_cell[i]] = RaiseWithinD2(value);
+    return true;
+  }
 
   int BucketU(double u) const {
     return std::clamp(static_cast<int>(std::floor(u / bucket_u_m)), 0, buckets_u - 1);
@@ -416,12 +444,17 @@ CoverageMap::Impl::Impl(const Surface& surface_in, const CoverageMapParams& para
   bucket_cell_u.resize(count);
   bucket_cell_v.resize(count);
   bucket_cell.resize(count);
+  slot_of_cell.resize(count);
   for (std::size_t i = 0; i < count; ++i) {
     const std::uint32_t slot = fill[bucket_of[i]]++;
     bucket_cell_u[slot] = cells[i].uv_S.x();
     bucket_cell_v[slot] = cells[i].uv_S.y();
     bucket_cell[slot] = static_cast<std::uint32_t>(i);
+    slot_of_cell[i] = slot;
   }
+  two_sigma2 = 2.0 * params.sensor.sigma_m * params.sensor.sigma_m;
+  peak = params.sensor.peak_certainty;
+  bucket_raise_d2.assign(count, RaiseWithinD2(0.0));
 }
 
 CoverageMap::Impl::Impl(const Impl& other)
@@ -430,7 +463,8 @@ CoverageMap::Impl::Impl(const Impl& other)
       bucket_u_m(other.bucket_u_m), bucket_v_m(other.bucket_v_m), buckets_u(other.buckets_u),
       buckets_v(other.buckets_v), bucket_begin(other.bucket_begin),
       bucket_cell_u(other.bucket_cell_u), bucket_cell_v(other.bucket_cell_v),
-      bucket_cell(other.bucket_cell) {
+      bucket_cell(other.bucket_cell), bucket_raise_d2(other.bucket_raise_d2),
+      slot_of_cell(other.slot_of_cell), two_sigma2(other.two_sigma2), peak(other.peak) {
   CacheNodes();
 }
 
@@ -513,23 +547,6 @@ RegionCoverage CoverageMap::Impl::Coverage(const RectUv& region, double threshol
   return result;
 }
 
-namespace {
-
-// The one place a cell's certainty rises: flat array, tree node and the running totals together.
-inline bool RaiseCell(std::vector<double>& certainty, std::vector<octomap::OcTreeNode*>& nodes,
-                      std::size_t i, double value, double threshold, std::size_t& covered_cells,
-                      double& certainty_sum) {
-  const double old = certainty[i];
-  if (!(value > old)) return false;
-  certainty[i] = value;
-  certainty_sum += value - old;
-  if (old < threshold && value >= threshold) ++covered_cells;
-  nodes[i]->setLogOdds(StoredLogOdds(value));
-  return true;
-}
-
-}  // namespace
-
 // ----------------------------------------------------------------------------------------------
 // CoverageMap
 
@@ -593,12 +610,9 @@ std::size_t CoverageMap::Observe(const Uv& uv_S) {
         if (wraps && d_u > half_u) d_u = u_length - d_u;  // the short way round
         const double d_v = m.bucket_cell_v[slot] - n.y();
         const double d2 = d_u * d_u + d_v * d_v;
-        if (d2 > cutoff2) continue;
-        const std::uint32_t i = m.bucket_cell[slot];
-        if (m.certainty[i] >= peak) continue;  // nothing can raise it further
+        if (d2 > cutoff2 || d2 >= m.bucket_raise_d2[slot]) continue;
         const double value = peak * std::exp(-d2 * inv_two_sigma2);
-        if (RaiseCell(m.certainty, m.nodes, i, value, threshold, covered_cells_,
-                      certainty_sum_)) {
+        if (m.Raise(m.bucket_cell[slot], value, threshold, covered_cells_, certainty_sum_)) {
           ++raised;
         }
       }
@@ -617,8 +631,7 @@ bool CoverageMap::Raise(std::size_t cell, double certainty) {
     ThrowInvalid("CoverageMap::Raise: certainty " + Num(certainty) + " for cell " +
                  std::to_string(cell) + " is not valid; expected a value in [0, 1]");
   }
-  return RaiseCell(impl_->certainty, impl_->nodes, cell, certainty, params_.covered_threshold,
-                   covered_cells_, certainty_sum_);
+  return impl_->Raise(cell, certainty, params_.covered_threshold, covered_cells_, certainty_sum_);
 }
 
 void CoverageMap::MergeFrom(const CoverageMap& other) {
@@ -633,8 +646,7 @@ void CoverageMap::MergeFrom(const CoverageMap& other) {
                  "; expected maps built for the same surface and params");
   }
   for (std::size_t i = 0; i < theirs.certainty.size(); ++i) {
-    RaiseCell(impl_->certainty, impl_->nodes, i, theirs.certainty[i], params_.covered_threshold,
-              covered_cells_, certainty_sum_);
+    impl_->Raise(i, theirs.certainty[i], params_.covered_threshold, covered_cells_, certainty_sum_);
   }
 }
 
@@ -837,8 +849,7 @@ void CoverageMap::RaiseFromOt(std::istream& in) {
                  " cells; expected a file written by WriteOt for the same surface and params");
   }
   for (std::size_t i = 0; i < values.size(); ++i) {
-    RaiseCell(impl_->certainty, impl_->nodes, i, values[i], params_.covered_threshold,
-              covered_cells_, certainty_sum_);
+    impl_->Raise(i, values[i], params_.covered_threshold, covered_cells_, certainty_sum_);
   }
 }
 
