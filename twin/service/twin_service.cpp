@@ -189,6 +189,13 @@ class TwinService::Impl {
 
   const TwinServiceOptions& options() const { return options_; }
 
+  /// Waits until something changed since the last call, or the timeout passes.
+  void WaitForChange(std::chrono::milliseconds timeout) {
+    std::unique_lock lock(change_mutex_);
+    change_cv_.wait_for(lock, timeout, [&] { return changed_; });
+    changed_ = false;
+  }
+
  private:
   void OnState(const msg::RobotState& wire) {
     const auto record = FromMsg(wire);
@@ -201,6 +208,7 @@ class TwinService::Impl {
     }
     const IngestResult result = model_.IngestState(*record, Clock::now());
     if (result.rejection) log_.Log(*result.rejection);
+    NotifyChanged();
   }
 
   // Samples are applied on an ingest thread of their own, so that Fast DDS's receive thread only
@@ -230,14 +238,13 @@ class TwinService::Impl {
         applying_ = true;
       }
       queue_space_.notify_all();
-      {
-        const auto now = Clock::now();
+      const auto now = Clock::now();
+      for (const auto& records : batches) {
+        // One model lock per batch: a query waits for one batch at most, not the whole queue.
         std::lock_guard lock(mutex_);
-        for (const auto& records : batches) {
-          for (const auto& record : records) {
-            const IngestResult result = model_.IngestSample(record, now);
-            if (result.rejection) log_.Log(*result.rejection);
-          }
+        for (const auto& record : records) {
+          const IngestResult result = model_.IngestSample(record, now);
+          if (result.rejection) log_.Log(*result.rejection);
         }
       }
       {
@@ -245,8 +252,22 @@ class TwinService::Impl {
         applying_ = false;
       }
       queue_space_.notify_all();
+      NotifyChanged();
     }
   }
+
+  // Wakes RunUntilShutdown's publisher: the status topic then follows the ingest within
+  // status_min_interval instead of a whole status_check_period.
+  void NotifyChanged() {
+    {
+      std::lock_guard lock(change_mutex_);
+      changed_ = true;
+    }
+    change_cv_.notify_one();
+  }
+  std::mutex change_mutex_;
+  std::condition_variable change_cv_;
+  bool changed_{false};
 
   void StopIngest() {
     {
@@ -272,6 +293,7 @@ class TwinService::Impl {
     std::lock_guard lock(mutex_);
     const ReportIngestResult result = model_.IngestReport(record, Clock::now());
     if (result.ingest.rejection) log_.Log(*result.ingest.rejection);
+    NotifyChanged();
   }
 
   CommandResult OnCommand(const msg::MissionCommand& wire) {
@@ -286,6 +308,7 @@ class TwinService::Impl {
     CommandResult result = model_.Apply(*command);
     std::fprintf(stderr, "swarmtwin-twin: command %d: %s\n", static_cast<int>(wire.kind()),
                  result.message.c_str());
+    NotifyChanged();
     return result;
   }
 
@@ -546,8 +569,13 @@ void TwinService::Checkpoint() { impl_->Checkpoint(); }
 MissionStatus TwinService::status() const { return impl_->status(); }
 
 void TwinService::RunUntilShutdown() {
-  while (!ShutdownSignal::WaitFor(impl_->options().status_check_period)) {
+  const TwinServiceOptions& options = impl_->options();
+  while (!ShutdownSignal::requested()) {
+    impl_->WaitForChange(options.status_check_period);
+    if (ShutdownSignal::requested()) break;
     Poll(Clock::now());
+    // Under load something changes all the time: publish at most once per min interval.
+    if (ShutdownSignal::WaitFor(options.status_min_interval)) break;
   }
   impl_->FlushIngest();
   Poll(Clock::now());

@@ -24,7 +24,10 @@ struct TwinServiceOptions {
   std::optional<std::filesystem::path> state_dir;
   bool restore{true};  ///< resume from the newest checkpoint in state_dir
   std::chrono::milliseconds checkpoint_period{std::chrono::seconds(10)};
-  /// Status is published on change, checked this often, and at least once per keepalive.
+  /// Status is published soon after anything changed (the ingest wakes the publisher), at most
+  /// once per status_min_interval; with nothing new, the periodic work (leases, tiles,
+  /// checkpoints, keepalive) runs every status_check_period, and status at least once per keepalive.
+  std::chrono::milliseconds status_min_interval{std::chrono::milliseconds(2)};
   std::chrono::milliseconds status_check_period{std::chrono::milliseconds(50)};
   std::chrono::milliseconds status_keepalive{std::chrono::seconds(1)};
   /// Changed tiles are published at most this often (dashboards need no more than a few Hz).
