@@ -1,14 +1,17 @@
 #pragma once
 // Small helpers shared by the DDS benchmark programs: percentiles of measured values and the
-// memory of a process from /proc. Benchmarks only; nothing here is used by a service.
+// memory and CPU time of a process from /proc. Benchmarks only; nothing here is used by a service.
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 namespace swarmtwin::bench {
 
@@ -37,6 +40,23 @@ inline std::optional<ProcessMemory> ReadProcessMemory(int pid) {
     if (line.rfind("VmHWM:", 0) == 0) memory.vm_hwm_mib = kib();
   }
   return memory;
+}
+
+/// CPU time (user + system, all threads) a process used so far, from /proc/<pid>/stat; nullopt
+/// if it is gone.
+inline std::optional<double> ReadProcessCpuSeconds(int pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat;
+  if (!std::getline(in, stat)) return std::nullopt;
+  // Fields after the command (which may hold spaces) start after its closing parenthesis; utime
+  // and stime are fields 14 and 15 of the line, i.e. the 12th and 13th after it.
+  std::istringstream rest(stat.substr(stat.rfind(')') + 2));
+  std::string field;
+  for (int i = 0; i < 11; ++i) rest >> field;
+  double utime = 0.0;
+  double stime = 0.0;
+  if (!(rest >> utime >> stime)) return std::nullopt;
+  return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
 }
 
 }  // namespace swarmtwin::bench

@@ -1,6 +1,7 @@
 // swarmtwin-bench-dds: the DDS benchmarks of BENCHMARKS.md, each printing a table of numbers
 // measured by this run (nothing is a constant):
-//   ingest   twin ingest throughput vs a raw Fast DDS sink (same load generator, same run)
+//   ingest   the highest rate the twin and a raw Fast DDS sink sustain (same load generator, same
+//            run), and their CPU time per sample
 //   ddsperf  Cyclone's ddsperf on loopback: what DDS itself carries on this machine
 //   latency  write -> twin status reflects it, p50 / p99, at 1k and 10k samples/s
 //   scale    8, 100, 1000 robot ids: does the twin keep up, and its memory
@@ -140,57 +141,165 @@ std::string Cell(const nlohmann::json& value, const char* format = "%.0f") {
 }
 
 // ---------------------------------------------------------------------------------------------
-nlohmann::json Ingest(const Paths& p, const Options& o) {
-  std::printf("\n== a. ingest throughput: twin vs raw Fast DDS sink (loadgen: 8 robots, batches of 256, "
-              "as fast as it can, %.0f s; %d alternating repetitions) ==\n", o.duration_s, o.reps);
-  std::printf("  load average before: %s\n", LoadAverage().c_str());
-  std::printf("  %-4s %-9s %14s %14s %10s %9s %9s\n", "rep", "receiver", "offered [S/s]", "taken [S/s]",
-              "drain [s]", "complete", "ratio");
-  nlohmann::json runs = nlohmann::json::array();
-  std::vector<double> sink_rates, twin_rates, ratios;
-  for (int rep = 1; rep <= o.reps; ++rep) {
-    double sink_rate = 0.0;  // of this repetition; 0 if its run failed
-    for (const std::string kind : {"sink", "twin"}) {
-      const std::string tag = "ingest-" + std::to_string(rep) + "-" + kind;
-      Receiver receiver(p, kind, tag);
-      const auto result = RunLoadgen(
-          p, {"--robots", "8", "--batch", "256", "--rate", "0", "--duration", std::to_string(o.duration_s),
-              "--drain-timeout", "30"},
-          tag, 90s);
-      if (!result) continue;
-      const nlohmann::json& r = *result;
-      const double rate = r["delivered_rate"].get<double>();
-      std::string ratio = "";
-      if (kind == "sink") {
-        sink_rate = rate;
-        sink_rates.push_back(rate);
-      } else {
-        twin_rates.push_back(rate);
-        if (sink_rate > 0.0) {
-          ratios.push_back(rate / sink_rate);
-          char buffer[32];
-          std::snprintf(buffer, sizeof buffer, "%.3f", rate / sink_rate);
-          ratio = buffer;
-        }
-      }
-      std::printf("  %-4d %-9s %14.0f %14.0f %10.2f %9s %9s\n", rep, kind.c_str(), r["offered_rate"].get<double>(),
-                  rate, r["drain_s"].get<double>(), r["complete"].get<bool>() ? "yes" : "NO", ratio.c_str());
-      std::fflush(stdout);
-      runs.push_back({{"rep", rep}, {"receiver", kind}, {"result", r}});
+// One paced ingest run: the receiver started fresh, the loadgen at `rate` samples/s, and the
+// receiver's CPU time over the run.
+struct IngestRun {
+  double rate{0.0};
+  nlohmann::json result;  // the loadgen's; null if it failed
+  double cpu_s{0.0};
+  // Sustained: every sample counted, at >= 97 % of the target rate, within 0.5 s of the last write.
+  bool sustained() const {
+    return !result.is_null() && result["complete"].get<bool>() &&
+           result["delivered_rate"].get<double>() >= 0.97 * rate && result["drain_s"].get<double>() <= 0.5;
+  }
+  // The loadgen itself could not offer the rate (it shares the cores with the receiver).
+  bool loadgen_limited() const {
+    return !result.is_null() && result["offered_rate"].get<double>() < 0.97 * rate;
+  }
+  double cpu_us_per_sample() const {
+    const double n = result.is_null() ? 0.0 : result["delivered"].get<double>();
+    return n > 0.0 ? 1e6 * cpu_s / n : 0.0;
+  }
+};
+
+IngestRun RunIngest(const Paths& p, const std::string& kind, double rate, double duration_s, const std::string& tag) {
+  IngestRun run{.rate = rate};
+  Receiver receiver(p, kind, tag);
+  const auto cpu0 = ReadProcessCpuSeconds(receiver.pid());
+  const auto result = RunLoadgen(
+      p, {"--robots", "8", "--batch", "256", "--rate", std::to_string(rate), "--duration",
+          std::to_string(duration_s), "--drain-timeout", "5"},
+      tag, 60s);
+  const auto cpu1 = ReadProcessCpuSeconds(receiver.pid());
+  if (result) run.result = *result;
+  if (cpu0 && cpu1) run.cpu_s = *cpu1 - *cpu0;
+  return run;
+}
+
+nlohmann::json RunJson(const std::string& kind, const IngestRun& run) {
+  return {{"receiver", kind}, {"rate", run.rate}, {"sustained", run.sustained()},
+          {"loadgen_limited", run.loadgen_limited()}, {"cpu_s", run.cpu_s}, {"result", run.result}};
+}
+
+void PrintIngestRun(const char* step, const std::string& kind, const IngestRun& run) {
+  if (run.result.is_null()) {
+    std::printf("  %-9s %-6s %12.0f %12s\n", step, kind.c_str(), run.rate, "(failed)");
+    return;
+  }
+  const nlohmann::json& r = run.result;
+  std::printf("  %-9s %-6s %12.0f %12.0f %12.0f %9.2f %10.2f %11s\n", step, kind.c_str(), run.rate,
+              r["offered_rate"].get<double>(), r["delivered_rate"].get<double>(), r["drain_s"].get<double>(),
+              run.cpu_us_per_sample(),
+              run.sustained() ? "yes" : (run.loadgen_limited() ? "no (gen)" : "no"));
+  std::fflush(stdout);
+}
+
+// The highest paced rate a receiver sustains: rates rising by sqrt(2) from 250k S/s until a run
+// fails, then `bisections` geometric bisections between the last sustained rate and the first
+// failed one (3 give a resolution of sqrt(2)^(1/8), ~4 %). Every run goes into `runs`.
+struct Ceiling {
+  double sustained{0.0};        // highest rate sustained; 0 if none
+  bool loadgen_limited{false};  // the first failure was the loadgen's, not the receiver's
+};
+
+// Runs of the ceiling search are short: ~20 of them per receiver and repetition.
+constexpr double kCeilingRunS = 2.0;
+
+Ceiling FindCeiling(const Paths& p, const std::string& kind, int rep, nlohmann::json& runs) {
+  constexpr double kStart = 250e3;
+  constexpr double kMax = 16e6;
+  constexpr int kBisections = 3;
+  Ceiling ceiling;
+  double failed = 0.0;
+  int step = 0;
+  const auto attempt = [&](double rate) {
+    const std::string label = "r" + std::to_string(rep) + "." + std::to_string(++step);
+    const IngestRun run = RunIngest(p, kind, rate, kCeilingRunS, "ingest-" + label + "-" + kind);
+    PrintIngestRun(label.c_str(), kind, run);
+    runs.push_back(RunJson(kind, run));
+    return run;
+  };
+  for (double rate = kStart; rate <= kMax; rate *= std::sqrt(2.0)) {
+    const IngestRun run = attempt(rate);
+    if (!run.sustained()) {
+      failed = rate;
+      ceiling.loadgen_limited = run.loadgen_limited();
+      break;
+    }
+    ceiling.sustained = rate;
+  }
+  if (failed == 0.0 || ceiling.sustained == 0.0) return ceiling;
+  for (int i = 0; i < kBisections; ++i) {
+    const double rate = std::sqrt(ceiling.sustained * failed);
+    const IngestRun run = attempt(rate);
+    if (run.sustained()) {
+      ceiling.sustained = rate;
+    } else {
+      failed = rate;
+      ceiling.loadgen_limited = run.loadgen_limited();
     }
   }
-  const auto spread = [](const std::vector<double>& v) {
-    return v.empty() ? 0.0 : (*std::max_element(v.begin(), v.end()) - *std::min_element(v.begin(), v.end())) / Median(v);
-  };
-  std::printf("  median: sink %.0f S/s, twin %.0f S/s, twin/sink %.3f (target >= 0.9); twin vs 100k S/s target: %.2fx\n",
-              Median(sink_rates), Median(twin_rates), Median(ratios), Median(twin_rates) / 1e5);
-  std::printf("  noise: (max - min) / median over repetitions: sink %.0f %%, twin %.0f %%, ratio %.0f %%\n",
-              100 * spread(sink_rates), 100 * spread(twin_rates), 100 * spread(ratios));
+  return ceiling;
+}
+
+nlohmann::json Ingest(const Paths& p, const Options& o) {
+  std::printf("\n== a. ingest throughput: the highest rate the twin and a raw Fast DDS sink each sustain "
+              "(loadgen: 8 robots, batches of 256, paced, %.0f s per run; %d repetitions) ==\n", kCeilingRunS, o.reps);
+  std::printf("  sustained = every sample counted, at >= 97 %% of the rate, within 0.5 s of the last write; "
+              "\"no (gen)\": the load generator itself fell short of the rate\n");
+  std::printf("  CPU = the receiver's CPU time (all threads) per sample taken\n");
+  std::printf("  load average before: %s\n", LoadAverage().c_str());
+  std::printf("  %-9s %-6s %12s %12s %12s %9s %10s %11s\n", "run", "recv", "rate [S/s]", "offered", "taken",
+              "drain [s]", "CPU [us/S]", "sustained");
+  nlohmann::json runs = nlohmann::json::array();
+  std::vector<double> sink_ceilings, twin_ceilings, ratios;
+  std::vector<std::string> verdicts;
+  for (int rep = 1; rep <= o.reps; ++rep) {
+    const Ceiling sink = FindCeiling(p, "sink", rep, runs);
+    const Ceiling twin = FindCeiling(p, "twin", rep, runs);
+    sink_ceilings.push_back(sink.sustained);
+    twin_ceilings.push_back(twin.sustained);
+    if (sink.sustained > 0.0) ratios.push_back(twin.sustained / sink.sustained);
+    std::printf("  rep %d: sink sustains %.0f S/s%s, twin %.0f S/s%s, twin/sink %.2f\n", rep, sink.sustained,
+                sink.loadgen_limited ? " (the load generator's limit: the sink's own is higher)" : "",
+                twin.sustained, twin.loadgen_limited ? " (the load generator's limit)" : "",
+                sink.sustained > 0.0 ? twin.sustained / sink.sustained : 0.0);
+    std::fflush(stdout);
+  }
+
+  // CPU per sample at one rate both sustain: the cost ratio does not depend on who else uses the
+  // cores, which the ceilings above do.
+  const double common = 0.5 * std::min(Median(sink_ceilings), Median(twin_ceilings));
+  std::vector<double> sink_cpu, twin_cpu;
+  nlohmann::json cost_runs = nlohmann::json::array();
+  if (common > 0.0) {
+    for (int rep = 1; rep <= o.reps; ++rep) {
+      for (const std::string kind : {"sink", "twin"}) {
+        const std::string label = "c" + std::to_string(rep);
+        const IngestRun run = RunIngest(p, kind, common, o.duration_s, "ingest-" + label + "-" + kind);
+        PrintIngestRun(label.c_str(), kind, run);
+        cost_runs.push_back(RunJson(kind, run));
+        if (run.sustained()) (kind == "sink" ? sink_cpu : twin_cpu).push_back(run.cpu_us_per_sample());
+      }
+    }
+  }
+  const double sink_cost = Median(sink_cpu);
+  const double twin_cost = Median(twin_cpu);
+  std::printf("  median ceiling: sink %.0f S/s, twin %.0f S/s; twin/sink %.2f (target >= 0.9); "
+              "twin vs 100k S/s target: %.1fx\n",
+              Median(sink_ceilings), Median(twin_ceilings), Median(ratios), Median(twin_ceilings) / 1e5);
+  std::printf("  CPU per sample at %.0f S/s: sink %.3f us, twin %.3f us; sink/twin %.2f (the share of the sink's "
+              "rate the twin would reach on cores of its own)\n",
+              common, sink_cost, twin_cost, twin_cost > 0.0 ? sink_cost / twin_cost : 0.0);
   std::printf("  load average after: %s\n", LoadAverage().c_str());
   return {{"runs", runs},
-          {"median_sink_rate", Median(sink_rates)},
-          {"median_twin_rate", Median(twin_rates)},
-          {"median_ratio", Median(ratios)}};
+          {"cost_runs", cost_runs},
+          {"sink_ceilings", sink_ceilings},
+          {"twin_ceilings", twin_ceilings},
+          {"median_ratio", Median(ratios)},
+          {"cost_rate", common},
+          {"sink_cpu_us_per_sample", sink_cost},
+          {"twin_cpu_us_per_sample", twin_cost}};
 }
 
 // ---------------------------------------------------------------------------------------------
