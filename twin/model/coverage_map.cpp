@@ -274,20 +274,22 @@ class CoverageMap::Impl {
   std::vector<double> bucket_cell_u;        // the cells' representative u, bucket by bucket
   std::vector<double> bucket_cell_v;
   std::vector<std::uint32_t> bucket_cell;   // the cells' indices
-  // Per slot: the squared distance within which a sample raises that cell, i.e. where
-  // peak · exp(-d² / 2σ²) exceeds the cell's certainty, widened by a hair so that it never hides
-  // a raise. Observe compares against it and evaluates exp only for the cells it raises (a robot
-  // stepping 5 cm raises a few of the ~30 cells in its sensor's reach).
+  // Per slot: a sample at a squared distance d2 below this may raise that cell: d2 is within the
+  // sensor cutoff and peak · exp(-d2 / 2σ²) exceeds the cell's certainty (widened by a hair, so
+  // that it never hides a raise). Observe's scan is then one compare per cell, rarely true (a
+  // robot stepping 5 cm raises a few of the ~30 cells in its sensor's reach), and exp is
+  // evaluated only for the cells it raises.
   std::vector<double> bucket_raise_d2;
   std::vector<std::uint32_t> slot_of_cell;
   double two_sigma2{1.0};
   double peak{1.0};
+  double reach_d2{0.0};  // just above the squared cutoff: d2 < reach_d2 iff d2 <= cutoff²
 
   double RaiseWithinD2(double value) const {
-    if (value <= 0.0) return std::numeric_limits<double>::infinity();
+    if (value <= 0.0) return reach_d2;
     if (value >= peak) return -1.0;  // no sample raises it
     const double d2 = -two_sigma2 * std::log(value / peak);
-    return d2 * (1.0 + 1e-9) + 1e-12 * two_sigma2;
+    return std::min(reach_d2, d2 * (1.0 + 1e-9) + 1e-12 * two_sigma2);
   }
   /// The one place a cell's certainty rises: flat array, tree node, raise bound and the running
   /// totals together.
@@ -454,6 +456,7 @@ CoverageMap::Impl::Impl(const Surface& surface_in, const CoverageMapParams& para
   }
   two_sigma2 = 2.0 * params.sensor.sigma_m * params.sensor.sigma_m;
   peak = params.sensor.peak_certainty;
+  reach_d2 = std::nextafter(cutoff_m * cutoff_m, std::numeric_limits<double>::infinity());
   bucket_raise_d2.assign(count, RaiseWithinD2(0.0));
 }
 
@@ -464,7 +467,8 @@ CoverageMap::Impl::Impl(const Impl& other)
       buckets_v(other.buckets_v), bucket_begin(other.bucket_begin),
       bucket_cell_u(other.bucket_cell_u), bucket_cell_v(other.bucket_cell_v),
       bucket_cell(other.bucket_cell), bucket_raise_d2(other.bucket_raise_d2),
-      slot_of_cell(other.slot_of_cell), two_sigma2(other.two_sigma2), peak(other.peak) {
+      slot_of_cell(other.slot_of_cell), two_sigma2(other.two_sigma2), peak(other.peak),
+      reach_d2(other.reach_d2) {
   CacheNodes();
 }
 
@@ -586,8 +590,8 @@ std::size_t CoverageMap::Observe(const Uv& uv_S) {
   const Uv n = surface_->Normalize(uv_S);
   const bool wraps = surface_->wraps_u();
   const double u_length = surface_->u_length_m();
-  const double half_u = 0.5 * u_length;
-  const double cutoff2 = params_.sensor.cutoff_m() * params_.sensor.cutoff_m();
+  // The short way round a cylinder: d_u = min(d_u, wrap - d_u), no branch.
+  const double wrap = wraps ? u_length : std::numeric_limits<double>::infinity();
   const double inv_two_sigma2 = 1.0 / (2.0 * params_.sensor.sigma_m * params_.sensor.sigma_m);
   const double peak = params_.sensor.peak_certainty;
   const double threshold = params_.covered_threshold;
@@ -606,11 +610,11 @@ std::size_t CoverageMap::Observe(const Uv& uv_S) {
       const std::size_t b = static_cast<std::size_t>(jv) * m.buckets_u + ju;
       const std::uint32_t end = m.bucket_begin[b + 1];
       for (std::uint32_t slot = m.bucket_begin[b]; slot < end; ++slot) {
-        double d_u = std::abs(m.bucket_cell_u[slot] - n.x());
-        if (wraps && d_u > half_u) d_u = u_length - d_u;  // the short way round
+        const double d_u0 = std::abs(m.bucket_cell_u[slot] - n.x());
+        const double d_u = std::min(d_u0, wrap - d_u0);
         const double d_v = m.bucket_cell_v[slot] - n.y();
         const double d2 = d_u * d_u + d_v * d_v;
-        if (d2 > cutoff2 || d2 >= m.bucket_raise_d2[slot]) continue;
+        if (!(d2 < m.bucket_raise_d2[slot])) continue;
         const double value = peak * std::exp(-d2 * inv_two_sigma2);
         if (m.Raise(m.bucket_cell[slot], value, threshold, covered_cells_, certainty_sum_)) {
           ++raised;
