@@ -3,8 +3,10 @@
 #include "services/common/error.hpp"
 #include "twin/model/format.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace swarmtwin {
 namespace {
@@ -186,6 +188,11 @@ std::optional<Rejection> IngestGate::CheckPlace(const RecordName& name,
                              FormatNumber(surface_->u_length_m()) + "] and v in [0, " +
                              FormatNumber(surface_->v_length_m()) + "] m");
   }
+  // Fast path, one PointAt instead of a Project: p_W within fast_m of uv's point passes both
+  // checks below. Project finds the patch point nearest p_W, at most fast_m away, so its chord to
+  // uv's point is at most 2 fast_m, and a geodesic on a cylinder or plane is at most π/2 its chord.
+  const double fast_m = std::min(params_.surface_tolerance_m, params_.uv_tolerance_m / std::numbers::pi);
+  if ((surface_->PointAt(uv) - p_W).squaredNorm() <= fast_m * fast_m) return CheckInspectable(name, uv_S, uv);
   const std::optional<Uv> projected = surface_->Project(p_W, params_.surface_tolerance_m);
   if (!projected) {
     return MakeRejection(RejectReason::kOffSurface,
@@ -201,6 +208,11 @@ std::optional<Rejection> IngestGate::CheckPlace(const RecordName& name,
                              " m from uv_S = " + FormatVector(uv_S) + "; expected <= " +
                              FormatNumber(params_.uv_tolerance_m) + " m");
   }
+  return CheckInspectable(name, uv_S, uv);
+}
+
+std::optional<Rejection> IngestGate::CheckInspectable(const RecordName& name, const Uv& uv_S,
+                                                      const Uv& uv) const {
   if (!surface_->IsInspectable(uv)) {
     std::string obstacle_text;
     for (const RectUv& obstacle : surface_->obstacles()) {

@@ -215,6 +215,9 @@ class IngestGate {
   std::optional<Rejection> CheckTime(const RecordName& name, double mission_time_s) const;
   std::optional<Rejection> CheckPlace(const RecordName& name, const Eigen::Vector3d& p_W,
                                       const Uv& uv_S) const;
+  /// uv_S (normalized: uv) is not inside an obstacle.
+  std::optional<Rejection> CheckInspectable(const RecordName& name, const Uv& uv_S,
+                                            const Uv& uv) const;
   std::optional<Rejection> CheckTrackedSeq(const RecordName& name) const;
   std::optional<Rejection> CheckAmplitude(const RecordName& name, const char* field,
                                           double value_mps2) const;

@@ -135,6 +135,21 @@ TEST_F(IngestTest, RejectsPositionAndSurfaceCoordinatesThatDisagree) {
   ExpectRejected(s, RejectReason::kOffSurface, "m from uv_S = (1, 1); expected <= 0.05 m");
 }
 
+TEST_F(IngestTest, AcceptsPositionsWithinTheTolerancesNearAndFarFromTheirSurfacePoint) {
+  // Exactly on uv's point, 1.8 cm above the skin (within 2 cm), and 4 cm along it (within 5 cm):
+  // the last two are beyond the gate's PointAt shortcut and take the full projection.
+  SampleRecord on = Sample(0);
+  SampleRecord above = Sample(1);
+  above.p_W += 0.018 * surface_.FrameAt(above.uv_S).normal_W;
+  SampleRecord along = Sample(2);
+  along.p_W = surface_.PointAt(Uv(1.04, 1.0));
+  for (const SampleRecord& s : {on, above, along}) {
+    const IngestResult result = gate_.AdmitSample(s);
+    EXPECT_EQ(result.outcome, IngestOutcome::kAccepted)
+        << "seq " << s.seq << ": " << (result.rejection ? result.rejection->message : "");
+  }
+}
+
 TEST_F(IngestTest, RejectsSampleInsideAnObstacle) {
   surface_.AddObstacle(RectUv{1.5, 2.0, 1.5, 2.0});
   ExpectRejected(Sample(0, Uv(1.75, 1.6)), RejectReason::kInsideObstacle,
