@@ -2,7 +2,6 @@
 
 #include "services/common/error.hpp"
 
-#include <octomap/AbstractOcTree.h>
 #include <octomap/OcTree.h>
 
 #include <algorithm>
@@ -60,17 +59,26 @@ double DecodeProbability(double p) {
   return p;
 }
 
+struct OtHeader {
+  std::string id;          // the tree type, "OcTree" for a coverage map
+  double resolution_m{0.0};
+  std::size_t size{0};     // nodes
+  std::size_t data_pos{0};  // where the node data starts
+};
+
 // Checks the structure of an .ot stream (header, then exactly `size` nodes of a float and a
 // child-mask byte, no deeper than the tree depth) before octomap's reader sees it: that reader
 // recurses on whatever bytes it gets and has no bounds checks for truncated or corrupt data.
-void ValidateOtBytes(const std::string& bytes, const std::string& where) {
+OtHeader ValidateOtBytes(const std::string& bytes, const std::string& where) {
   static const std::string kFirstLine = "# Octomap OcTree file";
   if (bytes.compare(0, kFirstLine.size(), kFirstLine) != 0) {
     ThrowInvalid(where + "the stream does not start with \"" + kFirstLine + "\" (not an .ot file)");
   }
   std::size_t pos = 0;
-  std::size_t declared_size = 0;
+  OtHeader header;
+  std::size_t& declared_size = header.size;
   bool have_size = false;
+  bool have_res = false;
   bool have_data = false;
   while (pos < bytes.size()) {
     const std::size_t end = bytes.find('\n', pos);
@@ -85,16 +93,17 @@ void ValidateOtBytes(const std::string& bytes, const std::string& where) {
       have_data = true;
       break;
     }
-    if (token == "size") {
-      have_size = static_cast<bool>(tokens >> declared_size);
-    }
+    if (token == "size") have_size = static_cast<bool>(tokens >> declared_size);
+    if (token == "res") have_res = tokens >> header.resolution_m && header.resolution_m > 0.0;
+    if (token == "id") tokens >> header.id;
   }
-  if (!have_data || !have_size) {
-    ThrowInvalid(where + "the .ot header has no \"size\" or no \"data\" line");
+  if (!have_data || !have_size || !have_res || header.id.empty()) {
+    ThrowInvalid(where + "the .ot header lacks an \"id\", \"size\", \"res\" (> 0) or \"data\" line");
   }
+  header.data_pos = pos;
   if (declared_size == 0) {  // an empty tree (a map without cells): no node data at all
     if (pos != bytes.size()) ThrowInvalid(where + "an empty .ot tree is followed by data");
-    return;
+    return header;
   }
   constexpr std::size_t kNodeBytes = sizeof(float) + 1;
   constexpr int kMaxDepth = 16;
@@ -135,6 +144,7 @@ void ValidateOtBytes(const std::string& bytes, const std::string& where) {
     ThrowInvalid(where + std::to_string(bytes.size() - pos) +
                  " bytes follow the .ot data (corrupt or concatenated)");
   }
+  return header;
 }
 
 // Where the voxel key changes along u (along_u) or v, for the surfaces whose key separates into
@@ -813,19 +823,22 @@ void CoverageMap::WriteOtFile(const std::string& path) const {
 void CoverageMap::RaiseFromOt(std::istream& in) {
   const std::string where = "CoverageMap::RaiseFromOt: ";
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  ValidateOtBytes(bytes, where);
-  std::istringstream stream(bytes);
-  std::unique_ptr<octomap::AbstractOcTree> read(octomap::AbstractOcTree::read(stream));
-  if (!read) ThrowInvalid(where + "octomap::AbstractOcTree::read could not read the stream");
-  const auto* tree = dynamic_cast<const octomap::OcTree*>(read.get());
-  if (tree == nullptr) {
-    ThrowInvalid(where + "the stream holds an octomap " + read->getTreeType() +
-                 "; expected an OcTree");
+  const OtHeader header = ValidateOtBytes(bytes, where);
+  if (header.id != "OcTree") {
+    ThrowInvalid(where + "the stream holds an octomap " + header.id + "; expected an OcTree");
   }
   // The .ot header prints the resolution with 6 significant digits.
-  if (std::abs(tree->getResolution() - params_.resolution_m) > 1e-5 * params_.resolution_m) {
-    ThrowInvalid(where + "the stream's resolution " + Num(tree->getResolution()) +
+  if (std::abs(header.resolution_m - params_.resolution_m) > 1e-5 * params_.resolution_m) {
+    ThrowInvalid(where + "the stream's resolution " + Num(header.resolution_m) +
                  " m differs from this map's " + Num(params_.resolution_m) + " m");
+  }
+  // The node data read straight into an OcTree: octomap's AbstractOcTree::read would parse the
+  // header again and print "Reading octree type ..." on stderr for every read.
+  auto tree = std::make_unique<octomap::OcTree>(header.resolution_m);
+  if (header.size > 0) {
+    std::istringstream stream(bytes.substr(header.data_pos));
+    tree->readData(stream);
+    if (!stream) ThrowInvalid(where + "octomap could not read the node data");
   }
   // Every leaf must be one of this map's cells, at full depth, and every cell must be there.
   std::vector<double> values(impl_->cells.size(), -1.0);
