@@ -211,8 +211,11 @@ class TwinService::Impl {
     NotifyChanged();
   }
 
-  // Samples are applied on an ingest thread of their own, so that Fast DDS's receive thread only
-  // converts and queues: it then keeps draining the transport while the map is stamped.
+  // Under load, samples are applied on an ingest thread of their own, so that Fast DDS's receive
+  // thread only converts and queues: it then keeps draining the transport while the map is
+  // stamped. When nothing is queued or being applied, the receive thread applies the batch itself:
+  // at robot rates that saves a thread handoff (latency) per batch. Only one thread applies at a
+  // time (applying_), and queued batches wait for it, so batches are applied in arrival order.
   void OnSamples(const msg::VibrationSampleBatch& batch) {
     ++counters_.batches;
     auto records = FromMsg(batch);
@@ -221,9 +224,32 @@ class TwinService::Impl {
     // writer) back until the ingest thread catches up.
     queue_space_.wait(lock, [&] { return queue_.size() < kMaxQueuedBatches || stopping_; });
     if (stopping_) return;
+    if (queue_.empty() && !applying_) {
+      applying_ = true;
+      lock.unlock();
+      Apply(records);
+      lock.lock();
+      applying_ = false;
+      const bool wake = !queue_.empty() || stopping_;
+      lock.unlock();
+      if (wake) queue_ready_.notify_one();
+      queue_space_.notify_all();
+      NotifyChanged();
+      return;
+    }
     queue_.push_back(std::move(records));
     lock.unlock();
     queue_ready_.notify_one();
+  }
+
+  void Apply(const std::vector<SampleRecord>& records) {
+    const auto now = Clock::now();
+    // One model lock per batch: a query waits for one batch at most, not the whole queue.
+    std::lock_guard lock(mutex_);
+    for (const auto& record : records) {
+      const IngestResult result = model_.IngestSample(record, now);
+      if (result.rejection) log_.Log(*result.rejection);
+    }
   }
 
   void IngestLoop() {
@@ -231,22 +257,14 @@ class TwinService::Impl {
       std::vector<std::vector<SampleRecord>> batches;
       {
         std::unique_lock lock(queue_mutex_);
-        queue_ready_.wait(lock, [&] { return !queue_.empty() || stopping_; });
+        queue_ready_.wait(lock, [&] { return !applying_ && (!queue_.empty() || stopping_); });
         if (queue_.empty()) return;  // stopping, and everything queued was applied
         batches.assign(std::make_move_iterator(queue_.begin()), std::make_move_iterator(queue_.end()));
         queue_.clear();
         applying_ = true;
       }
       queue_space_.notify_all();
-      const auto now = Clock::now();
-      for (const auto& records : batches) {
-        // One model lock per batch: a query waits for one batch at most, not the whole queue.
-        std::lock_guard lock(mutex_);
-        for (const auto& record : records) {
-          const IngestResult result = model_.IngestSample(record, now);
-          if (result.rejection) log_.Log(*result.rejection);
-        }
-      }
+      for (const auto& records : batches) Apply(records);
       {
         std::lock_guard lock(queue_mutex_);
         applying_ = false;
@@ -285,7 +303,7 @@ class TwinService::Impl {
   std::condition_variable queue_space_;
   std::deque<std::vector<SampleRecord>> queue_;
   bool stopping_{false};
-  bool applying_{false};  // the ingest thread holds batches taken from the queue
+  bool applying_{false};  // a thread (ingest, or receive inline) is applying batches
   std::thread ingest_thread_;
 
   void OnReport(const msg::SourceReport& wire) {
