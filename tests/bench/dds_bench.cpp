@@ -152,9 +152,14 @@ struct IngestRun {
     return !result.is_null() && result["complete"].get<bool>() &&
            result["delivered_rate"].get<double>() >= 0.97 * rate && result["drain_s"].get<double>() <= 0.5;
   }
-  // The loadgen itself could not offer the rate (it shares the cores with the receiver).
+  // The loadgen itself could not offer the rate (it shares the cores with the receiver), and the
+  // receiver kept up with all it did offer. (A receiver that falls behind also slows the loadgen
+  // down, through the reliable writer's full history: that is the receiver's failure.)
   bool loadgen_limited() const {
-    return !result.is_null() && result["offered_rate"].get<double>() < 0.97 * rate;
+    if (result.is_null()) return false;
+    const double offered = result["offered_rate"].get<double>();
+    return offered < 0.97 * rate && result["complete"].get<bool>() &&
+           result["delivered_rate"].get<double>() >= 0.97 * offered && result["drain_s"].get<double>() <= 0.5;
   }
   double cpu_us_per_sample() const {
     const double n = result.is_null() ? 0.0 : result["delivered"].get<double>();
@@ -194,7 +199,7 @@ void PrintIngestRun(const char* step, const std::string& kind, const IngestRun& 
   std::fflush(stdout);
 }
 
-// The highest paced rate a receiver sustains: rates rising by sqrt(2) from 250k S/s until a run
+// The highest paced rate a receiver sustains: rates rising by sqrt(2) from 500k S/s until a run
 // fails, then `bisections` geometric bisections between the last sustained rate and the first
 // failed one (3 give a resolution of sqrt(2)^(1/8), ~4 %). Every run goes into `runs`.
 struct Ceiling {
@@ -206,7 +211,7 @@ struct Ceiling {
 constexpr double kCeilingRunS = 2.0;
 
 Ceiling FindCeiling(const Paths& p, const std::string& kind, int rep, nlohmann::json& runs) {
-  constexpr double kStart = 250e3;
+  constexpr double kStart = 500e3;
   constexpr double kMax = 16e6;
   constexpr int kBisections = 3;
   Ceiling ceiling;
@@ -351,7 +356,7 @@ nlohmann::json Latency(const Paths& p, const Options& o) {
   std::printf("\n== b. latency: write -> receiver's samples_accepted includes it (8 robots, batches of 10, "
               "a probe every 10 ms, %.0f s) ==\n", o.duration_s);
   std::printf("  by query: the next STATUS reply that counts the probed batch (includes the reply's way back);\n"
-              "  by topic: the twin's swarmtwin/twin/status sample that counts it (published on change, checked every 50 ms)\n");
+              "  by topic: the twin's swarmtwin/twin/status sample that counts it (published at most 2 ms after a change)\n");
   std::printf("  %-10s %-9s %8s %12s %12s %12s %12s %12s\n", "rate [S/s]", "receiver", "probes", "query p50",
               "query p99", "topic p50", "topic p99", "RTT p50");
   nlohmann::json out = nlohmann::json::array();
