@@ -291,6 +291,11 @@ class CoverageMap::Impl {
   // evaluated only for the cells it raises.
   std::vector<double> bucket_raise_d2;
   std::vector<std::uint32_t> slot_of_cell;
+  std::vector<std::uint32_t> bucket_of_cell;
+  // Per bucket: the largest raise bound of its cells. A sample farther than its root from the
+  // bucket's rectangle raises none of them, so Observe skips the bucket; once an area is well
+  // covered, most buckets around a robot are skipped.
+  std::vector<double> bucket_max_raise_d2;
   double two_sigma2{1.0};
   double peak{1.0};
   double reach_d2{0.0};  // just above the squared cutoff: d2 < reach_d2 iff d2 <= cutoff²
@@ -313,6 +318,15 @@ class CoverageMap::Impl {
     nodes[i]->setLogOdds(StoredLogOdds(value));
     bucket_raise_d2[slot_of_cell[i]] = RaiseWithinD2(value);
     return true;
+  }
+  /// Brings bucket b's largest raise bound up to date after Raise lowered some of its cells'.
+  void RefreshBucketMax(std::size_t b) {
+    const auto begin = bucket_raise_d2.begin() + bucket_begin[b];
+    const auto end = bucket_raise_d2.begin() + bucket_begin[b + 1];
+    bucket_max_raise_d2[b] = begin == end ? -1.0 : *std::max_element(begin, end);
+  }
+  void RefreshAllBucketMax() {
+    for (std::size_t b = 0; b < bucket_max_raise_d2.size(); ++b) RefreshBucketMax(b);
   }
 
   int BucketU(double u) const {
@@ -468,6 +482,9 @@ CoverageMap::Impl::Impl(const Surface& surface_in, const CoverageMapParams& para
   peak = params.sensor.peak_certainty;
   reach_d2 = std::nextafter(cutoff_m * cutoff_m, std::numeric_limits<double>::infinity());
   bucket_raise_d2.assign(count, RaiseWithinD2(0.0));
+  bucket_of_cell = std::move(bucket_of);
+  bucket_max_raise_d2.resize(bucket_count);
+  RefreshAllBucketMax();
 }
 
 CoverageMap::Impl::Impl(const Impl& other)
@@ -477,7 +494,8 @@ CoverageMap::Impl::Impl(const Impl& other)
       buckets_v(other.buckets_v), bucket_begin(other.bucket_begin),
       bucket_cell_u(other.bucket_cell_u), bucket_cell_v(other.bucket_cell_v),
       bucket_cell(other.bucket_cell), bucket_raise_d2(other.bucket_raise_d2),
-      slot_of_cell(other.slot_of_cell), two_sigma2(other.two_sigma2), peak(other.peak),
+      slot_of_cell(other.slot_of_cell), bucket_of_cell(other.bucket_of_cell),
+      bucket_max_raise_d2(other.bucket_max_raise_d2), two_sigma2(other.two_sigma2), peak(other.peak),
       reach_d2(other.reach_d2) {
   CacheNodes();
 }
@@ -607,8 +625,18 @@ std::size_t CoverageMap::Observe(const Uv& uv_S) {
   const double threshold = params_.covered_threshold;
   const int bu = m.BucketU(n.x());
   const int bv = m.BucketV(n.y());
+  // The squared distance from the sample to a neighbouring bucket's rectangle: one bucket width
+  // minus the sample's offset in its own bucket, per axis (0 for its own row or column). Around a
+  // cylinder of fewer than 3 buckets a neighbour is also reached the other way: no gap along u.
+  const double in_u = n.x() - bu * m.bucket_u_m;
+  const double in_v = n.y() - bv * m.bucket_v_m;
+  const bool gap_u_valid = !wraps || m.buckets_u >= 3;
+  const auto gap = [](int d, double in, double width) {
+    return d < 0 ? std::max(0.0, in) : d > 0 ? std::max(0.0, width - in) : 0.0;
+  };
   std::size_t raised = 0;
   for (int jv = std::max(bv - 1, 0); jv <= std::min(bv + 1, m.buckets_v - 1); ++jv) {
+    const double gap_v = gap(jv - bv, in_v, m.bucket_v_m);
     for (int du = -1; du <= 1; ++du) {
       int ju = bu + du;
       if (wraps) {
@@ -618,7 +646,10 @@ std::size_t CoverageMap::Observe(const Uv& uv_S) {
         continue;
       }
       const std::size_t b = static_cast<std::size_t>(jv) * m.buckets_u + ju;
+      const double gap_u = gap_u_valid ? gap(du, in_u, m.bucket_u_m) : 0.0;
+      if (gap_u * gap_u + gap_v * gap_v >= m.bucket_max_raise_d2[b]) continue;
       const std::uint32_t end = m.bucket_begin[b + 1];
+      const std::size_t raised_before = raised;
       for (std::uint32_t slot = m.bucket_begin[b]; slot < end; ++slot) {
         const double d_u0 = std::abs(m.bucket_cell_u[slot] - n.x());
         const double d_u = std::min(d_u0, wrap - d_u0);
@@ -630,6 +661,7 @@ std::size_t CoverageMap::Observe(const Uv& uv_S) {
           ++raised;
         }
       }
+      if (raised != raised_before) m.RefreshBucketMax(b);
     }
   }
   return raised;
@@ -645,7 +677,10 @@ bool CoverageMap::Raise(std::size_t cell, double certainty) {
     ThrowInvalid("CoverageMap::Raise: certainty " + Num(certainty) + " for cell " +
                  std::to_string(cell) + " is not valid; expected a value in [0, 1]");
   }
-  return impl_->Raise(cell, certainty, params_.covered_threshold, covered_cells_, certainty_sum_);
+  const bool raised =
+      impl_->Raise(cell, certainty, params_.covered_threshold, covered_cells_, certainty_sum_);
+  if (raised) impl_->RefreshBucketMax(impl_->bucket_of_cell[cell]);
+  return raised;
 }
 
 void CoverageMap::MergeFrom(const CoverageMap& other) {
@@ -662,6 +697,7 @@ void CoverageMap::MergeFrom(const CoverageMap& other) {
   for (std::size_t i = 0; i < theirs.certainty.size(); ++i) {
     impl_->Raise(i, theirs.certainty[i], params_.covered_threshold, covered_cells_, certainty_sum_);
   }
+  impl_->RefreshAllBucketMax();
 }
 
 std::size_t CoverageMap::cell_count() const { return impl_->cells.size(); }
@@ -868,6 +904,7 @@ void CoverageMap::RaiseFromOt(std::istream& in) {
   for (std::size_t i = 0; i < values.size(); ++i) {
     impl_->Raise(i, values[i], params_.covered_threshold, covered_cells_, certainty_sum_);
   }
+  impl_->RefreshAllBucketMax();
 }
 
 }  // namespace swarmtwin

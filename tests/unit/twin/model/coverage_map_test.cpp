@@ -155,6 +155,69 @@ TEST(CoverageMapTest, StampedValuesEqualTheSensorModelAtTheCellDistance) {
   }
 }
 
+// A robot's track: 5 cm steps with random turns, staying on the inspectable surface.
+std::vector<Uv> Walk(const Surface& s, int steps, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> turn(-0.8, 0.8);
+  Uv uv = RandomInspectable(s, 1, seed).front();
+  double heading = 0.0;
+  std::vector<Uv> track;
+  while (static_cast<int>(track.size()) < steps) {
+    track.push_back(uv);
+    heading += turn(rng);
+    const Uv next = s.Normalize(uv + 0.05 * Uv(std::cos(heading), std::sin(heading)));
+    if (s.IsInspectable(next)) {
+      uv = next;
+    } else {
+      heading += kPi / 2;
+    }
+  }
+  return track;
+}
+
+// Long walks over well-covered ground exercise Observe's shortcuts (the per-cell raise bounds,
+// the skipped buckets); the map must still equal the brute-force maximum over every sample, also
+// after a round trip through .ot halfway (which rebuilds the bounds).
+TEST(CoverageMapTest, WalkedMapEqualsTheBruteForceMaximumOverItsSamples) {
+  const CylinderSurface closed(4.0, 2 * kPi * 4.0, 2.0);
+  const auto ridged = PaperCylinderWithObstacles();
+  const PlaneSurface plane(3.0, 2.0);
+  for (const Surface* s : {static_cast<const Surface*>(&closed),
+                           static_cast<const Surface*>(ridged.get()),
+                           static_cast<const Surface*>(&plane)}) {
+    std::vector<Uv> samples;
+    for (std::uint64_t robot = 1; robot <= 4; ++robot) {
+      const std::vector<Uv> track = Walk(*s, 300, robot);
+      samples.insert(samples.end(), track.begin(), track.end());
+    }
+    CoverageMap map(*s, CoverageMapParams{});
+    const std::size_t half = samples.size() / 2;
+    for (std::size_t k = 0; k < half; ++k) map.Observe(samples[k]);
+    std::stringstream ot;
+    map.WriteOt(ot);
+    CoverageMap restored(*s, CoverageMapParams{});
+    restored.RaiseFromOt(ot);
+    for (std::size_t k = half; k < samples.size(); ++k) {
+      map.Observe(samples[k]);
+      restored.Observe(samples[k]);
+    }
+
+    std::size_t covered = 0;
+    for (std::size_t i = 0; i < map.cell_count(); ++i) {
+      double expected = 0.0;
+      for (const Uv& uv : samples) {
+        expected = std::max(expected, map.params().sensor.CertaintyAt(s->Distance(uv, map.cell(i).uv_S)));
+      }
+      ASSERT_NEAR(map.certainty(i), expected, 1e-12) << s->kind() << " cell " << i;
+      // .ot stores log-odds as floats.
+      ASSERT_NEAR(restored.certainty(i), expected, 1e-6) << s->kind() << " cell " << i;
+      if (expected >= map.params().covered_threshold) ++covered;
+    }
+    EXPECT_EQ(map.covered_cells(), covered) << s->kind();
+    EXPECT_GT(covered, map.cell_count() / 10) << s->kind();
+  }
+}
+
 TEST(CoverageMapTest, StampingCrossesTheSeamOfAClosedCylinder) {
   const double circumference = 2 * kPi * 4.0;
   const CylinderSurface s(4.0, circumference, 2.0);
