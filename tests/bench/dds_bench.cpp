@@ -148,18 +148,18 @@ struct IngestRun {
   nlohmann::json result;  // the loadgen's; null if it failed
   double cpu_s{0.0};
   // Sustained: every sample counted, at >= 97 % of the target rate, within 0.5 s of the last write.
-  bool sustained() const {
-    return !result.is_null() && result["complete"].get<bool>() &&
-           result["delivered_rate"].get<double>() >= 0.97 * rate && result["drain_s"].get<double>() <= 0.5;
-  }
+  bool sustained() const { return KeptUpWith(rate); }
   // The loadgen itself could not offer the rate (it shares the cores with the receiver), and the
   // receiver kept up with all it did offer. (A receiver that falls behind also slows the loadgen
   // down, through the reliable writer's full history: that is the receiver's failure.)
   bool loadgen_limited() const {
     if (result.is_null()) return false;
     const double offered = result["offered_rate"].get<double>();
-    return offered < 0.97 * rate && result["complete"].get<bool>() &&
-           result["delivered_rate"].get<double>() >= 0.97 * offered && result["drain_s"].get<double>() <= 0.5;
+    return offered < 0.97 * rate && KeptUpWith(offered);
+  }
+  bool KeptUpWith(double r) const {
+    return !result.is_null() && result["complete"].get<bool>() &&
+           result["delivered_rate"].get<double>() >= 0.97 * r && result["drain_s"].get<double>() <= 0.5;
   }
   double cpu_us_per_sample() const {
     const double n = result.is_null() ? 0.0 : result["delivered"].get<double>();
@@ -200,11 +200,11 @@ void PrintIngestRun(const char* step, const std::string& kind, const IngestRun& 
 }
 
 // The highest paced rate a receiver sustains: rates rising by sqrt(2) from 500k S/s until a run
-// fails, then `bisections` geometric bisections between the last sustained rate and the first
-// failed one (3 give a resolution of sqrt(2)^(1/8), ~4 %). Every run goes into `runs`.
+// fails, then kBisections geometric bisections between the highest sustained and the lowest
+// failed rate (3 give a resolution of sqrt(2)^(1/8), ~4 %). Every run goes into `runs`.
 struct Ceiling {
   double sustained{0.0};        // highest rate sustained; 0 if none
-  bool loadgen_limited{false};  // the first failure was the loadgen's, not the receiver's
+  bool loadgen_limited{false};  // the lowest failed rate failed for the loadgen, not the receiver
 };
 
 // Runs of the ceiling search are short: ~20 of them per receiver and repetition.
