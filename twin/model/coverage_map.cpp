@@ -292,9 +292,9 @@ class CoverageMap::Impl {
   std::vector<double> bucket_raise_d2;
   std::vector<std::uint32_t> slot_of_cell;
   std::vector<std::uint32_t> bucket_of_cell;
-  // Per bucket: the largest raise bound of its cells. A sample farther than its root from the
-  // bucket's rectangle raises none of them, so Observe skips the bucket; once an area is well
-  // covered, most buckets around a robot are skipped.
+  // Per bucket: the largest raise bound of its cells. A sample whose squared distance to the
+  // bucket's rectangle is at least that raises none of them, so Observe skips the bucket; once an
+  // area is well covered, most buckets around a robot are skipped.
   std::vector<double> bucket_max_raise_d2;
   double two_sigma2{1.0};
   double peak{1.0};
@@ -307,7 +307,8 @@ class CoverageMap::Impl {
     return std::min(reach_d2, d2 * (1.0 + 1e-9) + 1e-12 * two_sigma2);
   }
   /// The one place a cell's certainty rises: flat array, tree node, raise bound and the running
-  /// totals together.
+  /// totals together. The caller then refreshes the bucket's maximum (RefreshBucketMax), once per
+  /// pass over the bucket.
   bool Raise(std::size_t i, double value, double threshold, std::size_t& covered_cells,
              double& certainty_sum) {
     const double old = certainty[i];
