@@ -298,7 +298,7 @@ int Run(const Options& o) {
   stop_monitor = true;
   monitor_cv.notify_all();
   monitor.join();
-  // Let the status topic's last update arrive for the probes (the twin checks every 50 ms).
+  // Let the status topic's last update arrive for the probes (the twin publishes within 2 ms).
   for (int i = 0; i < 20 && status_probes.pending(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
 
   const double publish_s = Seconds(publish_end - t0);
