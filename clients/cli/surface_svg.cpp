@@ -2,6 +2,7 @@
 
 #include "clients/cli/text_table.hpp"
 #include "services/common/error.hpp"
+#include "services/common/xml.hpp"
 
 #include <algorithm>
 #include <array>
@@ -45,24 +46,6 @@ class Plot {
 std::string Num(double x) { return Format("%.2f", x); }
 }  // namespace
 
-std::string XmlEscape(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n') break;
-        out += c;
-    }
-  }
-  return out;
-}
-
 std::string CertaintyColour(double c) {
   c = std::clamp(std::isfinite(c) ? c : 0.0, 0.0, 1.0);
   const double x = c * static_cast<double>(kViridis.size() - 1);
@@ -91,7 +74,7 @@ std::string SurfaceSvg(const SvgInputs& in) {
   s += Format("<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"%.0f\" height=\"%.0f\" "
               "viewBox=\"0 0 %.0f %.0f\" font-family=\"sans-serif\" font-size=\"12\">\n",
               width, height, width, height);
-  s += "<title>" + XmlEscape(in.title) + "</title>\n";
+  s += "<title>" + EscapeXml(in.title) + "</title>\n";
   s += "<defs>\n<linearGradient id=\"certainty\" x1=\"0\" y1=\"1\" x2=\"0\" y2=\"0\">\n";
   for (int i = 0; i <= 10; ++i) {
     s += Format("<stop offset=\"%.1f\" stop-color=\"%s\"/>\n", i / 10.0, CertaintyColour(i / 10.0).c_str());
@@ -103,7 +86,7 @@ std::string SurfaceSvg(const SvgInputs& in) {
   s += "</defs>\n";
   s += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   s += "<text x=\"" + Num(kLeftPx) + "\" y=\"28\" font-size=\"16\" font-weight=\"bold\">" +
-       XmlEscape(in.title) + "</text>\n";
+       EscapeXml(in.title) + "</text>\n";
 
   // Heat map (never-observed cells are certainty 0; pixels with no cell stay blank).
   s += "<g id=\"coverage\" shape-rendering=\"crispEdges\">\n";

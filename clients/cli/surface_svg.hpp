@@ -37,10 +37,6 @@ struct SvgInputs {
 /// The SVG document. @throws swarmtwin::Error (kInvalidArgument) for non-positive lengths.
 std::string SurfaceSvg(const SvgInputs& inputs);
 
-/// Text with &, <, >, " and ' replaced by entities; control characters other than tab and
-/// newline (not allowed in XML 1.0) dropped.
-std::string XmlEscape(std::string_view text);
-
 /// "#rrggbb" of the certainty colour map (a viridis-like ramp) at c in [0, 1], clamped.
 std::string CertaintyColour(double c);
 

@@ -1,6 +1,7 @@
 #include "services/experiments/box_plot_svg.hpp"
 
 #include "services/common/error.hpp"
+#include "services/common/xml.hpp"
 
 #include <algorithm>
 #include <array>
@@ -113,22 +114,6 @@ void Panel(std::ostream& out, const BoxPanel& panel, double x0, double y0) {
 }
 
 }  // namespace
-
-std::string EscapeXml(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 void WriteBoxPlotSvg(std::ostream& out, const std::string& title, const std::vector<BoxPlotRow>& rows) {
   if (rows.empty()) {

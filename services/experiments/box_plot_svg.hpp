@@ -39,7 +39,4 @@ void WriteBoxPlotSvg(std::ostream& out, const std::string& title, const std::vec
 /// The Fig. 6 panels of a campaign, one row per scenario.
 std::vector<BoxPlotRow> Fig6Rows(const CampaignResult& result);
 
-/// text with &, <, >, " and ' replaced by XML entities.
-std::string EscapeXml(const std::string& text);
-
 }  // namespace swarmtwin::experiments

@@ -717,10 +717,6 @@ TEST(SurfaceSvg, RejectsAnEmptySurface) {
   }
 }
 
-TEST(XmlEscape, ReplacesMarkupCharactersAndDropsControlCharacters) {
-  EXPECT_EQ(cli::XmlEscape("a<b>&'\"\x01z\n"), "a&lt;b&gt;&amp;&apos;&quot;z\n");
-}
-
 TEST(HeatMap, AsciiShadesRunFromBlankToAt) {
   EXPECT_EQ(cli::AsciiShade(0.0), ' ');
   EXPECT_EQ(cli::AsciiShade(0.55), '+');

@@ -1,3 +1,4 @@
+#include "services/common/xml.hpp"
 #include "services/experiments/box_plot_svg.hpp"
 #include "services/experiments/dds_check.hpp"
 #include "services/experiments/report.hpp"
@@ -77,8 +78,9 @@ TEST(CampaignJson, HoldsTheSuccessRatesAndEveryTrial) {
   EXPECT_DOUBLE_EQ(s.at("coverage_lower_bound").at("seconds").get<double>(), 0.8 / 0.01);
 }
 
-TEST(EscapeXml, ReplacesTheFiveSpecialCharacters) {
-  EXPECT_EQ(EscapeXml("a<b & \"c\" > 'd'"), "a&lt;b &amp; &quot;c&quot; &gt; &apos;d&apos;");
+TEST(EscapeXml, ReplacesTheFiveSpecialCharactersAndDropsControlCharacters) {
+  EXPECT_EQ(swarmtwin::EscapeXml("a<b & \"c\" > 'd'"), "a&lt;b &amp; &quot;c&quot; &gt; &apos;d&apos;");
+  EXPECT_EQ(swarmtwin::EscapeXml("a\x01" "b\tc\n"), "ab\tc\n");
 }
 
 TEST(BoxPlotSvg, IsOneSvgDocumentWithABoxPerSeriesThatHasData) {
