@@ -1,21 +1,30 @@
 cmake_minimum_required(VERSION 3.25)
 project(swarmtwin VERSION 0.1.0 LANGUAGES C CXX)
 
-# Dependency order (a target may depend only on targets above it; checked by the
-# `layering` test in tests/unit):
-#   services/common      swarmtwin::common       errors, ids, control states          (no DDS, no JSON)
-#   twin/model           swarmtwin::surface, ::field, ::coverage, ::registry, ::twin_model
-#                                                surface, field, OctoMap map, registries (no DDS, no JSON)
-#   services/controller  swarmtwin::controller   the inspection algorithm             (no DDS, no JSON)
-#   services/sim         swarmtwin::simcore      lockstep mission, bodies, transport  (no DDS, no JSON)
-#   services/scenario    swarmtwin::scenario     strict JSON scenario loader          (JSON, no DDS)
-#   idl                  swarmtwin::idl, ::idl_c generated types (build tree only)    (DDS)
-#   services/dds         swarmtwin::dds          participants, QoS, endpoints, queries (DDS)
-#   services/sim         swarmtwin::sim_dds      the swarm over DDS, swarmtwin-sim    (DDS + JSON)
-#   twin/service         swarmtwin::twin_service swarmtwin-twin                       (DDS)
-#   services/experiments swarmtwin-campaign      the experiment runner                (JSON)
-#   clients              swarmtwin (CLI), swarmtwin-cyclone                          (DDS + JSON)
-# tests/unit/layering.sh checks that the domain code includes no DDS or JSON header.
+# Dependency order. A folder may include only itself and the folders above it; `twin/` and
+# `clients/` never include each other. tests/unit/layering.sh reads this table and checks every
+# #include "..." of every source file against it; the folders marked (no DDS, no JSON) must also
+# include neither (the DDS host files of services/sim are named in the test).
+#   folder               targets                     what                                    kind
+#   idl                  swarmtwin::idl, ::idl_c     generated wire types (build tree only)  (DDS)
+#   services/common      swarmtwin::common           errors, ids, formats, control states    (no DDS, no JSON)
+#   services/geometry    swarmtwin::geometry         the surface: (u, v) <-> world            (no DDS, no JSON)
+#   services/coverage    swarmtwin::coverage         the OctoMap coverage map, .ot format     (no DDS, no JSON)
+#   services/messages    swarmtwin::messages         the domain messages robots send          (no DDS, no JSON)
+#   services/controller  swarmtwin::controller       the inspection algorithm on a robot      (no DDS, no JSON)
+#   services/world       swarmtwin::world            simulated physics: field, body           (no DDS, no JSON)
+#   services/scenario    swarmtwin::site             a scenario's mission site                (JSON)
+#   services/dds         swarmtwin::dds              participants, QoS, endpoints, queries   (DDS)
+#   services/wire        swarmtwin::wire             IDL types <-> domain messages            (DDS)
+#   services/sim         swarmtwin::simcore, ::scenario, ::sim_dds, swarmtwin-sim
+#                                                    lockstep mission; the swarm over DDS    (core: no DDS, no JSON)
+#   services/experiments swarmtwin::experiments      the experiment runner                   (JSON)
+#   twin/model           swarmtwin::registry, ::twin_model  ingest, registries, tiles, snapshots (no DDS, no JSON)
+#   twin/service         swarmtwin::twin_service, swarmtwin-twin  the DDS adapter           (DDS)
+#   clients/cli          swarmtwin (CLI)             the operator CLI                         (DDS + JSON)
+#   clients/cyclone      swarmtwin-cyclone           the Cyclone DDS client                   (DDS)
+# Only swarmtwin::common puts the source root on the include path (one include root, so headers
+# read "services/geometry/surface.hpp"); the link graph follows the table, the test the includes.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -57,16 +66,21 @@ if(SWARMTWIN_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
 
-add_subdirectory(services/common)
-add_subdirectory(twin/model)
-add_subdirectory(services/controller)
-add_subdirectory(services/scenario)
-add_subdirectory(services/sim)
 add_subdirectory(idl)
+add_subdirectory(services/common)
+add_subdirectory(services/geometry)
+add_subdirectory(services/coverage)
+add_subdirectory(services/messages)
+add_subdirectory(services/controller)
+add_subdirectory(services/world)
+add_subdirectory(services/scenario)
 add_subdirectory(services/dds)
+add_subdirectory(services/wire)
+add_subdirectory(services/sim)
+add_subdirectory(services/experiments)
+add_subdirectory(twin/model)
 add_subdirectory(twin/service)
 add_subdirectory(clients)
-add_subdirectory(services/experiments)
 add_subdirectory(config)
 if(SWARMTWIN_BUILD_TESTS)
   add_subdirectory(tests)

@@ -1,5 +1,4 @@
 add_subdirectory(cli)
-# (targets of this folder)
 if(SWARMTWIN_BUILD_INTEROP)
   add_subdirectory(cyclone)
 endif()

@@ -8,8 +8,8 @@
 #include "clients/cli/text_table.hpp"
 #include "clients/cli/wire_json.hpp"
 #include "services/dds/endpoint.hpp"
-#include "services/scenario/scenario.hpp"
-#include "twin/model/coverage_map.hpp"
+#include "services/sim/scenario.hpp"
+#include "services/coverage/coverage_map.hpp"
 
 #include <sys/ioctl.h>
 #include <unistd.h>
@@ -98,6 +98,12 @@ int RunStatus(const GlobalOptions& options) {
                                   static_cast<unsigned long long>(s.samples_duplicate()),
                                   static_cast<unsigned long long>(s.samples_rejected()),
                                   static_cast<unsigned long long>(s.sample_gaps()))});
+  table.AddRow({"persistence", s.checkpoint_failures() == 0
+                                   ? std::string("ok")
+                                   : Format("%llu checkpoint failures%s%s",
+                                            static_cast<unsigned long long>(s.checkpoint_failures()),
+                                            s.persistence_error().size() == 0 ? "" : "; last: ",
+                                            s.persistence_error().c_str())});
   table.Print(std::cout);
   return kExitOk;
 }
@@ -369,7 +375,7 @@ int RunReport(const GlobalOptions& options, const ReportOptions& report_options)
   // Local inputs first: a wrong file is a bad argument (exit 2), found before any DDS traffic.
   const Scenario scenario = LoadScenarioFile(report_options.scenario_file);
   const SimResult sim = LoadSimResultFile(report_options.sim_result_file);
-  const auto surface = BuildSurface(scenario);
+  const auto surface = BuildSurface(scenario.site);
 
   TwinClient twin(options.connect);
   ReportInputs inputs;
@@ -406,7 +412,7 @@ int RunReport(const GlobalOptions& options, const ReportOptions& report_options)
   WriteFileAtomically((dir / "coverage.ot").string(), ot);
 
   SvgInputs svg;
-  svg.title = Format("%s, mission %u: %s, coverage %.1f %%, %d of %zu sources found", scenario.name.c_str(),
+  svg.title = Format("%s, mission %u: %s, coverage %.1f %%, %d of %zu sources found", scenario.site.name.c_str(),
                      inputs.twin.status.mission_id(), PhaseName(inputs.twin.status.phase()).c_str(),
                      100.0 * inputs.twin.status.coverage_fraction(),
                      report.at("sources_summary").at("found").get<int>(),
@@ -414,7 +420,7 @@ int RunReport(const GlobalOptions& options, const ReportOptions& report_options)
   svg.u_length_m = surface->u_length_m();
   svg.v_length_m = surface->v_length_m();
   svg.wraps_u = surface->wraps_u();
-  svg.obstacles = scenario.obstacles;
+  svg.obstacles = scenario.site.obstacles;
   const CoverageMap::Raster raster = map.Unrolled(scenario.config.coverage.resolution_m);
   svg.raster = &raster;
   svg.robots = &sim.robots;

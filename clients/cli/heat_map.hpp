@@ -9,7 +9,7 @@
 /// Rasters wider than the column budget are shown downsampled by an integer factor (the mean of
 /// the known pixels of each block). Pure: no DDS, no JSON.
 
-#include "twin/model/coverage_map.hpp"
+#include "services/coverage/coverage_map.hpp"
 
 #include <string>
 

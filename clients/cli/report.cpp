@@ -82,17 +82,17 @@ json BuildReport(const ReportInputs& in) {
       {"sim_result_file", in.sim_result_file},
   };
   json obstacles = json::array();
-  for (const RectUv& o : scenario.obstacles) {
+  for (const RectUv& o : scenario.site.obstacles) {
     obstacles.push_back({{"u_min_m", o.u_min_m}, {"u_max_m", o.u_max_m},
                          {"v_min_m", o.v_min_m}, {"v_max_m", o.v_max_m}});
   }
   report["scenario"] = {
-      {"name", scenario.name},
-      {"description", scenario.description},
+      {"name", scenario.site.name},
+      {"description", scenario.site.description},
       {"file", in.scenario_file},
-      {"surface", {{"kind", scenario.surface.kind}, {"radius_m", scenario.surface.radius_m},
-                   {"u_length_m", scenario.surface.u_length_m},
-                   {"v_length_m", scenario.surface.v_length_m}}},
+      {"surface", {{"kind", scenario.site.surface.kind}, {"radius_m", scenario.site.surface.radius_m},
+                   {"u_length_m", scenario.site.surface.u_length_m},
+                   {"v_length_m", scenario.site.surface.v_length_m}}},
       {"obstacles", obstacles},
       {"robots", scenario.config.mission.robot_count},
       {"coverage_threshold", scenario.config.controller.coverage_threshold},

@@ -5,7 +5,7 @@
 
 #include "clients/cli/sim_result.hpp"
 #include "services/dds/topic_traits.hpp"
-#include "services/scenario/scenario.hpp"
+#include "services/sim/scenario.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -6,7 +6,7 @@
 /// key or a wrong type is an error naming its JSON path.
 
 #include "services/common/control_state.hpp"
-#include "twin/model/surface.hpp"
+#include "services/geometry/surface.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -4,7 +4,7 @@
 /// Written by hand as plain SVG 1.1 (valid XML: every text is escaped). Pure: no DDS, no JSON.
 
 #include "clients/cli/sim_result.hpp"
-#include "twin/model/coverage_map.hpp"
+#include "services/coverage/coverage_map.hpp"
 
 #include <cstdint>
 #include <optional>

@@ -53,6 +53,8 @@ nlohmann::json ToJson(const msg::MissionStatus& s) {
       {"samples_duplicate", s.samples_duplicate()},
       {"samples_rejected", s.samples_rejected()},
       {"sample_gaps", s.sample_gaps()},
+      {"checkpoint_failures", s.checkpoint_failures()},
+      {"persistence_error", s.persistence_error().to_string()},
   };
 }
 

@@ -73,6 +73,8 @@ static void PrintStatusText(const swarmtwin_msg_MissionStatus* s) {
   printf("samples_duplicate:  %" PRIu64 "\n", s->samples_duplicate);
   printf("samples_rejected:   %" PRIu64 "\n", s->samples_rejected);
   printf("sample_gaps:        %" PRIu64 "\n", s->sample_gaps);
+  printf("checkpoint_failures: %" PRIu64 "\n", s->checkpoint_failures);
+  printf("persistence_error:  %s\n", s->persistence_error);
 }
 
 // A random non-zero client id: splitmix64 of the wall clock and the pid, so that two clients

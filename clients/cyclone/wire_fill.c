@@ -107,7 +107,8 @@ static void FillConfirmedSourceValue(Rng* rng, uint32_t index, swarmtwin_msg_Con
   s->error_m = Value(rng);
 }
 
-static void FillMissionStatusValue(Rng* rng, swarmtwin_msg_MissionStatus* s, uint32_t mission_id) {
+static void FillMissionStatusValue(Rng* rng, uint32_t index, swarmtwin_msg_MissionStatus* s,
+                                   uint32_t mission_id) {
   s->mission_id = mission_id;
   s->phase = (swarmtwin_msg_MissionPhase)RngBelow(rng, 5);
   s->coverage_fraction = Value(rng);
@@ -125,6 +126,8 @@ static void FillMissionStatusValue(Rng* rng, swarmtwin_msg_MissionStatus* s, uin
   s->samples_duplicate = RngNext(rng);
   s->samples_rejected = RngNext(rng);
   s->sample_gaps = RngNext(rng);
+  s->checkpoint_failures = RngNext(rng);
+  FillString(rng, index, s->persistence_error, (uint32_t)sizeof s->persistence_error - 1);
 }
 
 void FillRobotState(void* sample, Rng* rng, uint32_t index) {
@@ -179,7 +182,7 @@ void FillConfirmedSource(void* sample, Rng* rng, uint32_t index) {
 }
 
 void FillMissionStatus(void* sample, Rng* rng, uint32_t index) {
-  FillMissionStatusValue(rng, sample, index + 1);
+  FillMissionStatusValue(rng, index, sample, index + 1);
 }
 
 void FillCoverageTile(void* sample, Rng* rng, uint32_t index) {
@@ -224,7 +227,7 @@ void FillQueryReply(void* sample, Rng* rng, uint32_t index) {
   r->kind = (swarmtwin_msg_QueryKind)RngBelow(rng, 8);
   r->error_code = (int32_t)U32(rng);
   FillString(rng, index, r->error_msg, (uint32_t)sizeof r->error_msg - 1);
-  FillMissionStatusValue(rng, &r->status, U32(rng));
+  FillMissionStatusValue(rng, index, &r->status, U32(rng));
 
   r->robots._length = r->robots._maximum = LengthFor(rng, index, swarmtwin_msg_MAX_ROBOTS_PER_REPLY);
   r->robots._buffer = Buffer(r->robots._length, sizeof(swarmtwin_msg_RobotState));

@@ -140,6 +140,8 @@ void MissionStatusToJson(Json* json, const char* key, const swarmtwin_msg_Missio
   JsonUint(json, "samples_duplicate", s->samples_duplicate);
   JsonUint(json, "samples_rejected", s->samples_rejected);
   JsonUint(json, "sample_gaps", s->sample_gaps);
+  JsonUint(json, "checkpoint_failures", s->checkpoint_failures);
+  JsonString(json, "persistence_error", s->persistence_error);
   JsonEndObject(json);
 }
 

@@ -7,10 +7,8 @@ add_library(swarmtwin_controller
   path_planner.cpp path_planner.hpp
   peak_bracket.cpp peak_bracket.hpp
   potential_field.cpp potential_field.hpp
-  pso.cpp pso.hpp
-  swarm_messages.hpp)
+  pso.cpp pso.hpp)
 add_library(swarmtwin::controller ALIAS swarmtwin_controller)
-target_include_directories(swarmtwin_controller PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarmtwin_controller
-  PUBLIC swarmtwin::common swarmtwin::surface swarmtwin::coverage Eigen3::Eigen
+  PUBLIC swarmtwin::common swarmtwin::geometry swarmtwin::coverage swarmtwin::messages Eigen3::Eigen
   PRIVATE swarmtwin::warnings)

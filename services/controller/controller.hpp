@@ -24,9 +24,9 @@
 #include "services/controller/peak_bracket.hpp"
 #include "services/controller/potential_field.hpp"
 #include "services/controller/pso.hpp"
-#include "services/controller/swarm_messages.hpp"
-#include "twin/model/coverage_map.hpp"
-#include "twin/model/surface.hpp"
+#include "services/messages/swarm_messages.hpp"
+#include "services/coverage/coverage_map.hpp"
+#include "services/geometry/surface.hpp"
 
 namespace swarmtwin {
 

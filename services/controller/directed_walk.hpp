@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "twin/model/coverage_map.hpp"
+#include "services/coverage/coverage_map.hpp"
 
 namespace swarmtwin {
 

@@ -2,7 +2,7 @@
 /// Kinematic limits of an inchworm gait step and the conversion of a desired velocity (metres per
 /// gait step, in the (u, v) plane) into a step command the body can execute.
 
-#include "twin/model/surface.hpp"
+#include "services/geometry/surface.hpp"
 
 namespace swarmtwin {
 

@@ -8,7 +8,7 @@
 #include <optional>
 #include <vector>
 
-#include "twin/model/surface.hpp"
+#include "services/geometry/surface.hpp"
 
 namespace swarmtwin {
 

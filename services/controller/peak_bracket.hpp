@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <optional>
 
-#include "twin/model/surface.hpp"
+#include "services/geometry/surface.hpp"
 
 namespace swarmtwin {
 

@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "twin/model/surface.hpp"
+#include "services/geometry/surface.hpp"
 
 namespace swarmtwin {
 

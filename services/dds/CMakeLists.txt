@@ -5,9 +5,8 @@ add_library(swarmtwin_dds
   qos.cpp qos.hpp
   request_reply.cpp request_reply.hpp
   shutdown.cpp shutdown.hpp
-  topic_traits.hpp
-  wire_geometry.cpp wire_geometry.hpp)
+  topic_traits.hpp)
 add_library(swarmtwin::dds ALIAS swarmtwin_dds)
-target_link_libraries(swarmtwin_dds PUBLIC swarmtwin::idl swarmtwin::common swarmtwin::surface Threads::Threads
+target_link_libraries(swarmtwin_dds PUBLIC swarmtwin::idl swarmtwin::common Threads::Threads
   PRIVATE swarmtwin::warnings)
 target_compile_definitions(swarmtwin_dds PRIVATE SWARMTWIN_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

@@ -55,6 +55,42 @@ class MatchWaiter {
 std::string TopicLabel(TopicId topic);
 }  // namespace detail
 
+/// Wakes a thread of ours when any of the readers that share it has data: Fast DDS's listener
+/// thread only bumps a counter, it never runs our code or waits on our locks. Thread-safe.
+class DataSignal {
+ public:
+  void Notify() {
+    {
+      std::lock_guard lock(mutex_);
+      ++count_;
+    }
+    cv_.notify_all();
+  }
+  /// Also wakes Wait, for shutdown.
+  void Stop() {
+    {
+      std::lock_guard lock(mutex_);
+      stopped_ = true;
+    }
+    cv_.notify_all();
+  }
+  /// Waits until Notify() was called since the previous Wait returned, Stop() was called, or the
+  /// timeout passed. Returns false once stopped.
+  bool Wait(std::chrono::milliseconds timeout) {
+    std::unique_lock lock(mutex_);
+    cv_.wait_for(lock, timeout, [&] { return count_ != seen_ || stopped_; });
+    seen_ = count_;
+    return !stopped_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::uint64_t count_{0};
+  std::uint64_t seen_{0};
+  bool stopped_{false};
+};
+
 /// Writes samples of T on its topic. Thread-safe (Fast DDS writers are).
 template <typename T>
 class Writer final : private eprosima::fastdds::dds::DataWriterListener {
@@ -116,7 +152,9 @@ class Writer final : private eprosima::fastdds::dds::DataWriterListener {
 };
 
 /// Reads samples of T from its topic. Either pass a callback (called from a middleware thread for
-/// each valid sample; exceptions are caught, logged and counted) or call Take()/WaitForData().
+/// each valid sample; exceptions are caught, logged and counted), or a DataSignal and call
+/// TakeEach() from a thread of your own when it fires (the reader's history is then the queue, and
+/// reliable flow control the backpressure), or call Take()/WaitForData().
 template <typename T>
 class Reader final : private eprosima::fastdds::dds::DataReaderListener {
  public:
@@ -125,10 +163,11 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
   explicit Reader(Participant& participant, Callback callback = {})
       : Reader(participant, ReaderQos(TopicTraits<T>::kTopic), std::move(callback)) {}
   Reader(Participant& participant, const eprosima::fastdds::dds::DataReaderQos& qos,
-         Callback callback)
+         Callback callback, DataSignal* signal = nullptr)
       : participant_(participant),
         type_(new typename TopicTraits<T>::PubSubType()),
-        callback_(std::move(callback)) {
+        callback_(std::move(callback)),
+        signal_(signal) {
     const std::string name(TopicName(TopicTraits<T>::kTopic));
     auto* topic = participant.TopicFor(name, type_);
     reader_ = CheckCreated(participant.subscriber()->create_datareader(
@@ -143,8 +182,32 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
       std::fprintf(stderr, "swarmtwin: delete_datareader failed\n");
     }
   }
+  /// A reader whose data wakes `signal` (which must outlive it); take with TakeEach.
+  Reader(Participant& participant, const eprosima::fastdds::dds::DataReaderQos& qos,
+         DataSignal& signal)
+      : Reader(participant, qos, Callback{}, &signal) {}
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
+
+  /// Takes up to max_samples valid samples available now and calls fn(sample, info) for each on
+  /// the calling thread, oldest first; returns how many. An exception from fn is caught, logged
+  /// and counted (callback_failures), and the remaining samples are still delivered.
+  template <typename Fn>
+  std::size_t TakeEach(Fn&& fn, std::int32_t max_samples) {
+    eprosima::fastdds::dds::LoanableSequence<T> samples;
+    eprosima::fastdds::dds::SampleInfoSeq infos;
+    const auto code = reader_->take(samples, infos, max_samples);
+    if (code == eprosima::fastrtps::types::ReturnCode_t::RETCODE_NO_DATA) return 0;
+    CheckDds(code, "take(" + detail::TopicLabel(TopicTraits<T>::kTopic) + ")");
+    std::size_t taken = 0;
+    for (eprosima::fastdds::dds::LoanableCollection::size_type i = 0; i < infos.length(); ++i) {
+      if (!infos[i].valid_data) continue;
+      ++taken;
+      Deliver([&] { fn(samples[i], infos[i]); });
+    }
+    reader_->return_loan(samples, infos);
+    return taken;
+  }
 
   /// Every valid sample available now, oldest first.
   std::vector<T> Take() {
@@ -180,7 +243,26 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
   eprosima::fastdds::dds::DataReader* get() const { return reader_; }
 
  private:
+  template <typename Body>
+  void Deliver(Body&& body) {
+    try {
+      body();
+    } catch (const std::exception& e) {  // nothing may escape into middleware threads
+      ++callback_failures_;
+      std::fprintf(stderr, "swarmtwin: handler for %s failed: %s\n",
+                   detail::TopicLabel(TopicTraits<T>::kTopic).c_str(), e.what());
+    } catch (...) {
+      ++callback_failures_;
+      std::fprintf(stderr, "swarmtwin: handler for %s failed with a non-standard exception\n",
+                   detail::TopicLabel(TopicTraits<T>::kTopic).c_str());
+    }
+  }
+
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+    if (signal_ != nullptr) {
+      signal_->Notify();
+      return;
+    }
     if (!callback_) {
       {
         std::lock_guard lock(data_mutex_);
@@ -195,13 +277,7 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
     while (reader->take(samples, infos) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       for (eprosima::fastdds::dds::LoanableCollection::size_type i = 0; i < infos.length(); ++i) {
         if (!infos[i].valid_data) continue;
-        try {
-          callback_(samples[i], infos[i]);
-        } catch (const std::exception& e) {  // nothing may escape into middleware threads
-          ++callback_failures_;
-          std::fprintf(stderr, "swarmtwin: handler for %s failed: %s\n",
-                       detail::TopicLabel(TopicTraits<T>::kTopic).c_str(), e.what());
-        }
+        Deliver([&] { callback_(samples[i], infos[i]); });
       }
       reader->return_loan(samples, infos);
     }
@@ -214,6 +290,7 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
   Participant& participant_;
   eprosima::fastdds::dds::TypeSupport type_;
   Callback callback_;
+  DataSignal* signal_{nullptr};
   eprosima::fastdds::dds::DataReader* reader_{nullptr};
   detail::MatchWaiter matches_;
   std::mutex data_mutex_;

@@ -8,7 +8,6 @@ add_library(swarmtwin_experiments
   statistics.cpp statistics.hpp
   trial_metrics.cpp trial_metrics.hpp)
 add_library(swarmtwin::experiments ALIAS swarmtwin_experiments)
-target_include_directories(swarmtwin_experiments PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarmtwin_experiments
   PUBLIC swarmtwin::scenario swarmtwin::simcore swarmtwin::common nlohmann_json::nlohmann_json
   PRIVATE swarmtwin::warnings Threads::Threads)

@@ -117,7 +117,7 @@ CampaignResult RunCampaign(const std::vector<CampaignScenario>& scenarios,
   std::vector<CoverageBound> bounds;
   for (const CampaignScenario& s : scenarios) {
     // Validates the scenario's config and the bound's factors before any worker starts.
-    const auto surface = BuildSurface(s.scenario);
+    const auto surface = BuildSurface(s.scenario.site);
     TrialConfig(s.scenario, options.seed0).mission.Validate();
     bounds.push_back(CoverageLowerBound(s.scenario.config, *surface));
     ScenarioCampaign campaign;
@@ -146,12 +146,12 @@ CampaignResult RunCampaign(const std::vector<CampaignScenario>& scenarios,
       try {
         const Scenario& scenario = scenarios[task.scenario].scenario;
         // Each trial builds its own surface and field: nothing is shared between threads.
-        const auto surface = BuildSurface(scenario);
+        const auto surface = BuildSurface(scenario.site);
         const auto field = BuildField(scenario, *surface);
         const std::uint64_t seed = options.seed0 + task.trial;
         Mission mission(*surface, *field, TrialConfig(scenario, seed));
         const MissionResult mission_result = mission.Run();
-        TrialMetrics metrics = MeasureTrial(scenario.name, mission_result, *surface,
+        TrialMetrics metrics = MeasureTrial(scenario.site.name, mission_result, *surface,
                                             bounds[task.scenario], options.stuck);
         std::lock_guard lock(mutex);
         result.scenarios[task.scenario].trials[task.trial] = std::move(metrics);

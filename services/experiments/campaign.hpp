@@ -8,7 +8,7 @@
 
 #include "services/experiments/statistics.hpp"
 #include "services/experiments/trial_metrics.hpp"
-#include "services/scenario/scenario.hpp"
+#include "services/sim/scenario.hpp"
 
 #include <array>
 #include <cstdint>

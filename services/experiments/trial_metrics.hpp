@@ -7,7 +7,7 @@
 
 #include "services/common/control_state.hpp"
 #include "services/sim/mission.hpp"
-#include "twin/model/surface.hpp"
+#include "services/geometry/surface.hpp"
 
 #include <array>
 #include <cstdint>

@@ -6,6 +6,9 @@
 
 namespace swarmtwin::sim {
 
+using wire::FromSwarmMsg;
+using wire::ToMsg;
+
 DdsSwarmTransport::DdsSwarmTransport(dds::Participant& participant, const Surface& surface,
                                      const std::vector<RobotId>& local_robots,
                                      DdsTransportOptions options)
@@ -65,13 +68,13 @@ void DdsSwarmTransport::Drain() {
   };
   for (const auto& wire : sample_reader_.Take()) {
     if (foreign(wire.mission_id())) continue;
-    auto samples = FromMsg(wire);
+    auto samples = FromSwarmMsg(wire);
     auto& outbox = arrived(RobotId(wire.robot_id()));
     outbox.samples.insert(outbox.samples.end(), samples.begin(), samples.end());
   }
   for (const auto& wire : state_reader_.Take()) {
     if (foreign(wire.mission_id())) continue;
-    const auto state = FromMsg(wire);
+    const auto state = FromSwarmMsg(wire);
     if (!state) {
       ++dropped_;
       if (local_.count(RobotId(wire.robot_id()))) ++received_local_;
@@ -82,13 +85,13 @@ void DdsSwarmTransport::Drain() {
   }
   for (const auto& wire : report_reader_.Take()) {
     if (foreign(wire.mission_id())) continue;
-    const auto declaration = FromMsg(wire);
+    const auto declaration = FromSwarmMsg(wire);
     auto& outbox = arrived(RobotId(wire.robot_id()));
     if (declaration) outbox.declarations.push_back(*declaration);
   }
   for (const auto& wire : niche_reader_.Take()) {
     if (foreign(wire.mission_id())) continue;
-    const auto message = FromMsg(wire);
+    const auto message = FromSwarmMsg(wire);
     if (!message) {
       ++dropped_;
       if (local_.count(RobotId(wire.from_robot()))) ++received_local_;
@@ -98,7 +101,7 @@ void DdsSwarmTransport::Drain() {
   }
   for (const auto& wire : command_reader_.Take()) {
     if (foreign(wire.mission_id())) continue;
-    if (const auto command = FromMsg(wire)) {
+    if (const auto command = FromSwarmMsg(wire)) {
       commands_.push_back(*command);
     } else {
       ++dropped_;

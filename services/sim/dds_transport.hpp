@@ -15,7 +15,7 @@
 
 #include "services/dds/endpoint.hpp"
 #include "services/sim/in_process_transport.hpp"
-#include "services/sim/dds_conversions.hpp"
+#include "services/wire/robot_wire.hpp"
 
 #include <chrono>
 #include <map>
@@ -51,7 +51,7 @@ class DdsSwarmTransport final : public SwarmTransport {
   void Drain();
 
   const Surface& surface_;
-  WireContext context_;
+  wire::WireContext context_;
   DdsTransportOptions options_;
   std::set<RobotId> local_;
   InProcessTransport router_;

@@ -21,13 +21,13 @@
 #include "services/common/control_state.hpp"
 #include "services/common/id.hpp"
 #include "services/controller/controller.hpp"
-#include "services/controller/swarm_messages.hpp"
+#include "services/messages/swarm_messages.hpp"
 #include "services/sim/in_process_transport.hpp"
-#include "services/sim/inchworm_body.hpp"
+#include "services/world/inchworm_body.hpp"
 #include "services/sim/swarm_transport.hpp"
-#include "twin/model/coverage_map.hpp"
-#include "twin/model/surface.hpp"
-#include "twin/model/vibration_field.hpp"
+#include "services/coverage/coverage_map.hpp"
+#include "services/geometry/surface.hpp"
+#include "services/world/vibration_field.hpp"
 
 namespace swarmtwin {
 

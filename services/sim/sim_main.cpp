@@ -1,6 +1,6 @@
 // swarmtwin-sim: a simulated swarm running the paper's inspection algorithm over DDS.
 #include "services/dds/shutdown.hpp"
-#include "services/scenario/scenario.hpp"
+#include "services/sim/scenario.hpp"
 #include "services/sim/dds_transport.hpp"
 #include "services/sim/mission.hpp"
 #include "services/sim/result_json.hpp"
@@ -48,7 +48,7 @@ int Run(const Options& options) {
   if (options.time_limit_s) config.mission.time_limit_s = *options.time_limit_s;
   for (std::uint32_t id : options.local_robots) config.mission.local_robots.emplace_back(id);
   config.mission.Validate();
-  const auto surface = BuildSurface(scenario);
+  const auto surface = BuildSurface(scenario.site);
   const auto field = BuildField(scenario, *surface);
 
   std::vector<RobotId> robots = config.mission.local_robots;
@@ -77,7 +77,7 @@ int Run(const Options& options) {
     }
   });
   std::fprintf(stderr, "swarmtwin-sim: scenario '%s', %zu of %d robots, seed %llu, mission %u, domain %d\n",
-               scenario.name.c_str(), robots.size(), config.mission.robot_count,
+               scenario.site.name.c_str(), robots.size(), config.mission.robot_count,
                static_cast<unsigned long long>(config.mission.seed), options.mission_id,
                participant.domain_id());
   const auto wall_start = std::chrono::steady_clock::now();

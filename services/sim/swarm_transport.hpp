@@ -5,7 +5,7 @@
 #include <cstdint>
 
 #include "services/common/id.hpp"
-#include "services/controller/swarm_messages.hpp"
+#include "services/messages/swarm_messages.hpp"
 
 namespace swarmtwin {
 

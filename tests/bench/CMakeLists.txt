@@ -1,14 +1,11 @@
 # Google Benchmark programs: they print tables and never pass or fail on timing.
 find_package(benchmark REQUIRED)
 
-# --- geometry, field, coverage (begin) ---
 add_executable(swarmtwin_bench_coverage coverage_stamp_bench.cpp)
 target_link_libraries(swarmtwin_bench_coverage PRIVATE
   swarmtwin::coverage benchmark::benchmark benchmark::benchmark_main swarmtwin::warnings)
 target_compile_features(swarmtwin_bench_coverage PRIVATE cxx_std_20)
-# --- (end) ---
 
-# --- DDS benchmarks and the campaign's DDS check (experiments) (begin) ---
 if(SWARMTWIN_BUILD_BENCHMARKS)
   # The load generator: plays many robots publishing sample batches; measures any receiver that
   # answers the STATUS query.
@@ -44,4 +41,3 @@ add_test(NAME campaign_dds_check
     --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/scenario-1-short.json --trials 1 --seed0 3
     --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/campaign-dds-check --dds-check $<TARGET_FILE:swarmtwin-sim>)
 set_tests_properties(campaign_dds_check PROPERTIES LABELS e2e TIMEOUT 300)
-# --- (end) ---

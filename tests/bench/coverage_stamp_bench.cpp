@@ -3,7 +3,7 @@
 // Samples are uniform over the inspectable surface, pre-drawn with a fixed seed.
 //   Filling:   a map that is being filled (reset every kResetEvery samples, outside the timing).
 //   Saturated: every cell already at its maximum (the steady state late in a mission).
-#include "twin/model/coverage_map.hpp"
+#include "services/coverage/coverage_map.hpp"
 
 #include <benchmark/benchmark.h>
 

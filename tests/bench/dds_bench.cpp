@@ -11,7 +11,7 @@
 // A benchmark never fails on a number: the exit code is non-zero only if a process could not run.
 #include "bench_stats.hpp"
 #include "services/common/error.hpp"
-#include "services/scenario/scenario.hpp"
+#include "services/sim/scenario.hpp"
 #include "services/sim/mission.hpp"
 #include "tests/support/process.hpp"
 
@@ -433,7 +433,7 @@ nlohmann::json SimSpeed(const Paths& p, const Options& o) {
   std::vector<double> in_process, dds, dds_twin;
   for (int rep = 1; rep <= o.reps; ++rep) {
     {
-      const auto surface = BuildSurface(scenario);
+      const auto surface = BuildSurface(scenario.site);
       const auto field = BuildField(scenario, *surface);
       const auto start = Clock::now();
       Mission mission(*surface, *field, scenario.config);

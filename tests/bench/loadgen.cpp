@@ -11,9 +11,9 @@
 #include "services/common/error.hpp"
 #include "services/dds/endpoint.hpp"
 #include "services/dds/request_reply.hpp"
-#include "services/scenario/scenario.hpp"
-#include "services/sim/dds_conversions.hpp"
-#include "services/sim/inchworm_body.hpp"
+#include "services/sim/scenario.hpp"
+#include "services/wire/robot_wire.hpp"
+#include "services/world/inchworm_body.hpp"
 #include "services/sim/mission.hpp"
 
 #include <CLI/CLI.hpp>
@@ -139,7 +139,7 @@ double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).coun
 
 int Run(const Options& o) {
   const Scenario scenario = LoadScenarioFile(o.scenario_path);
-  const auto surface = BuildSurface(scenario);
+  const auto surface = BuildSurface(scenario.site);
   const auto field = BuildField(scenario, *surface);
   std::vector<std::vector<msg::VibrationSample>> rings;
   for (int r = 0; r < o.robots; ++r) {
@@ -222,7 +222,7 @@ int Run(const Options& o) {
   });
 
   // Publish.
-  const sim::WireContext ctx{surface.get(), o.mission_id};
+  const wire::WireContext ctx{surface.get(), o.mission_id};
   std::vector<std::uint64_t> sample_seq(static_cast<std::size_t>(o.robots), 0);
   std::vector<std::uint64_t> batch_seq(static_cast<std::size_t>(o.robots), 0);
   std::vector<std::uint64_t> state_seq(static_cast<std::size_t>(o.robots), 0);
@@ -255,7 +255,7 @@ int Run(const Options& o) {
         const auto& here = rings[static_cast<std::size_t>(r)][sample_seq[static_cast<std::size_t>(r)] % kRingSteps];
         state.uv_S = Uv(here.uv().u_m(), here.uv().v_m());
         state.seconds_per_state[0] = time_s;
-        state_writer.Write(sim::ToMsg(state, robot_sent[static_cast<std::size_t>(r)], ctx));
+        state_writer.Write(wire::ToMsg(state, robot_sent[static_cast<std::size_t>(r)], ctx));
         ++states;
       }
       next_states += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / o.state_hz));

@@ -6,15 +6,11 @@ target_compile_definitions(inprocess_mission_test PRIVATE SWARMTWIN_SOURCE_DIR="
 add_test(NAME inprocess_mission_test COMMAND inprocess_mission_test)
 set_tests_properties(inprocess_mission_test PROPERTIES LABELS e2e TIMEOUT 120)
 
-# --- whole missions over DDS (lead) (begin) ---
 swarmtwin_add_isolated_test(dds_mission_test LABEL e2e TIMEOUT 900
   SOURCES dds_mission_test.cpp
   LIBS swarmtwin::test_twin_client swarmtwin::test_support swarmtwin::scenario swarmtwin::sim_dds)
 add_dependencies(dds_mission_test swarmtwin-twin swarmtwin-sim)
-# --- (end) ---
-# --- mission script (cli) (begin) ---
 swarmtwin_add_isolated_test(mission_script_test LABEL e2e TIMEOUT 900
   SOURCES mission_script_test.cpp
   LIBS swarmtwin::scenario swarmtwin::coverage nlohmann_json::nlohmann_json swarmtwin::test_support)
 add_dependencies(mission_script_test swarmtwin_cli swarmtwin-twin swarmtwin-sim)
-# --- (end) ---

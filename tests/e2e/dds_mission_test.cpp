@@ -2,7 +2,7 @@
 // seeds, Scenario I and Scenario II reach the coverage threshold and find all three sources within
 // a bounded mission time, and the twin agrees. A mission over DDS is the same mission as in process
 // for the same seed.
-#include "services/scenario/scenario.hpp"
+#include "services/sim/scenario.hpp"
 #include "services/sim/mission.hpp"
 #include "services/sim/result_json.hpp"
 #include "tests/support/paths.hpp"
@@ -92,7 +92,7 @@ TEST(DdsMissionDeterminism, SameSeedGivesTheSameMissionOverDdsAndInProcess) {
   EXPECT_EQ(a, ReadJson(dir + "/b.json"));
 
   const swarmtwin::Scenario loaded = swarmtwin::LoadScenarioFile(scenario);
-  const auto surface = swarmtwin::BuildSurface(loaded);
+  const auto surface = swarmtwin::BuildSurface(loaded.site);
   const auto field = swarmtwin::BuildField(loaded, *surface);
   swarmtwin::MissionConfig config = loaded.config;
   config.mission.seed = 7;

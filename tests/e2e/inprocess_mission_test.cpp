@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <string>
 
-#include "services/scenario/scenario.hpp"
+#include "services/sim/scenario.hpp"
 
 namespace swarmtwin {
 namespace {
@@ -19,7 +19,7 @@ constexpr int kSeeds = 10;  // the paper's 10 trials per scenario
 MissionResult RunScenario(const std::string& file, std::uint64_t seed) {
   const Scenario scenario =
       LoadScenarioFile(std::string(SWARMTWIN_SOURCE_DIR) + "/config/scenarios/" + file);
-  const auto surface = BuildSurface(scenario);
+  const auto surface = BuildSurface(scenario.site);
   const auto field = BuildField(scenario, *surface);
   MissionConfig config = scenario.config;
   config.mission.seed = seed;

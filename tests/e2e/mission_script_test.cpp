@@ -1,9 +1,9 @@
 // The README's first command, end to end: scripts/mission runs a short Scenario I mission (twin +
 // simulated swarm over DDS + watch + report) and leaves a report that agrees with the twin's final
 // map, a well-formed SVG, and no process behind.
-#include "services/scenario/scenario.hpp"
+#include "services/sim/scenario.hpp"
 #include "tests/support/process.hpp"
-#include "twin/model/coverage_map.hpp"
+#include "services/coverage/coverage_map.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -100,13 +100,13 @@ TEST(MissionScript, RunsAShortMissionAndWritesAReportThatAgreesWithTheTwin) {
 
   // The report against the scenario, the simulator's result and the twin's exported map.
   const swarmtwin::Scenario scenario = swarmtwin::LoadScenarioFile(scenario_file);
-  const auto surface = swarmtwin::BuildSurface(scenario);
+  const auto surface = swarmtwin::BuildSurface(scenario.site);
   const json report = json::parse(ReadFile(out + "/report.json"));
   const json sim = json::parse(ReadFile(out + "/sim-result.json"));
   EXPECT_EQ(report.at("mission").at("phase"), "COMPLETE");
   EXPECT_EQ(report.at("mission").at("seed"), 3);
   EXPECT_EQ(sim.at("seed"), 3);
-  EXPECT_EQ(report.at("scenario").at("name"), scenario.name);
+  EXPECT_EQ(report.at("scenario").at("name"), scenario.site.name);
 
   swarmtwin::CoverageMap map(*surface, scenario.config.coverage);
   std::istringstream ot(ReadFile(out + "/coverage.ot"));

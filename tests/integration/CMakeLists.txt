@@ -15,9 +15,7 @@ swarmtwin_add_isolated_test(twin_service_test LABEL integration TIMEOUT 300
   SOURCES twin_service_test.cpp
   LIBS swarmtwin::test_twin_client swarmtwin::test_support swarmtwin::scenario)
 add_dependencies(twin_service_test swarmtwin-twin swarmtwin-sim)
-# --- cli (begin) ---
 swarmtwin_add_isolated_test(cli_test LABEL integration TIMEOUT 300
   SOURCES cli_test.cpp
   LIBS swarmtwin::cli_core swarmtwin::test_support)
 add_dependencies(cli_test swarmtwin_cli swarmtwin-twin)
-# --- (end) ---

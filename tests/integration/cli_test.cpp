@@ -8,9 +8,9 @@
 #include "clients/cli/surface_svg.hpp"
 #include "services/dds/endpoint.hpp"
 #include "services/dds/request_reply.hpp"
-#include "services/scenario/scenario.hpp"
+#include "services/sim/scenario.hpp"
 #include "tests/support/process.hpp"
-#include "twin/model/coverage_map.hpp"
+#include "services/coverage/coverage_map.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -178,7 +178,7 @@ class TwinEnvironment {
  public:
   TwinEnvironment()
       : scenario_(swarmtwin::LoadScenarioFile(ScenarioFile())),
-        surface_(swarmtwin::BuildSurface(scenario_)),
+        surface_(swarmtwin::BuildSurface(scenario_.site)),
         layout_{surface_->u_length_m(), surface_->v_length_m()},
         source_uv_(scenario_.config.mission.ground_truth_uv_S.at(0) + Uv(0.02, 0.01)),
         state_dir_(test::MakeTempDir("cli-twin")),
@@ -554,7 +554,7 @@ TEST_F(CliAgainstTwin, ReportWritesJsonCoverageAndSvgAgreeingWithTheTwin) {
   const json report = json::parse(ReadFile(out + "/report.json"));
   EXPECT_EQ(report.at("mission").at("mission_id"), kMission);
   EXPECT_EQ(report.at("mission").at("seed"), 7);
-  EXPECT_EQ(report.at("scenario").at("name"), env_->scenario().name);
+  EXPECT_EQ(report.at("scenario").at("name"), env_->scenario().site.name);
   const json status = CliJson({"status"});
   EXPECT_EQ(report.at("status").at("covered_cells"), status.at("covered_cells"));
   EXPECT_EQ(report.at("status").at("total_cells"), status.at("total_cells"));

@@ -1,7 +1,7 @@
 // The twin service as a real process, fed and queried over real Fast DDS: bad input is rejected
 // and counted and never reaches the map; queries answer with error codes; coverage tiles reach a
 // late-joining dashboard; operator commands reach the robots.
-#include "services/scenario/scenario.hpp"
+#include "services/sim/scenario.hpp"
 #include "tests/support/paths.hpp"
 #include "tests/support/process.hpp"
 #include "tests/support/twin_client.hpp"
@@ -28,7 +28,7 @@ class TwinServiceTest : public ::testing::Test {
   void SetUp() override {
     dir_ = test::MakeTempDir("twin-service");
     scenario_ = swarmtwin::LoadScenarioFile(kScenario);
-    surface_ = swarmtwin::BuildSurface(scenario_);
+    surface_ = swarmtwin::BuildSurface(scenario_.site);
     twin_ = std::make_unique<test::ChildProcess>(
         std::vector<std::string>{kTwin, "--scenario", kScenario, "--mission-id", "1"}, dir_ + "/twin.log");
   }

@@ -1,7 +1,7 @@
 // The twin and the simulated swarm as real processes over real Fast DDS: the twin's map equals
 // the robots' replica cell by cell, a twin started late catches up from the robots' history, and
 // a twin killed with SIGKILL and restarted from its checkpoints ends with the same map.
-#include "services/scenario/scenario.hpp"
+#include "services/sim/scenario.hpp"
 #include "tests/support/paths.hpp"
 #include "tests/support/process.hpp"
 #include "tests/support/twin_client.hpp"
@@ -36,7 +36,7 @@ class TwinSimTest : public ::testing::Test {
   void SetUp() override {
     dir_ = test::MakeTempDir("twin-sim");
     scenario_ = swarmtwin::LoadScenarioFile(kScenario);
-    surface_ = swarmtwin::BuildSurface(scenario_);
+    surface_ = swarmtwin::BuildSurface(scenario_.site);
   }
 
   std::unique_ptr<test::ChildProcess> StartTwin(const std::string& log, bool restore = true) {

@@ -117,7 +117,9 @@ json ToJson(const msg::MissionStatus& s) {
           {"samples_accepted", s.samples_accepted()},
           {"samples_duplicate", s.samples_duplicate()},
           {"samples_rejected", s.samples_rejected()},
-          {"sample_gaps", s.sample_gaps()}};
+          {"sample_gaps", s.sample_gaps()},
+          {"checkpoint_failures", s.checkpoint_failures()},
+          {"persistence_error", s.persistence_error().to_string()}};
 }
 
 json ToJson(const msg::CoverageTile& t) {
@@ -269,6 +271,8 @@ class Gen {
     s.samples_duplicate(U64());
     s.samples_rejected(U64());
     s.sample_gaps(U64());
+    s.checkpoint_failures(U64());
+    s.persistence_error(String(msg::MAX_PERSISTENCE_ERROR));
     return s;
   }
 

@@ -2,7 +2,7 @@
 /// Test helpers that talk to a running swarmtwin-twin through the project's own DDS runtime.
 
 #include "services/dds/request_reply.hpp"
-#include "twin/model/coverage_map.hpp"
+#include "services/coverage/coverage_map.hpp"
 
 #include <chrono>
 #include <string>

@@ -1,7 +1,9 @@
-add_subdirectory(dds)
+# Socket-free unit tests; the folders mirror the source folders.
 add_subdirectory(services)
 add_subdirectory(twin)
 
-add_test(NAME layering COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering.sh)
-set_tests_properties(layering PROPERTIES LABELS unit)
-add_subdirectory(experiments)
+# The include graph against the dependency order of the root CMakeLists.txt, and a self-test
+# that the check reports a planted violation of each of its rules.
+add_test(NAME layering COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering.py ${PROJECT_SOURCE_DIR})
+add_test(NAME layering_reports_violations COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering.py --self-test)
+set_tests_properties(layering layering_reports_violations PROPERTIES LABELS unit)

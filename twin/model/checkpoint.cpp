@@ -564,7 +564,11 @@ std::vector<std::filesystem::path> CheckpointStore::List() const {
 }
 
 std::filesystem::path CheckpointStore::Save(const TwinModel& model) {
-  const std::vector<std::uint8_t> bytes = EncodeCheckpoint(model.Snapshot());
+  return Save(model.Snapshot());
+}
+
+std::filesystem::path CheckpointStore::Save(const TwinModelSnapshot& snapshot) {
+  const std::vector<std::uint8_t> bytes = EncodeCheckpoint(snapshot);
   const std::vector<std::filesystem::path> existing = List();
   const std::uint64_t seq = existing.empty() ? 1 : *SequenceOf(existing.front()) + 1;
   char number[24];

@@ -66,6 +66,8 @@ class CheckpointStore {
   /// @throws swarmtwin::Error (kInternal) naming the system call and path on an I/O failure; the
   /// previous checkpoints are intact then.
   std::filesystem::path Save(const TwinModel& model);
+  /// As Save(model), for a snapshot taken earlier (e.g. under a lock that the write must not hold).
+  std::filesystem::path Save(const TwinModelSnapshot& snapshot);
 
   /// The checkpoint files of this store, newest first.
   std::vector<std::filesystem::path> List() const;

@@ -7,7 +7,7 @@
 /// P = tile_pixels, row-major with u fastest; pixels beyond the raster's edge read kTileNoCell.
 /// Thread-compatible, not thread-safe.
 
-#include "twin/model/coverage_map.hpp"
+#include "services/coverage/coverage_map.hpp"
 
 #include <cstddef>
 #include <cstdint>

@@ -7,8 +7,8 @@
 /// Thread-compatible, not thread-safe.
 
 #include "services/common/id.hpp"
-#include "twin/model/records.hpp"
-#include "twin/model/surface.hpp"
+#include "services/messages/records.hpp"
+#include "services/geometry/surface.hpp"
 
 #include <array>
 #include <cstddef>

@@ -8,7 +8,7 @@
 
 #include "services/common/control_state.hpp"
 #include "services/common/id.hpp"
-#include "twin/model/records.hpp"
+#include "services/messages/records.hpp"
 
 #include <array>
 #include <chrono>

@@ -1,7 +1,7 @@
 #include "twin/model/source_registry.hpp"
 
 #include "services/common/error.hpp"
-#include "twin/model/format.hpp"
+#include "services/common/format.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -23,8 +23,8 @@
 /// Thread-compatible, not thread-safe. Holds a reference to the surface, which must outlive it.
 
 #include "services/common/id.hpp"
-#include "twin/model/records.hpp"
-#include "twin/model/surface.hpp"
+#include "services/messages/records.hpp"
+#include "services/geometry/surface.hpp"
 
 #include <Eigen/Core>
 

@@ -1,7 +1,7 @@
 #include "twin/model/twin_model.hpp"
 
 #include "services/common/error.hpp"
-#include "twin/model/format.hpp"
+#include "services/common/format.hpp"
 
 #include <cmath>
 #include <sstream>

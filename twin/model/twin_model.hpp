@@ -16,13 +16,13 @@
 /// adapter serializes calls. Holds a reference to the surface, which must outlive it.
 
 #include "services/common/id.hpp"
-#include "twin/model/coverage_map.hpp"
+#include "services/coverage/coverage_map.hpp"
 #include "twin/model/coverage_tiles.hpp"
 #include "twin/model/ingest.hpp"
-#include "twin/model/records.hpp"
+#include "services/messages/records.hpp"
 #include "twin/model/robot_registry.hpp"
 #include "twin/model/source_registry.hpp"
-#include "twin/model/surface.hpp"
+#include "services/geometry/surface.hpp"
 
 #include <array>
 #include <cstddef>

@@ -1,6 +1,6 @@
 // swarmtwin-twin: the twin service of one mission. See twin/service/README.md.
 #include "services/dds/shutdown.hpp"
-#include "services/scenario/scenario.hpp"
+#include "services/scenario/site.hpp"
 #include "twin/service/twin_service.hpp"
 
 #include <CLI/CLI.hpp>
@@ -38,13 +38,15 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    const Scenario scenario = LoadScenarioFile(scenario_path);
-    const auto surface = BuildSurface(scenario);
+    // The twin reads only the mission site of the scenario: it knows what robots report, never
+    // the simulator's field or the robots' settings.
+    const MissionSite site = LoadMissionSiteFile(scenario_path);
+    const auto surface = BuildSurface(site);
     TwinModelParams params;
     params.mission_id = MissionId(mission_id);
-    params.coverage = scenario.config.coverage;
-    params.completion_coverage = scenario.config.controller.coverage_threshold;
-    params.ground_truth_uv_S = scenario.config.mission.ground_truth_uv_S;
+    params.coverage = site.coverage;
+    params.completion_coverage = site.completion_coverage;
+    params.ground_truth_uv_S = site.ground_truth_uv_S;
     params.robots.lease = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
         std::chrono::duration<double>(lease_s));
 
@@ -59,7 +61,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "swarmtwin-twin: mission %u, scenario '%s', %zu coverage cells, domain %d; "
                  "waiting for robots\n",
-                 mission_id, scenario.name.c_str(), status.total_cells, participant.domain_id());
+                 mission_id, site.name.c_str(), status.total_cells, participant.domain_id());
     service.RunUntilShutdown();
     std::fprintf(stderr, "swarmtwin-twin: stopped (signal %d), coverage %.1f %%\n",
                  ShutdownSignal::signal_number(), 100.0 * service.status().coverage_fraction);

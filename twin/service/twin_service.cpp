@@ -2,54 +2,43 @@
 
 #include "services/dds/request_reply.hpp"
 #include "services/dds/shutdown.hpp"
-#include "twin/service/conversions.hpp"
+#include "services/wire/twin_wire.hpp"
+#include "twin/service/query_answers.hpp"
+#include "twin/service/reply_cache.hpp"
+#include "twin/service/status_wire.hpp"
 
 #include <array>
-#include <condition_variable>
-#include <deque>
-#include <thread>
-#include <map>
-#include <cmath>
 #include <cstdio>
-#include <sstream>
+#include <mutex>
+#include <thread>
 
 namespace swarmtwin::twin {
 
 namespace {
 using Clock = std::chrono::steady_clock;
 
-constexpr double kDefaultWindowM = 0.5;
-constexpr std::size_t kMaxMapChunk = msg::MAX_MAP_BYTES_PER_REPLY;
-constexpr std::size_t kRobotsPerChunk = msg::MAX_ROBOTS_PER_REPLY;
+// How long a thread of ours sleeps when no listener woke it (a bound, not a poll rate).
+constexpr std::chrono::milliseconds kIdleWait{50};
+// Sample batches taken per pass, so that states and reports interleave with a flood of samples.
+constexpr std::int32_t kBatchesPerPass = 64;
+// The twin's sample reader is KEEP_ALL with this bound per robot: its history is the ingest queue;
+// when a robot's share is full the reliable protocol holds that robot's writer back instead of
+// dropping (idl/README.md). Fast DDS requires max_samples >= instances x per instance.
+constexpr std::int32_t kIngestQueueBatchesPerRobot = 256;
+// Clients whose last answer is kept for repeated requests (bounds the memory of map exports).
+constexpr std::size_t kReplyCacheClients = 64;
 
-msg::MissionPhase ToMsg(MissionPhase phase) { return static_cast<msg::MissionPhase>(phase); }
-
-msg::MissionStatus ToMsg(const MissionStatus& s) {
-  msg::MissionStatus out;
-  out.mission_id(s.mission_id.value());
-  out.phase(ToMsg(s.phase));
-  out.coverage_fraction(s.coverage_fraction);
-  out.mean_certainty(s.mean_certainty);
-  out.covered_cells(static_cast<std::uint32_t>(s.covered_cells));
-  out.total_cells(static_cast<std::uint32_t>(s.total_cells));
-  out.coverage_threshold(s.completion_coverage);
-  out.sources_confirmed(static_cast<std::uint32_t>(s.sources_confirmed));
-  out.robots_alive(static_cast<std::uint32_t>(s.robots_alive));
-  out.robots_lost(static_cast<std::uint32_t>(s.robots_lost));
-  for (std::size_t i = 0; i < kControlStateCount; ++i) {
-    out.robots_by_state()[i] = static_cast<std::uint32_t>(s.robots_by_state[i]);
-  }
-  out.elapsed_s(s.elapsed_s);
-  out.time_complete_s(s.time_complete_s.value_or(-1.0));
-  out.samples_accepted(s.ingest.samples_accepted);
-  out.samples_duplicate(s.ingest.samples_duplicate);
-  out.samples_rejected(s.ingest.samples_rejected);
-  out.sample_gaps(s.ingest.sample_gaps);
-  return out;
+eprosima::fastdds::dds::DataReaderQos IngestQueueQos() {
+  auto qos = dds::ReaderQos(dds::TopicId::kSamples);
+  qos.history().kind = eprosima::fastdds::dds::KEEP_ALL_HISTORY_QOS;
+  qos.resource_limits().max_samples_per_instance = kIngestQueueBatchesPerRobot;
+  qos.resource_limits().max_samples =
+      qos.resource_limits().max_instances * kIngestQueueBatchesPerRobot;
+  return qos;
 }
 
 /// Logs the first few rejections of each reason, then one in every kEvery, so that a robot
-/// sending garbage cannot flood the log.
+/// sending garbage cannot flood the log. Called under the model mutex.
 class RejectionLog {
  public:
   void Log(const Rejection& rejection) {
@@ -67,16 +56,13 @@ class RejectionLog {
   static constexpr std::uint64_t kEvery = 1000;
   std::array<std::uint64_t, kRejectReasonCount> seen_{};
 };
-
-bool Finite(const Uv& uv) { return std::isfinite(uv.x()) && std::isfinite(uv.y()); }
 }  // namespace
 
 class TwinService::Impl {
  public:
   Impl(dds::Participant& participant, const Surface& surface, TwinModelParams params,
-       TwinServiceOptions options, TwinServiceCounters& counters)
+       TwinServiceOptions options)
       : options_(std::move(options)),
-        counters_(counters),
         model_(surface, std::move(params)),
         status_writer_(participant),
         source_writer_(participant),
@@ -84,102 +70,89 @@ class TwinService::Impl {
         command_writer_(participant),
         reply_writer_(participant) {
     if (options_.state_dir) {
-      store_.emplace(*options_.state_dir);
-      if (options_.restore) {
-        const CheckpointLoadReport report = store_->LoadNewest(model_);
-        for (const auto& skipped : report.skipped) {
-          std::fprintf(stderr, "swarmtwin-twin: checkpoint skipped: %s\n", skipped.c_str());
-        }
-        if (report.loaded) {
-          std::fprintf(stderr, "swarmtwin-twin: resumed from %s (coverage %.1f %%)\n",
-                       report.loaded->c_str(), 100.0 * model_.status().coverage_fraction);
-        }
-      }
+      checkpointer_.emplace(*options_.state_dir,
+                            CheckpointerParams{.period = options_.checkpoint_period}, Clock::now());
+      if (options_.restore) Restore();
     }
-    ingest_thread_ = std::thread([this] { IngestLoop(); });
-    try {
-      // Readers last: their callbacks use everything above.
-      state_reader_ = std::make_unique<dds::Reader<msg::RobotState>>(
-          participant, [this](const msg::RobotState& s, const auto&) { OnState(s); });
-      sample_reader_ = std::make_unique<dds::Reader<msg::VibrationSampleBatch>>(
-          participant, [this](const msg::VibrationSampleBatch& b, const auto&) { OnSamples(b); });
-      report_reader_ = std::make_unique<dds::Reader<msg::SourceReport>>(
-          participant, [this](const msg::SourceReport& r, const auto&) { OnReport(r); });
-      command_reader_ = std::make_unique<dds::Reader<msg::MissionCommand>>(
-          participant, [this](const msg::MissionCommand& c, const auto& info) {
-            // The twin forwards commands to the robots on the same topic: skip its own.
-            if (info.sample_identity.writer_guid() == command_writer_.get()->guid()) return;
-            OnCommand(c);
-          });
-      request_reader_ = std::make_unique<dds::Reader<msg::QueryRequest>>(
-          participant, [this](const msg::QueryRequest& q, const auto&) { OnQuery(q); });
-    } catch (...) {
-      StopIngest();  // a thread must not outlive a failed constructor
-      throw;
-    }
+    // Readers, then the threads that take from them: both use everything above.
+    state_reader_ = std::make_unique<dds::Reader<msg::RobotState>>(
+        participant, dds::ReaderQos(dds::TopicId::kRobotState), ingest_signal_);
+    sample_reader_ = std::make_unique<dds::Reader<msg::VibrationSampleBatch>>(
+        participant, IngestQueueQos(), ingest_signal_);
+    report_reader_ = std::make_unique<dds::Reader<msg::SourceReport>>(
+        participant, dds::ReaderQos(dds::TopicId::kSourceReport), ingest_signal_);
+    command_reader_ = std::make_unique<dds::Reader<msg::MissionCommand>>(
+        participant, dds::ReaderQos(dds::TopicId::kCommand), query_signal_);
+    request_reader_ = std::make_unique<dds::Reader<msg::QueryRequest>>(
+        participant, dds::ReaderQos(dds::TopicId::kQueryRequest), query_signal_);
+    ingest_thread_ = std::thread([this] { Serve(ingest_signal_, [this] { return DrainIngest(); }); });
+    query_thread_ = std::thread([this] { Serve(query_signal_, [this] { return DrainQueries(); }); });
   }
 
-  ~Impl() {
-    // Stop the callbacks before the model and writers go, then apply what is still queued.
-    request_reader_.reset();
-    command_reader_.reset();
-    report_reader_.reset();
-    sample_reader_.reset();
-    state_reader_.reset();
-    StopIngest();
+  ~Impl() { StopReading(); }
+
+  /// Stops both threads after they took and applied everything available (idempotent).
+  void StopReading() {
+    ingest_signal_.Stop();
+    query_signal_.Stop();
+    if (ingest_thread_.joinable()) ingest_thread_.join();
+    if (query_thread_.joinable()) query_thread_.join();
   }
 
-  /// Applies every queued sample batch before returning (for the final checkpoint).
-  void FlushIngest() {
-    std::unique_lock lock(queue_mutex_);
-    queue_space_.wait(lock, [&] { return (queue_.empty() && !applying_) || stopping_; });
-  }
-
-  void Poll(Clock::time_point now) {
+  // Publishing is serialized: two passes never interleave, so an older status is never written
+  // after a newer one.
+  void Publish(Clock::time_point now) {
+    std::lock_guard publishing(publish_mutex_);
+    const PersistenceHealth persistence = Persistence();
     std::unique_lock lock(mutex_);
     model_.Tick(now);
     const std::uint64_t version = model_.version();
-    const bool status_due = version != status_version_ || now - last_status_ >= options_.status_keepalive;
     std::optional<msg::MissionStatus> status;
-    if (status_due) {
-      status = ToMsg(model_.status());
+    const bool persistence_changed = persistence.checkpoint_failures != published_failures_;
+    if (version != status_version_ || persistence_changed ||
+        now - last_status_ >= options_.status_keepalive) {
+      status = StatusMsg(model_.status(), persistence);
       status_version_ = version;
+      published_failures_ = persistence.checkpoint_failures;
       last_status_ = now;
     }
     std::vector<msg::ConfirmedSource> sources;
     if (model_.sources_version() != sources_version_) {
-      sources = SourcesMsg();
+      sources = SourcesMsg(model_);
       sources_version_ = model_.sources_version();
     }
-    std::vector<CoverageTile> tiles;
+    std::vector<msg::CoverageTile> tiles;
     if (now - last_tiles_ >= options_.tile_period) {
-      tiles = model_.TilesChangedSince(tile_version_);
+      for (const CoverageTile& tile : model_.TilesChangedSince(tile_version_)) {
+        tiles.push_back(TileMsg(tile, model_.tile_layout(), model_.params().mission_id));
+      }
       tile_version_ = version;
       last_tiles_ = now;
     }
-    const bool checkpoint_due = store_ && version != checkpoint_version_ &&
-                                now - last_checkpoint_ >= options_.checkpoint_period;
+    std::optional<TwinModelSnapshot> snapshot;
+    if (checkpointer_ && checkpointer_->Due(now, version)) snapshot = model_.Snapshot();
     lock.unlock();
 
     for (const auto& s : sources) source_writer_.Write(s);
     for (const auto& t : tiles) {
-      tile_writer_.Write(TileMsg(t));
+      tile_writer_.Write(t);
       ++counters_.tiles_published;
     }
     if (status) {
       status_writer_.Write(*status);
       ++counters_.status_published;
     }
-    if (checkpoint_due) Checkpoint();
+    if (snapshot) checkpointer_->Write(*snapshot, version, now);
   }
 
-  void Checkpoint() {
-    if (!store_) return;
-    std::lock_guard lock(mutex_);
-    store_->Save(model_);
-    checkpoint_version_ = model_.version();
-    last_checkpoint_ = Clock::now();
-    ++counters_.checkpoints;
+  /// Writes a checkpoint now, whatever the period (on shutdown).
+  void CheckpointNow() {
+    if (!checkpointer_) return;
+    std::unique_lock lock(mutex_);
+    const std::uint64_t version = model_.version();
+    const TwinModelSnapshot snapshot = model_.Snapshot();
+    lock.unlock();
+    checkpointer_->Write(snapshot, version, Clock::now());
   }
 
   MissionStatus status() const {
@@ -187,7 +160,12 @@ class TwinService::Impl {
     return model_.status();
   }
 
+  PersistenceHealth Persistence() const {
+    return checkpointer_ ? checkpointer_->health() : PersistenceHealth{};
+  }
+
   const TwinServiceOptions& options() const { return options_; }
+  const TwinServiceCounters& counters() const { return counters_; }
 
   /// Waits until something changed since the last call, or the timeout passes.
   void WaitForChange(std::chrono::milliseconds timeout) {
@@ -197,54 +175,67 @@ class TwinService::Impl {
   }
 
  private:
-  void OnState(const msg::RobotState& wire) {
-    const auto record = FromMsg(wire);
+  void Restore() {
     std::lock_guard lock(mutex_);
-    if (!record) {
-      log_.Log({RejectReason::kInvalidValue,
-                "state robot " + std::to_string(wire.robot_id()) + ": control state " +
-                    std::to_string(static_cast<int>(wire.state())) + " is not in [0, 6]"});
-      return;
+    const CheckpointLoadReport report = checkpointer_->store().LoadNewest(model_);
+    for (const auto& skipped : report.skipped) {
+      std::fprintf(stderr, "swarmtwin-twin: checkpoint skipped: %s\n", skipped.c_str());
     }
-    const IngestResult result = model_.IngestState(*record, Clock::now());
+    if (report.loaded) {
+      std::fprintf(stderr, "swarmtwin-twin: resumed from %s (coverage %.1f %%)\n",
+                   report.loaded->c_str(), 100.0 * model_.status().coverage_fraction);
+    }
+  }
+
+  // The loop of both threads: drain when woken (or after kIdleWait, in case a wake-up raced with
+  // the reader's creation); once stopped, drain what is left and return.
+  template <typename Drain>
+  static void Serve(dds::DataSignal& signal, Drain drain) {
+    while (signal.Wait(kIdleWait)) {
+      while (drain() > 0) {
+      }
+    }
+    while (drain() > 0) {
+    }
+  }
+
+  std::size_t DrainIngest() {
+    std::size_t taken = state_reader_->TakeEach(
+        [this](const msg::RobotState& wire, const auto&) { Ingest(wire); }, kBatchesPerPass);
+    taken += sample_reader_->TakeEach(
+        [this](const msg::VibrationSampleBatch& batch, const auto&) { Ingest(batch); },
+        kBatchesPerPass);
+    taken += report_reader_->TakeEach(
+        [this](const msg::SourceReport& wire, const auto&) { Ingest(wire); }, kBatchesPerPass);
+    if (taken > 0) NotifyChanged();
+    return taken;
+  }
+
+  std::size_t DrainQueries() {
+    std::size_t taken = command_reader_->TakeEach(
+        [this](const msg::MissionCommand& command, const eprosima::fastdds::dds::SampleInfo& info) {
+          // The twin forwards commands to the robots on the same topic: skip its own.
+          if (info.sample_identity.writer_guid() == command_writer_.get()->guid()) return;
+          OnCommand(command);
+        },
+        kBatchesPerPass);
+    taken += request_reader_->TakeEach(
+        [this](const msg::QueryRequest& request, const auto&) { OnQuery(request); }, kBatchesPerPass);
+    return taken;
+  }
+
+  void Ingest(const msg::RobotState& wire) {
+    const RobotStateRecord record = wire::FromMsg(wire);
+    std::lock_guard lock(mutex_);
+    const IngestResult result = model_.IngestState(record, Clock::now());
     if (result.rejection) log_.Log(*result.rejection);
-    NotifyChanged();
   }
 
-  // Under load, samples are applied on an ingest thread of their own, so that Fast DDS's receive
-  // thread only converts and queues: it then keeps draining the transport while the map is
-  // stamped. When nothing is queued or being applied, the receive thread applies the batch itself:
-  // at robot rates that saves a thread handoff (latency) per batch. Only one thread applies at a
-  // time (applying_), and queued batches wait for it, so batches are applied in arrival order.
-  void OnSamples(const msg::VibrationSampleBatch& batch) {
+  void Ingest(const msg::VibrationSampleBatch& batch) {
     ++counters_.batches;
-    auto records = FromMsg(batch);
-    std::unique_lock lock(queue_mutex_);
-    // Backpressure, never loss: a full queue holds the receive thread (and so the reliable
-    // writer) back until the ingest thread catches up.
-    queue_space_.wait(lock, [&] { return queue_.size() < kMaxQueuedBatches || stopping_; });
-    if (stopping_) return;
-    if (queue_.empty() && !applying_) {
-      applying_ = true;
-      lock.unlock();
-      Apply(records);
-      lock.lock();
-      applying_ = false;
-      const bool wake = !queue_.empty() || stopping_;
-      lock.unlock();
-      if (wake) queue_ready_.notify_one();
-      queue_space_.notify_all();
-      NotifyChanged();
-      return;
-    }
-    queue_.push_back(std::move(records));
-    lock.unlock();
-    queue_ready_.notify_one();
-  }
-
-  void Apply(const std::vector<SampleRecord>& records) {
+    const std::vector<SampleRecord> records = wire::FromMsg(batch);
     const auto now = Clock::now();
-    // One model lock per batch: a query waits for one batch at most, not the whole queue.
+    // One model lock per batch: a query waits for one batch at most.
     std::lock_guard lock(mutex_);
     for (const auto& record : records) {
       const IngestResult result = model_.IngestSample(record, now);
@@ -252,26 +243,70 @@ class TwinService::Impl {
     }
   }
 
-  void IngestLoop() {
-    while (true) {
-      std::vector<std::vector<SampleRecord>> batches;
-      {
-        std::unique_lock lock(queue_mutex_);
-        queue_ready_.wait(lock, [&] { return !applying_ && (!queue_.empty() || stopping_); });
-        if (queue_.empty()) return;  // stopping, and everything queued was applied
-        batches.assign(std::make_move_iterator(queue_.begin()), std::make_move_iterator(queue_.end()));
-        queue_.clear();
-        applying_ = true;
-      }
-      queue_space_.notify_all();
-      for (const auto& records : batches) Apply(records);
-      {
-        std::lock_guard lock(queue_mutex_);
-        applying_ = false;
-      }
-      queue_space_.notify_all();
-      NotifyChanged();
+  void Ingest(const msg::SourceReport& wire) {
+    const SourceReportRecord record = wire::FromMsg(wire);
+    std::lock_guard lock(mutex_);
+    const ReportIngestResult result = model_.IngestReport(record, Clock::now());
+    if (result.ingest.rejection) log_.Log(*result.ingest.rejection);
+  }
+
+  CommandResult OnCommand(const msg::MissionCommand& wire) {
+    ++counters_.commands;
+    const MissionCommandRecord command = wire::FromMsg(wire);
+    std::unique_lock lock(mutex_);
+    const CommandResult result = model_.Apply(command);
+    lock.unlock();
+    if (!result.applied) ++counters_.commands_refused;
+    std::fprintf(stderr, "swarmtwin-twin: command %d: %s\n", static_cast<int>(wire.kind()),
+                 result.message.c_str());
+    NotifyChanged();
+    return result;
+  }
+
+  void OnQuery(const msg::QueryRequest& request) {
+    // A client repeats a request it got no reply to: answer it from the cache, never twice.
+    const std::vector<msg::QueryReply>* cached = nullptr;
+    switch (answered_.Find(request.client_id(), request.request_id(), &cached)) {
+      case ReplyCache<msg::QueryReply>::Lookup::kRepeat:
+        for (const auto& reply : *cached) reply_writer_.Write(reply);
+        return;
+      case ReplyCache<msg::QueryReply>::Lookup::kStale:
+        return;
+      case ReplyCache<msg::QueryReply>::Lookup::kNew:
+        break;
     }
+    ++counters_.queries;
+    std::vector<msg::QueryReply> replies;
+    try {
+      replies = request.kind() == msg::QUERY_KIND_COMMAND
+                    ? AnswerCommand(request)
+                    : AnswerRead(request, mutex_, model_, Persistence());
+    } catch (const Error& e) {
+      replies = {ErrorReply(request, e.code(), e.what())};
+    } catch (const std::exception& e) {
+      replies = {ErrorReply(request, ErrorCode::kInternal, e.what())};
+    }
+    if (replies.front().error_code() != msg::ERROR_CODE_OK) ++counters_.query_errors;
+    for (const auto& reply : replies) reply_writer_.Write(reply);
+    answered_.Store(request.client_id(), request.request_id(), std::move(replies));
+  }
+
+  std::vector<msg::QueryReply> AnswerCommand(const msg::QueryRequest& request) {
+    msg::MissionCommand command;
+    command.mission_id(model_.params().mission_id.value());
+    command.command_id(request.request_id());
+    command.kind(request.command());
+    command.issued_by("query client " + std::to_string(request.client_id()));
+    const CommandResult result = OnCommand(command);
+    if (!result.applied) {
+      throw Error(ErrorCode::kInvalidArgument, dds::QueryKindName(request.kind()) + ": " + result.message);
+    }
+    // The robots act on the command topic; the reply confirms that the twin applied it.
+    command_writer_.Write(command);
+    msg::QueryReply reply = BaseReply(request);
+    std::lock_guard lock(mutex_);
+    reply.status(StatusMsg(model_.status(), Persistence()));
+    return {reply};
   }
 
   // Wakes RunUntilShutdown's publisher: the status topic then follows the ingest within
@@ -283,321 +318,70 @@ class TwinService::Impl {
     }
     change_cv_.notify_one();
   }
+
+  // Members in the order they must live: what the threads and listeners use is constructed
+  // before, and destroyed after, the readers and threads at the end.
+  TwinServiceOptions options_;
+  TwinServiceCounters counters_;
+  mutable std::mutex mutex_;  // guards model_ and log_
+  TwinModel model_;
+  RejectionLog log_;
+  std::optional<Checkpointer> checkpointer_;
+
+  std::mutex publish_mutex_;  // serializes Publish; guards the fields below
+  std::uint64_t status_version_{0};
+  std::uint64_t published_failures_{0};
+  std::uint64_t sources_version_{0};
+  std::uint64_t tile_version_{0};
+  Clock::time_point last_status_{};
+  Clock::time_point last_tiles_{};
+
   std::mutex change_mutex_;
   std::condition_variable change_cv_;
   bool changed_{false};
 
-  void StopIngest() {
-    {
-      std::lock_guard lock(queue_mutex_);
-      stopping_ = true;
-    }
-    queue_ready_.notify_all();
-    queue_space_.notify_all();
-    if (ingest_thread_.joinable()) ingest_thread_.join();
-  }
-
-  static constexpr std::size_t kMaxQueuedBatches = 1024;
-  std::mutex queue_mutex_;
-  std::condition_variable queue_ready_;
-  std::condition_variable queue_space_;
-  std::deque<std::vector<SampleRecord>> queue_;
-  bool stopping_{false};
-  bool applying_{false};  // a thread (ingest, or receive inline) is applying batches
-  std::thread ingest_thread_;
-
-  void OnReport(const msg::SourceReport& wire) {
-    const auto record = FromMsg(wire);
-    std::lock_guard lock(mutex_);
-    const ReportIngestResult result = model_.IngestReport(record, Clock::now());
-    if (result.ingest.rejection) log_.Log(*result.ingest.rejection);
-    NotifyChanged();
-  }
-
-  CommandResult OnCommand(const msg::MissionCommand& wire) {
-    ++counters_.commands;
-    const auto command = FromMsg(wire);
-    std::lock_guard lock(mutex_);
-    if (!command) {
-      return {.applied = false, .phase = model_.phase(),
-              .message = "command kind " + std::to_string(static_cast<int>(wire.kind())) +
-                         " is not one of START(0), PAUSE(1), RESUME(2), ABORT(3)"};
-    }
-    CommandResult result = model_.Apply(*command);
-    std::fprintf(stderr, "swarmtwin-twin: command %d: %s\n", static_cast<int>(wire.kind()),
-                 result.message.c_str());
-    NotifyChanged();
-    return result;
-  }
-
-  void OnQuery(const msg::QueryRequest& request) {
-    {
-      // A client repeats a request it got no reply to: answer it from the cache, never twice.
-      std::lock_guard lock(answered_mutex_);
-      const auto it = answered_.find(request.client_id());
-      if (it != answered_.end() && request.request_id() <= it->second.request_id) {
-        if (request.request_id() == it->second.request_id) {
-          for (const auto& reply : it->second.replies) reply_writer_.Write(reply);
-        }
-        return;
-      }
-    }
-    ++counters_.queries;
-    std::vector<msg::QueryReply> replies;
-    try {
-      replies = Answer(request);
-    } catch (const Error& e) {
-      replies = {ErrorReply(request, e.code(), e.what())};
-    } catch (const std::exception& e) {
-      replies = {ErrorReply(request, ErrorCode::kInternal, e.what())};
-    }
-    if (replies.front().error_code() != 0) ++counters_.query_errors;
-    for (auto& reply : replies) reply_writer_.Write(reply);
-    std::lock_guard lock(answered_mutex_);
-    if (answered_.size() >= kMaxAnsweredClients) answered_.clear();
-    answered_[request.client_id()] = {request.request_id(), std::move(replies)};
-  }
-
-  struct Answered {
-    std::uint64_t request_id{0};
-    std::vector<msg::QueryReply> replies;
-  };
-  static constexpr std::size_t kMaxAnsweredClients = 64;  // bounds the memory of cached map exports
-  std::mutex answered_mutex_;
-  std::map<std::uint32_t, Answered> answered_;  // the last answer to each client
-
-  static msg::QueryReply BaseReply(const msg::QueryRequest& request) {
-    msg::QueryReply reply;
-    reply.client_id(request.client_id());
-    reply.request_id(request.request_id());
-    reply.kind(request.kind());
-    reply.chunk_index(0);
-    reply.chunk_count(1);
-    reply.error_code(0);
-    return reply;
-  }
-
-  static msg::QueryReply ErrorReply(const msg::QueryRequest& request, ErrorCode code,
-                                    const std::string& message) {
-    msg::QueryReply reply = BaseReply(request);
-    reply.error_code(static_cast<std::int32_t>(code));
-    // The wire bound is 256 characters; keep the start, which names what was wrong.
-    reply.error_msg(message.substr(0, 255));
-    return reply;
-  }
-
-  static void Chunked(std::vector<msg::QueryReply>& replies) {
-    for (std::size_t i = 0; i < replies.size(); ++i) {
-      replies[i].chunk_index(static_cast<std::uint32_t>(i));
-      replies[i].chunk_count(static_cast<std::uint32_t>(replies.size()));
-    }
-  }
-
-  std::vector<msg::QueryReply> Answer(const msg::QueryRequest& request) {
-    const std::string kind = dds::QueryKindName(request.kind());
-    msg::QueryReply reply = BaseReply(request);
-    switch (request.kind()) {
-      case msg::QUERY_KIND_STATUS: {
-        std::lock_guard lock(mutex_);
-        reply.status(ToMsg(model_.status()));
-        return {reply};
-      }
-      case msg::QUERY_KIND_ROBOTS: {
-        std::vector<RobotView> robots;
-        {
-          std::lock_guard lock(mutex_);
-          robots = model_.robots();
-        }
-        std::vector<msg::QueryReply> replies;
-        for (std::size_t i = 0; i < robots.size() || replies.empty(); i += kRobotsPerChunk) {
-          msg::QueryReply chunk = BaseReply(request);
-          for (std::size_t j = i; j < std::min(robots.size(), i + kRobotsPerChunk); ++j) {
-            chunk.robots().push_back(twin::ToMsg(robots[j].state));
-            chunk.robots_lost().push_back(robots[j].lost);
-          }
-          replies.push_back(std::move(chunk));
-        }
-        Chunked(replies);
-        return replies;
-      }
-      case msg::QUERY_KIND_SOURCES: {
-        std::lock_guard lock(mutex_);
-        const auto sources = SourcesMsg();
-        const std::size_t n = std::min<std::size_t>(sources.size(), msg::MAX_SOURCES_PER_REPLY);
-        reply.sources(std::vector<msg::ConfirmedSource>(sources.begin(), sources.begin() + n));
-        return {reply};
-      }
-      case msg::QUERY_KIND_CERTAINTY_AT: {
-        const Uv uv = FromMsg(request.point());
-        if (!Finite(uv)) throw Error(ErrorCode::kInvalidArgument, kind + ": point must be finite");
-        std::lock_guard lock(mutex_);
-        if (!model_.surface().Contains(uv)) {
-          std::ostringstream msg;
-          msg << kind << ": point (" << uv.x() << ", " << uv.y() << ") is outside the surface, u in [0, "
-              << model_.surface().u_length_m() << "], v in [0, " << model_.surface().v_length_m() << "]";
-          throw Error(ErrorCode::kInvalidArgument, msg.str());
-        }
-        const auto certainty = model_.CertaintyAtUv(uv);
-        reply.certainty_known(certainty.has_value());
-        reply.certainty(certainty.value_or(0.0));
-        return {reply};
-      }
-      case msg::QUERY_KIND_REGION_COVERAGE: {
-        std::lock_guard lock(mutex_);
-        reply.regions().push_back(RegionMsg(model_.CoverageOf(FromMsg(request.region()))));
-        return {reply};
-      }
-      case msg::QUERY_KIND_LEAST_COVERED: {
-        const double window = request.window_m() > 0.0 ? request.window_m() : kDefaultWindowM;
-        const std::size_t k = request.k() == 0 ? 5 : request.k();
-        if (k > msg::MAX_REGIONS_PER_REPLY) {
-          throw Error(ErrorCode::kInvalidArgument,
-                      kind + ": k = " + std::to_string(k) + " is outside [1, " +
-                          std::to_string(msg::MAX_REGIONS_PER_REPLY) + "]");
-        }
-        std::lock_guard lock(mutex_);
-        for (const auto& region : model_.LeastCovered(window, window / 2.0, k)) {
-          reply.regions().push_back(RegionMsg(region));
-        }
-        return {reply};
-      }
-      case msg::QUERY_KIND_MAP_EXPORT: {
-        std::string bytes;
-        {
-          std::lock_guard lock(mutex_);
-          bytes = model_.ExportOt();
-        }
-        std::vector<msg::QueryReply> replies;
-        for (std::size_t offset = 0; offset < bytes.size(); offset += kMaxMapChunk) {
-          msg::QueryReply chunk = BaseReply(request);
-          const std::size_t n = std::min(kMaxMapChunk, bytes.size() - offset);
-          chunk.map_bytes().assign(bytes.begin() + static_cast<std::ptrdiff_t>(offset),
-                                   bytes.begin() + static_cast<std::ptrdiff_t>(offset + n));
-          replies.push_back(std::move(chunk));
-        }
-        Chunked(replies);
-        return replies;
-      }
-      case msg::QUERY_KIND_COMMAND: {
-        msg::MissionCommand command;
-        command.mission_id(model_.params().mission_id.value());
-        command.command_id(request.request_id());
-        command.kind(request.command());
-        command.issued_by("query client " + std::to_string(request.client_id()));
-        const CommandResult result = OnCommand(command);
-        if (!result.applied) throw Error(ErrorCode::kInvalidArgument, kind + ": " + result.message);
-        // The robots act on the command topic; the reply confirms that the twin applied it.
-        command_writer_.Write(command);
-        std::lock_guard lock(mutex_);
-        reply.status(ToMsg(model_.status()));
-        return {reply};
-      }
-    }
-    throw Error(ErrorCode::kInvalidArgument,
-                "query kind " + std::to_string(static_cast<int>(request.kind())) +
-                    " is unknown; valid kinds are 0 (STATUS) to 7 (COMMAND)");
-  }
-
-  // Caller holds mutex_.
-  std::vector<msg::ConfirmedSource> SourcesMsg() const {
-    const TruthEvaluation truth = model_.Evaluate();
-    std::vector<msg::ConfirmedSource> out;
-    const auto& sources = model_.sources();
-    for (std::size_t i = 0; i < sources.size(); ++i) {
-      const ConfirmedSource& s = sources[i];
-      msg::ConfirmedSource m;
-      m.source_id(s.id.value());
-      m.mission_id(model_.params().mission_id.value());
-      m.uv(twin::ToMsg(s.uv_S));
-      m.p_W(twin::ToMsg(s.p_W));
-      m.uncertainty_m(s.uncertainty_m);
-      m.peak_mps2(s.peak_mps2);
-      for (std::size_t j = 0; j < std::min<std::size_t>(s.confirmed_by.size(), msg::MAX_NICHE_MEMBERS); ++j) {
-        m.confirmed_by().push_back(s.confirmed_by[j].value());
-      }
-      m.time_found_s(s.time_found_s);
-      m.has_ground_truth(i < truth.per_source.size());
-      m.error_m(i < truth.per_source.size() ? truth.per_source[i].error_m : 0.0);
-      out.push_back(std::move(m));
-    }
-    return out;
-  }
-
-  static msg::RegionCoverage RegionMsg(const RegionCoverage& r) {
-    msg::RegionCoverage out;
-    out.region(twin::ToMsg(r.region));
-    out.covered_fraction(r.covered_fraction);
-    out.mean_certainty(r.mean_certainty);
-    out.cells(static_cast<std::uint32_t>(r.cells));
-    return out;
-  }
-
-  msg::CoverageTile TileMsg(const CoverageTile& tile) const {
-    const TileLayout& layout = model_.tile_layout();
-    msg::CoverageTile out;
-    out.tile_id(tile.tile_id);
-    out.mission_id(model_.params().mission_id.value());
-    out.tile_u(static_cast<std::uint16_t>(tile.tile_u));
-    out.tile_v(static_cast<std::uint16_t>(tile.tile_v));
-    out.cells_u(static_cast<std::uint16_t>(layout.tile_pixels));
-    out.cells_v(static_cast<std::uint16_t>(layout.tile_pixels));
-    out.cell_m(layout.pixel_m);
-    out.version(tile.version);
-    out.certainty(tile.levels);
-    return out;
-  }
-
-  TwinServiceOptions options_;
-  TwinServiceCounters& counters_;
-  mutable std::mutex mutex_;
-  TwinModel model_;
-  std::optional<CheckpointStore> store_;
-  RejectionLog log_;
-  std::uint64_t status_version_{0};
-  std::uint64_t sources_version_{0};
-  std::uint64_t tile_version_{0};
-  std::uint64_t checkpoint_version_{0};
-  Clock::time_point last_status_{};
-  Clock::time_point last_tiles_{};
-  Clock::time_point last_checkpoint_{Clock::now()};
+  ReplyCache<msg::QueryReply> answered_{kReplyCacheClients};  // query thread only
 
   dds::Writer<msg::MissionStatus> status_writer_;
   dds::Writer<msg::ConfirmedSource> source_writer_;
   dds::Writer<msg::CoverageTile> tile_writer_;
   dds::Writer<msg::MissionCommand> command_writer_;
   dds::Writer<msg::QueryReply> reply_writer_;
+  dds::DataSignal ingest_signal_;
+  dds::DataSignal query_signal_;
   std::unique_ptr<dds::Reader<msg::RobotState>> state_reader_;
   std::unique_ptr<dds::Reader<msg::VibrationSampleBatch>> sample_reader_;
   std::unique_ptr<dds::Reader<msg::SourceReport>> report_reader_;
   std::unique_ptr<dds::Reader<msg::MissionCommand>> command_reader_;
   std::unique_ptr<dds::Reader<msg::QueryRequest>> request_reader_;
+  std::thread ingest_thread_;
+  std::thread query_thread_;
 };
 
 TwinService::TwinService(dds::Participant& participant, const Surface& surface,
                          TwinModelParams params, TwinServiceOptions options)
-    : impl_(std::make_unique<Impl>(participant, surface, std::move(params), std::move(options),
-                                   counters_)) {}
+    : impl_(std::make_unique<Impl>(participant, surface, std::move(params), std::move(options))) {}
 
 TwinService::~TwinService() = default;
 
-void TwinService::Poll(std::chrono::steady_clock::time_point now) { impl_->Poll(now); }
-
-void TwinService::Checkpoint() { impl_->Checkpoint(); }
-
 MissionStatus TwinService::status() const { return impl_->status(); }
+
+PersistenceHealth TwinService::persistence() const { return impl_->Persistence(); }
+
+const TwinServiceCounters& TwinService::counters() const { return impl_->counters(); }
 
 void TwinService::RunUntilShutdown() {
   const TwinServiceOptions& options = impl_->options();
   while (!ShutdownSignal::requested()) {
     impl_->WaitForChange(options.status_check_period);
     if (ShutdownSignal::requested()) break;
-    Poll(Clock::now());
+    impl_->Publish(Clock::now());
     // Under load something changes all the time: publish at most once per min interval.
     if (ShutdownSignal::WaitFor(options.status_min_interval)) break;
   }
-  impl_->FlushIngest();
-  Poll(Clock::now());
-  Checkpoint();
+  impl_->StopReading();
+  impl_->Publish(Clock::now());
+  impl_->CheckpointNow();
 }
 
 }  // namespace swarmtwin::twin

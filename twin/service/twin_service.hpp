@@ -1,20 +1,26 @@
 #pragma once
 /// The twin service: the DDS adapter around TwinModel. It ingests robot states, sample batches and
-/// source reports of any vendor's robots; publishes mission status (on change and at 1 Hz),
-/// confirmed sources and changed coverage tiles (at a bounded rate); answers queries; forwards
-/// operator commands to the robots; and checkpoints the model (periodically and on shutdown),
-/// resuming from the newest checkpoint at start. Every listener callback locks one mutex around
-/// the model, so the model sees one call at a time.
+/// source reports of any vendor's robots; publishes mission status (soon after a change and at
+/// least once per keepalive), confirmed sources and changed coverage tiles (at a bounded rate);
+/// answers queries; forwards operator commands to the robots; and checkpoints the model
+/// (periodically and on shutdown), resuming from the newest checkpoint at start.
+///
+/// Threads. Fast DDS's listener threads only wake ours (dds::DataSignal); they never run the model
+/// or wait on our locks. One ingest thread takes robot states, sample batches and reports from
+/// their readers — the readers' bounded histories are the ingest queue, and reliable flow control
+/// holds the robots back when it is full. One query thread takes queries and commands, so queries
+/// are answered while the ingest is saturated. The thread that calls RunUntilShutdown publishes
+/// and checkpoints. The model is guarded by one mutex, held per batch, per record or per query;
+/// checkpoints are encoded and written outside it.
 
 #include "services/dds/endpoint.hpp"
-#include "twin/model/checkpoint.hpp"
 #include "twin/model/twin_model.hpp"
+#include "twin/service/checkpointer.hpp"
 
 #include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <memory>
-#include <mutex>
 #include <optional>
 
 namespace swarmtwin::twin {
@@ -40,34 +46,32 @@ struct TwinServiceCounters {
   std::atomic<std::uint64_t> queries{0};
   std::atomic<std::uint64_t> query_errors{0};
   std::atomic<std::uint64_t> commands{0};
+  std::atomic<std::uint64_t> commands_refused{0};  ///< not applicable, or not a command kind
   std::atomic<std::uint64_t> status_published{0};
   std::atomic<std::uint64_t> tiles_published{0};
-  std::atomic<std::uint64_t> checkpoints{0};
 };
 
 class TwinService {
  public:
   /// Restores from the newest checkpoint (if asked), then starts reading. `participant` and
   /// `surface` must outlive the service.
+  /// @throws swarmtwin::Error if the state folder cannot be created or a DDS entity cannot be.
   TwinService(dds::Participant& participant, const Surface& surface, TwinModelParams params,
               TwinServiceOptions options);
   ~TwinService();
 
   /// Publishes status, sources and tiles, expires leases and checkpoints, until ShutdownSignal;
-  /// then writes a last checkpoint and returns.
+  /// then stops reading, applies what was taken, publishes a last status, writes a last
+  /// checkpoint and returns.
   void RunUntilShutdown();
-  /// One pass of the periodic work, at wall time `now`.
-  void Poll(std::chrono::steady_clock::time_point now);
-  /// Writes a checkpoint now (if a state dir is set).
-  void Checkpoint();
 
   MissionStatus status() const;
-  const TwinServiceCounters& counters() const { return counters_; }
+  PersistenceHealth persistence() const;
+  const TwinServiceCounters& counters() const;
 
  private:
   class Impl;
   std::unique_ptr<Impl> impl_;
-  TwinServiceCounters counters_;
 };
 
 }  // namespace swarmtwin::twin

@@ -1,4 +1,9 @@
-# Unit tests of the controller, the simulation core and the scenario loader (socket-free).
+# Unit tests of services/ (socket-free), one folder per source folder.
+swarmtwin_add_unit_test(surface_test SOURCES geometry/surface_test.cpp LIBS swarmtwin::geometry)
+# The .ot round-trip test reads the file back with OctoMap's own reader.
+swarmtwin_add_unit_test(coverage_map_test SOURCES coverage/coverage_map_test.cpp
+  LIBS swarmtwin::coverage swarmtwin::octomap)
+
 swarmtwin_add_unit_test(levy_walk_test SOURCES controller/levy_walk_test.cpp LIBS swarmtwin::controller)
 swarmtwin_add_unit_test(pso_test SOURCES controller/pso_test.cpp LIBS swarmtwin::controller)
 swarmtwin_add_unit_test(motion_test SOURCES controller/motion_test.cpp LIBS swarmtwin::controller)
@@ -13,10 +18,18 @@ swarmtwin_add_unit_test(path_planner_test SOURCES controller/path_planner_test.c
 swarmtwin_add_unit_test(controller_test SOURCES controller/controller_test.cpp
   LIBS swarmtwin::controller)
 
-swarmtwin_add_unit_test(inchworm_body_test SOURCES sim/inchworm_body_test.cpp LIBS swarmtwin::simcore)
+swarmtwin_add_unit_test(vibration_field_test SOURCES world/vibration_field_test.cpp LIBS swarmtwin::world)
+swarmtwin_add_unit_test(inchworm_body_test SOURCES world/inchworm_body_test.cpp LIBS swarmtwin::world)
+
+swarmtwin_add_unit_test(site_test SOURCES scenario/site_test.cpp LIBS swarmtwin::site)
+target_compile_definitions(site_test PRIVATE SWARMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_subdirectory(dds)
+
 swarmtwin_add_unit_test(in_process_transport_test SOURCES sim/in_process_transport_test.cpp
   LIBS swarmtwin::simcore)
 swarmtwin_add_unit_test(mission_test SOURCES sim/mission_test.cpp LIBS swarmtwin::simcore)
-
-swarmtwin_add_unit_test(scenario_test SOURCES scenario/scenario_test.cpp LIBS swarmtwin::scenario)
+swarmtwin_add_unit_test(scenario_test SOURCES sim/scenario_test.cpp LIBS swarmtwin::scenario)
 target_compile_definitions(scenario_test PRIVATE SWARMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_subdirectory(experiments)

@@ -1,0 +1,7 @@
+# The coverage certainty map every replica uses (robots, twin, clients) and its .ot format.
+# OctoMap stays private: no octomap type appears in coverage_map.hpp.
+add_library(swarmtwin_coverage coverage_map.cpp coverage_map.hpp)
+add_library(swarmtwin::coverage ALIAS swarmtwin_coverage)
+target_link_libraries(swarmtwin_coverage
+  PUBLIC swarmtwin::geometry
+  PRIVATE swarmtwin::octomap swarmtwin::warnings)

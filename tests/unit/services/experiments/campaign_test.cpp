@@ -1,0 +1,131 @@
+#include "services/experiments/campaign.hpp"
+#include "services/experiments/report.hpp"
+
+#include "tests/unit/services/experiments/test_helpers.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+namespace swarmtwin::experiments {
+namespace {
+
+using test_helpers::ThrownMessage;
+
+TrialMetrics Trial(std::uint64_t seed, bool source_found, std::optional<double> threshold_s,
+                   int stuck, std::vector<std::array<double, 5>> robot_seconds) {
+  TrialMetrics t;
+  t.scenario = "unit";
+  t.seed = seed;
+  t.robots = static_cast<int>(robot_seconds.size());
+  t.time_to_threshold_s = threshold_s;
+  t.coverage_lower_bound_s = 100.0;
+  if (threshold_s) t.threshold_to_bound_ratio = *threshold_s / 100.0;
+  t.sources = {SourceMetrics{Uv(1.0, 1.0), true, 0.1 * static_cast<double>(seed), 10.0 * static_cast<double>(seed)},
+               SourceMetrics{Uv(3.0, 3.0), source_found, 0.05, 50.0}};
+  t.stuck_robots = stuck;
+  t.longest_still_ticks = stuck > 0 ? 25 : 3;
+  t.robot_seconds = std::move(robot_seconds);
+  return t;
+}
+
+CoverageBound Bound() { return CoverageBound{0.8, 16.0, 2, 0.2, 0.05}; }
+
+TEST(SummarizeScenario, SummarizesASourceOnlyOverTheTrialsThatFoundIt) {
+  const std::vector<TrialMetrics> trials{Trial(1, true, 300.0, 0, {{1, 2, 3, 4, 5}}),
+                                         Trial(2, false, 400.0, 0, {{1, 2, 3, 4, 5}}),
+                                         Trial(3, true, 500.0, 0, {{1, 2, 3, 4, 5}})};
+  const ScenarioSummary s = SummarizeScenario(trials, Bound());
+  ASSERT_EQ(s.error_m.size(), 2u);
+  ASSERT_TRUE(s.error_m[0].has_value());
+  EXPECT_EQ(s.error_m[0]->count, 3u);
+  EXPECT_DOUBLE_EQ(s.error_m[0]->mean, 0.2);
+  EXPECT_DOUBLE_EQ(s.error_m[0]->max, 0.3);
+  EXPECT_EQ(s.time_found_s[1]->count, 2u);
+  EXPECT_DOUBLE_EQ(s.time_to_threshold_s->median, 400.0);
+  EXPECT_DOUBLE_EQ(s.threshold_to_bound_ratio->max, 5.0);
+}
+
+TEST(SummarizeScenario, PoolsSecondsInStateOverTheRobotsOfAllTrials) {
+  const std::vector<TrialMetrics> trials{Trial(1, true, 300.0, 0, {{10, 0, 0, 0, 0}, {20, 0, 0, 0, 0}}),
+                                         Trial(2, true, 300.0, 0, {{30, 0, 0, 0, 0}, {40, 0, 0, 0, 0}})};
+  const ScenarioSummary s = SummarizeScenario(trials, Bound());
+  ASSERT_TRUE(s.seconds_in_state[0].has_value());
+  EXPECT_EQ(s.seconds_in_state[0]->count, 4u);
+  EXPECT_DOUBLE_EQ(s.seconds_in_state[0]->mean, 25.0);
+  EXPECT_DOUBLE_EQ(s.seconds_in_state[0]->median, 25.0);
+}
+
+TEST(SummarizeScenario, CountsTheThreeSuccessRates) {
+  const std::vector<TrialMetrics> trials{Trial(1, true, 300.0, 0, {{1, 2, 3, 4, 5}}),
+                                         Trial(2, false, std::nullopt, 1, {{1, 2, 3, 4, 5}}),
+                                         Trial(3, true, 500.0, 2, {{1, 2, 3, 4, 5}})};
+  const ScenarioSummary s = SummarizeScenario(trials, Bound());
+  EXPECT_EQ(s.all_sources_found.successes, 2u);
+  EXPECT_EQ(s.threshold_reached.successes, 2u);
+  EXPECT_EQ(s.no_robot_stuck.successes, 1u);
+  EXPECT_EQ(s.no_robot_stuck.trials, 3u);
+  EXPECT_EQ(s.longest_still_ticks, 25);
+  EXPECT_EQ(s.time_to_threshold_s->count, 2u);
+}
+
+TEST(SummarizeScenario, LeavesAMetricNoTrialProducedAbsent) {
+  const std::vector<TrialMetrics> trials{Trial(1, false, std::nullopt, 0, {{1, 2, 3, 4, 5}})};
+  const ScenarioSummary s = SummarizeScenario(trials, Bound());
+  EXPECT_FALSE(s.error_m[1].has_value());
+  EXPECT_FALSE(s.time_to_threshold_s.has_value());
+}
+
+TEST(SummarizeScenario, RejectsTrialsWithDifferentSources) {
+  std::vector<TrialMetrics> trials{Trial(1, true, 300.0, 0, {{1, 2, 3, 4, 5}}),
+                                   Trial(2, true, 300.0, 0, {{1, 2, 3, 4, 5}})};
+  trials[1].sources.pop_back();
+  EXPECT_EQ(ThrownMessage([&] { SummarizeScenario(trials, Bound()); }),
+            "SummarizeScenario: trial seed 2 has 1 sources, the first trial 2; every trial must "
+            "have the same sources");
+}
+
+TEST(CampaignOptions, RejectsZeroTrials) {
+  CampaignOptions options;
+  options.trials = 0;
+  EXPECT_EQ(ThrownMessage([&] { options.Validate(); }),
+            "CampaignOptions::trials: expected an integer in [1, 100000], got 0");
+}
+
+TEST(CampaignOptions, RejectsASeedRangeThatOverflows) {
+  CampaignOptions options;
+  options.seed0 = std::numeric_limits<std::uint64_t>::max() - 3;
+  EXPECT_NE(ThrownMessage([&] { options.Validate(); }).find("overflows a 64-bit seed"), std::string::npos);
+}
+
+std::string CampaignCsv(int jobs) {
+  const std::string path = std::string(SWARMTWIN_SOURCE_DIR) + "/config/scenarios/scenario-1-short.json";
+  CampaignOptions options;
+  options.trials = 2;
+  options.seed0 = 5;
+  options.jobs = jobs;
+  const CampaignResult result = RunCampaign({{path, LoadScenarioFile(path)}}, options);
+  std::ostringstream csv;
+  WriteTrialsCsv(csv, result);
+  return csv.str();
+}
+
+TEST(RunCampaign, GivesTheSameCsvForOneWorkerAndTwo) {
+  const std::string one = CampaignCsv(1);
+  EXPECT_EQ(one, CampaignCsv(2));
+  // A header and one row per trial, in seed order.
+  EXPECT_NE(one.find("\nscenario-1-short,5,"), std::string::npos);
+  EXPECT_LT(one.find("\nscenario-1-short,5,"), one.find("\nscenario-1-short,6,"));
+}
+
+TEST(TrialConfig, UsesTheTrialSeedAndOneTrackPointPerTick) {
+  Scenario scenario;
+  scenario.config.mission.seed = 1;
+  scenario.config.mission.track_every_ticks = 10;
+  const MissionConfig config = TrialConfig(scenario, 17);
+  EXPECT_EQ(config.mission.seed, 17u);
+  EXPECT_EQ(config.mission.track_every_ticks, 1);
+}
+
+}  // namespace
+}  // namespace swarmtwin::experiments

@@ -1,0 +1,82 @@
+#include "twin/service/status_wire.hpp"
+
+#include "services/wire/wire_geometry.hpp"
+
+#include <algorithm>
+
+namespace swarmtwin::twin {
+
+msg::MissionStatus StatusMsg(const MissionStatus& s, const PersistenceHealth& persistence) {
+  msg::MissionStatus out;
+  out.mission_id(s.mission_id.value());
+  out.phase(static_cast<msg::MissionPhase>(s.phase));
+  out.coverage_fraction(s.coverage_fraction);
+  out.mean_certainty(s.mean_certainty);
+  out.covered_cells(static_cast<std::uint32_t>(s.covered_cells));
+  out.total_cells(static_cast<std::uint32_t>(s.total_cells));
+  out.coverage_threshold(s.completion_coverage);
+  out.sources_confirmed(static_cast<std::uint32_t>(s.sources_confirmed));
+  out.robots_alive(static_cast<std::uint32_t>(s.robots_alive));
+  out.robots_lost(static_cast<std::uint32_t>(s.robots_lost));
+  for (std::size_t i = 0; i < kControlStateCount; ++i) {
+    out.robots_by_state()[i] = static_cast<std::uint32_t>(s.robots_by_state[i]);
+  }
+  out.elapsed_s(s.elapsed_s);
+  out.time_complete_s(s.time_complete_s.value_or(-1.0));
+  out.samples_accepted(s.ingest.samples_accepted);
+  out.samples_duplicate(s.ingest.samples_duplicate);
+  out.samples_rejected(s.ingest.samples_rejected);
+  out.sample_gaps(s.ingest.sample_gaps);
+  out.checkpoint_failures(persistence.checkpoint_failures);
+  // Within the wire bound; the start names the system call and the file.
+  out.persistence_error(persistence.last_error.substr(0, msg::MAX_PERSISTENCE_ERROR));
+  return out;
+}
+
+std::vector<msg::ConfirmedSource> SourcesMsg(const TwinModel& model) {
+  const TruthEvaluation truth = model.Evaluate();
+  std::vector<msg::ConfirmedSource> out;
+  const auto& sources = model.sources();
+  for (std::size_t i = 0; i < sources.size(); ++i) {
+    const ConfirmedSource& s = sources[i];
+    msg::ConfirmedSource m;
+    m.source_id(s.id.value());
+    m.mission_id(model.params().mission_id.value());
+    m.uv(wire::ToMsg(s.uv_S));
+    m.p_W(wire::ToMsg(s.p_W));
+    m.uncertainty_m(s.uncertainty_m);
+    m.peak_mps2(s.peak_mps2);
+    const std::size_t members = std::min<std::size_t>(s.confirmed_by.size(), msg::MAX_NICHE_MEMBERS);
+    for (std::size_t j = 0; j < members; ++j) m.confirmed_by().push_back(s.confirmed_by[j].value());
+    m.time_found_s(s.time_found_s);
+    m.has_ground_truth(i < truth.per_source.size());
+    m.error_m(i < truth.per_source.size() ? truth.per_source[i].error_m : 0.0);
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+msg::RegionCoverage RegionMsg(const RegionCoverage& r) {
+  msg::RegionCoverage out;
+  out.region(wire::ToMsg(r.region));
+  out.covered_fraction(r.covered_fraction);
+  out.mean_certainty(r.mean_certainty);
+  out.cells(static_cast<std::uint32_t>(r.cells));
+  return out;
+}
+
+msg::CoverageTile TileMsg(const CoverageTile& tile, const TileLayout& layout, MissionId mission) {
+  msg::CoverageTile out;
+  out.tile_id(tile.tile_id);
+  out.mission_id(mission.value());
+  out.tile_u(static_cast<std::uint16_t>(tile.tile_u));
+  out.tile_v(static_cast<std::uint16_t>(tile.tile_v));
+  out.cells_u(static_cast<std::uint16_t>(layout.tile_pixels));
+  out.cells_v(static_cast<std::uint16_t>(layout.tile_pixels));
+  out.cell_m(layout.pixel_m);
+  out.version(tile.version);
+  out.certainty(tile.levels);
+  return out;
+}
+
+}  // namespace swarmtwin::twin
