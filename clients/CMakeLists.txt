@@ -1,4 +1,5 @@
 add_subdirectory(cli)
+add_subdirectory(gateway)
 # (targets of this folder)
 if(SWARMTWIN_BUILD_INTEROP)
   add_subdirectory(cyclone)

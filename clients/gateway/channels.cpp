@@ -1,0 +1,151 @@
+#include "clients/gateway/channels.hpp"
+
+namespace swarmtwin::gateway {
+
+namespace {
+using nlohmann::json;
+
+json Integer(double min = 0.0) { return {{"type", "integer"}, {"minimum", min}}; }
+json Number() { return {{"type", "number"}}; }
+json Fraction() { return {{"type", "number"}, {"minimum", 0.0}, {"maximum", 1.0}}; }
+json NumberOrNull() { return {{"type", {"number", "null"}}}; }
+json Vector(int n) {
+  return {{"type", "array"}, {"items", Number()}, {"minItems", n}, {"maxItems", n}};
+}
+const std::vector<std::string> kStates{"RW", "PSO", "DW", "CA", "NICHE", "PAUSED", "DONE"};
+
+json PerState(const json& value) {
+  json properties = json::object();
+  for (const auto& s : kStates) properties[s] = value;
+  return {{"type", "object"}, {"properties", properties}, {"required", kStates},
+          {"additionalProperties", false}};
+}
+
+json Strict(const std::string& title, json properties) {
+  std::vector<std::string> required;
+  for (const auto& [key, value] : properties.items()) required.push_back(key);
+  return {{"$schema", "https://json-schema.org/draft/2020-12/schema"},
+          {"title", title},
+          {"type", "object"},
+          {"properties", std::move(properties)},
+          {"required", required},
+          {"additionalProperties", false}};
+}
+
+json StatusSchema() {
+  return Strict("swarmtwin.MissionStatus",
+                {{"mission_id", Integer()},
+                 {"phase", {{"type", "string"}, {"enum", {"PENDING", "RUNNING", "PAUSED", "COMPLETE", "ABORTED"}}}},
+                 {"coverage_fraction", Fraction()},
+                 {"mean_certainty", Fraction()},
+                 {"covered_cells", Integer()},
+                 {"total_cells", Integer()},
+                 {"coverage_threshold", Fraction()},
+                 {"sources_confirmed", Integer()},
+                 {"robots_alive", Integer()},
+                 {"robots_lost", Integer()},
+                 {"robots_by_state", PerState(Integer())},
+                 {"elapsed_s", Number()},
+                 {"time_complete_s", NumberOrNull()},
+                 {"samples_accepted", Integer()},
+                 {"samples_duplicate", Integer()},
+                 {"samples_rejected", Integer()},
+                 {"sample_gaps", Integer()}});
+}
+
+json RobotSchema() {
+  return Strict("swarmtwin.RobotState",
+                {{"robot_id", Integer()},
+                 {"mission_id", Integer()},
+                 {"seq", Integer()},
+                 {"mission_time_s", Number()},
+                 {"uv", Vector(2)},
+                 {"p_W", Vector(3)},
+                 {"heading_rad", Number()},
+                 {"state", {{"type", "string"}, {"enum", kStates}}},
+                 {"niche_partner", {{"type", {"integer", "null"}}}},
+                 {"seconds_in_state", PerState(Number())},
+                 {"samples_sent", Integer()},
+                 {"lost", {{"type", "boolean"}}}});
+}
+
+json SourceSchema() {
+  return Strict("swarmtwin.ConfirmedSource",
+                {{"source_id", Integer()},
+                 {"mission_id", Integer()},
+                 {"uv", Vector(2)},
+                 {"p_W", Vector(3)},
+                 {"uncertainty_m", Number()},
+                 {"peak_mps2", Number()},
+                 {"confirmed_by", {{"type", "array"}, {"items", Integer()}}},
+                 {"time_found_s", Number()},
+                 {"error_m", NumberOrNull()}});
+}
+
+json TileSchema() {
+  return Strict("swarmtwin.CoverageTile",
+                {{"tile_id", Integer()},
+                 {"mission_id", Integer()},
+                 {"tile_u", Integer()},
+                 {"tile_v", Integer()},
+                 {"cells_u", Integer(1)},
+                 {"cells_v", Integer(1)},
+                 {"cell_m", {{"type", "number"}, {"exclusiveMinimum", 0.0}}},
+                 {"version", Integer()},
+                 {"certainty",
+                  {{"type", "array"},
+                   {"items", {{"type", "integer"}, {"minimum", 0}, {"maximum", 255}}},
+                   {"maxItems", 65536}}}});
+}
+}  // namespace
+
+const std::vector<Channel>& Channels() {
+  static const std::vector<Channel> channels{
+      {ChannelId::kStatus, "swarmtwin/twin/status", "swarmtwin.MissionStatus", StatusSchema(), FrameClass::kStatus},
+      {ChannelId::kRobots, "swarmtwin/robot/state", "swarmtwin.RobotState", RobotSchema(), FrameClass::kRobot},
+      {ChannelId::kSources, "swarmtwin/twin/source", "swarmtwin.ConfirmedSource", SourceSchema(), FrameClass::kSource},
+      {ChannelId::kTiles, "swarmtwin/twin/coverage_tile", "swarmtwin.CoverageTile", TileSchema(), FrameClass::kTile},
+  };
+  return channels;
+}
+
+std::optional<Channel> FindChannel(std::uint32_t id) {
+  for (const auto& c : Channels()) {
+    if (static_cast<std::uint32_t>(c.id) == id) return c;
+  }
+  return std::nullopt;
+}
+
+json ServerInfoMessage(const std::string& name, const std::string& session_id) {
+  return {{"op", "serverInfo"},
+          {"name", name},
+          {"capabilities", json::array()},
+          {"supportedEncodings", json::array()},
+          {"metadata", {{"server", "swarmtwin-gateway"}}},
+          {"sessionId", session_id}};
+}
+
+json AdvertiseMessage() {
+  json channels = json::array();
+  for (const auto& c : Channels()) {
+    channels.push_back({{"id", static_cast<std::uint32_t>(c.id)},
+                        {"topic", c.topic},
+                        {"encoding", "json"},
+                        {"schemaName", c.schema_name},
+                        {"schema", c.schema.dump()},
+                        {"schemaEncoding", "jsonschema"}});
+  }
+  return {{"op", "advertise"}, {"channels", channels}};
+}
+
+json StatusMessage(int level, const std::string& message) {
+  return {{"op", "status"}, {"level", level}, {"message", message}};
+}
+
+json ToJson(const TileData& t) {
+  return {{"tile_id", t.tile_id}, {"mission_id", t.mission_id}, {"tile_u", t.tile_u},
+          {"tile_v", t.tile_v},   {"cells_u", t.cells_u},       {"cells_v", t.cells_v},
+          {"cell_m", t.cell_m},   {"version", t.version},       {"certainty", t.certainty}};
+}
+
+}  // namespace swarmtwin::gateway

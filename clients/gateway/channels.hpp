@@ -1,0 +1,60 @@
+#pragma once
+/// The gateway's Foxglove WebSocket channels: one per twin topic, JSON-encoded, each with a JSON
+/// Schema (draft 2020-12 subset: type, properties, required, additionalProperties, items, enum,
+/// minimum, maximum) that every message on it satisfies. The message shapes are the CLI's
+/// `--json` shapes (clients/cli/wire_json.hpp) so that a script, the page and Foxglove Studio all
+/// read the same fields. Pure: no DDS.
+
+#include "clients/gateway/send_queue.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace swarmtwin::gateway {
+
+enum class ChannelId : std::uint32_t {
+  kStatus = 1,   ///< swarmtwin/twin/status: one message per status
+  kRobots = 2,   ///< swarmtwin/robot/state: one message per robot state
+  kSources = 3,  ///< swarmtwin/twin/source: one message per confirmed source
+  kTiles = 4,    ///< swarmtwin/twin/coverage_tile: one message per changed tile
+};
+
+struct Channel {
+  ChannelId id;
+  std::string topic;        ///< the DDS topic it mirrors
+  std::string schema_name;  ///< "swarmtwin.MissionStatus", ...
+  nlohmann::json schema;    ///< JSON Schema of one message
+  FrameClass frame_class;
+};
+
+/// Every channel, in id order.
+const std::vector<Channel>& Channels();
+/// The channel with that id, or std::nullopt.
+std::optional<Channel> FindChannel(std::uint32_t id);
+
+/// The protocol's "serverInfo" message (no optional capabilities: the gateway only publishes).
+nlohmann::json ServerInfoMessage(const std::string& name, const std::string& session_id);
+/// The protocol's "advertise" message for every channel (schemaEncoding "jsonschema").
+nlohmann::json AdvertiseMessage();
+/// The protocol's "status" message; level 0 info, 1 warning, 2 error.
+nlohmann::json StatusMessage(int level, const std::string& message);
+
+/// The JSON form of one coverage tile: ids, layout, version and the quantized certainties.
+struct TileData {
+  std::uint32_t tile_id{0};
+  std::uint32_t mission_id{0};
+  std::uint16_t tile_u{0};
+  std::uint16_t tile_v{0};
+  std::uint16_t cells_u{0};
+  std::uint16_t cells_v{0};
+  double cell_m{0.0};
+  std::uint64_t version{0};
+  std::vector<std::uint8_t> certainty;  ///< 0..250 = certainty × 250, 255 = no inspectable cell
+};
+nlohmann::json ToJson(const TileData& tile);
+
+}  // namespace swarmtwin::gateway

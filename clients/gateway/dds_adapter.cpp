@@ -1,0 +1,115 @@
+#include "clients/gateway/dds_adapter.hpp"
+
+#include "clients/cli/wire_json.hpp"
+
+#include <cstdio>
+
+namespace swarmtwin::gateway {
+
+namespace {
+using nlohmann::json;
+constexpr auto kLostPollPeriod = std::chrono::seconds(1);
+
+TileData ToTile(const msg::CoverageTile& t) {
+  return {.tile_id = t.tile_id(),
+          .mission_id = t.mission_id(),
+          .tile_u = t.tile_u(),
+          .tile_v = t.tile_v(),
+          .cells_u = t.cells_u(),
+          .cells_v = t.cells_v(),
+          .cell_m = t.cell_m(),
+          .version = t.version(),
+          .certainty = t.certainty()};
+}
+}  // namespace
+
+DdsTwinAdapter::DdsTwinAdapter(const cli::ConnectOptions& options) : client_(options) {}
+
+DdsTwinAdapter::~DdsTwinAdapter() { Detach(); }
+
+void DdsTwinAdapter::Attach(GatewayCore& core) {
+  core_ = &core;
+  auto& participant = client_.participant();
+  status_ = std::make_unique<dds::Reader<msg::MissionStatus>>(
+      participant, [&core](const msg::MissionStatus& s, const auto&) { core.OnStatus(cli::ToJson(s)); });
+  robots_ = std::make_unique<dds::Reader<msg::RobotState>>(
+      participant, [&core](const msg::RobotState& r, const auto&) { core.OnRobot(r.robot_id(), cli::ToJson(r, false)); });
+  sources_ = std::make_unique<dds::Reader<msg::ConfirmedSource>>(
+      participant, [&core](const msg::ConfirmedSource& s, const auto&) { core.OnSource(s.source_id(), cli::ToJson(s)); });
+  tiles_ = std::make_unique<dds::Reader<msg::CoverageTile>>(
+      participant, [&core](const msg::CoverageTile& t, const auto&) { core.OnTile(ToTile(t)); });
+  {
+    std::lock_guard lock(poll_mutex_);
+    stop_ = false;
+  }
+  poll_ = std::thread([this] { PollLost(); });
+}
+
+void DdsTwinAdapter::Detach() {
+  {
+    std::lock_guard lock(poll_mutex_);
+    stop_ = true;
+  }
+  poll_cv_.notify_all();
+  if (poll_.joinable()) poll_.join();
+  // Readers first: their callbacks use the core.
+  tiles_.reset();
+  sources_.reset();
+  robots_.reset();
+  status_.reset();
+  core_ = nullptr;
+}
+
+void DdsTwinAdapter::PollLost() {
+  std::unique_lock lock(poll_mutex_);
+  while (!poll_cv_.wait_for(lock, kLostPollPeriod, [&] { return stop_; })) {
+    lock.unlock();
+    try {
+      const auto list = client_.RobotList();
+      std::map<std::uint32_t, bool> lost;
+      for (std::size_t i = 0; i < list.robots.size(); ++i) lost[list.robots[i].robot_id()] = list.lost[i];
+      core_->OnRobotsLost(lost);
+    } catch (const std::exception&) {
+      // No twin right now: the flags stay as they were; /metrics shows swarmtwin_twin_up 0.
+    }
+    lock.lock();
+  }
+}
+
+json DdsTwinAdapter::Status() { return cli::ToJson(client_.Status()); }
+
+json DdsTwinAdapter::Robots() {
+  const auto list = client_.RobotList();
+  json out = json::array();
+  for (std::size_t i = 0; i < list.robots.size(); ++i) out.push_back(cli::ToJson(list.robots[i], list.lost[i]));
+  return out;
+}
+
+json DdsTwinAdapter::Sources() {
+  json out = json::array();
+  for (const auto& s : client_.Sources()) out.push_back(cli::ToJson(s));
+  return out;
+}
+
+std::string DdsTwinAdapter::MapExport() { return client_.MapExport(); }
+
+json DdsTwinAdapter::Command(const std::string& kind) {
+  const msg::CommandKind command = kind == "pause"    ? msg::COMMAND_KIND_PAUSE
+                                   : kind == "resume" ? msg::COMMAND_KIND_RESUME
+                                                      : msg::COMMAND_KIND_ABORT;
+  if (kind != "pause" && kind != "resume" && kind != "abort") {
+    throw Error(ErrorCode::kInvalidArgument, "Command: \"" + kind + "\"; expected pause, resume or abort");
+  }
+  return cli::ToJson(client_.Command(command));
+}
+
+std::vector<TwinPort::Matched> DdsTwinAdapter::MatchedEndpoints() {
+  std::vector<Matched> out;
+  if (status_) out.push_back({"swarmtwin/twin/status", "reader", status_->matched()});
+  if (robots_) out.push_back({"swarmtwin/robot/state", "reader", robots_->matched()});
+  if (sources_) out.push_back({"swarmtwin/twin/source", "reader", sources_->matched()});
+  if (tiles_) out.push_back({"swarmtwin/twin/coverage_tile", "reader", tiles_->matched()});
+  return out;
+}
+
+}  // namespace swarmtwin::gateway

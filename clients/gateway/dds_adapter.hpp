@@ -1,0 +1,59 @@
+#pragma once
+/// The gateway's one DDS adapter: it reads the twin's topics (status, coverage tiles, confirmed
+/// sources) and the robots' state topic, turns each sample into the CLI's JSON shape
+/// (clients/cli/wire_json.hpp) and hands it to GatewayCore; and it answers the core's queries
+/// and commands through the twin's request/reply (clients/cli/twin_client.hpp), like every other
+/// client. It holds no mission state of its own.
+///
+/// Threads: the readers' callbacks run on Fast DDS threads and only call GatewayCore::On*
+/// (which never wait); one thread of its own asks the twin for the robots' LOST flags once per
+/// second. TwinPort calls come from the web server's threads (QueryClient is thread-safe).
+
+#include "clients/cli/twin_client.hpp"
+#include "clients/gateway/gateway_core.hpp"
+#include "services/dds/endpoint.hpp"
+
+#include <atomic>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+namespace swarmtwin::gateway {
+
+class DdsTwinAdapter final : public TwinPort {
+ public:
+  /// Creates the participant and the query client. @throws swarmtwin::Error as cli::TwinClient.
+  explicit DdsTwinAdapter(const cli::ConnectOptions& options);
+  ~DdsTwinAdapter() override;
+  DdsTwinAdapter(const DdsTwinAdapter&) = delete;
+  DdsTwinAdapter& operator=(const DdsTwinAdapter&) = delete;
+
+  /// Starts the topic readers and the LOST poll, all feeding core (which must outlive Detach()).
+  void Attach(GatewayCore& core);
+  /// Stops the readers and the poll. Idempotent; the destructor calls it.
+  void Detach();
+
+  nlohmann::json Status() override;
+  nlohmann::json Robots() override;
+  nlohmann::json Sources() override;
+  std::string MapExport() override;
+  nlohmann::json Command(const std::string& kind) override;
+  std::vector<Matched> MatchedEndpoints() override;
+
+ private:
+  void PollLost();
+
+  cli::TwinClient client_;
+  GatewayCore* core_{nullptr};
+  std::unique_ptr<dds::Reader<msg::MissionStatus>> status_;
+  std::unique_ptr<dds::Reader<msg::RobotState>> robots_;
+  std::unique_ptr<dds::Reader<msg::ConfirmedSource>> sources_;
+  std::unique_ptr<dds::Reader<msg::CoverageTile>> tiles_;
+  std::mutex poll_mutex_;
+  std::condition_variable poll_cv_;
+  bool stop_{false};  // guarded by poll_mutex_
+  std::thread poll_;
+};
+
+}  // namespace swarmtwin::gateway

@@ -1,0 +1,755 @@
+#include "clients/gateway/gateway_core.hpp"
+
+#include "services/common/error.hpp"
+
+#include <prometheus/metric_family.h>
+#include <prometheus/text_serializer.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace swarmtwin::gateway {
+
+namespace {
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+// The history keeps at most this many points; when full, every other point goes (the chart
+// keeps its shape over a mission of any length).
+constexpr std::size_t kMaxHistoryPoints = 4096;
+// The npm folders the page may load from, below node_modules (nothing else there is served).
+const std::vector<std::string> kVendorPrefixes{"three/build/", "three/examples/jsm/", "uplot/dist/",
+                                               "@foxglove/ws-protocol/dist/esm/src/", "eventemitter3/"};
+
+std::uint64_t NowNs() {
+  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                        std::chrono::system_clock::now().time_since_epoch())
+                                        .count());
+}
+
+std::shared_ptr<const std::string> Text(const json& value) {
+  return std::make_shared<const std::string>(value.dump());
+}
+
+HttpResponse JsonResponse(int status, const json& body) {
+  return {.status = status, .content_type = "application/json", .body = body.dump() + "\n"};
+}
+
+HttpResponse ErrorResponse(int status, const std::string& message) {
+  return JsonResponse(status, {{"error", message}});
+}
+
+std::string ContentType(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".html") return "text/html; charset=utf-8";
+  if (ext == ".js" || ext == ".mjs") return "text/javascript; charset=utf-8";
+  if (ext == ".css") return "text/css; charset=utf-8";
+  if (ext == ".png") return "image/png";
+  if (ext == ".svg") return "image/svg+xml";
+  if (ext == ".json" || ext == ".map") return "application/json";
+  return "";
+}
+
+// A relative URL path that names a file below a root: no empty, "." or ".." segment, no hidden
+// file, and only characters file names here use.
+bool SafeRelativePath(const std::string& path) {
+  if (path.empty() || path.size() > 512) return false;
+  std::stringstream segments(path);
+  std::string segment;
+  while (std::getline(segments, segment, '/')) {
+    if (segment.empty() || segment[0] == '.') return false;
+    for (const char c : segment) {
+      const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
+                      c == '_' || c == '-' || c == '@';
+      if (!ok) return false;
+    }
+  }
+  return path.back() != '/';
+}
+
+bool ConstantTimeEqual(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  unsigned char diff = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+int HttpStatusFor(const Error& e) {
+  switch (e.code()) {
+    case ErrorCode::kTimeout: return 504;          // no twin answered
+    case ErrorCode::kInvalidArgument: return 409;  // the twin refused (e.g. resume when not paused)
+    case ErrorCode::kNotFound: return 404;
+    default: return 502;
+  }
+}
+
+std::string Trim(std::string s) {
+  const auto first = s.find_first_not_of(" \t");
+  if (first == std::string::npos) return "";
+  const auto last = s.find_last_not_of(" \t");
+  return s.substr(first, last - first + 1);
+}
+
+prometheus::MetricFamily Family(const std::string& name, const std::string& help, prometheus::MetricType type) {
+  prometheus::MetricFamily f;
+  f.name = name;
+  f.help = help;
+  f.type = type;
+  return f;
+}
+
+void AddSample(prometheus::MetricFamily& f, double value, std::vector<prometheus::ClientMetric::Label> labels = {}) {
+  prometheus::ClientMetric m;
+  m.label = std::move(labels);
+  if (f.type == prometheus::MetricType::Counter) {
+    m.counter.value = value;
+  } else {
+    m.gauge.value = value;
+  }
+  f.metric.push_back(std::move(m));
+}
+
+double Num(const json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_number() ? it->get<double>() : 0.0;
+}
+}  // namespace
+
+std::string HttpRequest::Header(const std::string& lower_name) const {
+  const auto it = headers.find(lower_name);
+  return it == headers.end() ? std::string() : it->second;
+}
+
+std::vector<std::uint32_t> Session::SubscriptionsFor(std::uint32_t channel) const {
+  std::lock_guard lock(mutex_);
+  std::vector<std::uint32_t> out;
+  for (const auto& [sub, ch] : subscriptions_) {
+    if (ch == channel) out.push_back(sub);
+  }
+  return out;
+}
+
+std::string MessageDataFrame(std::uint32_t subscription_id, std::uint64_t time_ns, std::string_view payload) {
+  std::string frame(1 + 4 + 8, '\0');
+  frame[0] = 0x01;
+  for (int i = 0; i < 4; ++i) frame[1 + i] = static_cast<char>((subscription_id >> (8 * i)) & 0xff);
+  for (int i = 0; i < 8; ++i) frame[5 + i] = static_cast<char>((time_ns >> (8 * i)) & 0xff);
+  frame.append(payload);
+  return frame;
+}
+
+std::string GenerateToken() {
+  std::ifstream random("/dev/urandom", std::ios::binary);
+  unsigned char bytes[32];
+  if (!random.read(reinterpret_cast<char*>(bytes), sizeof bytes)) {
+    throw Error(ErrorCode::kInternal, "GenerateToken: cannot read 32 bytes from /dev/urandom");
+  }
+  std::string out;
+  char hex[3];
+  for (const unsigned char b : bytes) {
+    std::snprintf(hex, sizeof hex, "%02x", b);
+    out += hex;
+  }
+  return out;
+}
+
+const std::vector<std::string>& GatewayCore::Subprotocols() {
+  static const std::vector<std::string> protocols{"foxglove.websocket.v1", "foxglove.sdk.v1"};
+  return protocols;
+}
+
+GatewayCore::GatewayCore(GatewayOptions options, TwinPort& twin) : options_(std::move(options)), twin_(twin) {
+  if (options_.operator_token.empty()) {
+    throw Error(ErrorCode::kInvalidArgument, "GatewayCore: empty operator token; expected at least one character");
+  }
+  if (options_.client_queue_bytes == 0) {
+    throw Error(ErrorCode::kInvalidArgument, "GatewayCore: client_queue_bytes 0; expected at least 1");
+  }
+  using prometheus::BuildCounter;
+  query_seconds_ = &prometheus::BuildHistogram()
+                        .Name("swarmtwin_gateway_query_duration_seconds")
+                        .Help("Time from the gateway's query to the twin's complete reply, by query kind")
+                        .Register(registry_);
+  clients_ = &prometheus::BuildGauge()
+                  .Name("swarmtwin_gateway_clients")
+                  .Help("WebSocket clients connected now")
+                  .Register(registry_)
+                  .Add({});
+  connections_ = &BuildCounter()
+                      .Name("swarmtwin_gateway_connections_total")
+                      .Help("WebSocket sessions opened")
+                      .Register(registry_)
+                      .Add({});
+  refused_ = &BuildCounter()
+                  .Name("swarmtwin_gateway_connections_refused_total")
+                  .Help("WebSocket upgrades refused, by reason (origin, subprotocol)")
+                  .Register(registry_);
+  frames_sent_ = &BuildCounter()
+                      .Name("swarmtwin_gateway_frames_sent_total")
+                      .Help("WebSocket frames written to clients")
+                      .Register(registry_)
+                      .Add({});
+  slow_disconnects_ = &BuildCounter()
+                           .Name("swarmtwin_gateway_slow_client_disconnects_total")
+                           .Help("Clients closed because even their status frames overflowed the send queue")
+                           .Register(registry_)
+                           .Add({});
+  bad_messages_ = &BuildCounter()
+                       .Name("swarmtwin_gateway_bad_client_messages_total")
+                       .Help("Client WebSocket messages refused, by reason")
+                       .Register(registry_);
+  http_requests_ = &BuildCounter()
+                        .Name("swarmtwin_gateway_http_requests_total")
+                        .Help("HTTP requests answered, by status code")
+                        .Register(registry_);
+  commands_ = &BuildCounter()
+                   .Name("swarmtwin_gateway_commands_total")
+                   .Help("Mission commands received, by command and result")
+                   .Register(registry_);
+  twin_messages_ = &BuildCounter()
+                        .Name("swarmtwin_gateway_twin_messages_total")
+                        .Help("Messages received from the twin's topics, by topic")
+                        .Register(registry_);
+  for (const auto& c : Channels()) twin_messages_->Add({{"topic", c.topic}});
+  for (const char* reason : {"origin", "subprotocol"}) refused_->Add({{"reason", reason}});
+}
+
+GatewayCore::~GatewayCore() = default;
+
+template <typename F>
+auto GatewayCore::Timed(const std::string& query, F&& call) {
+  auto& histogram = query_seconds_->Add(
+      {{"query", query}}, prometheus::Histogram::BucketBoundaries{0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025,
+                                                                  0.05, 0.1, 0.25, 0.5, 1.0, 2.5, 5.0});
+  const auto start = Clock::now();
+  struct Observe {
+    prometheus::Histogram& h;
+    Clock::time_point start;
+    ~Observe() { h.Observe(std::chrono::duration<double>(Clock::now() - start).count()); }
+  } observe{histogram, start};
+  return call();
+}
+
+// --------------------------------------------------------------------------------------------
+// From the twin
+
+void GatewayCore::Publish(ChannelId channel, std::uint64_t key, std::shared_ptr<const std::string> payload) {
+  const auto id = static_cast<std::uint32_t>(channel);
+  const FrameClass frame_class = FindChannel(id)->frame_class;
+  const std::uint64_t now = NowNs();
+  for (const auto& session : sessions_) {
+    if (!session->Subscribed(id)) continue;
+    const auto result = session->queue_.Push(
+        {.frame_class = frame_class, .channel = id, .key = key, .time_ns = now, .payload = payload});
+    if (result == SendQueue::PushResult::kOverflow && !session->overflowed_.exchange(true)) {
+      slow_disconnects_->Increment();
+    }
+  }
+}
+
+void GatewayCore::AppendHistoryLocked(const json& status) {
+  const auto mission = status.value("mission_id", 0u);
+  const double t = Num(status, "elapsed_s");
+  if (mission != history_mission_ || (!history_.empty() && t < history_.back().elapsed_s)) {
+    history_.clear();
+    history_mission_ = mission;
+  }
+  const HistoryPoint point{t, Num(status, "coverage_fraction"),
+                           static_cast<std::uint64_t>(Num(status, "sources_confirmed"))};
+  if (!history_.empty() && history_.back().elapsed_s == t) {
+    history_.back() = point;
+    return;
+  }
+  history_.push_back(point);
+  if (history_.size() > kMaxHistoryPoints) {
+    std::vector<HistoryPoint> kept;
+    for (std::size_t i = 0; i < history_.size(); i += 2) kept.push_back(history_[i]);
+    if (kept.back().elapsed_s != history_.back().elapsed_s) kept.push_back(history_.back());
+    history_.swap(kept);
+  }
+}
+
+void GatewayCore::OnStatus(const json& status) {
+  auto text = Text(status);
+  twin_messages_->Add({{"topic", "swarmtwin/twin/status"}}).Increment();
+  std::lock_guard lock(mutex_);
+  status_ = text;
+  status_json_ = status;
+  AppendHistoryLocked(status);
+  Publish(ChannelId::kStatus, status.value("mission_id", 0u), std::move(text));
+}
+
+void GatewayCore::OnRobot(std::uint32_t robot_id, json robot) {
+  twin_messages_->Add({{"topic", "swarmtwin/robot/state"}}).Increment();
+  std::lock_guard lock(mutex_);
+  if (const auto known = robots_.find(robot_id); known != robots_.end()) {
+    robot["lost"] = known->second.value("lost", false);
+  }
+  auto text = Text(robot);
+  robots_[robot_id] = std::move(robot);
+  robot_text_[robot_id] = text;
+  Publish(ChannelId::kRobots, robot_id, std::move(text));
+}
+
+void GatewayCore::OnRobotsLost(const std::map<std::uint32_t, bool>& lost) {
+  std::lock_guard lock(mutex_);
+  for (const auto& [id, flag] : lost) {
+    const auto it = robots_.find(id);
+    if (it == robots_.end() || it->second.value("lost", false) == flag) continue;
+    it->second["lost"] = flag;
+    auto text = Text(it->second);
+    robot_text_[id] = text;
+    Publish(ChannelId::kRobots, id, std::move(text));
+  }
+}
+
+void GatewayCore::OnSource(std::uint32_t source_id, const json& source) {
+  auto text = Text(source);
+  twin_messages_->Add({{"topic", "swarmtwin/twin/source"}}).Increment();
+  std::lock_guard lock(mutex_);
+  sources_[source_id] = text;
+  Publish(ChannelId::kSources, source_id, std::move(text));
+}
+
+void GatewayCore::OnTile(const TileData& tile) {
+  twin_messages_->Add({{"topic", "swarmtwin/twin/coverage_tile"}}).Increment();
+  auto text = Text(ToJson(tile));
+  std::lock_guard lock(mutex_);
+  // A replayed or reordered older version must not overwrite a newer picture.
+  if (const auto known = tile_versions_.find(tile.tile_id);
+      known != tile_versions_.end() && known->second > tile.version) {
+    return;
+  }
+  tile_versions_[tile.tile_id] = tile.version;
+  tiles_[tile.tile_id] = text;
+  Publish(ChannelId::kTiles, tile.tile_id, std::move(text));
+}
+
+// --------------------------------------------------------------------------------------------
+// WebSocket
+
+bool GatewayCore::OriginAllowed(const HttpRequest& request) const {
+  const std::string origin = request.Header("origin");
+  if (origin.empty()) return true;
+  const std::string host = request.Header("host");
+  if (!host.empty() && (origin == "http://" + host || origin == "https://" + host)) return true;
+  return std::find(options_.allowed_origins.begin(), options_.allowed_origins.end(), origin) !=
+         options_.allowed_origins.end();
+}
+
+bool GatewayCore::AcceptWebSocket(const HttpRequest& upgrade, std::string* why) {
+  if (!OriginAllowed(upgrade)) {
+    refused_->Add({{"reason", "origin"}}).Increment();
+    if (why) {
+      *why = "origin " + upgrade.Header("origin") + " is not this gateway's (http://" + upgrade.Header("host") +
+             ") nor one allowed by --allow-origin";
+    }
+    return false;
+  }
+  std::stringstream offered(upgrade.Header("sec-websocket-protocol"));
+  std::string protocol;
+  while (std::getline(offered, protocol, ',')) {
+    protocol = Trim(protocol);
+    for (const auto& ours : Subprotocols()) {
+      if (protocol == ours) return true;
+    }
+  }
+  refused_->Add({{"reason", "subprotocol"}}).Increment();
+  if (why) {
+    *why = "subprotocol \"" + upgrade.Header("sec-websocket-protocol") +
+           "\" offered; expected foxglove.websocket.v1 or foxglove.sdk.v1";
+  }
+  return false;
+}
+
+void GatewayCore::PushControl(Session& session, const json& message) {
+  session.queue_.Push({.frame_class = FrameClass::kControl, .payload = Text(message)});
+}
+
+std::shared_ptr<Session> GatewayCore::OpenSession() {
+  std::lock_guard lock(mutex_);
+  auto session = std::make_shared<Session>(next_session_++, options_.client_queue_bytes);
+  PushControl(*session, ServerInfoMessage(options_.server_name, std::to_string(session->id())));
+  PushControl(*session, AdvertiseMessage());
+  sessions_.push_back(session);
+  connections_->Increment();
+  clients_->Set(static_cast<double>(sessions_.size()));
+  return session;
+}
+
+void GatewayCore::CloseSession(Session& session) {
+  session.queue_.Close();
+  std::lock_guard lock(mutex_);
+  const auto it = std::find_if(sessions_.begin(), sessions_.end(),
+                               [&](const auto& s) { return s.get() == &session; });
+  if (it == sessions_.end()) return;
+  const SendQueueCounters c = session.queue_.counters();
+  closed_sessions_.pushed += c.pushed;
+  closed_sessions_.coalesced += c.coalesced;
+  for (std::size_t i = 0; i < kFrameClassCount; ++i) closed_sessions_.dropped[i] += c.dropped[i];
+  sessions_.erase(it);
+  clients_->Set(static_cast<double>(sessions_.size()));
+}
+
+std::size_t GatewayCore::session_count() const {
+  std::lock_guard lock(mutex_);
+  return sessions_.size();
+}
+
+void GatewayCore::RefuseMessage(Session& session, const std::string& reason, const std::string& message) {
+  bad_messages_->Add({{"reason", reason}}).Increment();
+  PushControl(session, StatusMessage(2, message));
+}
+
+void GatewayCore::PushSnapshotLocked(Session& session, ChannelId channel) {
+  const auto id = static_cast<std::uint32_t>(channel);
+  const FrameClass frame_class = FindChannel(id)->frame_class;
+  const std::uint64_t now = NowNs();
+  auto push = [&](std::uint64_t key, const std::shared_ptr<const std::string>& text) {
+    session.queue_.Push({.frame_class = frame_class, .channel = id, .key = key, .time_ns = now, .payload = text});
+  };
+  switch (channel) {
+    case ChannelId::kStatus:
+      if (status_) push(status_json_->value("mission_id", 0u), status_);
+      break;
+    case ChannelId::kRobots:
+      for (const auto& [key, text] : robot_text_) push(key, text);
+      break;
+    case ChannelId::kSources:
+      for (const auto& [key, text] : sources_) push(key, text);
+      break;
+    case ChannelId::kTiles:
+      for (const auto& [key, text] : tiles_) push(key, text);
+      break;
+  }
+}
+
+namespace {
+std::string ChannelList() {
+  std::string out;
+  for (const auto& c : Channels()) {
+    out += (out.empty() ? "" : ", ") + std::to_string(static_cast<std::uint32_t>(c.id)) + " (" + c.topic + ")";
+  }
+  return out;
+}
+
+bool IsU32(const json& j) { return j.is_number_unsigned() && j.get<std::uint64_t>() <= 0xffffffffu; }
+}  // namespace
+
+bool GatewayCore::HandleClientText(Session& session, std::string_view text) {
+  if (text.size() > options_.max_client_message_bytes) {
+    RefuseMessage(session, "oversized",
+                  "message of " + std::to_string(text.size()) + " bytes refused; at most " +
+                      std::to_string(options_.max_client_message_bytes) + " bytes; closing");
+    return false;
+  }
+  json message;
+  try {
+    message = json::parse(text);
+  } catch (const json::parse_error& e) {
+    RefuseMessage(session, "malformed", std::string("malformed JSON message: ") + e.what());
+    return true;
+  }
+  if (!message.is_object() || !message.contains("op") || !message["op"].is_string()) {
+    RefuseMessage(session, "malformed", "message without a string \"op\"; expected {\"op\": \"subscribe\", ...}");
+    return true;
+  }
+  const std::string op = message["op"];
+  if (op == "subscribe") {
+    const auto& subs = message.value("subscriptions", json());
+    if (!subs.is_array()) {
+      RefuseMessage(session, "malformed", "subscribe: \"subscriptions\" must be an array of {id, channelId}");
+      return true;
+    }
+    std::lock_guard lock(mutex_);
+    for (const auto& s : subs) {
+      if (!s.is_object() || !IsU32(s.value("id", json())) || !IsU32(s.value("channelId", json()))) {
+        RefuseMessage(session, "malformed",
+                      "subscribe: " + s.dump() + " is not {\"id\": <u32>, \"channelId\": <u32>}");
+        continue;
+      }
+      const auto sub = s["id"].get<std::uint32_t>();
+      const auto channel = s["channelId"].get<std::uint32_t>();
+      if (!FindChannel(channel)) {
+        RefuseMessage(session, "unknown_channel",
+                      "subscribe: unknown channel " + std::to_string(channel) + "; channels are " + ChannelList());
+        continue;
+      }
+      {
+        std::lock_guard session_lock(session.mutex_);
+        if (session.subscriptions_.count(sub)) {
+          RefuseMessage(session, "duplicate_subscription",
+                        "subscribe: subscription id " + std::to_string(sub) + " is already in use");
+          continue;
+        }
+        session.subscriptions_[sub] = channel;
+      }
+      PushSnapshotLocked(session, static_cast<ChannelId>(channel));
+    }
+    return true;
+  }
+  if (op == "unsubscribe") {
+    const auto& ids = message.value("subscriptionIds", json());
+    if (!ids.is_array()) {
+      RefuseMessage(session, "malformed", "unsubscribe: \"subscriptionIds\" must be an array of u32");
+      return true;
+    }
+    std::lock_guard session_lock(session.mutex_);
+    for (const auto& id : ids) {
+      if (!IsU32(id) || session.subscriptions_.erase(id.get<std::uint32_t>()) == 0) {
+        bad_messages_->Add({{"reason", "unknown_subscription"}}).Increment();
+        session.queue_.Push({.frame_class = FrameClass::kControl,
+                             .payload = Text(StatusMessage(1, "unsubscribe: no subscription " + id.dump()))});
+      }
+    }
+    return true;
+  }
+  RefuseMessage(session, "unsupported_op",
+                "op \"" + op + "\" is not supported; this server publishes only (subscribe, unsubscribe)");
+  return true;
+}
+
+bool GatewayCore::HandleClientBinary(Session& session, std::size_t bytes) {
+  RefuseMessage(session, "binary",
+                "binary client message of " + std::to_string(bytes) +
+                    " bytes refused; this server advertises no clientPublish or services capability");
+  return bytes <= options_.max_client_message_bytes;
+}
+
+// --------------------------------------------------------------------------------------------
+// HTTP
+
+HttpResponse GatewayCore::HandleHttp(const HttpRequest& request) {
+  HttpResponse response;
+  try {
+    const std::string& path = request.path;
+    const bool read = request.method == "GET" || request.method == "HEAD";
+    if (path.rfind("/api/", 0) == 0) {
+      response = Api(request);
+    } else if (!read) {
+      response = ErrorResponse(405, request.method + " " + path + ": only GET and HEAD are served here");
+      response.headers.emplace_back("Allow", "GET, HEAD");
+    } else if (path == "/" || path == "/index.html") {
+      response = StaticFile(options_.dashboard_dir + "/index.html");
+    } else if (path.rfind("/app/", 0) == 0) {
+      const std::string rel = path.substr(5);
+      response = SafeRelativePath(rel) ? StaticFile(options_.dashboard_dir + "/" + rel)
+                                       : ErrorResponse(404, "no file " + path);
+    } else if (path.rfind("/vendor/", 0) == 0) {
+      const std::string rel = path.substr(8);
+      const bool listed = std::any_of(kVendorPrefixes.begin(), kVendorPrefixes.end(),
+                                      [&](const std::string& p) { return rel.rfind(p, 0) == 0; });
+      response = listed && SafeRelativePath(rel) ? StaticFile(options_.node_modules_dir + "/" + rel)
+                                                 : ErrorResponse(404, "no file " + path);
+    } else if (path == "/metrics") {
+      response = {.status = 200, .content_type = "text/plain; version=0.0.4; charset=utf-8", .body = MetricsText()};
+    } else {
+      response = ErrorResponse(404, "no resource " + path +
+                                        "; try /, /api/status, /api/robots, /api/sources, /api/map.ot, "
+                                        "/api/scene, /api/history, /metrics, or a WebSocket on /ws");
+    }
+  } catch (const std::exception& e) {  // nothing escapes into the server's threads
+    response = ErrorResponse(500, std::string("internal error: ") + e.what());
+  }
+  response.headers.emplace_back("Cache-Control", "no-store");
+  response.headers.emplace_back("X-Content-Type-Options", "nosniff");
+  http_requests_->Add({{"code", std::to_string(response.status)}}).Increment();
+  return response;
+}
+
+HttpResponse GatewayCore::StaticFile(const std::string& file) {
+  const std::string type = ContentType(file);
+  std::ifstream in(file, std::ios::binary);
+  if (type.empty() || !in || !std::filesystem::is_regular_file(file)) {
+    return ErrorResponse(404, "no file " + std::filesystem::path(file).filename().string() +
+                                  (std::filesystem::exists(options_.node_modules_dir)
+                                       ? ""
+                                       : " (the page's npm modules are missing: run scripts/install-deps)"));
+  }
+  std::ostringstream body;
+  body << in.rdbuf();
+  return {.status = 200, .content_type = type, .body = body.str()};
+}
+
+HttpResponse GatewayCore::Api(const HttpRequest& request) {
+  const std::string& path = request.path;
+  if (path.rfind("/api/command", 0) == 0) {
+    const std::string kind = path.size() > 13 && path[12] == '/' ? path.substr(13) : "";
+    if (request.method != "POST") {
+      HttpResponse r = ErrorResponse(405, request.method + " " + path +
+                                              ": commands are accepted only as POST /api/command/{pause,resume,abort} "
+                                              "with Authorization: Bearer <operator token>");
+      r.headers.emplace_back("Allow", "POST");
+      commands_->Add({{"command", kind.empty() ? "none" : kind.substr(0, 16)}, {"result", "wrong_method"}}).Increment();
+      return r;
+    }
+    return Command(request, kind);
+  }
+  if (request.method != "GET" && request.method != "HEAD") {
+    HttpResponse r = ErrorResponse(405, request.method + " " + path + ": REST reads are GET only");
+    r.headers.emplace_back("Allow", "GET, HEAD");
+    return r;
+  }
+  try {
+    if (path == "/api/status") return JsonResponse(200, Timed("STATUS", [&] { return twin_.Status(); }));
+    if (path == "/api/robots") return JsonResponse(200, Timed("ROBOTS", [&] { return twin_.Robots(); }));
+    if (path == "/api/sources") return JsonResponse(200, Timed("SOURCES", [&] { return twin_.Sources(); }));
+    if (path == "/api/map.ot") {
+      HttpResponse r{.status = 200, .content_type = "application/octet-stream",
+                     .body = Timed("MAP_EXPORT", [&] { return twin_.MapExport(); })};
+      r.headers.emplace_back("Content-Disposition", "attachment; filename=\"coverage.ot\"");
+      return r;
+    }
+  } catch (const Error& e) {
+    return ErrorResponse(HttpStatusFor(e), e.what());
+  }
+  if (path == "/api/scene") return JsonResponse(200, options_.scene);
+  if (path == "/api/history") {
+    std::lock_guard lock(mutex_);
+    json points = json::array();
+    for (const auto& p : history_) points.push_back({p.elapsed_s, p.coverage_fraction, p.sources_confirmed});
+    return JsonResponse(200, {{"mission_id", history_mission_},
+                              {"columns", {"elapsed_s", "coverage_fraction", "sources_confirmed"}},
+                              {"points", points}});
+  }
+  return ErrorResponse(404, "no API resource " + path +
+                                "; expected /api/status, /api/robots, /api/sources, /api/map.ot, /api/scene, "
+                                "/api/history or POST /api/command/{pause,resume,abort}");
+}
+
+HttpResponse GatewayCore::Command(const HttpRequest& request, const std::string& kind) {
+  auto count = [&](const char* result) {
+    const bool known = kind == "pause" || kind == "resume" || kind == "abort";
+    commands_->Add({{"command", known ? kind : "unknown"}, {"result", result}}).Increment();
+  };
+  if (!OriginAllowed(request)) {
+    count("bad_origin");
+    return ErrorResponse(403, "origin " + request.Header("origin") +
+                                  " may not send commands; only this gateway's own page (or --allow-origin)");
+  }
+  const std::string auth = request.Header("authorization");
+  if (auth.empty()) {
+    count("no_token");
+    HttpResponse r = ErrorResponse(401, "commands need Authorization: Bearer <operator token>");
+    r.headers.emplace_back("WWW-Authenticate", "Bearer realm=\"swarmtwin\"");
+    return r;
+  }
+  const std::string prefix = "Bearer ";
+  if (auth.rfind(prefix, 0) != 0 || !ConstantTimeEqual(Trim(auth.substr(prefix.size())), options_.operator_token)) {
+    count("bad_token");
+    return ErrorResponse(403, "the operator token does not match; commands refused");
+  }
+  if (kind != "pause" && kind != "resume" && kind != "abort") {
+    count("unknown_command");
+    return ErrorResponse(404, "unknown command \"" + kind + "\"; expected pause, resume or abort");
+  }
+  try {
+    json status = Timed("COMMAND", [&] { return twin_.Command(kind); });
+    count("ok");
+    return JsonResponse(200, {{"command", kind}, {"status", std::move(status)}});
+  } catch (const Error& e) {
+    count("twin_error");
+    return ErrorResponse(HttpStatusFor(e), e.what());
+  }
+}
+
+// --------------------------------------------------------------------------------------------
+// /metrics
+
+std::string GatewayCore::MetricsText() {
+  using prometheus::MetricType;
+  std::vector<prometheus::MetricFamily> families;
+  std::optional<json> status;
+  try {
+    status = Timed("STATUS", [&] { return twin_.Status(); });
+  } catch (const Error&) {
+    status.reset();
+  }
+  auto up = Family("swarmtwin_twin_up", "1 if the twin answered the gateway's status query at this scrape",
+                   MetricType::Gauge);
+  AddSample(up, status ? 1.0 : 0.0);
+  families.push_back(up);
+  if (status) {
+    const json& s = *status;
+    auto gauge = [&](const char* name, const char* help, double value) {
+      auto f = Family(name, help, MetricType::Gauge);
+      AddSample(f, value);
+      families.push_back(std::move(f));
+    };
+    auto counter = [&](const char* name, const char* help, double value) {
+      auto f = Family(name, help, MetricType::Counter);
+      AddSample(f, value);
+      families.push_back(std::move(f));
+    };
+    counter("swarmtwin_samples_accepted_total", "Vibration samples the twin accepted", Num(s, "samples_accepted"));
+    counter("swarmtwin_samples_duplicate_total", "Vibration samples the twin had already seen",
+            Num(s, "samples_duplicate"));
+    counter("swarmtwin_samples_rejected_total", "Vibration samples the twin's ingest gate rejected",
+            Num(s, "samples_rejected"));
+    counter("swarmtwin_sample_gaps_total", "Gaps in the robots' sample sequence numbers", Num(s, "sample_gaps"));
+    gauge("swarmtwin_coverage_fraction", "Covered cells / inspectable cells", Num(s, "coverage_fraction"));
+    gauge("swarmtwin_coverage_threshold", "The coverage fraction at which the mission completes",
+          Num(s, "coverage_threshold"));
+    gauge("swarmtwin_mean_certainty", "Mean coverage certainty over the inspectable cells", Num(s, "mean_certainty"));
+    gauge("swarmtwin_covered_cells", "Cells whose certainty reached the covered threshold", Num(s, "covered_cells"));
+    gauge("swarmtwin_inspectable_cells", "Inspectable cells of the surface", Num(s, "total_cells"));
+    gauge("swarmtwin_sources_confirmed", "Failure sources the twin confirmed", Num(s, "sources_confirmed"));
+    gauge("swarmtwin_robots_alive", "Robots heard within the lease", Num(s, "robots_alive"));
+    gauge("swarmtwin_robots_lost", "Robots not heard within the lease (LOST)", Num(s, "robots_lost"));
+    gauge("swarmtwin_mission_elapsed_seconds", "Mission time", Num(s, "elapsed_s"));
+    gauge("swarmtwin_mission_id", "The mission the twin keeps", Num(s, "mission_id"));
+    auto by_state = Family("swarmtwin_robots", "Robots by control state", MetricType::Gauge);
+    const json states = s.value("robots_by_state", json::object());
+    for (const auto& [state, n] : states.items()) {
+      AddSample(by_state, n.is_number() ? n.get<double>() : 0.0, {{"state", state}});
+    }
+    families.push_back(by_state);
+    auto phase = Family("swarmtwin_mission_phase", "1 for the mission's current phase", MetricType::Gauge);
+    for (const char* p : {"PENDING", "RUNNING", "PAUSED", "COMPLETE", "ABORTED"}) {
+      AddSample(phase, s.value("phase", "") == p ? 1.0 : 0.0, {{"phase", p}});
+    }
+    families.push_back(phase);
+  }
+  auto matched = Family("swarmtwin_gateway_dds_matched_endpoints",
+                        "Remote DDS endpoints matched with the gateway's readers and writers", MetricType::Gauge);
+  for (const auto& m : twin_.MatchedEndpoints()) {
+    AddSample(matched, m.count, {{"endpoint", m.endpoint}, {"topic", m.topic}});
+  }
+  families.push_back(matched);
+
+  SendQueueCounters total;
+  std::size_t queued_bytes = 0;
+  {
+    std::lock_guard lock(mutex_);
+    total = closed_sessions_;
+    for (const auto& session : sessions_) {
+      const SendQueueCounters c = session->queue_.counters();
+      total.pushed += c.pushed;
+      total.coalesced += c.coalesced;
+      for (std::size_t i = 0; i < kFrameClassCount; ++i) total.dropped[i] += c.dropped[i];
+      queued_bytes += session->queue_.bytes();
+    }
+  }
+  auto dropped = Family("swarmtwin_gateway_frames_dropped_total",
+                        "Frames dropped from full client send queues, by frame class", MetricType::Counter);
+  for (std::size_t i = 0; i < kFrameClassCount; ++i) {
+    AddSample(dropped, static_cast<double>(total.dropped[i]), {{"class", FrameClassName(static_cast<FrameClass>(i))}});
+  }
+  families.push_back(dropped);
+  auto coalesced = Family("swarmtwin_gateway_frames_coalesced_total",
+                          "Queued frames replaced by a newer frame of the same tile, robot or source",
+                          MetricType::Counter);
+  AddSample(coalesced, static_cast<double>(total.coalesced));
+  families.push_back(coalesced);
+  auto queued = Family("swarmtwin_gateway_queued_bytes", "Bytes waiting in client send queues", MetricType::Gauge);
+  AddSample(queued, static_cast<double>(queued_bytes));
+  families.push_back(queued);
+
+  for (auto& f : registry_.Collect()) families.push_back(std::move(f));
+  return prometheus::TextSerializer().Serialize(families);
+}
+
+}  // namespace swarmtwin::gateway

@@ -1,0 +1,218 @@
+#pragma once
+/// The gateway's middleware-free core: it caches what the twin published (latest status, robot
+/// states, sources, coverage tiles, a coverage-vs-time history), fans it out to Foxglove WebSocket
+/// sessions through their bounded send queues, and answers HTTP requests (the page, REST reads,
+/// commands, /metrics). It speaks HTTP and the Foxglove WebSocket protocol in plain data (no
+/// socket, no DDS): the civetweb server (web_server.hpp) and the DDS adapter (dds_adapter.hpp) are
+/// thin layers around it, and unit tests drive it directly.
+///
+/// Threads: On*() are called from the twin's topic callbacks (middleware threads; they never
+/// wait: they lock mutex_ briefly and push into queues that never block); HandleHttp and the
+/// session calls from civetweb's worker threads. mutex_ guards the cache, the history and the
+/// session list; each Session guards its own subscriptions; TwinPort calls run without mutex_.
+
+#include "clients/gateway/channels.hpp"
+#include "clients/gateway/send_queue.hpp"
+
+#include <nlohmann/json.hpp>
+#include <prometheus/counter.h>
+#include <prometheus/gauge.h>
+#include <prometheus/histogram.h>
+#include <prometheus/registry.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace swarmtwin::gateway {
+
+/// What the core asks of the twin. Every call may block (a DDS query) and may throw
+/// swarmtwin::Error: kTimeout when no twin answered, kInvalidArgument .. kInternal as the twin's
+/// refusal (TwinRefused in the adapter maps to the twin's own code).
+class TwinPort {
+ public:
+  virtual ~TwinPort() = default;
+  /// `swarmtwin status --json`.
+  virtual nlohmann::json Status() = 0;
+  /// `swarmtwin robots --json`.
+  virtual nlohmann::json Robots() = 0;
+  /// `swarmtwin sources --json`.
+  virtual nlohmann::json Sources() = 0;
+  /// The OctoMap .ot bytes of MAP_EXPORT.
+  virtual std::string MapExport() = 0;
+  /// Applies "pause", "resume" or "abort"; returns the status after it (status --json shape).
+  virtual nlohmann::json Command(const std::string& kind) = 0;
+  /// Matched remote endpoints per local reader/writer: {"topic", "endpoint", count}.
+  struct Matched {
+    std::string topic;
+    std::string endpoint;  ///< "reader" or "writer" (ours)
+    int count{0};
+  };
+  virtual std::vector<Matched> MatchedEndpoints() = 0;
+};
+
+struct HttpRequest {
+  std::string method;                          ///< "GET", "POST", ...
+  std::string path;                            ///< URL path, decoded, without the query
+  std::map<std::string, std::string> headers;  ///< lower-case names
+  std::string body;
+  std::string Header(const std::string& lower_name) const;
+};
+
+struct HttpResponse {
+  int status{200};
+  std::string content_type{"application/json"};
+  std::string body;
+  std::vector<std::pair<std::string, std::string>> headers;
+};
+
+struct GatewayOptions {
+  /// The page's own files (index.html, *.js, *.css): clients/dashboard.
+  std::string dashboard_dir;
+  /// The npm packages the page imports (three, uplot, @foxglove/ws-protocol, eventemitter3).
+  std::string node_modules_dir;
+  /// The operator token commands need (Authorization: Bearer <token>); never empty.
+  std::string operator_token;
+  /// Origins besides the gateway's own (http://<Host>) that may open a WebSocket or POST a
+  /// command, e.g. "https://app.foxglove.dev". A request without an Origin header (a native
+  /// client: Foxglove desktop, node, curl) is not a browser page and passes.
+  std::vector<std::string> allowed_origins;
+  /// Per-client send queue bound, bytes (foxglove_bridge's default is 10 MB).
+  std::size_t client_queue_bytes{4u << 20};
+  /// Client text messages larger than this are refused (and the connection closed).
+  std::size_t max_client_message_bytes{64u << 10};
+  /// What /api/scene serves (scene.hpp): surface geometry, obstacles, colour map.
+  nlohmann::json scene = nlohmann::json::object();
+  std::string server_name{"swarmtwin-gateway"};
+};
+
+/// One WebSocket client. Created by GatewayCore::OpenSession; the web server's sender thread
+/// drains queue() and writes each frame with the session's subscription ids.
+class Session {
+ public:
+  Session(std::uint64_t id, std::size_t queue_bytes) : id_(id), queue_(queue_bytes) {}
+  std::uint64_t id() const { return id_; }
+  SendQueue& queue() { return queue_; }
+  /// The subscription ids this client holds on channel (usually zero or one).
+  std::vector<std::uint32_t> SubscriptionsFor(std::uint32_t channel) const;
+  bool Subscribed(std::uint32_t channel) const { return !SubscriptionsFor(channel).empty(); }
+  /// Set once a push overflowed: the web server closes the connection.
+  bool overflowed() const { return overflowed_; }
+
+ private:
+  friend class GatewayCore;
+  const std::uint64_t id_;
+  SendQueue queue_;
+  mutable std::mutex mutex_;
+  std::map<std::uint32_t, std::uint32_t> subscriptions_;  // subscription id -> channel; guarded
+  std::atomic<bool> overflowed_{false};
+};
+
+/// The binary MESSAGE_DATA frame of the protocol: opcode 0x01, subscription id (u32 LE), log time
+/// (u64 LE, ns), then the payload.
+std::string MessageDataFrame(std::uint32_t subscription_id, std::uint64_t time_ns, std::string_view payload);
+
+/// 64 hex digits from the operating system's random source (a secret: deliberately not seeded).
+std::string GenerateToken();
+
+class GatewayCore {
+ public:
+  /// @throws swarmtwin::Error (kInvalidArgument) for an empty operator token or a zero queue bound.
+  GatewayCore(GatewayOptions options, TwinPort& twin);
+  ~GatewayCore();
+  GatewayCore(const GatewayCore&) = delete;
+  GatewayCore& operator=(const GatewayCore&) = delete;
+
+  // --- from the twin (any thread) ---
+  void OnStatus(const nlohmann::json& status);
+  void OnRobot(std::uint32_t robot_id, nlohmann::json robot);
+  /// The twin's LOST flags (from a ROBOTS query): robots whose flag changed are re-sent.
+  void OnRobotsLost(const std::map<std::uint32_t, bool>& lost);
+  void OnSource(std::uint32_t source_id, const nlohmann::json& source);
+  void OnTile(const TileData& tile);
+
+  // --- HTTP (civetweb worker threads) ---
+  HttpResponse HandleHttp(const HttpRequest& request);
+
+  // --- WebSocket (civetweb worker threads) ---
+  /// Whether an upgrade request may open a session: an Origin (if any) that is the gateway's own
+  /// or allowed, and a subprotocol the gateway speaks. On refusal *why says which, and it is counted.
+  bool AcceptWebSocket(const HttpRequest& upgrade, std::string* why);
+  /// A new session with serverInfo and advertise queued.
+  std::shared_ptr<Session> OpenSession();
+  /// Handles one client text message (subscribe, unsubscribe). Bad input is answered with a
+  /// status message and counted. Returns false if the connection should close.
+  bool HandleClientText(Session& session, std::string_view text);
+  /// Binary client messages are refused (the gateway advertises no clientPublish/services).
+  bool HandleClientBinary(Session& session, std::size_t bytes);
+  void CloseSession(Session& session);
+  /// A frame went out to a client (counted for /metrics).
+  void CountSent(std::size_t frames) { frames_sent_->Increment(static_cast<double>(frames)); }
+
+  /// The /metrics exposition (queries the twin's status; without a twin, swarmtwin_twin_up 0).
+  std::string MetricsText();
+  std::size_t session_count() const;
+  const GatewayOptions& options() const { return options_; }
+
+  /// Subprotocols offered to civetweb, in preference order.
+  static const std::vector<std::string>& Subprotocols();
+
+ private:
+  struct HistoryPoint {
+    double elapsed_s;
+    double coverage_fraction;
+    std::uint64_t sources_confirmed;
+  };
+
+  void Publish(ChannelId channel, std::uint64_t key, std::shared_ptr<const std::string> payload);
+  void PushSnapshotLocked(Session& session, ChannelId channel);
+  void PushControl(Session& session, const nlohmann::json& message);
+  void RefuseMessage(Session& session, const std::string& reason, const std::string& message);
+  bool OriginAllowed(const HttpRequest& request) const;
+  void AppendHistoryLocked(const nlohmann::json& status);
+
+  HttpResponse Api(const HttpRequest& request);
+  HttpResponse Command(const HttpRequest& request, const std::string& kind);
+  HttpResponse StaticFile(const std::string& path);
+  template <typename F>
+  auto Timed(const std::string& query, F&& call);
+
+  GatewayOptions options_;
+  TwinPort& twin_;
+
+  prometheus::Registry registry_;
+  prometheus::Family<prometheus::Histogram>* query_seconds_;
+  prometheus::Gauge* clients_;
+  prometheus::Counter* connections_;
+  prometheus::Family<prometheus::Counter>* refused_;
+  prometheus::Counter* frames_sent_;
+  prometheus::Counter* slow_disconnects_;
+  prometheus::Family<prometheus::Counter>* bad_messages_;
+  prometheus::Family<prometheus::Counter>* http_requests_;
+  prometheus::Family<prometheus::Counter>* commands_;
+  prometheus::Family<prometheus::Counter>* twin_messages_;
+
+  mutable std::mutex mutex_;
+  std::uint64_t next_session_{1};
+  std::vector<std::shared_ptr<Session>> sessions_;
+  std::shared_ptr<const std::string> status_;                       // latest status JSON text
+  std::optional<nlohmann::json> status_json_;
+  std::map<std::uint32_t, nlohmann::json> robots_;                  // robot_id -> state (with lost)
+  std::map<std::uint32_t, std::shared_ptr<const std::string>> robot_text_;
+  std::map<std::uint32_t, std::shared_ptr<const std::string>> sources_;
+  std::map<std::uint32_t, std::shared_ptr<const std::string>> tiles_;
+  std::map<std::uint32_t, std::uint64_t> tile_versions_;
+  std::vector<HistoryPoint> history_;
+  std::uint32_t history_mission_{0};
+  SendQueueCounters closed_sessions_;  // queue counters of sessions already closed
+};
+
+}  // namespace swarmtwin::gateway

@@ -1,0 +1,284 @@
+// GatewayCore and SendQueue without sockets or DDS: the protocol, the HTTP routes, the queue policy.
+#include "clients/gateway/gateway_core.hpp"
+#include "services/common/error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+namespace swarmtwin::gateway {
+namespace {
+using nlohmann::json;
+
+// The twin port of a unit test: fixed answers, or kTimeout when there is "no twin".
+class FixedTwin : public TwinPort {
+ public:
+  bool up{true};
+  std::vector<std::string> commands;
+  json status{{"mission_id", 1},      {"phase", "RUNNING"},      {"coverage_fraction", 0.25},
+              {"mean_certainty", 0.3}, {"covered_cells", 100},     {"total_cells", 400},
+              {"coverage_threshold", 0.8}, {"sources_confirmed", 2}, {"robots_alive", 4},
+              {"robots_lost", 0},
+              {"robots_by_state", {{"RW", 2}, {"PSO", 1}, {"DW", 1}, {"CA", 0}, {"NICHE", 0}, {"PAUSED", 0}, {"DONE", 0}}},
+              {"elapsed_s", 12.5},     {"time_complete_s", nullptr}, {"samples_accepted", 1234},
+              {"samples_duplicate", 5}, {"samples_rejected", 7},     {"sample_gaps", 1}};
+  json Status() override { return Check(status); }
+  json Robots() override { return Check(json::array()); }
+  json Sources() override { return Check(json::array()); }
+  std::string MapExport() override { return Check(json("ot")).get<std::string>(); }
+  json Command(const std::string& kind) override {
+    commands.push_back(kind);
+    return Check(status);
+  }
+  std::vector<Matched> MatchedEndpoints() override { return {{"swarmtwin/twin/status", "reader", 1}}; }
+
+ private:
+  json Check(json value) {
+    if (!up) throw Error(ErrorCode::kTimeout, "no twin answered the STATUS query");
+    return value;
+  }
+};
+
+GatewayOptions Options() {
+  GatewayOptions o;
+  o.operator_token = "0123456789abcdef0123456789abcdef";
+  o.dashboard_dir = SWARMTWIN_SOURCE_DIR "/clients/dashboard";
+  o.node_modules_dir = o.dashboard_dir + "/node_modules";
+  return o;
+}
+
+std::vector<OutFrame> Drain(Session& s) {
+  std::vector<OutFrame> out;
+  while (auto f = s.queue().Pop(std::chrono::milliseconds(0))) out.push_back(*f);
+  return out;
+}
+
+json LastControl(Session& s) {
+  json last;
+  for (const auto& f : Drain(s)) {
+    if (f.frame_class == FrameClass::kControl) last = json::parse(*f.payload);
+  }
+  return last;
+}
+
+HttpRequest Get(const std::string& path) { return {.method = "GET", .path = path}; }
+
+TEST(SendQueue, CoalescesFramesOfTheSameTile) {
+  SendQueue q(1 << 20);
+  auto text = [](const char* s) { return std::make_shared<const std::string>(s); };
+  EXPECT_EQ(q.Push({.frame_class = FrameClass::kTile, .channel = 4, .key = 7, .payload = text("old")}),
+            SendQueue::PushResult::kQueued);
+  q.Push({.frame_class = FrameClass::kStatus, .channel = 1, .key = 1, .payload = text("s")});
+  EXPECT_EQ(q.Push({.frame_class = FrameClass::kTile, .channel = 4, .key = 7, .payload = text("new")}),
+            SendQueue::PushResult::kCoalesced);
+  ASSERT_EQ(q.size(), 2u);
+  EXPECT_EQ(*q.Pop(std::chrono::milliseconds(0))->payload, "new");  // at the older frame's place
+  EXPECT_EQ(q.counters().coalesced, 1u);
+}
+
+TEST(SendQueue, DropsTilesFirstThenRobotsAndNeverStatus) {
+  SendQueue q(400);
+  const auto big = std::make_shared<const std::string>(std::string(100, 'x'));
+  q.Push({.frame_class = FrameClass::kStatus, .channel = 1, .payload = big});
+  q.Push({.frame_class = FrameClass::kRobot, .channel = 2, .key = 1, .payload = big});
+  for (std::uint64_t k = 0; k < 3; ++k) q.Push({.frame_class = FrameClass::kTile, .channel = 4, .key = k, .payload = big});
+  const auto c = q.counters();
+  EXPECT_EQ(c.dropped[static_cast<int>(FrameClass::kTile)], 2u);
+  EXPECT_EQ(c.dropped[static_cast<int>(FrameClass::kRobot)], 0u);
+  EXPECT_LE(q.bytes(), 400u);
+  for (int i = 0; i < 3; ++i) q.Push({.frame_class = FrameClass::kStatus, .channel = 1, .payload = big});
+  EXPECT_EQ(q.counters().dropped[static_cast<int>(FrameClass::kStatus)], 0u);
+  EXPECT_GE(q.counters().dropped[static_cast<int>(FrameClass::kRobot)], 1u);
+}
+
+TEST(SendQueue, ReportsOverflowWhenStatusAloneExceedsTheBound) {
+  SendQueue q(300);
+  const auto big = std::make_shared<const std::string>(std::string(200, 'x'));
+  EXPECT_EQ(q.Push({.frame_class = FrameClass::kStatus, .payload = big}), SendQueue::PushResult::kQueued);
+  EXPECT_EQ(q.Push({.frame_class = FrameClass::kStatus, .payload = big}), SendQueue::PushResult::kOverflow);
+}
+
+TEST(SendQueue, RejectsAZeroBound) {
+  try {
+    SendQueue q(0);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "SendQueue: max_bytes 0; expected at least 1 byte");
+  }
+}
+
+TEST(MessageDataFrame, IsOpcodeSubscriptionTimeThenPayload) {
+  const std::string f = MessageDataFrame(0x01020304u, 0x1122334455667788ull, "{}");
+  ASSERT_EQ(f.size(), 15u);
+  EXPECT_EQ(f[0], 0x01);
+  EXPECT_EQ(static_cast<unsigned char>(f[1]), 0x04);
+  EXPECT_EQ(static_cast<unsigned char>(f[4]), 0x01);
+  EXPECT_EQ(static_cast<unsigned char>(f[5]), 0x88);
+  EXPECT_EQ(static_cast<unsigned char>(f[12]), 0x11);
+  EXPECT_EQ(f.substr(13), "{}");
+}
+
+TEST(GatewayCore, NewSessionGetsServerInfoThenAdvertise) {
+  FixedTwin twin;
+  GatewayCore core(Options(), twin);
+  auto s = core.OpenSession();
+  const auto frames = Drain(*s);
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(json::parse(*frames[0].payload)["op"], "serverInfo");
+  const json advertise = json::parse(*frames[1].payload);
+  EXPECT_EQ(advertise["op"], "advertise");
+  ASSERT_EQ(advertise["channels"].size(), 4u);
+  for (const auto& c : advertise["channels"]) {
+    EXPECT_EQ(c["encoding"], "json");
+    EXPECT_EQ(c["schemaEncoding"], "jsonschema");
+    EXPECT_NO_THROW(json::parse(c["schema"].get<std::string>()));
+  }
+}
+
+TEST(GatewayCore, LateJoinerGetsTheCachedPictureOnSubscribe) {
+  FixedTwin twin;
+  GatewayCore core(Options(), twin);
+  core.OnStatus(twin.status);
+  core.OnTile({.tile_id = 3, .version = 2, .certainty = {1, 2, 3}});
+  core.OnTile({.tile_id = 3, .version = 1, .certainty = {9}});  // older: ignored
+  auto s = core.OpenSession();
+  Drain(*s);
+  ASSERT_TRUE(core.HandleClientText(*s, R"({"op":"subscribe","subscriptions":[{"id":5,"channelId":4},{"id":6,"channelId":1}]})"));
+  const auto frames = Drain(*s);
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(json::parse(*frames[0].payload)["certainty"], json({1, 2, 3}));
+  EXPECT_EQ(json::parse(*frames[1].payload)["coverage_fraction"], 0.25);
+  EXPECT_EQ(s->SubscriptionsFor(4), std::vector<std::uint32_t>{5});
+  core.OnStatus(twin.status);
+  EXPECT_EQ(Drain(*s).size(), 1u);  // then deltas
+}
+
+TEST(GatewayCore, SubscribeToAnUnknownChannelNamesTheChannels) {
+  FixedTwin twin;
+  GatewayCore core(Options(), twin);
+  auto s = core.OpenSession();
+  Drain(*s);
+  EXPECT_TRUE(core.HandleClientText(*s, R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":99}]})"));
+  const json status = LastControl(*s);
+  EXPECT_EQ(status["op"], "status");
+  EXPECT_EQ(status["level"], 2);
+  EXPECT_EQ(status["message"],
+            "subscribe: unknown channel 99; channels are 1 (swarmtwin/twin/status), 2 (swarmtwin/robot/state), "
+            "3 (swarmtwin/twin/source), 4 (swarmtwin/twin/coverage_tile)");
+}
+
+TEST(GatewayCore, MalformedAndUnsupportedMessagesAreAnsweredAndCounted) {
+  FixedTwin twin;
+  GatewayCore core(Options(), twin);
+  auto s = core.OpenSession();
+  Drain(*s);
+  EXPECT_TRUE(core.HandleClientText(*s, "{not json"));
+  EXPECT_NE(LastControl(*s)["message"].get<std::string>().find("malformed JSON message"), std::string::npos);
+  EXPECT_TRUE(core.HandleClientText(*s, R"({"op":"advertise","channels":[]})"));
+  EXPECT_EQ(LastControl(*s)["message"],
+            "op \"advertise\" is not supported; this server publishes only (subscribe, unsubscribe)");
+  EXPECT_FALSE(core.HandleClientText(*s, std::string(70000, ' ')));  // oversized: close
+  const std::string metrics = core.MetricsText();
+  EXPECT_NE(metrics.find("swarmtwin_gateway_bad_client_messages_total{reason=\"malformed\"} 1"), std::string::npos);
+  EXPECT_NE(metrics.find("swarmtwin_gateway_bad_client_messages_total{reason=\"oversized\"} 1"), std::string::npos);
+}
+
+TEST(GatewayCore, RefusesAWebSocketFromAForeignOriginOrWithoutOurSubprotocol) {
+  FixedTwin twin;
+  GatewayCore core(Options(), twin);
+  std::string why;
+  HttpRequest up{.method = "GET", .path = "/", .headers = {{"host", "127.0.0.1:8080"},
+                                                          {"sec-websocket-protocol", "foxglove.websocket.v1"}}};
+  EXPECT_TRUE(core.AcceptWebSocket(up, &why));
+  up.headers["origin"] = "http://127.0.0.1:8080";
+  EXPECT_TRUE(core.AcceptWebSocket(up, &why));
+  up.headers["origin"] = "http://evil.example";
+  EXPECT_FALSE(core.AcceptWebSocket(up, &why));
+  EXPECT_EQ(why, "origin http://evil.example is not this gateway's (http://127.0.0.1:8080) nor one allowed by --allow-origin");
+  up.headers.erase("origin");
+  up.headers["sec-websocket-protocol"] = "chat, foxglove.sdk.v1";
+  EXPECT_TRUE(core.AcceptWebSocket(up, &why));
+  up.headers["sec-websocket-protocol"] = "chat";
+  EXPECT_FALSE(core.AcceptWebSocket(up, &why));
+  EXPECT_EQ(why, "subprotocol \"chat\" offered; expected foxglove.websocket.v1 or foxglove.sdk.v1");
+}
+
+TEST(GatewayCore, CommandsNeedPostAndTheOperatorToken) {
+  FixedTwin twin;
+  GatewayCore core(Options(), twin);
+  EXPECT_EQ(core.HandleHttp(Get("/api/command/pause")).status, 405);
+  HttpRequest post{.method = "POST", .path = "/api/command/pause", .headers = {{"host", "127.0.0.1:8080"}}};
+  const HttpResponse none = core.HandleHttp(post);
+  EXPECT_EQ(none.status, 401);
+  EXPECT_EQ(json::parse(none.body)["error"], "commands need Authorization: Bearer <operator token>");
+  post.headers["authorization"] = "Bearer wrong";
+  EXPECT_EQ(core.HandleHttp(post).status, 403);
+  post.headers["authorization"] = "Bearer " + Options().operator_token;
+  post.headers["origin"] = "http://evil.example";
+  EXPECT_EQ(core.HandleHttp(post).status, 403);
+  EXPECT_TRUE(twin.commands.empty());
+  post.headers["origin"] = "http://127.0.0.1:8080";
+  const HttpResponse ok = core.HandleHttp(post);
+  EXPECT_EQ(ok.status, 200);
+  EXPECT_EQ(json::parse(ok.body)["command"], "pause");
+  EXPECT_EQ(twin.commands, std::vector<std::string>{"pause"});
+  post.path = "/api/command/start";
+  const HttpResponse unknown = core.HandleHttp(post);
+  EXPECT_EQ(unknown.status, 404);
+  EXPECT_EQ(json::parse(unknown.body)["error"], "unknown command \"start\"; expected pause, resume or abort");
+}
+
+TEST(GatewayCore, RestReadsAreTheTwinsAnswersAndATimeoutIs504) {
+  FixedTwin twin;
+  GatewayCore core(Options(), twin);
+  const HttpResponse status = core.HandleHttp(Get("/api/status"));
+  EXPECT_EQ(status.status, 200);
+  EXPECT_EQ(json::parse(status.body), twin.status);
+  twin.up = false;
+  const HttpResponse down = core.HandleHttp(Get("/api/status"));
+  EXPECT_EQ(down.status, 504);
+  EXPECT_EQ(json::parse(down.body)["error"], "no twin answered the STATUS query");
+}
+
+TEST(GatewayCore, StaticFilesStayInsideTheirFolders) {
+  FixedTwin twin;
+  GatewayCore core(Options(), twin);
+  EXPECT_EQ(core.HandleHttp(Get("/app/../../CMakeLists.txt")).status, 404);
+  EXPECT_EQ(core.HandleHttp(Get("/vendor/playwright-core/package.json")).status, 404);
+  EXPECT_EQ(core.HandleHttp(Get("/vendor/three/../../package.json")).status, 404);
+  EXPECT_EQ(core.HandleHttp(Get("/nothing")).status, 404);
+  const HttpResponse post = core.HandleHttp({.method = "POST", .path = "/"});
+  EXPECT_EQ(post.status, 405);
+}
+
+TEST(GatewayCore, MetricsSayTheTwinIsDownWithoutFailing) {
+  FixedTwin twin;
+  twin.up = false;
+  GatewayCore core(Options(), twin);
+  const std::string text = core.MetricsText();
+  EXPECT_NE(text.find("swarmtwin_twin_up 0"), std::string::npos);
+  EXPECT_EQ(text.find("swarmtwin_coverage_fraction"), std::string::npos);
+}
+
+TEST(GatewayCore, MetricsPassPromtool) {
+  FixedTwin twin;
+  GatewayCore core(Options(), twin);
+  core.HandleHttp(Get("/api/status"));
+  const auto file = std::filesystem::temp_directory_path() / ("gateway-metrics-" + std::to_string(::getpid()) + ".txt");
+  {
+    std::ofstream out(file);
+    out << core.MetricsText();
+  }
+  const std::string command = "promtool check metrics < " + file.string() + " > " + file.string() + ".out 2>&1";
+  const int rc = std::system(command.c_str());
+  std::ifstream lint(file.string() + ".out");
+  const std::string said((std::istreambuf_iterator<char>(lint)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(rc, 0) << said;
+  std::filesystem::remove(file);
+  std::filesystem::remove(file.string() + ".out");
+}
+
+}  // namespace
+}  // namespace swarmtwin::gateway

@@ -1,0 +1,133 @@
+// Shared by the gateway's Node tests: starts a real mission (swarmtwin-twin, swarmtwin-sim,
+// swarmtwin-gateway as separate processes over real Fast DDS) inside the test's private network
+// namespace (ctest runs each test through tests/isolated.sh), with bounded waits and cleanup.
+import { spawn, execFile } from "node:child_process";
+import { createRequire } from "node:module";
+import { mkdtempSync, writeFileSync, openSync, readFileSync, rmSync } from "node:fs";
+import { randomBytes } from "node:crypto";
+import { tmpdir } from "node:os";
+import path from "node:path";
+
+export const sourceDir = process.env.SWARMTWIN_SOURCE_DIR;
+export const binaryDir = process.env.SWARMTWIN_BINARY_DIR;
+if (!sourceDir || !binaryDir) throw new Error("SWARMTWIN_SOURCE_DIR and SWARMTWIN_BINARY_DIR must be set (ctest sets them)");
+export const dashboardDir = path.join(sourceDir, "clients/dashboard");
+// The npm packages live in the dashboard's node_modules (scripts/install-deps installs them).
+export const requireNpm = createRequire(path.join(dashboardDir, "package.json"));
+
+export const bins = {
+  twin: path.join(binaryDir, "twin/service/swarmtwin-twin"),
+  sim: path.join(binaryDir, "services/sim/swarmtwin-sim"),
+  cli: path.join(binaryDir, "clients/cli/swarmtwin"),
+  gateway: path.join(binaryDir, "clients/gateway/swarmtwin-gateway"),
+};
+
+export function fail(message) {
+  console.error(`FAIL: ${message}`);
+  process.exitCode = 1;
+  throw new Error(message);
+}
+
+export function check(condition, message) {
+  if (!condition) fail(message);
+  console.log(`ok: ${message}`);
+}
+
+export const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+/// Polls fn (async, returns a truthy value when done) every 100 ms for at most timeoutMs.
+export async function waitFor(fn, timeoutMs, what) {
+  const deadline = Date.now() + timeoutMs;
+  let last;
+  while (Date.now() < deadline) {
+    try {
+      last = await fn();
+      if (last) return last;
+    } catch (e) {
+      last = e;
+    }
+    await sleep(100);
+  }
+  fail(`timed out after ${timeoutMs} ms waiting for ${what} (last: ${last instanceof Error ? last.message : JSON.stringify(last)})`);
+}
+
+export function cli(args, timeoutMs = 15000) {
+  return new Promise((resolve, reject) => {
+    execFile(bins.cli, args, { timeout: timeoutMs }, (error, stdout, stderr) => {
+      if (error) reject(new Error(`swarmtwin ${args.join(" ")}: ${stderr || error.message}`));
+      else resolve(stdout);
+    });
+  });
+}
+
+export async function cliJson(args) {
+  return JSON.parse(await cli([...args, "--json", "--timeout", "5"]));
+}
+
+/// Starts twin + gateway + simulated swarm. Options: scenario (path relative to the source tree),
+/// realTimeFactor (0: as fast as possible), port. Returns {url, token, dir, stop()}.
+export async function startMission({ scenario = "config/scenarios/scenario-1-short.json", realTimeFactor = 0,
+                                     port = 8080, startSim = true } = {}) {
+  const dir = mkdtempSync(path.join(tmpdir(), "gateway-test-"));
+  const scenarioPath = path.join(sourceDir, scenario);
+  const children = [];
+  const run = (name, bin, args) => {
+    const log = openSync(path.join(dir, `${name}.log`), "w");
+    const child = spawn(bin, args, { stdio: ["ignore", log, log], detached: true });
+    child.name = name;
+    children.push(child);
+    return child;
+  };
+  const stop = async () => {
+    for (const c of children) if (c.exitCode === null) try { process.kill(-c.pid, "SIGTERM"); } catch {}
+    const deadline = Date.now() + 10000;
+    for (const c of children) {
+      while (c.exitCode === null && c.signalCode === null && Date.now() < deadline) await sleep(50);
+      if (c.exitCode === null && c.signalCode === null) try { process.kill(-c.pid, "SIGKILL"); } catch {}
+    }
+  };
+  const logs = () => children.map((c) => `--- ${c.name}.log\n` + readFileSync(path.join(dir, `${c.name}.log`), "utf8").slice(-3000)).join("\n");
+  try {
+    run("twin", bins.twin, ["--scenario", scenarioPath, "--mission-id", "1", "--state-dir", path.join(dir, "state"), "--lease", "60"]);
+    await waitFor(() => cli(["status", "--timeout", "2"]).then(() => true), 30000, "the twin to answer");
+    const token = randomBytes(24).toString("hex");
+    const tokenFile = path.join(dir, "token");
+    writeFileSync(tokenFile, token + "\n", { mode: 0o600 });
+    run("gateway", bins.gateway, ["--scenario", scenarioPath, "--listen", `127.0.0.1:${port}`, "--operator-token-file", tokenFile]);
+    const url = `http://127.0.0.1:${port}/`;
+    await waitFor(() => fetch(url + "api/status").then((r) => r.ok), 30000, "the gateway to serve /api/status");
+    const mission = { url, port, token, dir, scenarioPath, stop, logs, children };
+    if (startSim) mission.sim = startSwarm(mission, realTimeFactor, run);
+    mission.run = run;
+    return mission;
+  } catch (e) {
+    console.error(logs());
+    await stop();
+    throw e;
+  }
+}
+
+function startSwarm(mission, realTimeFactor, run) {
+  const args = ["--scenario", mission.scenarioPath, "--mission-id", "1", "--wait-for-twin", "30", "--linger", "600",
+                "--result", path.join(mission.dir, "sim-result.json")];
+  if (realTimeFactor > 0) args.push("--real-time-factor", String(realTimeFactor));
+  return run("sim", bins.sim, args);
+}
+
+/// Runs body(mission) with a hard time limit; always stops the processes; exit code 1 on failure.
+export async function withMission(options, limitMs, body) {
+  const timer = setTimeout(() => { console.error(`FAIL: the test took longer than ${limitMs} ms`); process.exit(1); }, limitMs);
+  let mission;
+  try {
+    mission = await startMission(options);
+    await body(mission);
+  } catch (e) {
+    console.error(`FAIL: ${e.stack || e}`);
+    if (mission) console.error(mission.logs());
+    process.exitCode = 1;
+  } finally {
+    if (mission) await mission.stop();
+    if (mission && !process.exitCode) rmSync(mission.dir, { recursive: true, force: true });
+    clearTimeout(timer);
+  }
+}
