@@ -1,0 +1,199 @@
+// The swarmtwin dashboard page: plain ES modules, no build step. It reads /api/scene and
+// /api/history over HTTP and everything live over the Foxglove WebSocket protocol
+// (@foxglove/ws-protocol's FoxgloveClient) from the gateway that served it; commands are POSTs
+// with the operator token. Late joiners get the whole picture on subscribe, then deltas.
+import FoxgloveClient from "@foxglove/ws-protocol";
+import uPlot from "uplot";
+import { HeatMap, drawLegend } from "./heatmap.js";
+import { Surface3D } from "./scene3d.js";
+
+const $ = (id) => document.getElementById(id);
+const decoder = new TextDecoder();
+const state = { status: null, robots: new Map(), robotSeen: new Map(), sources: new Map(), history: [[], [], [], []] };
+const ui = { dirty: true };
+window.swarmtwinDashboard = { state, ui };
+
+function fmtDuration(s) {
+  if (!(s >= 0)) return "–";
+  const t = Math.round(s);
+  return `${Math.floor(t / 3600)}:${String(Math.floor(t / 60) % 60).padStart(2, "0")}:${String(t % 60).padStart(2, "0")}`;
+}
+const pct = (f) => `${(100 * f).toFixed(1)} %`;
+
+async function main() {
+  const scene = await (await fetch("/api/scene")).json();
+  $("scenario-name").textContent = scene.name ? `· ${scene.name}` : "";
+  drawLegend($("legend"), scene);
+  const heatmap = new HeatMap($("heatmap"), scene);
+  ui.heatmap = heatmap;
+  let view3d = null;
+  try {
+    view3d = new Surface3D($("view3d"), scene, heatmap);
+    heatmap.onResize = () => view3d.buildSurface();
+  } catch (e) {
+    $("view3d").textContent = `3D view unavailable: ${e.message}`;
+  }
+  ui.view3d = view3d;
+  ui.chart = makeChart();
+  setupCommands();
+  connect({ heatmap, view3d });
+  const redraw = () => {
+    if (ui.dirty) { render(heatmap); ui.dirty = false; }
+    requestAnimationFrame(redraw);
+  };
+  requestAnimationFrame(redraw);
+  setInterval(() => { ui.dirty = true; }, 1000);  // "last seen" ages
+}
+
+function makeChart() {
+  const el = $("chart");
+  const opts = {
+    width: el.clientWidth || 600, height: 220,
+    scales: { x: { time: false }, pct: { range: [0, 100] }, n: { range: (u, min, max) => [0, Math.max(3, max + 1)] } },
+    axes: [{ label: "mission time s" }, { scale: "pct", label: "coverage %" }, { scale: "n", side: 1, label: "sources", grid: { show: false } }],
+    series: [{}, { label: "coverage %", scale: "pct", stroke: "#21918c", width: 2 },
+             { label: "threshold %", scale: "pct", stroke: "#c0392b", dash: [6, 4] },
+             { label: "sources", scale: "n", stroke: "#d62728", paths: uPlot.paths.stepped({ align: 1 }) }],
+  };
+  const chart = new uPlot(opts, state.history, el);
+  new ResizeObserver(() => chart.setSize({ width: el.clientWidth, height: 220 })).observe(el);
+  return chart;
+}
+
+async function loadHistory() {
+  try {
+    const h = await (await fetch("/api/history")).json();
+    const threshold = state.status ? 100 * state.status.coverage_threshold : null;
+    state.history = [h.points.map((p) => p[0]), h.points.map((p) => 100 * p[1]), h.points.map(() => threshold), h.points.map((p) => p[2])];
+    ui.chart.setData(state.history);
+  } catch { /* the chart fills from the status channel */ }
+}
+
+function appendHistory(s) {
+  const [t, c, th, n] = state.history;
+  if (t.length && s.elapsed_s < t[t.length - 1]) { state.history = [[], [], [], []]; return appendHistory(s); }
+  if (t.length && t[t.length - 1] === s.elapsed_s) { c[c.length - 1] = 100 * s.coverage_fraction; n[n.length - 1] = s.sources_confirmed; }
+  else { t.push(s.elapsed_s); c.push(100 * s.coverage_fraction); th.push(100 * s.coverage_threshold); n.push(s.sources_confirmed); }
+  for (let i = 0; i < th.length; ++i) th[i] = 100 * s.coverage_threshold;
+  ui.chart.setData(state.history);
+}
+
+let backoffMs = 500;
+function connect(views) {
+  const url = `${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/`;
+  const conn = $("connection");
+  let ws;
+  try {
+    ws = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
+  } catch (e) {
+    return scheduleReconnect(views, e.message);
+  }
+  const client = new FoxgloveClient({ ws });
+  const topics = new Map();
+  let subscribed = false;
+  client.on("open", () => { conn.dataset.state = "connected"; conn.textContent = "connected"; backoffMs = 500; loadHistory(); });
+  client.on("error", () => {});
+  client.on("status", (s) => console.warn(`gateway: ${s.message}`));
+  client.on("advertise", (channels) => {
+    if (subscribed) return;
+    subscribed = true;
+    for (const c of channels) topics.set(client.subscribe(c.id), c.topic);
+  });
+  client.on("message", ({ subscriptionId, timestamp, data }) => {
+    const topic = topics.get(subscriptionId);
+    const m = JSON.parse(decoder.decode(data));
+    switch (topic) {
+      case "swarmtwin/twin/status":
+        state.status = m;
+        appendHistory(m);
+        break;
+      case "swarmtwin/robot/state":
+        state.robots.set(m.robot_id, m);
+        state.robotSeen.set(m.robot_id, Number(timestamp / 1000000n));
+        if (views.view3d) views.view3d.updateRobot(m);
+        break;
+      case "swarmtwin/twin/source":
+        state.sources.set(m.source_id, m);
+        if (views.view3d) views.view3d.updateSource(m);
+        break;
+      case "swarmtwin/twin/coverage_tile":
+        views.heatmap.applyTile(m);
+        break;
+    }
+    ui.dirty = true;
+  });
+  client.on("close", () => scheduleReconnect(views, "connection closed"));
+}
+
+function scheduleReconnect(views, why) {
+  const conn = $("connection");
+  conn.dataset.state = "reconnecting";
+  conn.textContent = `disconnected (${why}); reconnecting in ${(backoffMs / 1000).toFixed(1)} s`;
+  setTimeout(() => connect(views), backoffMs);
+  backoffMs = Math.min(10000, backoffMs * 2);
+}
+
+function render(heatmap) {
+  const s = state.status;
+  if (s) {
+    $("mission-id").textContent = s.mission_id;
+    $("phase").textContent = s.phase;
+    $("phase").dataset.phase = s.phase;
+    $("elapsed").textContent = `${fmtDuration(s.elapsed_s)} (${s.elapsed_s.toFixed(0)} s)`;
+    $("coverage").textContent = pct(s.coverage_fraction);
+    $("coverage").dataset.value = String(s.coverage_fraction);
+    $("threshold").textContent = pct(s.coverage_threshold);
+    $("threshold").dataset.value = String(s.coverage_threshold);
+    $("progress-fill").style.width = `${Math.min(100, (100 * s.coverage_fraction))}%`;
+    $("progress-mark").style.left = `${100 * s.coverage_threshold}%`;
+    $("sources-count").textContent = s.sources_confirmed;
+    $("robots-count").textContent = s.robots_alive + s.robots_lost;
+    $("robots-lost").textContent = s.robots_lost;
+    $("states").textContent = Object.entries(s.robots_by_state).filter(([, n]) => n > 0).map(([k, n]) => `${k} ${n}`).join("  ");
+  }
+  const now = Date.now();
+  const robotRows = [...state.robots.values()].sort((a, b) => a.robot_id - b.robot_id).map((r) => {
+    const seen = state.robotSeen.get(r.robot_id);
+    const age = seen ? `${Math.max(0, (now - seen) / 1000).toFixed(0)} s ago` : "–";
+    return `<tr data-robot-id="${r.robot_id}" data-state="${r.state}" class="${r.lost ? "lost" : ""}"><td>${r.robot_id}</td><td class="state">${r.state}</td>` +
+      `<td>${r.uv[0].toFixed(2)}</td><td>${r.uv[1].toFixed(2)}</td><td>${r.heading_rad.toFixed(2)}</td><td>${r.niche_partner ?? "–"}</td>` +
+      `<td>${age}</td><td>${r.samples_sent}</td><td>${r.lost ? "LOST" : "ok"}</td></tr>`;
+  });
+  $("robots").tBodies[0].innerHTML = robotRows.join("");
+  const sourceRows = [...state.sources.values()].sort((a, b) => a.source_id - b.source_id).map((x) =>
+    `<tr data-source-id="${x.source_id}"><td>${x.source_id}</td><td>${x.uv[0].toFixed(2)}</td><td>${x.uv[1].toFixed(2)}</td>` +
+    `<td>${x.uncertainty_m.toFixed(3)}</td><td>${x.peak_mps2.toExponential(2)}</td><td>${fmtDuration(x.time_found_s)}</td>` +
+    `<td>${x.confirmed_by.join(", ")}</td><td>${x.error_m === null ? "–" : x.error_m.toFixed(3)}</td></tr>`);
+  $("sources").tBodies[0].innerHTML = sourceRows.join("");
+  heatmap.draw(state.robots, state.sources);
+}
+
+function setupCommands() {
+  const token = $("token");
+  token.value = sessionStorage.getItem("swarmtwin-operator-token") ?? "";
+  const buttons = ["pause", "resume", "abort"].map((k) => $(k));
+  const enable = () => { for (const b of buttons) b.disabled = token.value.trim() === ""; };
+  token.addEventListener("input", () => { sessionStorage.setItem("swarmtwin-operator-token", token.value.trim()); enable(); });
+  enable();
+  for (const kind of ["pause", "resume", "abort"]) {
+    $(kind).addEventListener("click", async () => {
+      if (kind === "abort" && !confirm("Abort the mission? The robots stop and the mission cannot be resumed.")) return;
+      const result = $("command-result");
+      result.dataset.result = "pending";
+      result.textContent = `${kind}: sending…`;
+      try {
+        const r = await fetch(`/api/command/${kind}`, { method: "POST", headers: { Authorization: `Bearer ${token.value.trim()}` } });
+        const body = await r.json();
+        result.dataset.result = r.ok ? "ok" : r.status === 401 || r.status === 403 ? "refused" : "error";
+        result.textContent = r.ok ? `${kind}: accepted; phase ${body.status.phase}` : `${kind}: refused (${r.status}): ${body.error}`;
+      } catch (e) {
+        result.dataset.result = "error";
+        result.textContent = `${kind}: ${e.message}`;
+      }
+    });
+  }
+}
+
+main().catch((e) => {
+  document.body.insertAdjacentHTML("afterbegin", `<pre class="fatal">dashboard failed to start: ${e.message}</pre>`);
+});

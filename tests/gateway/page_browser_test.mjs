@@ -1,0 +1,67 @@
+// The dashboard page in a real headless Chromium while a short mission runs (twin + simulator +
+// gateway over real Fast DDS in this test's private network namespace): the page reaches phase
+// COMPLETE, shows coverage >= threshold and the CLI's numbers of sources and robots, its WebGL
+// canvas drew the surface, and a screenshot is saved as a test artefact.
+import path from "node:path";
+import { withMission, cliJson, check, fail } from "./harness.mjs";
+import { openBrowser, webglCoverage } from "./browser.mjs";
+
+const artefacts = process.env.GATEWAY_ARTIFACT_DIR ?? ".";
+const scenario = process.env.GATEWAY_SCENARIO ?? "config/scenarios/scenario-1-short.json";
+const rtf = Number(process.env.GATEWAY_RTF ?? 40);
+
+await withMission({ scenario, realTimeFactor: rtf }, 280000, async (mission) => {
+  const browser = await openBrowser();
+  try {
+    const { page, problems } = browser;
+    await page.goto(mission.url, { waitUntil: "load", timeout: 30000 });
+    await page.waitForFunction(() => document.getElementById("connection").dataset.state === "connected", null, { timeout: 20000 });
+    check(true, "the page connected over the Foxglove WebSocket protocol");
+    const running = await page.evaluate(() => document.getElementById("phase").dataset.phase);
+    console.log(`page phase on load: ${running}`);
+    await page.waitForFunction(() => document.getElementById("phase").dataset.phase === "COMPLETE", null, { timeout: 240000 });
+    check(true, "the page shows phase COMPLETE");
+    const status = await cliJson(["status"]);
+    const sources = await cliJson(["sources"]);
+    const robots = await cliJson(["robots"]);
+    await page.waitForFunction((n) => document.querySelectorAll("#sources tbody tr").length === n &&
+                                      document.querySelectorAll("#robots tbody tr").length > 0, sources.length, { timeout: 10000 });
+    const dom = await page.evaluate(() => ({
+      coverage: Number(document.getElementById("coverage").dataset.value),
+      threshold: Number(document.getElementById("threshold").dataset.value),
+      coverageText: document.getElementById("coverage").textContent,
+      sourcesCount: Number(document.getElementById("sources-count").textContent),
+      sourceRows: document.querySelectorAll("#sources tbody tr").length,
+      robotsCount: Number(document.getElementById("robots-count").textContent),
+      robotRows: document.querySelectorAll("#robots tbody tr").length,
+      historyPoints: window.swarmtwinDashboard.state.history[0].length,
+    }));
+    check(dom.coverage >= dom.threshold && dom.threshold === status.coverage_threshold,
+          `the page shows coverage ${dom.coverageText} >= threshold ${dom.threshold}`);
+    check(dom.coverage === status.coverage_fraction, "the page's coverage equals swarmtwin status --json");
+    check(dom.sourcesCount === sources.length && dom.sourceRows === sources.length,
+          `the page shows ${dom.sourceRows} sources, as swarmtwin sources (${sources.length})`);
+    check(dom.robotsCount === robots.length && dom.robotRows === robots.length,
+          `the page shows ${dom.robotRows} robots, as swarmtwin robots (${robots.length})`);
+    check(dom.historyPoints >= 2, `the coverage chart has ${dom.historyPoints} points`);
+    await page.waitForTimeout(500);  // a few more animation frames
+    const gl = await webglCoverage(page);
+    if (gl.error) fail(gl.error);
+    check(gl.drawn > 0.05 && gl.colours >= 4,
+          `the WebGL canvas (${gl.width}x${gl.height}) drew a frame: ${(100 * gl.drawn).toFixed(1)} % of pixels, ${gl.colours} colours`);
+    const heat = await page.evaluate(() => {
+      const c = document.getElementById("heatmap");
+      const d = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+      let painted = 0;
+      for (let i = 0; i < d.length; i += 4) if (d[i + 3] > 0) ++painted;
+      return painted / (d.length / 4);
+    });
+    check(heat > 0.5, `the 2D heat map is painted (${(100 * heat).toFixed(0)} % of its canvas)`);
+    const shot = path.join(artefacts, "dashboard.png");
+    await page.screenshot({ path: shot, fullPage: true });
+    console.log(`screenshot: ${shot}`);
+    check(problems.length === 0, `no page errors, console errors or failed requests${problems.length ? ": " + problems.join("; ") : ""}`);
+  } finally {
+    await browser.close();
+  }
+});
