@@ -29,8 +29,15 @@ export class Surface3D {
       this.renderer.setSize(container.clientWidth, container.clientHeight);
       this.camera.aspect = container.clientWidth / container.clientHeight;
       this.camera.updateProjectionMatrix();
+      this.dirty = true;
     }).observe(container);
-    const loop = () => { this.render(); requestAnimationFrame(loop); };
+    // Drawn on demand (new data, orbiting, resizing), not every frame: software WebGL stays cheap.
+    this.controls.addEventListener("change", () => { this.dirty = true; });
+    const loop = () => {
+      if (this.dirty || this.heatmap.dirty || this.heatmap.version !== this.textureVersion) this.render();
+      requestAnimationFrame(loop);
+    };
+    this.dirty = true;
     requestAnimationFrame(loop);
   }
 
@@ -87,13 +94,15 @@ export class Surface3D {
     this.camera.position.copy(sphere.center).addScaledVector(normal.normalize(), sphere.radius * 2.6).add(new THREE.Vector3(0, 0, -sphere.radius * 0.6));
     this.camera.up.set(0, 0, 1);
     this.controls.update();
+    this.dirty = true;
   }
 
   updateRobot(r) {
+    this.dirty = true;
     let entry = this.robots.get(r.robot_id);
     if (!entry) {
-      const arrow = new THREE.ArrowHelper(new THREE.Vector3(1, 0, 0), new THREE.Vector3(), 0.15, 0xff7f0e, 0.06, 0.04);
-      const track = new THREE.Line(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color: 0xffd27f }));
+      const arrow = new THREE.ArrowHelper(new THREE.Vector3(1, 0, 0), new THREE.Vector3(), 0.25, 0xff7f0e, 0.1, 0.07);
+      const track = new THREE.Line(new THREE.BufferGeometry(), new THREE.LineBasicMaterial({ color: 0xff4fd8 }));
       this.world.add(arrow); this.world.add(track);
       entry = { arrow, track, points: [] };
       this.robots.set(r.robot_id, entry);
@@ -114,6 +123,7 @@ export class Surface3D {
   }
 
   updateSource(s) {
+    this.dirty = true;
     if (this.sourcePins.has(s.source_id)) return;
     const pin = new THREE.Group();
     const base = this.pointAt(s.uv[0], s.uv[1], 0), top = this.pointAt(s.uv[0], s.uv[1], 0.25);
@@ -126,9 +136,9 @@ export class Surface3D {
   }
 
   render() {
+    this.dirty = false;
     this.heatmap.flush();
     if (this.heatmap.version !== this.textureVersion) { this.texture.needsUpdate = true; this.textureVersion = this.heatmap.version; }
-    this.controls.update();
     this.renderer.render(this.world, this.camera);
     this.frames = (this.frames ?? 0) + 1;
   }

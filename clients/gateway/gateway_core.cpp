@@ -236,10 +236,11 @@ auto GatewayCore::Timed(const std::string& query, F&& call) {
 // --------------------------------------------------------------------------------------------
 // From the twin
 
-void GatewayCore::Publish(ChannelId channel, std::uint64_t key, std::shared_ptr<const std::string> payload) {
+void GatewayCore::Publish(ChannelId channel, std::uint64_t key, std::shared_ptr<const std::string> payload,
+                          std::uint64_t time_ns) {
   const auto id = static_cast<std::uint32_t>(channel);
   const FrameClass frame_class = FindChannel(id)->frame_class;
-  const std::uint64_t now = NowNs();
+  const std::uint64_t now = time_ns != 0 ? time_ns : NowNs();
   for (const auto& session : sessions_) {
     if (!session->Subscribed(id)) continue;
     const auto result = session->queue_.Push(
@@ -291,7 +292,9 @@ void GatewayCore::OnRobot(std::uint32_t robot_id, json robot) {
   auto text = Text(robot);
   robots_[robot_id] = std::move(robot);
   robot_text_[robot_id] = text;
-  Publish(ChannelId::kRobots, robot_id, std::move(text));
+  const std::uint64_t now = NowNs();
+  robot_seen_ns_[robot_id] = now;
+  Publish(ChannelId::kRobots, robot_id, std::move(text), now);
 }
 
 void GatewayCore::OnRobotsLost(const std::map<std::uint32_t, bool>& lost) {
@@ -302,7 +305,8 @@ void GatewayCore::OnRobotsLost(const std::map<std::uint32_t, bool>& lost) {
     it->second["lost"] = flag;
     auto text = Text(it->second);
     robot_text_[id] = text;
-    Publish(ChannelId::kRobots, id, std::move(text));
+    // The log time stays the time its state arrived: a page's "last seen" must not reset.
+    Publish(ChannelId::kRobots, id, std::move(text), robot_seen_ns_[id]);
   }
 }
 
@@ -408,15 +412,16 @@ void GatewayCore::PushSnapshotLocked(Session& session, ChannelId channel) {
   const auto id = static_cast<std::uint32_t>(channel);
   const FrameClass frame_class = FindChannel(id)->frame_class;
   const std::uint64_t now = NowNs();
-  auto push = [&](std::uint64_t key, const std::shared_ptr<const std::string>& text) {
-    session.queue_.Push({.frame_class = frame_class, .channel = id, .key = key, .time_ns = now, .payload = text});
+  auto push = [&](std::uint64_t key, const std::shared_ptr<const std::string>& text, std::uint64_t time_ns = 0) {
+    session.queue_.Push({.frame_class = frame_class, .channel = id, .key = key,
+                         .time_ns = time_ns != 0 ? time_ns : now, .payload = text});
   };
   switch (channel) {
     case ChannelId::kStatus:
       if (status_) push(status_json_->value("mission_id", 0u), status_);
       break;
     case ChannelId::kRobots:
-      for (const auto& [key, text] : robot_text_) push(key, text);
+      for (const auto& [key, text] : robot_text_) push(key, text, robot_seen_ns_[key]);
       break;
     case ChannelId::kSources:
       for (const auto& [key, text] : sources_) push(key, text);

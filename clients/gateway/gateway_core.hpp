@@ -172,7 +172,9 @@ class GatewayCore {
     std::uint64_t sources_confirmed;
   };
 
-  void Publish(ChannelId channel, std::uint64_t key, std::shared_ptr<const std::string> payload);
+  /// Queues payload for every subscriber of channel; time_ns 0: now.
+  void Publish(ChannelId channel, std::uint64_t key, std::shared_ptr<const std::string> payload,
+               std::uint64_t time_ns = 0);
   void PushSnapshotLocked(Session& session, ChannelId channel);
   void PushControl(Session& session, const nlohmann::json& message);
   void RefuseMessage(Session& session, const std::string& reason, const std::string& message);
@@ -207,6 +209,7 @@ class GatewayCore {
   std::optional<nlohmann::json> status_json_;
   std::map<std::uint32_t, nlohmann::json> robots_;                  // robot_id -> state (with lost)
   std::map<std::uint32_t, std::shared_ptr<const std::string>> robot_text_;
+  std::map<std::uint32_t, std::uint64_t> robot_seen_ns_;           // when its last state arrived
   std::map<std::uint32_t, std::shared_ptr<const std::string>> sources_;
   std::map<std::uint32_t, std::shared_ptr<const std::string>> tiles_;
   std::map<std::uint32_t, std::uint64_t> tile_versions_;
