@@ -10,6 +10,13 @@ namespace {
 using nlohmann::json;
 constexpr auto kLostPollPeriod = std::chrono::seconds(1);
 
+// The writer's source timestamp, ns since the Unix epoch (0 if the writer sent none).
+std::uint64_t SourceNs(const eprosima::fastdds::dds::SampleInfo& info) {
+  const auto& t = info.source_timestamp;
+  if (t.seconds() <= 0) return 0;
+  return static_cast<std::uint64_t>(t.seconds()) * 1'000'000'000ull + t.nanosec();
+}
+
 TileData ToTile(const msg::CoverageTile& t) {
   return {.tile_id = t.tile_id(),
           .mission_id = t.mission_id(),
@@ -31,13 +38,17 @@ void DdsTwinAdapter::Attach(GatewayCore& core) {
   core_ = &core;
   auto& participant = client_.participant();
   status_ = std::make_unique<dds::Reader<msg::MissionStatus>>(
-      participant, [&core](const msg::MissionStatus& s, const auto&) { core.OnStatus(cli::ToJson(s)); });
+      participant, [&core](const msg::MissionStatus& s, const auto& info) { core.OnStatus(cli::ToJson(s), SourceNs(info)); });
   robots_ = std::make_unique<dds::Reader<msg::RobotState>>(
-      participant, [&core](const msg::RobotState& r, const auto&) { core.OnRobot(r.robot_id(), cli::ToJson(r, false)); });
+      participant, [&core](const msg::RobotState& r, const auto& info) {
+        core.OnRobot(r.robot_id(), cli::ToJson(r, false), SourceNs(info));
+      });
   sources_ = std::make_unique<dds::Reader<msg::ConfirmedSource>>(
-      participant, [&core](const msg::ConfirmedSource& s, const auto&) { core.OnSource(s.source_id(), cli::ToJson(s)); });
+      participant, [&core](const msg::ConfirmedSource& s, const auto& info) {
+        core.OnSource(s.source_id(), cli::ToJson(s), SourceNs(info));
+      });
   tiles_ = std::make_unique<dds::Reader<msg::CoverageTile>>(
-      participant, [&core](const msg::CoverageTile& t, const auto&) { core.OnTile(ToTile(t)); });
+      participant, [&core](const msg::CoverageTile& t, const auto& info) { core.OnTile(ToTile(t), SourceNs(info)); });
   {
     std::lock_guard lock(poll_mutex_);
     stop_ = false;

@@ -273,17 +273,19 @@ void GatewayCore::AppendHistoryLocked(const json& status) {
   }
 }
 
-void GatewayCore::OnStatus(const json& status) {
+void GatewayCore::OnStatus(const json& status, std::uint64_t time_ns) {
   auto text = Text(status);
   twin_messages_->Add({{"topic", "swarmtwin/twin/status"}}).Increment();
+  if (time_ns == 0) time_ns = NowNs();
   std::lock_guard lock(mutex_);
   status_ = text;
   status_json_ = status;
+  status_time_ns_ = time_ns;
   AppendHistoryLocked(status);
-  Publish(ChannelId::kStatus, status.value("mission_id", 0u), std::move(text));
+  Publish(ChannelId::kStatus, status.value("mission_id", 0u), std::move(text), time_ns);
 }
 
-void GatewayCore::OnRobot(std::uint32_t robot_id, json robot) {
+void GatewayCore::OnRobot(std::uint32_t robot_id, json robot, std::uint64_t time_ns) {
   twin_messages_->Add({{"topic", "swarmtwin/robot/state"}}).Increment();
   std::lock_guard lock(mutex_);
   if (const auto known = robots_.find(robot_id); known != robots_.end()) {
@@ -292,7 +294,7 @@ void GatewayCore::OnRobot(std::uint32_t robot_id, json robot) {
   auto text = Text(robot);
   robots_[robot_id] = std::move(robot);
   robot_text_[robot_id] = text;
-  const std::uint64_t now = NowNs();
+  const std::uint64_t now = time_ns != 0 ? time_ns : NowNs();
   robot_seen_ns_[robot_id] = now;
   Publish(ChannelId::kRobots, robot_id, std::move(text), now);
 }
@@ -310,15 +312,15 @@ void GatewayCore::OnRobotsLost(const std::map<std::uint32_t, bool>& lost) {
   }
 }
 
-void GatewayCore::OnSource(std::uint32_t source_id, const json& source) {
+void GatewayCore::OnSource(std::uint32_t source_id, const json& source, std::uint64_t time_ns) {
   auto text = Text(source);
   twin_messages_->Add({{"topic", "swarmtwin/twin/source"}}).Increment();
   std::lock_guard lock(mutex_);
   sources_[source_id] = text;
-  Publish(ChannelId::kSources, source_id, std::move(text));
+  Publish(ChannelId::kSources, source_id, std::move(text), time_ns);
 }
 
-void GatewayCore::OnTile(const TileData& tile) {
+void GatewayCore::OnTile(const TileData& tile, std::uint64_t time_ns) {
   twin_messages_->Add({{"topic", "swarmtwin/twin/coverage_tile"}}).Increment();
   auto text = Text(ToJson(tile));
   std::lock_guard lock(mutex_);
@@ -329,7 +331,7 @@ void GatewayCore::OnTile(const TileData& tile) {
   }
   tile_versions_[tile.tile_id] = tile.version;
   tiles_[tile.tile_id] = text;
-  Publish(ChannelId::kTiles, tile.tile_id, std::move(text));
+  Publish(ChannelId::kTiles, tile.tile_id, std::move(text), time_ns);
 }
 
 // --------------------------------------------------------------------------------------------
@@ -418,7 +420,7 @@ void GatewayCore::PushSnapshotLocked(Session& session, ChannelId channel) {
   };
   switch (channel) {
     case ChannelId::kStatus:
-      if (status_) push(status_json_->value("mission_id", 0u), status_);
+      if (status_) push(status_json_->value("mission_id", 0u), status_, status_time_ns_);
       break;
     case ChannelId::kRobots:
       for (const auto& [key, text] : robot_text_) push(key, text, robot_seen_ns_[key]);

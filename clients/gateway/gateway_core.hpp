@@ -132,12 +132,14 @@ class GatewayCore {
   GatewayCore& operator=(const GatewayCore&) = delete;
 
   // --- from the twin (any thread) ---
-  void OnStatus(const nlohmann::json& status);
-  void OnRobot(std::uint32_t robot_id, nlohmann::json robot);
+  // time_ns: the sample's source timestamp (ns since the Unix epoch; 0: now). It becomes the
+  // message's log time on the WebSocket, so a client measures twin-write-to-frame latency.
+  void OnStatus(const nlohmann::json& status, std::uint64_t time_ns = 0);
+  void OnRobot(std::uint32_t robot_id, nlohmann::json robot, std::uint64_t time_ns = 0);
   /// The twin's LOST flags (from a ROBOTS query): robots whose flag changed are re-sent.
   void OnRobotsLost(const std::map<std::uint32_t, bool>& lost);
-  void OnSource(std::uint32_t source_id, const nlohmann::json& source);
-  void OnTile(const TileData& tile);
+  void OnSource(std::uint32_t source_id, const nlohmann::json& source, std::uint64_t time_ns = 0);
+  void OnTile(const TileData& tile, std::uint64_t time_ns = 0);
 
   // --- HTTP (civetweb worker threads) ---
   HttpResponse HandleHttp(const HttpRequest& request);
@@ -206,6 +208,7 @@ class GatewayCore {
   std::uint64_t next_session_{1};
   std::vector<std::shared_ptr<Session>> sessions_;
   std::shared_ptr<const std::string> status_;                       // latest status JSON text
+  std::uint64_t status_time_ns_{0};
   std::optional<nlohmann::json> status_json_;
   std::map<std::uint32_t, nlohmann::json> robots_;                  // robot_id -> state (with lost)
   std::map<std::uint32_t, std::shared_ptr<const std::string>> robot_text_;

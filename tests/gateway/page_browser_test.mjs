@@ -57,7 +57,7 @@ await withMission({ scenario, realTimeFactor: rtf }, 280000, async (mission) => 
       return painted / (d.length / 4);
     });
     check(heat > 0.5, `the 2D heat map is painted (${(100 * heat).toFixed(0)} % of its canvas)`);
-    const shot = path.join(artefacts, "dashboard.png");
+    const shot = path.join(artefacts, `dashboard-${path.basename(scenario, ".json")}.png`);
     await page.screenshot({ path: shot, fullPage: true });
     console.log(`screenshot: ${shot}`);
     check(problems.length === 0, `no page errors, console errors or failed requests${problems.length ? ": " + problems.join("; ") : ""}`);
