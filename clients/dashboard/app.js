@@ -78,6 +78,7 @@ function appendHistory(s) {
   ui.chart.setData(state.history);
 }
 
+const kTopics = new Set(["swarmtwin/twin/status", "swarmtwin/robot/state", "swarmtwin/twin/source", "swarmtwin/twin/coverage_tile"]);
 let backoffMs = 500;
 function connect(views) {
   const url = `${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/`;
@@ -97,7 +98,8 @@ function connect(views) {
   client.on("advertise", (channels) => {
     if (subscribed) return;
     subscribed = true;
-    for (const c of channels) topics.set(client.subscribe(c.id), c.topic);
+    // The page's own four channels (the scene and grid channels are for Foxglove's panels).
+    for (const c of channels) if (kTopics.has(c.topic)) topics.set(client.subscribe(c.id), c.topic);
   });
   client.on("message", ({ subscriptionId, timestamp, data }) => {
     const topic = topics.get(subscriptionId);

@@ -6,6 +6,7 @@ find_package(prometheus-cpp REQUIRED)
 
 add_library(swarmtwin_gateway_core STATIC
   channels.cpp channels.hpp
+  foxglove_scene.cpp foxglove_scene.hpp
   gateway_core.cpp gateway_core.hpp
   send_queue.cpp send_queue.hpp)
 add_library(swarmtwin::gateway_core ALIAS swarmtwin_gateway_core)

@@ -1,5 +1,7 @@
 #include "clients/gateway/channels.hpp"
 
+#include "services/common/error.hpp"
+
 namespace swarmtwin::gateway {
 
 namespace {
@@ -125,9 +127,21 @@ json ServerInfoMessage(const std::string& name, const std::string& session_id) {
           {"sessionId", session_id}};
 }
 
-json AdvertiseMessage() {
+std::vector<Channel> FoxgloveChannels(const json& schemas) {
+  for (const char* name : {"SceneUpdate", "Grid"}) {
+    if (!schemas.is_object() || !schemas.contains(name) || !schemas[name].is_object()) {
+      throw Error(ErrorCode::kInvalidArgument,
+                  std::string("FoxgloveChannels: no JSON Schema for foxglove.") + name +
+                      "; expected {\"SceneUpdate\": {...}, \"Grid\": {...}} from @foxglove/schemas");
+    }
+  }
+  return {{ChannelId::kScene, "swarmtwin/scene", "foxglove.SceneUpdate", schemas["SceneUpdate"], FrameClass::kTile},
+          {ChannelId::kGrid, "swarmtwin/coverage_grid", "foxglove.Grid", schemas["Grid"], FrameClass::kTile}};
+}
+
+json AdvertiseMessage(const std::vector<Channel>& list) {
   json channels = json::array();
-  for (const auto& c : Channels()) {
+  for (const auto& c : list) {
     channels.push_back({{"id", static_cast<std::uint32_t>(c.id)},
                         {"topic", c.topic},
                         {"encoding", "json"},

@@ -21,6 +21,8 @@ enum class ChannelId : std::uint32_t {
   kRobots = 2,   ///< swarmtwin/robot/state: one message per robot state
   kSources = 3,  ///< swarmtwin/twin/source: one message per confirmed source
   kTiles = 4,    ///< swarmtwin/twin/coverage_tile: one message per changed tile
+  kScene = 5,    ///< swarmtwin/scene: foxglove.SceneUpdate (tiles, robots, sources as entities)
+  kGrid = 6,     ///< swarmtwin/coverage_grid: foxglove.Grid of the whole raster
 };
 
 struct Channel {
@@ -31,15 +33,19 @@ struct Channel {
   FrameClass frame_class;
 };
 
-/// Every channel, in id order.
+/// The four swarmtwin channels, in id order.
 const std::vector<Channel>& Channels();
+/// The two channels for Foxglove's 3D and grid panels, with the JSON Schemas of @foxglove/schemas
+/// (schemas: {"SceneUpdate": {...}, "Grid": {...}}, exported from the npm package at install time).
+/// @throws swarmtwin::Error (kInvalidArgument) naming the missing schema.
+std::vector<Channel> FoxgloveChannels(const nlohmann::json& schemas);
 /// The channel with that id, or std::nullopt.
 std::optional<Channel> FindChannel(std::uint32_t id);
 
 /// The protocol's "serverInfo" message (no optional capabilities: the gateway only publishes).
 nlohmann::json ServerInfoMessage(const std::string& name, const std::string& session_id);
-/// The protocol's "advertise" message for every channel (schemaEncoding "jsonschema").
-nlohmann::json AdvertiseMessage();
+/// The protocol's "advertise" message for these channels (schemaEncoding "jsonschema").
+nlohmann::json AdvertiseMessage(const std::vector<Channel>& channels = Channels());
 /// The protocol's "status" message; level 0 info, 1 warning, 2 error.
 nlohmann::json StatusMessage(int level, const std::string& message);
 

@@ -168,6 +168,17 @@ GatewayCore::GatewayCore(GatewayOptions options, TwinPort& twin) : options_(std:
   if (options_.client_queue_bytes == 0) {
     throw Error(ErrorCode::kInvalidArgument, "GatewayCore: client_queue_bytes 0; expected at least 1");
   }
+  channels_ = Channels();
+  if (!options_.foxglove_schemas.is_null()) {
+    for (auto& c : FoxgloveChannels(options_.foxglove_schemas)) channels_.push_back(std::move(c));
+  }
+  style_.point_at = options_.point_at;
+  if (options_.scene.contains("colour_map")) {
+    for (const auto& hex : options_.scene["colour_map"]["levels"]) {
+      const unsigned n = static_cast<unsigned>(std::stoul(hex.get<std::string>().substr(1), nullptr, 16));
+      style_.level_rgb.push_back({((n >> 16) & 255) / 255.0, ((n >> 8) & 255) / 255.0, (n & 255) / 255.0});
+    }
+  }
   using prometheus::BuildCounter;
   query_seconds_ = &prometheus::BuildHistogram()
                         .Name("swarmtwin_gateway_query_duration_seconds")
@@ -214,6 +225,22 @@ GatewayCore::GatewayCore(GatewayOptions options, TwinPort& twin) : options_(std:
                         .Help("Messages received from the twin's topics, by topic")
                         .Register(registry_);
   for (const auto& c : Channels()) twin_messages_->Add({{"topic", c.topic}});
+}
+
+std::optional<Channel> GatewayCore::ChannelById(std::uint32_t id) const {
+  for (const auto& c : channels_) {
+    if (static_cast<std::uint32_t>(c.id) == id) return c;
+  }
+  return std::nullopt;
+}
+
+bool GatewayCore::AnySubscribedLocked(ChannelId channel) const {
+  return std::any_of(sessions_.begin(), sessions_.end(),
+                     [&](const auto& s) { return s->Subscribed(static_cast<std::uint32_t>(channel)); });
+}
+
+std::shared_ptr<const std::string> GatewayCore::GridTextLocked(std::uint64_t time_ns) const {
+  return Text(GridMessage(tile_data_, time_ns != 0 ? time_ns : NowNs()));
   for (const char* reason : {"origin", "subprotocol"}) refused_->Add({{"reason", reason}});
 }
 
@@ -236,10 +263,15 @@ auto GatewayCore::Timed(const std::string& query, F&& call) {
 // --------------------------------------------------------------------------------------------
 // From the twin
 
+namespace {
+// Entity keys on the scene channel: one key space per kind, so queued updates coalesce per entity.
+constexpr std::uint64_t kTileKey = 1ull << 32, kRobotKey = 2ull << 32, kSourceKey = 3ull << 32;
+}  // namespace
+
 void GatewayCore::Publish(ChannelId channel, std::uint64_t key, std::shared_ptr<const std::string> payload,
-                          std::uint64_t time_ns) {
+                          std::uint64_t time_ns, std::optional<FrameClass> frame_class_override) {
   const auto id = static_cast<std::uint32_t>(channel);
-  const FrameClass frame_class = FindChannel(id)->frame_class;
+  const FrameClass frame_class = frame_class_override ? *frame_class_override : ChannelById(id)->frame_class;
   const std::uint64_t now = time_ns != 0 ? time_ns : NowNs();
   for (const auto& session : sessions_) {
     if (!session->Subscribed(id)) continue;
@@ -297,6 +329,10 @@ void GatewayCore::OnRobot(std::uint32_t robot_id, json robot, std::uint64_t time
   const std::uint64_t now = time_ns != 0 ? time_ns : NowNs();
   robot_seen_ns_[robot_id] = now;
   Publish(ChannelId::kRobots, robot_id, std::move(text), now);
+  if (AnySubscribedLocked(ChannelId::kScene)) {
+    Publish(ChannelId::kScene, kRobotKey | robot_id, Text(RobotSceneUpdate(robots_[robot_id], style_, now)), now,
+            FrameClass::kRobot);
+  }
 }
 
 void GatewayCore::OnRobotsLost(const std::map<std::uint32_t, bool>& lost) {
@@ -309,6 +345,10 @@ void GatewayCore::OnRobotsLost(const std::map<std::uint32_t, bool>& lost) {
     robot_text_[id] = text;
     // The log time stays the time its state arrived: a page's "last seen" must not reset.
     Publish(ChannelId::kRobots, id, std::move(text), robot_seen_ns_[id]);
+    if (AnySubscribedLocked(ChannelId::kScene)) {
+      Publish(ChannelId::kScene, kRobotKey | id, Text(RobotSceneUpdate(it->second, style_, robot_seen_ns_[id])),
+              robot_seen_ns_[id], FrameClass::kRobot);
+    }
   }
 }
 
@@ -317,7 +357,12 @@ void GatewayCore::OnSource(std::uint32_t source_id, const json& source, std::uin
   twin_messages_->Add({{"topic", "swarmtwin/twin/source"}}).Increment();
   std::lock_guard lock(mutex_);
   sources_[source_id] = text;
+  source_json_[source_id] = source;
   Publish(ChannelId::kSources, source_id, std::move(text), time_ns);
+  if (AnySubscribedLocked(ChannelId::kScene)) {
+    Publish(ChannelId::kScene, kSourceKey | source_id, Text(SourceSceneUpdate(source, time_ns ? time_ns : NowNs())),
+            time_ns, FrameClass::kSource);
+  }
 }
 
 void GatewayCore::OnTile(const TileData& tile, std::uint64_t time_ns) {
@@ -331,7 +376,13 @@ void GatewayCore::OnTile(const TileData& tile, std::uint64_t time_ns) {
   }
   tile_versions_[tile.tile_id] = tile.version;
   tiles_[tile.tile_id] = text;
+  tile_data_[tile.tile_id] = tile;
   Publish(ChannelId::kTiles, tile.tile_id, std::move(text), time_ns);
+  if (AnySubscribedLocked(ChannelId::kScene)) {
+    Publish(ChannelId::kScene, kTileKey | tile.tile_id,
+            Text(TileSceneUpdate(tile, style_, time_ns ? time_ns : NowNs())), time_ns, FrameClass::kTile);
+  }
+  if (AnySubscribedLocked(ChannelId::kGrid)) Publish(ChannelId::kGrid, 0, GridTextLocked(time_ns), time_ns);
 }
 
 // --------------------------------------------------------------------------------------------
@@ -379,7 +430,7 @@ std::shared_ptr<Session> GatewayCore::OpenSession() {
   std::lock_guard lock(mutex_);
   auto session = std::make_shared<Session>(next_session_++, options_.client_queue_bytes);
   PushControl(*session, ServerInfoMessage(options_.server_name, std::to_string(session->id())));
-  PushControl(*session, AdvertiseMessage());
+  PushControl(*session, AdvertiseMessage(channels_));
   sessions_.push_back(session);
   connections_->Increment();
   clients_->Set(static_cast<double>(sessions_.size()));
@@ -412,10 +463,11 @@ void GatewayCore::RefuseMessage(Session& session, const std::string& reason, con
 
 void GatewayCore::PushSnapshotLocked(Session& session, ChannelId channel) {
   const auto id = static_cast<std::uint32_t>(channel);
-  const FrameClass frame_class = FindChannel(id)->frame_class;
+  const FrameClass channel_class = ChannelById(id)->frame_class;
   const std::uint64_t now = NowNs();
-  auto push = [&](std::uint64_t key, const std::shared_ptr<const std::string>& text, std::uint64_t time_ns = 0) {
-    session.queue_.Push({.frame_class = frame_class, .channel = id, .key = key,
+  auto push = [&](std::uint64_t key, const std::shared_ptr<const std::string>& text, std::uint64_t time_ns = 0,
+                  std::optional<FrameClass> frame_class = std::nullopt) {
+    session.queue_.Push({.frame_class = frame_class ? *frame_class : channel_class, .channel = id, .key = key,
                          .time_ns = time_ns != 0 ? time_ns : now, .payload = text});
   };
   switch (channel) {
@@ -431,13 +483,28 @@ void GatewayCore::PushSnapshotLocked(Session& session, ChannelId channel) {
     case ChannelId::kTiles:
       for (const auto& [key, text] : tiles_) push(key, text);
       break;
+    case ChannelId::kScene:
+      for (const auto& [key, tile] : tile_data_) {
+        push(kTileKey | key, Text(TileSceneUpdate(tile, style_, now)), now, FrameClass::kTile);
+      }
+      for (const auto& [key, robot] : robots_) {
+        push(kRobotKey | key, Text(RobotSceneUpdate(robot, style_, robot_seen_ns_[key])), robot_seen_ns_[key],
+             FrameClass::kRobot);
+      }
+      for (const auto& [key, source] : source_json_) {
+        push(kSourceKey | key, Text(SourceSceneUpdate(source, now)), now, FrameClass::kSource);
+      }
+      break;
+    case ChannelId::kGrid:
+      if (!tile_data_.empty()) push(0, GridTextLocked(now), now);
+      break;
   }
 }
 
 namespace {
-std::string ChannelList() {
+std::string ChannelList(const std::vector<Channel>& channels) {
   std::string out;
-  for (const auto& c : Channels()) {
+  for (const auto& c : channels) {
     out += (out.empty() ? "" : ", ") + std::to_string(static_cast<std::uint32_t>(c.id)) + " (" + c.topic + ")";
   }
   return out;
@@ -480,9 +547,10 @@ bool GatewayCore::HandleClientText(Session& session, std::string_view text) {
       }
       const auto sub = s["id"].get<std::uint32_t>();
       const auto channel = s["channelId"].get<std::uint32_t>();
-      if (!FindChannel(channel)) {
+      if (!ChannelById(channel)) {
         RefuseMessage(session, "unknown_channel",
-                      "subscribe: unknown channel " + std::to_string(channel) + "; channels are " + ChannelList());
+                      "subscribe: unknown channel " + std::to_string(channel) + "; channels are " +
+                          ChannelList(channels_));
         continue;
       }
       {

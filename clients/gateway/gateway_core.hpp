@@ -12,6 +12,7 @@
 /// session list; each Session guards its own subscriptions; TwinPort calls run without mutex_.
 
 #include "clients/gateway/channels.hpp"
+#include "clients/gateway/foxglove_scene.hpp"
 #include "clients/gateway/send_queue.hpp"
 
 #include <nlohmann/json.hpp>
@@ -91,6 +92,10 @@ struct GatewayOptions {
   std::size_t max_client_message_bytes{64u << 10};
   /// What /api/scene serves (scene.hpp): surface geometry, obstacles, colour map.
   nlohmann::json scene = nlohmann::json::object();
+  /// {"SceneUpdate": schema, "Grid": schema} from @foxglove/schemas; null: no such channels.
+  nlohmann::json foxglove_schemas;
+  /// The surface embedding for the SceneUpdate channel (empty: the plane (u, v, 0)).
+  PointAtFn point_at;
   std::string server_name{"swarmtwin-gateway"};
 };
 
@@ -176,8 +181,11 @@ class GatewayCore {
 
   /// Queues payload for every subscriber of channel; time_ns 0: now.
   void Publish(ChannelId channel, std::uint64_t key, std::shared_ptr<const std::string> payload,
-               std::uint64_t time_ns = 0);
+               std::uint64_t time_ns = 0, std::optional<FrameClass> frame_class = std::nullopt);
   void PushSnapshotLocked(Session& session, ChannelId channel);
+  std::optional<Channel> ChannelById(std::uint32_t id) const;
+  bool AnySubscribedLocked(ChannelId channel) const;
+  std::shared_ptr<const std::string> GridTextLocked(std::uint64_t time_ns) const;
   void PushControl(Session& session, const nlohmann::json& message);
   void RefuseMessage(Session& session, const std::string& reason, const std::string& message);
   bool OriginAllowed(const HttpRequest& request) const;
@@ -191,6 +199,8 @@ class GatewayCore {
 
   GatewayOptions options_;
   TwinPort& twin_;
+  std::vector<Channel> channels_;  // the four, plus scene and grid when their schemas were given
+  SceneStyle style_;
 
   prometheus::Registry registry_;
   prometheus::Family<prometheus::Histogram>* query_seconds_;
@@ -214,8 +224,10 @@ class GatewayCore {
   std::map<std::uint32_t, std::shared_ptr<const std::string>> robot_text_;
   std::map<std::uint32_t, std::uint64_t> robot_seen_ns_;           // when its last state arrived
   std::map<std::uint32_t, std::shared_ptr<const std::string>> sources_;
+  std::map<std::uint32_t, nlohmann::json> source_json_;
   std::map<std::uint32_t, std::shared_ptr<const std::string>> tiles_;
   std::map<std::uint32_t, std::uint64_t> tile_versions_;
+  std::map<std::uint32_t, TileData> tile_data_;                     // for the grid and scene channels
   std::vector<HistoryPoint> history_;
   std::uint32_t history_mission_{0};
   SendQueueCounters closed_sessions_;  // queue counters of sessions already closed

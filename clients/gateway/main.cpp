@@ -84,8 +84,21 @@ int main(int argc, char** argv) {
     if (!scenario_file.empty()) {
       const Scenario scenario = LoadScenarioFile(scenario_file);
       options.scene = SceneJson(&scenario);
+      std::shared_ptr<const Surface> surface = BuildSurface(scenario);
+      options.point_at = [surface](double u_m, double v_m) {
+        const Eigen::Vector3d p = surface->PointAt(Uv(u_m, v_m));
+        return std::array<double, 3>{p.x(), p.y(), p.z()};
+      };
     } else {
       options.scene = SceneJson(nullptr);
+    }
+    // Foxglove's SceneUpdate and Grid schemas, exported from @foxglove/schemas by install-deps.
+    const std::string schemas_file = options.node_modules_dir + "/.swarmtwin-foxglove-schemas.json";
+    if (std::ifstream schemas(schemas_file); schemas) {
+      options.foxglove_schemas = nlohmann::json::parse(schemas);
+    } else {
+      std::cerr << "swarmtwin-gateway: no " << schemas_file
+                << " (run scripts/install-deps): the foxglove.SceneUpdate and foxglove.Grid channels are off\n";
     }
     cli::ConnectOptions connect;
     connect.profile_file = profile;

@@ -54,8 +54,12 @@ await withMission({ realTimeFactor: Number(process.env.GATEWAY_RTF ?? 100) }, 24
   check(live.serverInfo.name === "swarmtwin-gateway", "serverInfo names the gateway");
   check(live.ws.protocol === "foxglove.websocket.v1", "the gateway selected subprotocol foxglove.websocket.v1");
   const topics = live.channels.map((c) => c.topic).sort();
-  check(JSON.stringify(topics) === JSON.stringify(["swarmtwin/robot/state", "swarmtwin/twin/coverage_tile", "swarmtwin/twin/source", "swarmtwin/twin/status"]),
-        `advertise lists the four channels (${topics.join(", ")})`);
+  check(JSON.stringify(topics) === JSON.stringify(["swarmtwin/coverage_grid", "swarmtwin/robot/state", "swarmtwin/scene",
+                                                  "swarmtwin/twin/coverage_tile", "swarmtwin/twin/source", "swarmtwin/twin/status"]),
+        `advertise lists the six channels (${topics.join(", ")})`);
+  const schemaNames = Object.fromEntries(live.channels.map((c) => [c.topic, c.schemaName]));
+  check(schemaNames["swarmtwin/scene"] === "foxglove.SceneUpdate" && schemaNames["swarmtwin/coverage_grid"] === "foxglove.Grid",
+        "the scene and grid channels carry Foxglove's own schemas (foxglove.SceneUpdate, foxglove.Grid)");
   check(live.channels.every((c) => c.encoding === "json" && c.schemaEncoding === "jsonschema"), "every channel is JSON with a JSON Schema");
   live.subscribeAll();
 
@@ -85,6 +89,17 @@ await withMission({ realTimeFactor: Number(process.env.GATEWAY_RTF ?? 100) }, 24
                       late.latest("swarmtwin/twin/source", "source_id").size === cliStatus.sources_confirmed &&
                       late.latest("swarmtwin/twin/status", "mission_id").size === 1, 10000, "the late joiner's snapshot");
   check(late.errors.length === 0, "the late joiner's snapshot matched the schemas");
+  const entities = new Set();
+  await waitFor(() => {
+    for (const u of late.byChannel.get("swarmtwin/scene") ?? []) for (const e of u.entities) entities.add(e.id);
+    return [...entities].filter((id) => id.startsWith("tile-")).length === 4 &&
+           [...entities].filter((id) => id.startsWith("robot-")).length === 4 &&
+           [...entities].filter((id) => id.startsWith("source-")).length === cliStatus.sources_confirmed;
+  }, 10000, "the late joiner's scene entities");
+  check(true, `the foxglove.SceneUpdate channel drew ${entities.size} entities: 4 tiles, 4 robots, ${cliStatus.sources_confirmed} sources`);
+  const grid = (late.byChannel.get("swarmtwin/coverage_grid") ?? []).at(-1);
+  check(grid && grid.column_count === 32 && Buffer.from(grid.data, "base64").length === 32 * 32 * 4,
+        "the foxglove.Grid channel holds the 32 x 32 raster of the four tiles as FLOAT32");
   const lateTiles = late.latest("swarmtwin/twin/coverage_tile", "tile_id");
   check([...tiles].every(([id, t]) => JSON.stringify(lateTiles.get(id).certainty) === JSON.stringify(t.certainty)),
         "the late joiner's tiles equal the live client's latest tiles");

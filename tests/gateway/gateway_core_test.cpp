@@ -280,5 +280,52 @@ TEST(GatewayCore, MetricsPassPromtool) {
   std::filesystem::remove(file.string() + ".out");
 }
 
+TEST(FoxgloveScene, Base64FollowsRfc4648) {
+  EXPECT_EQ(Base64(""), "");
+  EXPECT_EQ(Base64("fo"), "Zm8=");
+  EXPECT_EQ(Base64("foo"), "Zm9v");
+  EXPECT_EQ(Base64("foobar"), "Zm9vYmFy");
+  EXPECT_EQ(Base64("f"), "Zg==");
+}
+
+TEST(FoxgloveScene, GridHoldsEveryTileAtItsPlaceAndNaNWithoutACell) {
+  std::map<std::uint32_t, TileData> tiles;
+  tiles[1] = {.tile_id = 1, .tile_u = 1, .tile_v = 0, .cells_u = 2, .cells_v = 1, .cell_m = 0.1, .certainty = {250, 255}};
+  tiles[0] = {.tile_id = 0, .tile_u = 0, .tile_v = 0, .cells_u = 2, .cells_v = 1, .cell_m = 0.1, .certainty = {0, 125}};
+  const json grid = GridMessage(tiles, 1'500'000'000ull);
+  EXPECT_EQ(grid["column_count"], 4);
+  EXPECT_EQ(grid["row_stride"], 16);
+  EXPECT_EQ(grid["timestamp"], json({{"sec", 1}, {"nsec", 500'000'000}}));
+  EXPECT_EQ(grid["fields"][0]["type"], 7);  // FLOAT32
+  EXPECT_EQ(grid["data"].get<std::string>().size(), 24u);  // 16 bytes in base64
+}
+
+TEST(FoxgloveScene, ChannelsNeedBothSchemas) {
+  try {
+    FoxgloveChannels(json{{"Grid", json::object()}});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "FoxgloveChannels: no JSON Schema for foxglove.SceneUpdate; expected "
+                           "{\"SceneUpdate\": {...}, \"Grid\": {...}} from @foxglove/schemas");
+  }
+  FixedTwin twin;
+  GatewayOptions o = Options();
+  o.foxglove_schemas = {{"SceneUpdate", {{"type", "object"}}}, {"Grid", {{"type", "object"}}}};
+  o.scene = {{"colour_map", {{"levels", {"#440154", "#fde725"}}}}};
+  GatewayCore core(o, twin);
+  auto s = core.OpenSession();
+  const auto frames = Drain(*s);
+  EXPECT_EQ(json::parse(*frames[1].payload)["channels"].size(), 6u);
+  core.OnTile({.tile_id = 2, .cells_u = 1, .cells_v = 1, .cell_m = 0.1, .version = 1, .certainty = {250}});
+  ASSERT_TRUE(core.HandleClientText(*s, R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":5},{"id":2,"channelId":6}]})"));
+  const auto snapshot = Drain(*s);
+  ASSERT_EQ(snapshot.size(), 2u);
+  const json update = json::parse(*snapshot[0].payload);
+  EXPECT_EQ(update["entities"][0]["id"], "tile-2");
+  EXPECT_EQ(update["entities"][0]["triangles"][0]["points"].size(), 6u);
+  EXPECT_EQ(update["entities"][0]["triangles"][0]["colors"][0], json({{"r", 253 / 255.0}, {"g", 231 / 255.0}, {"b", 37 / 255.0}, {"a", 1.0}}));
+  EXPECT_EQ(json::parse(*snapshot[1].payload)["column_count"], 1);
+}
+
 }  // namespace
 }  // namespace swarmtwin::gateway

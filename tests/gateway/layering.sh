@@ -3,7 +3,8 @@
 # adapter, the scene builder, the civetweb glue and main may include DDS or CLI headers.
 cd "$(dirname "$0")/../.." || exit 2
 core="clients/gateway/gateway_core.hpp clients/gateway/gateway_core.cpp clients/gateway/channels.hpp
-      clients/gateway/channels.cpp clients/gateway/send_queue.hpp clients/gateway/send_queue.cpp"
+      clients/gateway/channels.cpp clients/gateway/send_queue.hpp clients/gateway/send_queue.cpp
+      clients/gateway/foxglove_scene.hpp clients/gateway/foxglove_scene.cpp"
 found=$(grep -nE '#include *[<"](fastdds|fastrtps|fastcdr|dds/|services/dds/|clients/cli/|civetweb)' $core)
 if [ -n "$found" ]; then
   echo "the gateway core includes DDS, CLI or civetweb headers:"

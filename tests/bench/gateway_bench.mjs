@@ -1,0 +1,182 @@
+// The dashboard gateway's benchmark (BENCHMARKS.md, section f). Runs inside one private network
+// namespace (scripts/bench gateway wraps it in tests/isolated.sh); every run is bounded in time.
+//  1. Load: swarmtwin-loadgen plays 1000 robot ids (one RobotState per robot and second) and
+//     20 000 samples/s in batches of 10, so the twin publishes status on change and coverage tiles
+//     at its 4 Hz maximum. Gateway CPU with 0 and with N WebSocket clients (@foxglove/ws-protocol's
+//     FoxgloveClient, all channels), and the twin-status-to-client-frame latency: the frame's log
+//     time is the status sample's DDS source timestamp, taken on the same host's clock.
+//  2. Ingest: an unpaced loadgen (8 robots, batches of 256) against the twin alone, and against the
+//     twin with the gateway and N clients attached: samples/s the twin accepted.
+// Prints tables; never fails on a number.
+import { spawn } from "node:child_process";
+import { mkdtempSync, readFileSync, openSync, rmSync } from "node:fs";
+import { tmpdir } from "node:os";
+import path from "node:path";
+
+const sourceDir = path.resolve(path.dirname(new URL(import.meta.url).pathname), "../..");
+const binDir = process.env.SWARMTWIN_BINARY_DIR ?? path.join(sourceDir, "build");
+process.env.SWARMTWIN_SOURCE_DIR ??= sourceDir;
+process.env.SWARMTWIN_BINARY_DIR ??= binDir;
+const { requireNpm, sleep, waitFor, cli } = await import("../gateway/harness.mjs");
+const { FoxgloveClient } = requireNpm("@foxglove/ws-protocol");
+const WebSocket = requireNpm("ws");
+
+const duration = Number(process.env.SWARMTWIN_BENCH_DURATION ?? 10);
+const reps = Number(process.env.SWARMTWIN_BENCH_REPS ?? 1);
+const nClients = Number(process.env.GATEWAY_BENCH_CLIENTS ?? 20);
+const scenario = path.join(sourceDir, "config/scenarios/scenario-1.json");
+const bin = {
+  twin: path.join(binDir, "twin/service/swarmtwin-twin"),
+  gateway: path.join(binDir, "clients/gateway/swarmtwin-gateway"),
+  loadgen: path.join(binDir, "tests/bench/swarmtwin-loadgen"),
+};
+const work = mkdtempSync(path.join(tmpdir(), "gateway-bench-"));
+const ticks = 100;  // USER_HZ
+
+function start(name, exe, args) {
+  const log = openSync(path.join(work, `${name}.log`), "w");
+  const child = spawn(exe, args, { stdio: ["ignore", log, log], detached: true });
+  child.name = name;
+  return child;
+}
+async function stop(child) {
+  if (!child || child.exitCode !== null || child.signalCode !== null) return;
+  try { process.kill(-child.pid, "SIGTERM"); } catch {}
+  const deadline = Date.now() + 10000;
+  while (child.exitCode === null && child.signalCode === null && Date.now() < deadline) await sleep(50);
+  if (child.exitCode === null && child.signalCode === null) try { process.kill(-child.pid, "SIGKILL"); } catch {}
+}
+function cpuSeconds(pid) {
+  const f = readFileSync(`/proc/${pid}/stat`, "utf8").split(") ")[1].split(" ");
+  return (Number(f[11]) + Number(f[12])) / ticks;  // utime + stime
+}
+function runLoadgen(args, timeoutMs) {
+  return new Promise((resolve) => {
+    const out = [];
+    const child = spawn(bin.loadgen, ["--scenario", scenario, ...args], { stdio: ["ignore", "pipe", "inherit"] });
+    const timer = setTimeout(() => child.kill("SIGKILL"), timeoutMs);
+    child.stdout.on("data", (d) => out.push(d));
+    child.on("close", () => {
+      clearTimeout(timer);
+      const lines = Buffer.concat(out).toString().trim().split("\n");
+      try { resolve(JSON.parse(lines[lines.length - 1])); } catch { resolve(null); }
+    });
+  });
+}
+async function startTwin(tag) {
+  const twin = start(`${tag}-twin`, bin.twin, ["--scenario", scenario, "--mission-id", "1", "--state-dir",
+                                              path.join(work, `${tag}-state`), "--lease", "3600"]);
+  await waitFor(() => cli(["status", "--timeout", "2"]).then(() => true), 30000, "the twin");
+  return twin;
+}
+async function startGateway(tag) {
+  const gw = start(`${tag}-gateway`, bin.gateway, ["--scenario", scenario, "--listen", "127.0.0.1:8080"]);
+  await waitFor(() => fetch("http://127.0.0.1:8080/api/status").then((r) => r.ok), 30000, "the gateway");
+  return gw;
+}
+function connectClients(n) {
+  const clients = [];
+  for (let i = 0; i < n; ++i) {
+    const ws = new WebSocket("ws://127.0.0.1:8080/", [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
+    const client = new FoxgloveClient({ ws });
+    const c = { client, ws, latencies: [], frames: 0, statusSub: null, open: false };
+    client.on("open", () => { c.open = true; });
+    client.on("error", () => {});
+    client.on("advertise", (channels) => {
+      for (const ch of channels) {
+        if (!ch.topic.startsWith("swarmtwin/twin/") && ch.topic !== "swarmtwin/robot/state") continue;  // as the page
+        const sub = client.subscribe(ch.id);
+        if (ch.topic === "swarmtwin/twin/status") c.statusSub = sub;
+      }
+    });
+    client.on("message", ({ subscriptionId, timestamp }) => {
+      ++c.frames;
+      if (subscriptionId === c.statusSub && c.measure) {
+        const nowNs = BigInt(Math.round((performance.timeOrigin + performance.now()) * 1e6));
+        c.latencies.push(Number(nowNs - timestamp) / 1e6);
+      }
+    });
+    clients.push(c);
+  }
+  return clients;
+}
+const pct = (xs, q) => { if (!xs.length) return NaN; const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.floor(q * s.length))]; };
+const fmt = (x, d = 1) => (Number.isFinite(x) ? x.toFixed(d) : "-");
+
+async function loadRun(clientsWanted) {
+  const tag = `load${clientsWanted}`;
+  const twin = await startTwin(tag);
+  const gw = await startGateway(tag);
+  const clients = connectClients(clientsWanted);
+  await waitFor(() => clients.every((c) => c.open && c.statusSub !== null), 20000, "the clients to subscribe");
+  await sleep(1000);
+  for (const c of clients) { c.measure = true; c.frames = 0; }
+  const cpu0 = cpuSeconds(gw.pid), twinCpu0 = cpuSeconds(twin.pid), t0 = performance.now();
+  const result = await runLoadgen(["--robots", "1000", "--batch", "10", "--rate", "20000", "--duration", String(duration),
+                                   "--monitor-ms", "200", "--drain-timeout", "20"], (duration + 60) * 1000);
+  const wall = (performance.now() - t0) / 1000;
+  const cpu = cpuSeconds(gw.pid) - cpu0, twinCpu = cpuSeconds(twin.pid) - twinCpu0;
+  const metrics = await (await fetch("http://127.0.0.1:8080/metrics")).text();
+  const dropped = [...metrics.matchAll(/^swarmtwin_gateway_frames_dropped_total\{[^}]*\} (\S+)$/gm)].reduce((a, m) => a + Number(m[1]), 0);
+  const tilesIn = Number((metrics.match(/^swarmtwin_gateway_twin_messages_total\{topic="swarmtwin\/twin\/coverage_tile"\} (\S+)$/m) ?? [0, 0])[1]);
+  const latencies = clients.flatMap((c) => c.latencies);
+  for (const c of clients) c.client.close();
+  await stop(gw);
+  await stop(twin);
+  return { clients: clientsWanted, wall, gatewayCpuPct: (100 * cpu) / wall, twinCpuPct: (100 * twinCpu) / wall,
+           statusFramesPerClient: clientsWanted ? latencies.length / clientsWanted : 0,
+           framesPerClient: clientsWanted ? clients.reduce((a, c) => a + c.frames, 0) / clientsWanted : 0,
+           p50: pct(latencies, 0.5), p99: pct(latencies, 0.99), max: pct(latencies, 1), dropped, tilesIn,
+           accepted: result ? result.delivered : null, offered: result ? result.offered_rate : null };
+}
+
+async function ingestRun(withGateway) {
+  const tag = `ingest${withGateway ? "gw" : "alone"}`;
+  const twin = await startTwin(tag);
+  let gw = null, clients = [];
+  if (withGateway) {
+    gw = await startGateway(tag);
+    clients = connectClients(nClients);
+    await waitFor(() => clients.every((c) => c.open && c.statusSub !== null), 20000, "the clients to subscribe");
+  }
+  const twinCpu0 = cpuSeconds(twin.pid), gwCpu0 = gw ? cpuSeconds(gw.pid) : 0, t0 = performance.now();
+  const result = await runLoadgen(["--robots", "8", "--batch", "256", "--rate", "0", "--duration", String(duration),
+                                   "--monitor-ms", "200", "--drain-timeout", "20"], (duration + 60) * 1000);
+  const wall = (performance.now() - t0) / 1000;
+  const out = { withGateway, delivered: result ? result.delivered_rate : NaN, offered: result ? result.offered_rate : NaN,
+                complete: result ? result.complete : false, twinCpuPct: (100 * (cpuSeconds(twin.pid) - twinCpu0)) / wall,
+                gatewayCpuPct: gw ? (100 * (cpuSeconds(gw.pid) - gwCpu0)) / wall : 0 };
+  for (const c of clients) c.client.close();
+  await stop(gw);
+  await stop(twin);
+  return out;
+}
+
+const timer = setTimeout(() => { console.error("gateway_bench: took longer than 20 min; stopping"); process.exit(1); }, 20 * 60 * 1000);
+try {
+  console.log(`== f. dashboard gateway under load: 1000 robot ids at 1 Hz state, 20000 samples/s (batches of 10), ${duration} s per run, ${reps} repetition(s)`);
+  console.log("clients  gateway CPU %  per client %  twin CPU %  tiles in  frames/client  status frames/client  status latency p50 ms  p99 ms  max ms  dropped");
+  const runs = [];
+  for (let r = 0; r < reps; ++r) for (const n of [0, nClients]) runs.push(await loadRun(n));
+  for (const n of [0, nClients]) {
+    for (const x of runs.filter((x) => x.clients === n)) {
+      const base = runs.find((y) => y.clients === 0);
+      const perClient = n ? (x.gatewayCpuPct - base.gatewayCpuPct) / n : NaN;
+      console.log(`${String(n).padStart(7)}  ${fmt(x.gatewayCpuPct).padStart(13)}  ${fmt(perClient, 2).padStart(12)}  ${fmt(x.twinCpuPct).padStart(10)}  ${String(x.tilesIn).padStart(8)}  ${fmt(x.framesPerClient, 0).padStart(13)}  ${fmt(x.statusFramesPerClient, 0).padStart(20)}  ${fmt(x.p50, 2).padStart(21)}  ${fmt(x.p99, 2).padStart(6)}  ${fmt(x.max, 1).padStart(6)}  ${String(x.dropped).padStart(7)}`);
+    }
+  }
+  console.log(`\n== f'. twin ingest with and without the gateway: unpaced loadgen (8 robots, batches of 256), ${duration} s per run`);
+  console.log("gateway              accepted samples/s  offered samples/s  complete  twin CPU %  gateway CPU %");
+  const ingest = [];
+  for (let r = 0; r < reps; ++r) for (const g of [false, true]) ingest.push(await ingestRun(g));
+  for (const x of ingest) {
+    console.log(`${(x.withGateway ? `yes, ${nClients} clients` : "none").padEnd(19)}  ${fmt(x.delivered, 0).padStart(18)}  ${fmt(x.offered, 0).padStart(17)}  ${String(x.complete).padStart(8)}  ${fmt(x.twinCpuPct).padStart(10)}  ${fmt(x.gatewayCpuPct).padStart(13)}`);
+  }
+  const mean = (xs) => xs.reduce((a, b) => a + b, 0) / xs.length;
+  const alone = mean(ingest.filter((x) => !x.withGateway).map((x) => x.delivered));
+  const withGw = mean(ingest.filter((x) => x.withGateway).map((x) => x.delivered));
+  console.log(`the gateway with ${nClients} clients changes the twin's unpaced ingest by ${fmt((100 * (withGw - alone)) / alone)} % (target: no worse than -5 %)`);
+} finally {
+  clearTimeout(timer);
+  rmSync(work, { recursive: true, force: true });
+}
