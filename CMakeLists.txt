@@ -22,6 +22,7 @@ project(swarmtwin VERSION 0.1.0 LANGUAGES C CXX)
 #   twin/model           swarmtwin::registry, ::twin_model  ingest, registries, tiles, snapshots (no DDS, no JSON)
 #   twin/service         swarmtwin::twin_service, swarmtwin-twin  the DDS adapter           (DDS)
 #   clients/cli          swarmtwin (CLI)             the operator CLI                         (DDS + JSON)
+#   clients/gateway      swarmtwin-gateway           the dashboard's server (HTTP, Foxglove WS) (DDS + JSON)
 #   clients/cyclone      swarmtwin-cyclone           the Cyclone DDS client                   (DDS)
 # Only swarmtwin::common puts the source root on the include path (one include root, so headers
 # read "services/geometry/surface.hpp"); the link graph follows the table, the test the includes.

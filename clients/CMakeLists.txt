@@ -1,4 +1,5 @@
 add_subdirectory(cli)
+add_subdirectory(gateway)
 if(SWARMTWIN_BUILD_INTEROP)
   add_subdirectory(cyclone)
 endif()

@@ -6,6 +6,9 @@
 
 namespace swarmtwin::twin {
 
+// The tile encoding is the wire contract's (twin.idl): the model quantizes with the same levels.
+static_assert(msg::TILE_MAX_LEVEL == kTileMaxLevel && msg::TILE_NO_CELL == kTileNoCell);
+
 msg::MissionStatus StatusMsg(const MissionStatus& s, const PersistenceHealth& persistence) {
   msg::MissionStatus out;
   out.mission_id(s.mission_id.value());
