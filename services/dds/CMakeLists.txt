@@ -1,13 +1,18 @@
+# OpenSSL: security.cpp checks the DDS Security files itself, to name the file that is wrong.
+find_package(OpenSSL REQUIRED)
 add_library(swarmtwin_dds
   check.cpp check.hpp
   endpoint.cpp endpoint.hpp
   participant.cpp participant.hpp
+  partitions.cpp partitions.hpp
   qos.cpp qos.hpp
   request_reply.cpp request_reply.hpp
+  security.cpp security.hpp
   shutdown.cpp shutdown.hpp
   topic_traits.hpp
-  wire_geometry.cpp wire_geometry.hpp)
+  wire_geometry.cpp wire_geometry.hpp
+  writer_directory.cpp writer_directory.hpp)
 add_library(swarmtwin::dds ALIAS swarmtwin_dds)
 target_link_libraries(swarmtwin_dds PUBLIC swarmtwin::idl swarmtwin::common swarmtwin::surface Threads::Threads
-  PRIVATE swarmtwin::warnings)
+  PRIVATE swarmtwin::warnings OpenSSL::Crypto)
 target_compile_definitions(swarmtwin_dds PRIVATE SWARMTWIN_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

@@ -65,12 +65,12 @@ class Writer final : private eprosima::fastdds::dds::DataWriterListener {
       : participant_(participant), type_(new typename TopicTraits<T>::PubSubType()) {
     const std::string name(TopicName(TopicTraits<T>::kTopic));
     auto* topic = participant.TopicFor(name, type_);
-    writer_ = CheckCreated(participant.publisher()->create_datawriter(
+    writer_ = CheckCreated(participant.PublisherFor(TopicTraits<T>::kTopic)->create_datawriter(
                                topic, qos, this, eprosima::fastdds::dds::StatusMask::all()),
                            "create_datawriter(" + name + ")");
   }
   ~Writer() override {
-    if (participant_.publisher()->delete_datawriter(writer_) !=
+    if (participant_.PublisherFor(TopicTraits<T>::kTopic)->delete_datawriter(writer_) !=
         eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       std::fprintf(stderr, "swarmtwin: delete_datawriter failed\n");
     }
@@ -131,14 +131,14 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
         callback_(std::move(callback)) {
     const std::string name(TopicName(TopicTraits<T>::kTopic));
     auto* topic = participant.TopicFor(name, type_);
-    reader_ = CheckCreated(participant.subscriber()->create_datareader(
+    reader_ = CheckCreated(participant.SubscriberFor(TopicTraits<T>::kTopic)->create_datareader(
                                topic, qos, this, eprosima::fastdds::dds::StatusMask::all()),
                            "create_datareader(" + name + ")");
   }
   ~Reader() override {
     // Stop callbacks before the members they use go away.
     reader_->set_listener(nullptr);
-    if (participant_.subscriber()->delete_datareader(reader_) !=
+    if (participant_.SubscriberFor(TopicTraits<T>::kTopic)->delete_datareader(reader_) !=
         eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       std::fprintf(stderr, "swarmtwin: delete_datareader failed\n");
     }

@@ -2,6 +2,8 @@
 
 #include "services/common/error.hpp"
 #include "services/dds/check.hpp"
+#include "services/dds/partitions.hpp"
+#include "services/dds/security.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
@@ -25,6 +27,15 @@ std::string DefaultProfileFile() {
   return std::string(SWARMTWIN_CONFIG_DIR) + "/dds/fastdds-loopback.xml";
 }
 
+namespace {
+std::string SecureProfileFile() {
+  if (const char* env = std::getenv("SWARMTWIN_DDS_PROFILE"); env != nullptr && *env != '\0') {
+    return env;
+  }
+  return std::string(SWARMTWIN_CONFIG_DIR) + "/dds/fastdds-secure.xml";
+}
+}  // namespace
+
 int DefaultDomainId() {
   const char* env = std::getenv("SWARMTWIN_DOMAIN_ID");
   if (env == nullptr || *env == '\0') return 0;
@@ -39,7 +50,18 @@ int DefaultDomainId() {
 }
 
 Participant::Participant(const ParticipantOptions& options) {
-  const std::string file = options.profile_file.empty() ? DefaultProfileFile() : options.profile_file;
+  const auto security_dir = SecurityDir(options.security_dir);
+  secure_ = security_dir.has_value();
+  const std::string identity = secure_ ? SecurityIdentity(options.identity) : options.identity;
+  identity_partition_ = IdentityPartition(identity);
+  std::optional<SecurityFiles> security_files;
+  if (secure_) {
+    security_files = SecurityFiles::InPki(*security_dir, identity);
+    VerifySecurityFiles(*security_files);
+  }
+  const std::string file = !options.profile_file.empty() ? options.profile_file
+                           : secure_                     ? SecureProfileFile()
+                                                         : DefaultProfileFile();
   if (!std::filesystem::exists(file)) {
     throw Error(ErrorCode::kNotFound, "DDS profile file " + file + " does not exist");
   }
@@ -49,10 +71,18 @@ Participant::Participant(const ParticipantOptions& options) {
   domain_id_ = options.domain_id >= 0 ? options.domain_id : DefaultDomainId();
 
   fdds::DomainParticipantQos qos;
-  CheckDds(factory->get_participant_qos_from_profile(options.profile_name, qos),
-           "get_participant_qos_from_profile(" + options.profile_name + " in " + file + ")");
+  // The secure profile has names of its own, so that secure and plain participants can live in
+  // one process (Fast DDS refuses a second profile or transport of the same name).
+  const std::string profile = secure_ && file == std::string(SWARMTWIN_CONFIG_DIR) + "/dds/fastdds-secure.xml" &&
+                                          options.profile_name == "swarmtwin_participant"
+                                  ? "swarmtwin_secure_participant"
+                                  : options.profile_name;
+  CheckDds(factory->get_participant_qos_from_profile(profile, qos),
+           "get_participant_qos_from_profile(" + profile + " in " + file + ")");
   qos.name(options.name.empty() ? "swarmtwin" : options.name);
-  participant_ = CheckCreated(factory->create_participant(domain_id_, qos),
+  if (security_files) ApplySecurity(*security_files, qos);
+  participant_ = CheckCreated(factory->create_participant(domain_id_, qos, &writers_,
+                                                          fdds::StatusMask::none()),
                               "create_participant(domain " + std::to_string(domain_id_) + ")");
   publisher_ = CheckCreated(participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT),
                             "create_publisher");
@@ -70,6 +100,56 @@ Participant::~Participant() {
       ReturnCode_t::RETCODE_OK) {
     std::fprintf(stderr, "swarmtwin: delete_participant failed\n");
   }
+}
+
+namespace {
+bool IsRobotTopic(TopicId topic) {
+  return topic == TopicId::kRobotState || topic == TopicId::kSamples ||
+         topic == TopicId::kSourceReport || topic == TopicId::kNiche;
+}
+}  // namespace
+
+fdds::Publisher* Participant::PublisherFor(TopicId topic) {
+  const bool bound = (IsRobotTopic(topic) && RobotOfPartition(identity_partition_)) ||
+                     (topic == TopicId::kQueryRequest && !identity_partition_.empty() &&
+                      !RobotOfPartition(identity_partition_));
+  if (!bound) return publisher_;
+  std::lock_guard lock(mutex_);
+  if (identity_publisher_ == nullptr) {
+    fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
+    qos.partition().push_back(identity_partition_.c_str());
+    identity_publisher_ = CheckCreated(participant_->create_publisher(qos),
+                                       "create_publisher(partition " + identity_partition_ + ")");
+  }
+  return identity_publisher_;
+}
+
+fdds::Subscriber* Participant::SubscriberFor(TopicId topic) {
+  fdds::Subscriber** subscriber = nullptr;
+  std::vector<std::string> partitions;
+  if (IsRobotTopic(topic)) {
+    subscriber = &robot_subscriber_;
+    partitions = {std::string(kRobotPartitionPattern)};
+  } else if (topic == TopicId::kQueryRequest) {
+    subscriber = &request_subscriber_;
+    partitions = {std::string(kOperatorPartition), std::string(kMonitorPartition)};
+  } else {
+    return subscriber_;
+  }
+  // Without security, writers in no partition are read too (robots of any vendor, as before).
+  if (!secure_) partitions.emplace_back();
+  std::lock_guard lock(mutex_);
+  if (*subscriber == nullptr) {
+    fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+    std::string names;
+    for (const auto& p : partitions) {
+      qos.partition().push_back(p.c_str());
+      names += (names.empty() ? "" : ", ") + (p.empty() ? std::string("\"\"") : p);
+    }
+    *subscriber = CheckCreated(participant_->create_subscriber(qos),
+                               "create_subscriber(partitions " + names + ")");
+  }
+  return *subscriber;
 }
 
 fdds::Topic* Participant::TopicFor(const std::string& name, const fdds::TypeSupport& type) {

@@ -8,6 +8,9 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "services/dds/qos.hpp"
+#include "services/dds/writer_directory.hpp"
+
 #include <map>
 #include <mutex>
 #include <string>
@@ -16,7 +19,9 @@ namespace swarmtwin::dds {
 
 struct ParticipantOptions {
   /// Fast DDS XML profile file. Empty: $SWARMTWIN_DDS_PROFILE, else the installed default
-  /// config/dds/fastdds-loopback.xml (loopback and shared memory only).
+  /// config/dds/fastdds-loopback.xml (loopback and shared memory only), or with security
+  /// config/dds/fastdds-secure.xml (the same transports; its profile is swarmtwin_secure_participant,
+  /// used when profile_name is left at its default).
   std::string profile_file;
   /// Participant profile inside the file.
   std::string profile_name{"swarmtwin_participant"};
@@ -24,6 +29,14 @@ struct ParticipantOptions {
   int domain_id{-1};
   /// Shown by DDS tools; defaults to "swarmtwin".
   std::string name;
+  /// DDS Security: the mission PKI directory (services/dds/security.hpp). Empty:
+  /// $SWARMTWIN_SECURITY_DIR; if that is unset too, security is off.
+  std::string security_dir;
+  /// The participant's identity in the PKI (twin, robot-N, operator-K, monitor-K). Empty:
+  /// $SWARMTWIN_SECURITY_IDENTITY when security is on, else none. It also names the partition
+  /// the identity-bound topics are written in (services/dds/partitions.hpp), with or without
+  /// security.
+  std::string identity;
 };
 
 /// The profile file that ParticipantOptions{} resolves to.
@@ -36,7 +49,8 @@ int DefaultDomainId();
 class Participant {
  public:
   /// @throws swarmtwin::Error (kNotFound) if the profile file cannot be loaded, (kMiddleware) if a
-  /// participant cannot be created from it.
+  /// participant cannot be created from it; with security, (kNotFound, kInvalidArgument) naming
+  /// the security file that is missing or not valid (VerifySecurityFiles).
   explicit Participant(const ParticipantOptions& options = {});
   ~Participant();
   Participant(const Participant&) = delete;
@@ -46,6 +60,16 @@ class Participant {
   eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }
   eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
   int domain_id() const { return domain_id_; }
+  /// True when DDS Security is on for this participant.
+  bool secure() const { return secure_; }
+  /// The partition identity-bound topics are written in ("robot/3", "operator"); "" for none.
+  const std::string& identity_partition() const { return identity_partition_; }
+  /// The partitions of every remote writer discovered so far.
+  const WriterDirectory& writers() const { return writers_; }
+  /// The publisher (subscriber) for a topic's writers (readers): in the partitions of
+  /// services/dds/partitions.hpp for the identity-bound topics, else the default one.
+  eprosima::fastdds::dds::Publisher* PublisherFor(TopicId topic);
+  eprosima::fastdds::dds::Subscriber* SubscriberFor(TopicId topic);
 
   /// The topic of that name, created on first use with the type registered.
   eprosima::fastdds::dds::Topic* TopicFor(const std::string& name,
@@ -53,11 +77,17 @@ class Participant {
 
  private:
   int domain_id_{0};
+  bool secure_{false};
+  std::string identity_partition_;
+  WriterDirectory writers_;  // the participant's listener: outlives it
   eprosima::fastdds::dds::DomainParticipant* participant_{nullptr};
   eprosima::fastdds::dds::Publisher* publisher_{nullptr};
   eprosima::fastdds::dds::Subscriber* subscriber_{nullptr};
   std::mutex mutex_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  eprosima::fastdds::dds::Publisher* identity_publisher_{nullptr};   // created on first use
+  eprosima::fastdds::dds::Subscriber* robot_subscriber_{nullptr};    // created on first use
+  eprosima::fastdds::dds::Subscriber* request_subscriber_{nullptr};  // created on first use
 };
 
 }  // namespace swarmtwin::dds

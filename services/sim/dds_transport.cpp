@@ -14,38 +14,68 @@ DdsSwarmTransport::DdsSwarmTransport(dds::Participant& participant, const Surfac
       options_(options),
       local_(local_robots.begin(), local_robots.end()),
       router_(local_robots),
-      state_writer_(participant),
-      sample_writer_(participant),
-      report_writer_(participant),
-      niche_writer_(participant),
       state_reader_(participant),
       sample_reader_(participant),
       report_reader_(participant),
       niche_reader_(participant),
-      command_reader_(participant) {}
+      command_reader_(participant) {
+  for (const RobotId robot : local_robots) {
+    const auto own = options_.robot_participants.find(robot);
+    if (own != options_.robot_participants.end()) {
+      own_writers_[robot] = std::make_unique<RobotWriters>(*own->second);
+    } else if (!shared_writers_) {
+      shared_writers_ = std::make_unique<RobotWriters>(participant);
+    }
+  }
+  // Lockstep needs every local message back through the readers: a robot's writers on another
+  // participant must be matched with them before the first step.
+  if (own_writers_.empty()) return;
+  const std::size_t writers = own_writers_.size() + (shared_writers_ ? 1 : 0);
+  const auto matched = [&] {
+    return state_reader_.WaitForMatch(writers, options_.discovery_timeout) &&
+           sample_reader_.WaitForMatch(writers, options_.discovery_timeout) &&
+           report_reader_.WaitForMatch(writers, options_.discovery_timeout) &&
+           niche_reader_.WaitForMatch(writers, options_.discovery_timeout);
+  };
+  if (!matched()) {
+    throw Error(ErrorCode::kTimeout,
+                "DdsSwarmTransport: the robots' own participants were not all matched within " +
+                    std::to_string(options_.discovery_timeout.count()) + " ms (state reader: " +
+                    std::to_string(state_reader_.matched()) + " of " + std::to_string(writers) +
+                    " writers, niche reader: " + std::to_string(niche_reader_.matched()) + ")");
+  }
+}
+
+DdsSwarmTransport::RobotWriters& DdsSwarmTransport::WritersOf(RobotId robot) {
+  const auto own = own_writers_.find(robot);
+  if (own != own_writers_.end()) return *own->second;
+  SWARMTWIN_DEMAND(shared_writers_ != nullptr);
+  return *shared_writers_;
+}
 
 void DdsSwarmTransport::Publish(const SwarmOutbox& outbox) {
   const RobotId robot = outbox.robot_id;
+  RobotWriters& writers = WritersOf(robot);
   if (!outbox.samples.empty()) {
     samples_sent_[robot] += outbox.samples.size();
     for (std::size_t i = 0; i < outbox.samples.size(); i += msg::MAX_SAMPLES_PER_BATCH) {
       const auto end = std::min(outbox.samples.size(), i + msg::MAX_SAMPLES_PER_BATCH);
       const std::vector<Sample> part(outbox.samples.begin() + static_cast<std::ptrdiff_t>(i),
                                      outbox.samples.begin() + static_cast<std::ptrdiff_t>(end));
-      sample_writer_.Write(ToMsg(robot, batch_seq_[robot]++, part, context_));
+      writers.sample.Write(ToMsg(robot, batch_seq_[robot]++, part, context_));
       ++published_;
     }
   }
   if (outbox.state) {
-    state_writer_.Write(ToMsg(*outbox.state, samples_sent_[robot], context_));
+    writers.state.Write(ToMsg(*outbox.state, samples_sent_[robot], context_));
     ++published_;
   }
   for (const auto& declaration : outbox.declarations) {
-    report_writer_.Write(ToMsg(declaration, context_));
+    writers.report.Write(ToMsg(declaration, context_));
     ++published_;
   }
   for (const auto& message : outbox.niche_messages) {
-    niche_writer_.Write(ToMsg(message, context_));
+    writers.niche.Write(ToMsg(message, context_));
     ++published_;
   }
 }
@@ -130,10 +160,15 @@ void DdsSwarmTransport::EndStep(std::int64_t step) {
 SwarmInbox DdsSwarmTransport::Collect(RobotId robot) { return router_.Collect(robot); }
 
 bool DdsSwarmTransport::WaitForAcknowledgments(std::chrono::milliseconds timeout) {
-  return state_writer_.WaitForAcknowledgments(timeout) &&
-         sample_writer_.WaitForAcknowledgments(timeout) &&
-         report_writer_.WaitForAcknowledgments(timeout) &&
-         niche_writer_.WaitForAcknowledgments(timeout);
+  auto acknowledged = [&](RobotWriters& w) {
+    return w.state.WaitForAcknowledgments(timeout) && w.sample.WaitForAcknowledgments(timeout) &&
+           w.report.WaitForAcknowledgments(timeout) && w.niche.WaitForAcknowledgments(timeout);
+  };
+  if (shared_writers_ && !acknowledged(*shared_writers_)) return false;
+  for (auto& [robot, writers] : own_writers_) {
+    if (!acknowledged(*writers)) return false;
+  }
+  return true;
 }
 
 }  // namespace swarmtwin::sim

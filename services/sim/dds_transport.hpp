@@ -28,11 +28,20 @@ struct DdsTransportOptions {
   std::uint32_t mission_id{1};
   /// How long EndStep waits for the process's own messages to come back through DDS.
   std::chrono::milliseconds delivery_timeout{std::chrono::seconds(10)};
+  /// Robots that write through a participant of their own (with DDS Security: robot N's
+  /// identity, writing in partition robot/N); the others write through the transport's
+  /// participant. Each must outlive the transport.
+  std::map<RobotId, dds::Participant*> robot_participants;
+  /// With robot_participants, how long the constructor waits until the transport's readers have
+  /// matched every local robot's writers (with DDS Security: the participants' handshakes).
+  std::chrono::milliseconds discovery_timeout{std::chrono::seconds(60)};
 };
 
 class DdsSwarmTransport final : public SwarmTransport {
  public:
   /// `participant` and `surface` must outlive the transport.
+  /// @throws swarmtwin::Error (kTimeout) if robots with participants of their own were not
+  /// matched within options.discovery_timeout.
   DdsSwarmTransport(dds::Participant& participant, const Surface& surface,
                     const std::vector<RobotId>& local_robots, DdsTransportOptions options);
 
@@ -50,6 +59,16 @@ class DdsSwarmTransport final : public SwarmTransport {
  private:
   void Drain();
 
+  struct RobotWriters {
+    explicit RobotWriters(dds::Participant& participant)
+        : state(participant), sample(participant), report(participant), niche(participant) {}
+    dds::Writer<msg::RobotState> state;
+    dds::Writer<msg::VibrationSampleBatch> sample;
+    dds::Writer<msg::SourceReport> report;
+    dds::Writer<msg::NicheMessage> niche;
+  };
+  RobotWriters& WritersOf(RobotId robot);
+
   const Surface& surface_;
   WireContext context_;
   DdsTransportOptions options_;
@@ -63,10 +82,10 @@ class DdsSwarmTransport final : public SwarmTransport {
   std::map<RobotId, SwarmOutbox> arrived_;  // by sender, since the last EndStep
   std::vector<MissionCommand> commands_;
 
-  dds::Writer<msg::RobotState> state_writer_;
-  dds::Writer<msg::VibrationSampleBatch> sample_writer_;
-  dds::Writer<msg::SourceReport> report_writer_;
-  dds::Writer<msg::NicheMessage> niche_writer_;
+  // The writers of robots without a participant of their own (one set for all of them), and
+  // of each robot with one.
+  std::unique_ptr<RobotWriters> shared_writers_;
+  std::map<RobotId, std::unique_ptr<RobotWriters>> own_writers_;
   dds::Reader<msg::RobotState> state_reader_;
   dds::Reader<msg::VibrationSampleBatch> sample_reader_;
   dds::Reader<msg::SourceReport> report_reader_;

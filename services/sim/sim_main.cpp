@@ -1,4 +1,5 @@
 // swarmtwin-sim: a simulated swarm running the paper's inspection algorithm over DDS.
+#include "services/dds/security.hpp"
 #include "services/dds/shutdown.hpp"
 #include "services/scenario/scenario.hpp"
 #include "services/sim/dds_transport.hpp"
@@ -27,6 +28,7 @@ struct Options {
   double wait_for_twin_s{0.0};
   double linger_s{0.0};
   double progress_every_s{300.0};
+  std::string security_dir;
 };
 
 void WriteResult(const MissionResult& result, const std::string& path) {
@@ -56,7 +58,23 @@ int Run(const Options& options) {
     for (int i = 1; i <= config.mission.robot_count; ++i) robots.emplace_back(static_cast<std::uint32_t>(i));
   }
 
-  dds::Participant participant(dds::ParticipantOptions{.name = "swarmtwin-sim"});
+  // With DDS Security every robot is a participant of its own, with robot N's identity and
+  // writing in partition robot/N (services/dds/partitions.hpp); the first also reads for all.
+  std::vector<std::unique_ptr<dds::Participant>> robot_participants;
+  std::map<RobotId, dds::Participant*> own;
+  if (dds::SecurityDir(options.security_dir)) {
+    for (const RobotId robot : robots) {
+      const std::string identity = "robot-" + std::to_string(robot.value());
+      robot_participants.push_back(std::make_unique<dds::Participant>(dds::ParticipantOptions{
+          .name = "swarmtwin-sim " + identity, .security_dir = options.security_dir, .identity = identity}));
+      own[robot] = robot_participants.back().get();
+    }
+  }
+  std::unique_ptr<dds::Participant> shared;
+  if (robot_participants.empty()) {
+    shared = std::make_unique<dds::Participant>(dds::ParticipantOptions{.name = "swarmtwin-sim"});
+  }
+  dds::Participant& participant = shared ? *shared : *robot_participants.front();
   if (options.wait_for_twin_s > 0.0) {
     dds::Reader<msg::MissionStatus> status(participant);
     if (!status.WaitForMatch(1, std::chrono::milliseconds(static_cast<int64_t>(options.wait_for_twin_s * 1000)))) {
@@ -66,7 +84,7 @@ int Run(const Options& options) {
     }
   }
   DdsSwarmTransport transport(participant, *surface, robots,
-                              DdsTransportOptions{.mission_id = options.mission_id});
+                              DdsTransportOptions{.mission_id = options.mission_id, .robot_participants = own});
   Mission mission(*surface, *field, config, transport);
   double next_progress_s = 0.0;
   mission.SetTickHook([&](const TickReport& tick) {
@@ -141,6 +159,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--progress-every", options.progress_every_s, "mission seconds between progress lines")
       ->capture_default_str();
+  app.add_option("--security", options.security_dir,
+                 "DDS Security: the mission PKI of scripts/make-pki (default: $SWARMTWIN_SECURITY_DIR; "
+                 "none: security off); robot N uses its identity robot-N");
   CLI11_PARSE(app, argc, argv);
   try {
     return swarmtwin::sim::Run(options);

@@ -1,4 +1,5 @@
-add_library(swarmtwin_twin_service conversions.cpp conversions.hpp twin_service.cpp twin_service.hpp)
+add_library(swarmtwin_twin_service conversions.cpp conversions.hpp twin_service.cpp twin_service.hpp
+  writer_partitions.cpp writer_partitions.hpp)
 add_library(swarmtwin::twin_service ALIAS swarmtwin_twin_service)
 target_link_libraries(swarmtwin_twin_service
   PUBLIC swarmtwin::dds swarmtwin::twin_model

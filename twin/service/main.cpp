@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   bool no_restore = false;
   double checkpoint_period_s = 10.0;
   double lease_s = 5.0;
+  std::string security_dir;
   app.add_option("--scenario", scenario_path, "scenario JSON (surface, obstacles, coverage map, ground truth)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -35,6 +36,9 @@ int main(int argc, char** argv) {
   app.add_option("--lease", lease_s, "seconds of silence after which a robot is LOST")
       ->check(CLI::Range(0.1, 3600.0))
       ->capture_default_str();
+  app.add_option("--security", security_dir,
+                 "DDS Security: the mission PKI of scripts/make-pki (default: $SWARMTWIN_SECURITY_DIR; "
+                 "none: security off); the twin uses its identity 'twin'");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -53,13 +57,15 @@ int main(int argc, char** argv) {
     options.restore = !no_restore;
     options.checkpoint_period = std::chrono::milliseconds(static_cast<int64_t>(checkpoint_period_s * 1000));
 
-    swarmtwin::dds::Participant participant(swarmtwin::dds::ParticipantOptions{.name = "swarmtwin-twin"});
+    swarmtwin::dds::Participant participant(swarmtwin::dds::ParticipantOptions{
+        .name = "swarmtwin-twin", .security_dir = security_dir, .identity = "twin"});
     twin::TwinService service(participant, *surface, params, options);
     const MissionStatus status = service.status();
     std::fprintf(stderr,
                  "swarmtwin-twin: mission %u, scenario '%s', %zu coverage cells, domain %d; "
-                 "waiting for robots\n",
-                 mission_id, scenario.name.c_str(), status.total_cells, participant.domain_id());
+                 "waiting for robots%s\n",
+                 mission_id, scenario.name.c_str(), status.total_cells, participant.domain_id(),
+                 participant.secure() ? " (DDS Security on)" : "");
     service.RunUntilShutdown();
     std::fprintf(stderr, "swarmtwin-twin: stopped (signal %d), coverage %.1f %%\n",
                  ShutdownSignal::signal_number(), 100.0 * service.status().coverage_fraction);

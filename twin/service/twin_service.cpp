@@ -3,6 +3,7 @@
 #include "services/dds/request_reply.hpp"
 #include "services/dds/shutdown.hpp"
 #include "twin/service/conversions.hpp"
+#include "twin/service/writer_partitions.hpp"
 
 #include <array>
 #include <condition_variable>
@@ -77,6 +78,8 @@ class TwinService::Impl {
        TwinServiceOptions options, TwinServiceCounters& counters)
       : options_(std::move(options)),
         counters_(counters),
+        participant_(participant),
+        partitions_(participant.secure()),
         model_(surface, std::move(params)),
         status_writer_(participant),
         source_writer_(participant),
@@ -100,11 +103,19 @@ class TwinService::Impl {
     try {
       // Readers last: their callbacks use everything above.
       state_reader_ = std::make_unique<dds::Reader<msg::RobotState>>(
-          participant, [this](const msg::RobotState& s, const auto&) { OnState(s); });
+          participant, [this](const msg::RobotState& s, const auto& info) {
+            if (Admitted(partitions_.CheckState(WriterOf(info), s.robot_id()))) OnState(s);
+          });
       sample_reader_ = std::make_unique<dds::Reader<msg::VibrationSampleBatch>>(
-          participant, [this](const msg::VibrationSampleBatch& b, const auto&) { OnSamples(b); });
+          participant, [this](const msg::VibrationSampleBatch& b, const auto& info) {
+            if (Admitted(partitions_.CheckSamples(WriterOf(info), b.robot_id(), b.samples().size()))) {
+              OnSamples(b);
+            }
+          });
       report_reader_ = std::make_unique<dds::Reader<msg::SourceReport>>(
-          participant, [this](const msg::SourceReport& r, const auto&) { OnReport(r); });
+          participant, [this](const msg::SourceReport& r, const auto& info) {
+            if (Admitted(partitions_.CheckReport(WriterOf(info), r.robot_id()))) OnReport(r);
+          });
       command_reader_ = std::make_unique<dds::Reader<msg::MissionCommand>>(
           participant, [this](const msg::MissionCommand& c, const auto& info) {
             // The twin forwards commands to the robots on the same topic: skip its own.
@@ -112,7 +123,17 @@ class TwinService::Impl {
             OnCommand(c);
           });
       request_reader_ = std::make_unique<dds::Reader<msg::QueryRequest>>(
-          participant, [this](const msg::QueryRequest& q, const auto&) { OnQuery(q); });
+          participant, [this](const msg::QueryRequest& q, const auto& info) {
+            if (q.kind() == msg::QUERY_KIND_COMMAND) {
+              if (auto refusal = partitions_.CheckCommand(WriterOf(info))) {
+                Admitted(refusal);
+                ++counters_.query_errors;
+                reply_writer_.Write(ErrorReply(q, ErrorCode::kInvalidArgument, refusal->message));
+                return;
+              }
+            }
+            OnQuery(q);
+          });
     } catch (...) {
       StopIngest();  // a thread must not outlive a failed constructor
       throw;
@@ -142,7 +163,7 @@ class TwinService::Impl {
     const bool status_due = version != status_version_ || now - last_status_ >= options_.status_keepalive;
     std::optional<msg::MissionStatus> status;
     if (status_due) {
-      status = ToMsg(model_.status());
+      status = StatusMsg();
       status_version_ = version;
       last_status_ = now;
     }
@@ -197,6 +218,29 @@ class TwinService::Impl {
   }
 
  private:
+  // The identity binding (writer_partitions.hpp): the partitions the record's writer was
+  // discovered with, and whether the record may pass (a refusal is counted and logged).
+  WriterPartitionList WriterOf(const eprosima::fastdds::dds::SampleInfo& info) const {
+    return participant_.writers().PartitionsOf(info.sample_identity.writer_guid());
+  }
+  bool Admitted(const std::optional<Refusal>& refusal) {
+    if (!refusal) return true;
+    const std::uint64_t n = partitions_.refused(refusal->reason);
+    if (WriterPartitions::ShouldLog(n)) {
+      std::fprintf(stderr, "swarmtwin-twin: refused (%s, %llu so far): %s\n",
+                   std::string(ToString(refusal->reason)).c_str(), static_cast<unsigned long long>(n),
+                   refusal->message.c_str());
+    }
+    NotifyChanged();
+    return false;
+  }
+  // Caller holds mutex_. Refused samples count as rejected on the wire.
+  msg::MissionStatus StatusMsg() const {
+    msg::MissionStatus out = ToMsg(model_.status());
+    out.samples_rejected(out.samples_rejected() + partitions_.samples_refused());
+    return out;
+  }
+
   void OnState(const msg::RobotState& wire) {
     const auto record = FromMsg(wire);
     std::lock_guard lock(mutex_);
@@ -399,7 +443,7 @@ class TwinService::Impl {
     switch (request.kind()) {
       case msg::QUERY_KIND_STATUS: {
         std::lock_guard lock(mutex_);
-        reply.status(ToMsg(model_.status()));
+        reply.status(StatusMsg());
         return {reply};
       }
       case msg::QUERY_KIND_ROBOTS: {
@@ -489,7 +533,7 @@ class TwinService::Impl {
         // The robots act on the command topic; the reply confirms that the twin applied it.
         command_writer_.Write(command);
         std::lock_guard lock(mutex_);
-        reply.status(ToMsg(model_.status()));
+        reply.status(StatusMsg());
         return {reply};
       }
     }
@@ -549,6 +593,8 @@ class TwinService::Impl {
 
   TwinServiceOptions options_;
   TwinServiceCounters& counters_;
+  dds::Participant& participant_;
+  WriterPartitions partitions_;
   mutable std::mutex mutex_;
   TwinModel model_;
   std::optional<CheckpointStore> store_;
