@@ -1,8 +1,12 @@
 // DDS Security with Cyclone DDS 0.10.2 (Debian's libdds_security_{auth,ac,crypto}.so) on the same
-// mission PKI: secure Cyclone <-> Cyclone works, so the PKI and config/dds/cyclonedds-secure.xml
-// are right for Cyclone; secure Cyclone <-> Fast DDS 2.9.1 does not authenticate, upstream
-// (Fast-DDS#3802, cyclonedds#1547). The second test pins down exactly how it fails, so that the
-// day a vendor fixes it, it fails and says so.
+// mission PKI. Secure Cyclone <-> Cyclone works, so the PKI and config/dds/cyclonedds-secure.xml
+// are right for Cyclone. Secure Cyclone <-> Fast DDS 2.9.1 works or fails depending on which side
+// begins the handshake, which the peers' certificate subjects decide (the lower authenticated
+// GUID, a hash of the subject name, begins): Cyclone begins with ECDH and Fast DDS answers; Fast
+// DDS 2.9.1 always begins with DH+MODP-2048-256, whose public key Cyclone 0.10 cannot decode
+// (Fast-DDS#3802, cyclonedds#1547). With the twin's identity "twin", Cyclone as operator-1 begins
+// (it works) and Cyclone as robot-1 does not (it fails). The failing case is pinned down exactly,
+// so that the day a vendor fixes it, the test fails and says so.
 #include "tests/security/pki.hpp"
 
 #include <gtest/gtest.h>
@@ -26,6 +30,8 @@ class CycloneSecureTest : public ::testing::Test {
     pki_ = dir_ + "/pki";
     test::MakePki(pki_, {"--robots", "1-2"});
   }
+
+ public:
   // swarmtwin-cyclone with the loopback profile plus the security section, as `identity`.
   std::vector<std::string> Cyclone(const std::string& identity, std::vector<std::string> args) const {
     std::vector<std::string> argv{
@@ -36,6 +42,8 @@ class CycloneSecureTest : public ::testing::Test {
     argv.insert(argv.end(), args.begin(), args.end());
     return argv;
   }
+
+ protected:
   std::string dir_;
   std::string pki_;
 };
@@ -53,25 +61,58 @@ TEST_F(CycloneSecureTest, SecureCycloneTalksToSecureCycloneOnTheMissionPki) {
   EXPECT_NE(reader.Output().find("\"sample\""), std::string::npos) << reader.Output();
 }
 
-TEST_F(CycloneSecureTest, SecureCycloneAndSecureFastDdsDoNotAuthenticateUpstream) {
-  test::ChildProcess twin({test::kTwinExecutable, "--scenario", test::ScenarioPath("scenario-1-short"),
-                           "--security", pki_},
-                          dir_ + "/twin.log");
-  const auto [code, output] = test::RunCommand(Cyclone("operator-1", {"status", "--timeout", "20"}), 60s);
-  twin.Signal(SIGTERM);
-  EXPECT_EQ(twin.WaitExit(20s), 0) << twin.Output();
-  const std::string twin_log = twin.Output();
-  if (code == 0) {
-    FAIL() << "secure Cyclone DDS now gets an answer from the secure Fast DDS twin: the upstream "
+namespace {
+// Runs `swarmtwin-cyclone echo --topic twin/status --count 1` as `identity` against a secure
+// Fast DDS twin, with Cyclone's discovery trace (where its handshake outcome is logged) in a file.
+struct EchoOutcome {
+  int exit_code{-1};
+  std::string output;
+  std::string trace;
+};
+EchoOutcome EchoTwinStatus(const CycloneSecureTest& t, const std::string& dir, const std::string& pki,
+                           const std::string& identity);
+}  // namespace
+
+TEST_F(CycloneSecureTest, SecureCycloneReadsTheFastDdsTwinWhenCycloneBeginsTheHandshake) {
+  const EchoOutcome outcome = EchoTwinStatus(*this, dir_, pki_, "operator-1");
+  EXPECT_EQ(outcome.exit_code, 0) << outcome.output << "\n" << outcome.trace;
+  EXPECT_NE(outcome.output.find("\"sample\""), std::string::npos) << outcome.output;
+  EXPECT_NE(outcome.trace.find(") succeeded"), std::string::npos) << outcome.trace;
+}
+
+TEST_F(CycloneSecureTest, SecureCycloneCannotDecodeFastDdsDhKeyWhenFastDdsBeginsTheHandshake) {
+  const EchoOutcome outcome = EchoTwinStatus(*this, dir_, pki_, "robot-1");
+  if (outcome.exit_code == 0) {
+    FAIL() << "secure Cyclone DDS as robot-1 now reads the secure Fast DDS twin: the upstream "
               "handshake failure (Fast-DDS#3802, cyclonedds#1547) is gone; update SECURITY.md and "
               "this test.\n"
-           << output;
+           << outcome.output;
   }
-  EXPECT_EQ(code, 3) << "expected a timeout (exit 3)\n" << output;
-  // The failure as seen here: the handshake between the two does not complete.
-  const bool cyclone_saw_it = output.find("Failed to") != std::string::npos ||
-                              output.find("handshake") != std::string::npos;
-  const bool fastdds_saw_it = twin_log.find("SECURITY") != std::string::npos;
-  EXPECT_TRUE(cyclone_saw_it || fastdds_saw_it)
-      << "no handshake error logged by either side\ncyclone:\n" << output << "\ntwin:\n" << twin_log;
+  EXPECT_EQ(outcome.exit_code, 3) << "expected a timeout (exit 3)\n" << outcome.output;
+  EXPECT_NE(outcome.trace.find("Begin handshake reply failed: Failed to convert octet sequence to ASN1 integer"),
+            std::string::npos)
+      << outcome.trace;
 }
+
+namespace {
+EchoOutcome EchoTwinStatus(const CycloneSecureTest& t, const std::string& dir, const std::string& pki,
+                           const std::string& identity) {
+  test::ChildProcess twin({test::kTwinExecutable, "--scenario", test::ScenarioPath("scenario-1-short"),
+                           "--security", pki},
+                          dir + "/twin.log");
+  const std::string trace_config = dir + "/trace-" + identity + ".xml";
+  const std::string trace_file = dir + "/trace-" + identity + ".log";
+  test::WriteFile(trace_config,
+                  "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain id=\"any\"><Tracing>"
+                  "<Category>discovery</Category><OutputFile>" + trace_file +
+                      "</OutputFile></Tracing></Domain></CycloneDDS>\n");
+  auto argv = t.Cyclone(identity, {"echo", "--topic", "twin/status", "--count", "1", "--timeout", "20"});
+  argv[1] += ",file://" + trace_config;
+  EchoOutcome outcome;
+  std::tie(outcome.exit_code, outcome.output) = test::RunCommand(argv, 60s);
+  twin.Signal(SIGTERM);
+  EXPECT_EQ(twin.WaitExit(20s), 0) << twin.Output();
+  outcome.trace = test::ReadFile(trace_file);
+  return outcome;
+}
+}  // namespace
