@@ -150,12 +150,20 @@ int Run(const Options& o) {
   sdds::Participant participant(sdds::ParticipantOptions{.name = "swarmtwin-loadgen"});
   sdds::Writer<msg::VibrationSampleBatch> sample_writer(participant);
   sdds::Writer<msg::RobotState> state_writer(participant);
-  sdds::QueryClient client(participant);
+  // With DDS Security a robot's identity may not query: the queries and the status go through a
+  // participant of the PKI's operator-1.
+  std::unique_ptr<sdds::Participant> operator_participant;
+  if (participant.secure()) {
+    operator_participant = std::make_unique<sdds::Participant>(
+        sdds::ParticipantOptions{.name = "swarmtwin-loadgen operator", .identity = "operator-1"});
+  }
+  sdds::Participant& queries = operator_participant ? *operator_participant : participant;
+  sdds::QueryClient client(queries);
   ProbeSet query_probes;
   ProbeSet status_probes;
   std::atomic<std::uint64_t> accepted0{0};
   std::atomic<bool> started{false};
-  sdds::Reader<msg::MissionStatus> status_reader(participant, [&](const msg::MissionStatus& s, const auto&) {
+  sdds::Reader<msg::MissionStatus> status_reader(queries, [&](const msg::MissionStatus& s, const auto&) {
     if (!started || s.mission_id() != o.mission_id) return;
     const std::uint64_t total = s.samples_accepted();
     status_probes.Resolve(total >= accepted0 ? total - accepted0 : 0, Clock::now());
