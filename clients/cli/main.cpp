@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 
 using namespace swarmtwin;
@@ -66,6 +67,12 @@ int main(int argc, char** argv) {
   app.add_option("--profile", profile,
                  "Fast DDS XML profile (default: $SWARMTWIN_DDS_PROFILE, else config/dds/fastdds-loopback.xml)")
       ->check(CLI::ExistingFile);
+  std::string security_dir;
+  std::string identity;
+  app.add_option("--security", security_dir,
+                 "DDS Security: the mission PKI of scripts/make-pki (default: $SWARMTWIN_SECURITY_DIR; none: off)");
+  app.add_option("--identity", identity,
+                 "the identity in that PKI, operator-K or monitor-K (default: $SWARMTWIN_SECURITY_IDENTITY)");
 
   auto* status = app.add_subcommand("status", "mission phase, coverage, sources, robots and sample counters");
   status->footer("\nExample: swarmtwin status --json");
@@ -172,6 +179,9 @@ int main(int argc, char** argv) {
   global.timeout_given = timeout_option->count() > 0;
   global.connect.profile_file = profile;
   global.connect.domain_id = domain;
+  // Every participant of this process reads the PKI from the environment (services/dds/security.hpp).
+  if (!security_dir.empty()) setenv("SWARMTWIN_SECURITY_DIR", security_dir.c_str(), 1);
+  if (!identity.empty()) setenv("SWARMTWIN_SECURITY_IDENTITY", identity.c_str(), 1);
 
   // watch stops cleanly on Ctrl-C; the signal mask must be set before DDS starts its threads.
   if (*watch_cmd) ShutdownSignal::Install();

@@ -287,6 +287,20 @@ TEST_F(SecureTwinTest, RobotThreesCertificateWritingAsRobotFiveIsRefusedAndCount
   ASSERT_TRUE(test::WaitUntil([&] { return (status = OperatorStatus()).samples_accepted() == 5; }, 20s));
 }
 
+TEST_F(SecureTwinTest, TheCliTakesThePkiAndIdentityAndOnlyAnOperatorCommands) {
+  const std::string cli = test::kBinaryDir + "/clients/cli/swarmtwin";
+  const auto [status_code, status_output] =
+      test::RunCommand({cli, "status", "--security", *pki_, "--identity", "monitor-1", "--timeout", "20"}, 60s);
+  EXPECT_EQ(status_code, 0) << status_output;
+  const auto [monitor_code, monitor_output] = test::RunCommand(
+      {cli, "command", "pause", "--security", *pki_, "--identity", "monitor-1", "--timeout", "20"}, 60s);
+  EXPECT_EQ(monitor_code, 1) << monitor_output;
+  EXPECT_NE(monitor_output.find("only operators (partition operator) may command"), std::string::npos)
+      << monitor_output;
+  const auto [plain_code, plain_output] = test::RunCommand({cli, "status", "--timeout", "5"}, 60s);
+  EXPECT_EQ(plain_code, 3) << "a CLI without a certificate reached the secure twin\n" << plain_output;
+}
+
 namespace {
 // Copies the PKI, breaks the signature of one file by changing its signed text, and runs the twin.
 std::pair<int, std::string> TwinWithTampered(const std::string& pki, const std::string& dir,
