@@ -3,7 +3,7 @@
 # governance "sign" (AES-GMAC) and with "encrypt" (AES-GCM, the default); and the discovery time of
 # secure and unsecured robot participants. Prints tables; never fails on a number.
 #
-#   tests/bench/security_bench.sh BUILD_DIR [DURATION_S=4] [REPS=3]
+#   tests/bench/security_bench.sh BUILD_DIR [DURATION_S=4] [REPS=3] [SECTIONS=ingest,latency,discovery]
 #
 # Run it inside a private namespace: tests/isolated.sh tests/bench/security_bench.sh build
 # Ingest: swarmtwin-loadgen as robot 1 (a secure robot writes only as itself), batches of 256
@@ -15,6 +15,8 @@ set -euo pipefail
 build=$(cd "${1:?usage: security_bench.sh BUILD_DIR [DURATION_S] [REPS]}" && pwd)
 duration=${2:-4}
 reps=${3:-3}
+sections=${4:-ingest,latency,discovery}
+want() { [[ ",$sections," == *",$1,"* ]]; }
 repo=$(cd "$(dirname "$0")/../.." && pwd)
 scenario="$repo/config/scenarios/scenario-1-short.json"
 twin="$build/twin/service/swarmtwin-twin"
@@ -24,7 +26,7 @@ work=$(mktemp -d /tmp/security-bench.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 
 for p in sign encrypt; do
-  "$repo/scripts/make-pki" "$work/pki-$p" --robots 1-8 --protection "$p" >/dev/null
+  "$repo/scripts/make-pki" "$work/pki-$p" --robots 1-16 --protection "$p" >/dev/null
 done
 
 json_field() { python3 -c 'import json,sys
@@ -50,6 +52,7 @@ run_ingest() {
   echo "$work/$tag-loadgen.log"
 }
 
+if want ingest; then
 echo "== DDS Security: ingest ceiling (robot 1, batches of 256, unpaced, ${duration} s; ${reps} reps)"
 printf "%-8s %-4s %14s %14s %10s\n" mode rep "offered S/s" "delivered S/s" complete
 for mode in plain sign encrypt; do
@@ -60,6 +63,9 @@ for mode in plain sign encrypt; do
   done
 done
 
+fi
+
+if want latency; then
 echo
 echo "== DDS Security: latency at 20 000 S/s (robot 1, batches of 10, probe every 10 ms, ${duration} s)"
 printf "%-8s %-4s %12s %12s %12s %12s %10s\n" mode rep "status p50" "status p99" "query p50" "query p99" complete
@@ -74,15 +80,19 @@ for mode in plain sign encrypt; do
   done
 done
 
+fi
+
+want discovery || exit 0
 echo
 echo "== DDS Security: discovery of N robot participants and the twin (s from start to all matched)"
 printf "%-8s %-7s %-4s %10s\n" mode robots rep "matched s"
 for mode in plain encrypt; do
-  for robots in 1 8; do
+  for robots in 1 8 16; do
     for rep in $(seq 1 "$reps"); do
       security=()
       [ "$mode" != plain ] && security=(--security "$work/pki-$mode")
       # Without security the robots share one participant (as in every unsecured mission).
+      rm -f "$work/disc-sim.log"
       "$twin" --scenario "$scenario" "${security[@]}" >"$work/disc-twin.log" 2>&1 &
       twin_pid=$!
       start=$(date +%s.%N)
@@ -91,7 +101,7 @@ for mode in plain encrypt; do
       sim_pid=$!
       matched="-"
       for _ in $(seq 1 6000); do
-        if grep -q "swarmtwin-sim: scenario" "$work/disc-sim.log"; then
+        if grep -qs "swarmtwin-sim: scenario" "$work/disc-sim.log"; then
           matched=$(python3 -c "import sys; print(f'{float(sys.argv[2]) - float(sys.argv[1]):.2f}')" "$start" "$(date +%s.%N)")
           break
         fi
