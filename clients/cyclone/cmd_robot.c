@@ -87,6 +87,7 @@ int RunRobot(Args* args) {
   double amplitude_mps2 = kDefaultAmplitudeMps2;
   double timeout_s = kDefaultTimeoutS;
   bool quiet = false;
+  const char* partition = NULL;
   Path path = {.n = 0};
   for (const char* flag; (flag = NextFlag(args)) != NULL;) {
     if (HandleCommonFlag(args, flag)) continue;
@@ -106,6 +107,8 @@ int RunRobot(Args* args) {
       amplitude_mps2 = ParseDouble(flag, FlagValue(args, flag), 0.0, 1e6);
     } else if (strcmp(flag, "--timeout") == 0) {
       timeout_s = ParseDouble(flag, FlagValue(args, flag), 0.0, 1e6);
+    } else if (strcmp(flag, "--partition") == 0) {
+      partition = FlagValue(args, flag);
     } else if (strcmp(flag, "--quiet") == 0) {
       quiet = true;
     } else if (strcmp(flag, "--uv") == 0) {
@@ -132,8 +135,18 @@ int RunRobot(Args* args) {
   const dds_entity_t participant = StartParticipant();
   const TopicSpec* state_topic = FindTopic("swarmtwin/robot/state");
   const TopicSpec* samples_topic = FindTopic("swarmtwin/robot/samples");
-  const dds_entity_t state_writer = CreateWriter(participant, state_topic);
-  const dds_entity_t samples_writer = CreateWriter(participant, samples_topic);
+  // --partition: the robot's partition (robot/N), which DDS Security requires (SECURITY.md).
+  dds_entity_t publisher = participant;
+  if (partition != NULL) {
+    dds_qos_t* publisher_qos = dds_create_qos();
+    if (publisher_qos == NULL) Fail(kExitInternal, "dds_create_qos: out of memory");
+    dds_qset_partition1(publisher_qos, partition);
+    publisher = CheckEntity(dds_create_publisher(participant, publisher_qos, NULL),
+                            "dds_create_publisher(--partition)");
+    dds_delete_qos(publisher_qos);
+  }
+  const dds_entity_t state_writer = CreateWriterIn(participant, publisher, state_topic);
+  const dds_entity_t samples_writer = CreateWriterIn(participant, publisher, samples_topic);
   // Transient-local, so a late twin would still get the data while this process runs; but the
   // process exits once acknowledged, so it waits for at least one reader (the twin) first.
   if (!WaitForWriterMatch(samples_writer, 1, deadline) ||

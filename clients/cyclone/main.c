@@ -16,7 +16,7 @@ static const char kUsage[] =
     "      print twin/status, twin/source and robot/state samples as they arrive\n"
     "  status [--timeout S] [--json] [--client-id N]\n"
     "      ask the twin for its MissionStatus (QUERY_KIND_STATUS) and print it\n"
-    "  robot --id N --mission M --samples K [--uv U,V ...] [--radius R] [--batch B]\n"
+    "  robot --id N --mission M --samples K [--uv U,V ...] [--radius R] [--batch B] [--partition P]\n"
     "        [--period S] [--amplitude A] [--timeout S]\n"
     "      act as a robot: publish K vibration samples along the polyline through the --uv\n"
     "      points, with RobotState updates, and exit once every reader acknowledged them\n"

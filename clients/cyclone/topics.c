@@ -156,11 +156,15 @@ dds_entity_t CreateTopic(dds_entity_t participant, const TopicSpec* spec) {
 }
 
 dds_entity_t CreateWriter(dds_entity_t participant, const TopicSpec* spec) {
+  return CreateWriterIn(participant, participant, spec);
+}
+
+dds_entity_t CreateWriterIn(dds_entity_t participant, dds_entity_t publisher, const TopicSpec* spec) {
   const dds_entity_t topic = CreateTopic(participant, spec);
   dds_qos_t* qos = CreateTopicQos(spec, false);
   char what[128];
   snprintf(what, sizeof what, "dds_create_writer(%s)", spec->name);
-  const dds_entity_t writer = CheckEntity(dds_create_writer(participant, topic, qos, NULL), what);
+  const dds_entity_t writer = CheckEntity(dds_create_writer(publisher, topic, qos, NULL), what);
   dds_delete_qos(qos);
   return writer;
 }

@@ -57,6 +57,8 @@ dds_qos_t* CreateTopicQos(const TopicSpec* spec, bool reader);
 
 dds_entity_t CreateTopic(dds_entity_t participant, const TopicSpec* spec);
 dds_entity_t CreateWriter(dds_entity_t participant, const TopicSpec* spec);
+/// The same, the writer in `publisher` (a publisher of `participant`, e.g. one with a partition).
+dds_entity_t CreateWriterIn(dds_entity_t participant, dds_entity_t publisher, const TopicSpec* spec);
 dds_entity_t CreateReader(dds_entity_t participant, const TopicSpec* spec);
 
 /// Seconds to a DDS duration; fails with kExitInvalidArgument if seconds is negative or too large.

@@ -18,7 +18,7 @@ add_dependencies(secure_mission_test swarmtwin-twin swarmtwin-sim)
 if(SWARMTWIN_BUILD_INTEROP)
   swarmtwin_add_isolated_test(cyclone_secure_test LABEL security TIMEOUT 300
     SOURCES cyclone_secure_test.cpp pki.hpp
-    LIBS swarmtwin::test_support)
+    LIBS swarmtwin::test_twin_client swarmtwin::test_support)
   target_compile_definitions(cyclone_secure_test PRIVATE
     SWARMTWIN_CYCLONE_CLIENT="$<TARGET_FILE:swarmtwin_cyclone_client>")
   add_dependencies(cyclone_secure_test swarmtwin_cyclone_client swarmtwin-twin)

@@ -7,7 +7,9 @@
 // (Fast-DDS#3802, cyclonedds#1547). With the twin's identity "twin", Cyclone as operator-1 begins
 // (it works) and Cyclone as robot-1 does not (it fails). The failing case is pinned down exactly,
 // so that the day a vendor fixes it, the test fails and says so.
+#include "services/dds/request_reply.hpp"
 #include "tests/security/pki.hpp"
+#include "tests/support/twin_client.hpp"
 
 #include <gtest/gtest.h>
 
@@ -116,3 +118,38 @@ EchoOutcome EchoTwinStatus(const CycloneSecureTest& t, const std::string& dir, c
   return outcome;
 }
 }  // namespace
+
+TEST_F(CycloneSecureTest, ASecureCycloneRobotFeedsTheFastDdsTwinOnlyAsItself) {
+  // robot-2 begins its handshake with the twin (see the file comment), so it authenticates.
+  test::ChildProcess twin({test::kTwinExecutable, "--scenario", test::ScenarioPath("scenario-1-short"),
+                           "--security", pki_},
+                          dir_ + "/twin.log");
+  swarmtwin::dds::Participant operator_participant(swarmtwin::dds::ParticipantOptions{
+      .name = "test operator", .security_dir = pki_, .identity = "operator-1"});
+  swarmtwin::dds::QueryClient client(operator_participant);
+  swarmtwin::msg::MissionStatus status = test::QueryStatus(client, 30s);
+  const auto robot = [&](const std::string& id, const std::string& partition) {
+    return test::RunCommand(Cyclone("robot-2", {"robot", "--id", id, "--mission", "1", "--samples", "20",
+                                                "--uv", "0.5,0.5", "1.5,1.5", "--partition", partition,
+                                                "--quiet", "--timeout", "30"}),
+                            60s);
+  };
+  const auto [own_code, own_output] = robot("2", "robot/2");
+  ASSERT_EQ(own_code, 0) << own_output;
+  EXPECT_TRUE(test::WaitUntil([&] { return (status = test::QueryStatus(client)).samples_accepted() == 20; }, 20s))
+      << status.samples_accepted() << " accepted\n" << twin.Output();
+
+  const auto [forged_code, forged_output] = robot("5", "robot/2");
+  ASSERT_EQ(forged_code, 0) << forged_output;
+  EXPECT_TRUE(test::WaitUntil([&] { return (status = test::QueryStatus(client)).samples_rejected() == 20; }, 20s))
+      << status.samples_rejected() << " rejected\n" << twin.Output();
+  EXPECT_EQ(status.samples_accepted(), 20u);
+  EXPECT_NE(twin.Output().find("refused (other_robot"), std::string::npos) << twin.Output();
+
+  // Its permissions do not let robot-2 write in robot 5's partition at all.
+  const auto [denied_code, denied_output] = robot("5", "robot/5");
+  EXPECT_EQ(denied_code, 4) << denied_output;
+  EXPECT_NE(denied_output.find("Not Allowed By Security"), std::string::npos) << denied_output;
+  twin.Signal(SIGTERM);
+  EXPECT_EQ(twin.WaitExit(20s), 0) << twin.Output();
+}
