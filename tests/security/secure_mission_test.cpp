@@ -75,3 +75,32 @@ TEST(SecureMission, SecureScenarioIIsTheSameMissionAsUnsecuredForTheSameSeed) {
   EXPECT_EQ(secure.status.time_complete_s(), plain.status.time_complete_s());
   EXPECT_EQ(secure.status.robots_alive(), 4u);
 }
+
+TEST(SecureMission, RobotsInSeparateSecureProcessesCompleteTheMissionTogether) {
+  const std::string dir = test::MakeTempDir("secure-separate");
+  const std::string pki = dir + "/pki";
+  test::MakePki(pki, {"--robots", "1-4"});
+  const std::string scenario = test::ScenarioPath("scenario-1-short");
+  test::ChildProcess twin({test::kTwinExecutable, "--scenario", scenario, "--security", pki, "--lease", "60"},
+                          dir + "/twin.log");
+  std::vector<std::unique_ptr<test::ChildProcess>> robots;
+  for (const char* id : {"1", "2", "3", "4"}) {
+    robots.push_back(std::make_unique<test::ChildProcess>(
+        std::vector<std::string>{test::kSimExecutable, "--scenario", scenario, "--security", pki, "--robot-id",
+                                 id, "--real-time-factor", "400", "--wait-for-twin", "60", "--linger", "5"},
+        dir + "/sim-" + id + ".log"));
+  }
+  for (auto& robot : robots) EXPECT_EQ(robot->WaitExit(240s), 0) << robot->Output();
+  sdds::Participant participant(
+      sdds::ParticipantOptions{.name = "test operator", .security_dir = pki, .identity = "operator-1"});
+  sdds::QueryClient client(participant);
+  msg::MissionStatus status;
+  EXPECT_TRUE(test::WaitUntil(
+      [&] { return (status = test::QueryStatus(client, 15s)).phase() == msg::MISSION_PHASE_COMPLETE; }, 60s))
+      << "phase " << status.phase() << "\n" << twin.Output();
+  EXPECT_EQ(status.robots_alive(), 4u);
+  EXPECT_EQ(status.samples_rejected(), 0u);
+  EXPECT_EQ(twin.Output().find("refused"), std::string::npos) << twin.Output();
+  twin.Signal(SIGTERM);
+  EXPECT_EQ(twin.WaitExit(20s), 0) << twin.Output();
+}
