@@ -4,7 +4,8 @@
      with SWARMTWIN_SECURITY_DIR set to a mission PKI of scripts/make-pki and
      SWARMTWIN_SECURITY_IDENTITY to one of its participants (Cyclone expands ${...} from the
      environment). The libraries are Debian's libdds_security_{auth,ac,crypto}.so.
-     Secure Cyclone DDS 0.10.2 <-> Fast DDS 2.9.1 does not authenticate (SECURITY.md,
+     Secure Cyclone DDS 0.10.2 <-> Fast DDS 2.9.1 authenticates only when Cyclone begins the
+     handshake, which the two certificates' subject names decide (SECURITY.md,
      tests/security/cyclone_secure_test.cpp). -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain id="any">
