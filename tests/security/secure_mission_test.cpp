@@ -60,10 +60,14 @@ MissionRun Mission(const std::string& dir, const std::string& pki) {
 TEST(SecureMission, SecureScenarioIIsTheSameMissionAsUnsecuredForTheSameSeed) {
   const std::string dir = test::MakeTempDir("secure-mission");
   test::MakePki(dir + "/pki", {"--robots", "1-4"});
-  std::filesystem::create_directories(dir + "/plain");
-  std::filesystem::create_directories(dir + "/secure");
+  test::MakePki(dir + "/pki-sign", {"--robots", "1-4", "--protection", "sign"});
+  for (const char* run : {"plain", "secure", "signed"}) std::filesystem::create_directories(dir + "/" + run);
   const MissionRun plain = Mission(dir + "/plain", "");
   const MissionRun secure = Mission(dir + "/secure", dir + "/pki");
+  // Governance SIGN (authenticated, not encrypted) is the same mission too.
+  const MissionRun signed_only = Mission(dir + "/signed", dir + "/pki-sign");
+  EXPECT_EQ(signed_only.result, plain.result);
+  EXPECT_EQ(signed_only.status.samples_accepted(), plain.status.samples_accepted());
   ASSERT_FALSE(plain.result.is_null());
   ASSERT_FALSE(secure.result.is_null());
   ASSERT_FALSE(secure.result["time_to_threshold_s"].is_null()) << secure.result.dump(1);
