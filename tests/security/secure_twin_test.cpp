@@ -356,3 +356,58 @@ TEST_F(SecureTwinTest, FastDdsItselfRefusesATamperedGovernance) {
   EXPECT_EQ(raw, nullptr) << "Fast DDS accepted a governance whose signature is broken";
   if (raw != nullptr) factory->delete_participant(raw);
 }
+
+TEST(UnsecuredTwin, AcceptsWritersInNoPartitionButRefusesOneInAnotherRobotsPartition) {
+  const std::string dir = test::MakeTempDir("unsecured-partitions");
+  const swarmtwin::Scenario scenario = swarmtwin::LoadScenarioFile(kScenario);
+  const auto surface = swarmtwin::BuildSurface(scenario);
+  test::ChildProcess twin({kTwin, "--scenario", kScenario}, dir + "/twin.log");
+  const auto batch = [&](std::uint32_t robot, std::uint64_t first_seq) {
+    msg::VibrationSampleBatch b;
+    b.robot_id(robot);
+    b.mission_id(1);
+    b.batch_seq(first_seq);
+    for (std::uint64_t i = 0; i < 3; ++i) {
+      msg::VibrationSample s;
+      s.seq(first_seq + i);
+      s.mission_time_s(static_cast<double>(first_seq + i));
+      const Eigen::Vector3d p = surface->PointAt({1.0, 0.5 + 0.1 * static_cast<double>(i)});
+      s.p_W().x(p.x());
+      s.p_W().y(p.y());
+      s.p_W().z(p.z());
+      s.uv().u_m(1.0);
+      s.uv().v_m(0.5 + 0.1 * static_cast<double>(i));
+      s.amplitude_mps2(1e-4);
+      b.samples().push_back(s);
+    }
+    return b;
+  };
+  sdds::Participant plain(sdds::ParticipantOptions{.name = "no partition"});
+  ASSERT_EQ(plain.identity_partition(), "");
+  sdds::Participant robot3(sdds::ParticipantOptions{.name = "robot 3", .identity = "robot-3"});
+  ASSERT_FALSE(robot3.secure());
+  ASSERT_EQ(robot3.identity_partition(), "robot/3");
+  sdds::Writer<msg::VibrationSampleBatch> anyone(plain);
+  sdds::Writer<msg::VibrationSampleBatch> as_robot3(robot3);
+  ASSERT_TRUE(anyone.WaitForMatch(1, 30s));
+  ASSERT_TRUE(as_robot3.WaitForMatch(1, 30s));
+  anyone.Write(batch(5, 1));     // no partition: accepted, as before security existed
+  as_robot3.Write(batch(3, 1));  // its own partition: accepted
+  as_robot3.Write(batch(5, 4));  // another robot's records from robot/3: refused
+  sdds::QueryClient client(plain);
+  msg::MissionStatus status;
+  EXPECT_TRUE(test::WaitUntil(
+      [&] {
+        status = test::QueryStatus(client);
+        return status.samples_accepted() + status.samples_rejected() >= 9;
+      },
+      20s));
+  EXPECT_EQ(status.samples_accepted(), 6u);
+  EXPECT_EQ(status.samples_rejected(), 3u);
+  EXPECT_NE(twin.Output().find("refused (other_robot, 1 so far): samples batch of robot 5 (3 samples): its "
+                               "writer is in partition robot/3"),
+            std::string::npos)
+      << twin.Output();
+  twin.Signal(SIGTERM);
+  EXPECT_EQ(twin.WaitExit(20s), 0) << twin.Output();
+}
