@@ -3,7 +3,8 @@ add_library(swarmtwin_twin_service
   query_answers.cpp query_answers.hpp
   reply_cache.hpp
   status_wire.cpp status_wire.hpp
-  twin_service.cpp twin_service.hpp)
+  twin_service.cpp twin_service.hpp
+  writer_partitions.cpp writer_partitions.hpp)
 add_library(swarmtwin::twin_service ALIAS swarmtwin_twin_service)
 target_link_libraries(swarmtwin_twin_service
   PUBLIC swarmtwin::wire swarmtwin::twin_model

@@ -52,13 +52,13 @@ msg::QueryReply ErrorReply(const msg::QueryRequest& request, ErrorCode code, con
 }
 
 std::vector<msg::QueryReply> AnswerRead(const msg::QueryRequest& request, std::mutex& mutex,
-                                        const TwinModel& model, const PersistenceHealth& persistence) {
+                                        const TwinModel& model, const ServiceStatus& service) {
   const std::string kind = dds::QueryKindName(request.kind());
   msg::QueryReply reply = BaseReply(request);
   switch (request.kind()) {
     case msg::QUERY_KIND_STATUS: {
       std::lock_guard lock(mutex);
-      reply.status(StatusMsg(model.status(), persistence));
+      reply.status(StatusMsg(model.status(), service));
       return {reply};
     }
     case msg::QUERY_KIND_ROBOTS: {

@@ -6,7 +6,7 @@
 #include "services/common/error.hpp"
 #include "services/dds/topic_traits.hpp"
 #include "twin/model/twin_model.hpp"
-#include "twin/service/checkpointer.hpp"
+#include "twin/service/status_wire.hpp"
 
 #include <mutex>
 #include <string>
@@ -23,6 +23,6 @@ msg::QueryReply ErrorReply(const msg::QueryRequest& request, ErrorCode code, con
 /// @throws swarmtwin::Error (kInvalidArgument) naming the query kind and the offending field for
 /// a request that cannot be answered (point outside the surface, k out of range, unknown kind).
 std::vector<msg::QueryReply> AnswerRead(const msg::QueryRequest& request, std::mutex& mutex,
-                                        const TwinModel& model, const PersistenceHealth& persistence);
+                                        const TwinModel& model, const ServiceStatus& service);
 
 }  // namespace swarmtwin::twin

@@ -9,7 +9,7 @@ namespace swarmtwin::twin {
 // The tile encoding is the wire contract's (twin.idl): the model quantizes with the same levels.
 static_assert(msg::TILE_MAX_LEVEL == kTileMaxLevel && msg::TILE_NO_CELL == kTileNoCell);
 
-msg::MissionStatus StatusMsg(const MissionStatus& s, const PersistenceHealth& persistence) {
+msg::MissionStatus StatusMsg(const MissionStatus& s, const ServiceStatus& service) {
   msg::MissionStatus out;
   out.mission_id(s.mission_id.value());
   out.phase(static_cast<msg::MissionPhase>(s.phase));
@@ -28,8 +28,9 @@ msg::MissionStatus StatusMsg(const MissionStatus& s, const PersistenceHealth& pe
   out.time_complete_s(s.time_complete_s.value_or(-1.0));
   out.samples_accepted(s.ingest.samples_accepted);
   out.samples_duplicate(s.ingest.samples_duplicate);
-  out.samples_rejected(s.ingest.samples_rejected);
+  out.samples_rejected(s.ingest.samples_rejected + service.samples_refused);
   out.sample_gaps(s.ingest.sample_gaps);
+  const PersistenceHealth& persistence = service.persistence;
   out.checkpoint_failures(persistence.checkpoint_failures);
   // Within the wire bound; the start names the system call and the file.
   out.persistence_error(persistence.last_error.substr(0, msg::MAX_PERSISTENCE_ERROR));

@@ -11,7 +11,14 @@
 
 namespace swarmtwin::twin {
 
-msg::MissionStatus StatusMsg(const MissionStatus& status, const PersistenceHealth& persistence);
+/// What the service adds to the model's status.
+struct ServiceStatus {
+  PersistenceHealth persistence;
+  /// Samples the identity binding refused (writer_partitions.hpp): counted as rejected on the wire.
+  std::uint64_t samples_refused{0};
+};
+
+msg::MissionStatus StatusMsg(const MissionStatus& status, const ServiceStatus& service);
 /// Every confirmed source of the model, with its error against the ground truth if given.
 std::vector<msg::ConfirmedSource> SourcesMsg(const TwinModel& model);
 msg::RegionCoverage RegionMsg(const RegionCoverage& region);

@@ -6,6 +6,7 @@
 #include "twin/service/query_answers.hpp"
 #include "twin/service/reply_cache.hpp"
 #include "twin/service/status_wire.hpp"
+#include "twin/service/writer_partitions.hpp"
 
 #include <array>
 #include <cstdio>
@@ -63,6 +64,8 @@ class TwinService::Impl {
   Impl(dds::Participant& participant, const Surface& surface, TwinModelParams params,
        TwinServiceOptions options)
       : options_(std::move(options)),
+        participant_(participant),
+        partitions_(participant.secure()),
         model_(surface, std::move(params)),
         status_writer_(participant),
         source_writer_(participant),
@@ -103,17 +106,17 @@ class TwinService::Impl {
   // after a newer one.
   void Publish(Clock::time_point now) {
     std::lock_guard publishing(publish_mutex_);
-    const PersistenceHealth persistence = Persistence();
+    const ServiceStatus service = Service();
     std::unique_lock lock(mutex_);
     model_.Tick(now);
     const std::uint64_t version = model_.version();
     std::optional<msg::MissionStatus> status;
-    const bool persistence_changed = persistence.checkpoint_failures != published_failures_;
+    const bool persistence_changed = service.persistence.checkpoint_failures != published_failures_;
     if (version != status_version_ || persistence_changed ||
         now - last_status_ >= options_.status_keepalive) {
-      status = StatusMsg(model_.status(), persistence);
+      status = StatusMsg(model_.status(), service);
       status_version_ = version;
-      published_failures_ = persistence.checkpoint_failures;
+      published_failures_ = service.persistence.checkpoint_failures;
       last_status_ = now;
     }
     std::vector<msg::ConfirmedSource> sources;
@@ -164,6 +167,8 @@ class TwinService::Impl {
     return checkpointer_ ? checkpointer_->health() : PersistenceHealth{};
   }
 
+  ServiceStatus Service() const { return {Persistence(), partitions_.samples_refused()}; }
+
   const TwinServiceOptions& options() const { return options_; }
   const TwinServiceCounters& counters() const { return counters_; }
 
@@ -201,12 +206,22 @@ class TwinService::Impl {
 
   std::size_t DrainIngest() {
     std::size_t taken = state_reader_->TakeEach(
-        [this](const msg::RobotState& wire, const auto&) { Ingest(wire); }, kBatchesPerPass);
+        [this](const msg::RobotState& wire, const auto& info) {
+          if (Admitted(partitions_.CheckState(WriterOf(info), wire.robot_id()))) Ingest(wire);
+        },
+        kBatchesPerPass);
     taken += sample_reader_->TakeEach(
-        [this](const msg::VibrationSampleBatch& batch, const auto&) { Ingest(batch); },
+        [this](const msg::VibrationSampleBatch& batch, const auto& info) {
+          const auto refusal =
+              partitions_.CheckSamples(WriterOf(info), batch.robot_id(), batch.samples().size());
+          if (Admitted(refusal)) Ingest(batch);
+        },
         kBatchesPerPass);
     taken += report_reader_->TakeEach(
-        [this](const msg::SourceReport& wire, const auto&) { Ingest(wire); }, kBatchesPerPass);
+        [this](const msg::SourceReport& wire, const auto& info) {
+          if (Admitted(partitions_.CheckReport(WriterOf(info), wire.robot_id()))) Ingest(wire);
+        },
+        kBatchesPerPass);
     if (taken > 0) NotifyChanged();
     return taken;
   }
@@ -220,8 +235,36 @@ class TwinService::Impl {
         },
         kBatchesPerPass);
     taken += request_reader_->TakeEach(
-        [this](const msg::QueryRequest& request, const auto&) { OnQuery(request); }, kBatchesPerPass);
+        [this](const msg::QueryRequest& request, const auto& info) {
+          if (request.kind() == msg::QUERY_KIND_COMMAND) {
+            if (auto refusal = partitions_.CheckCommand(WriterOf(info))) {
+              Admitted(refusal);
+              ++counters_.query_errors;
+              reply_writer_.Write(ErrorReply(request, ErrorCode::kInvalidArgument, refusal->message));
+              return;
+            }
+          }
+          OnQuery(request);
+        },
+        kBatchesPerPass);
     return taken;
+  }
+
+  // The identity binding (writer_partitions.hpp): the partitions the record's writer was
+  // discovered with, and whether the record may pass (a refusal is counted and logged).
+  WriterPartitionList WriterOf(const eprosima::fastdds::dds::SampleInfo& info) const {
+    return participant_.writers().PartitionsOf(info.sample_identity.writer_guid());
+  }
+  bool Admitted(const std::optional<Refusal>& refusal) {
+    if (!refusal) return true;
+    const std::uint64_t n = partitions_.refused(refusal->reason);
+    if (WriterPartitions::ShouldLog(n)) {
+      std::fprintf(stderr, "swarmtwin-twin: refused (%s, %llu so far): %s\n",
+                   std::string(ToString(refusal->reason)).c_str(), static_cast<unsigned long long>(n),
+                   refusal->message.c_str());
+    }
+    NotifyChanged();
+    return false;
   }
 
   void Ingest(const msg::RobotState& wire) {
@@ -280,7 +323,7 @@ class TwinService::Impl {
     try {
       replies = request.kind() == msg::QUERY_KIND_COMMAND
                     ? AnswerCommand(request)
-                    : AnswerRead(request, mutex_, model_, Persistence());
+                    : AnswerRead(request, mutex_, model_, Service());
     } catch (const Error& e) {
       replies = {ErrorReply(request, e.code(), e.what())};
     } catch (const std::exception& e) {
@@ -305,7 +348,7 @@ class TwinService::Impl {
     command_writer_.Write(command);
     msg::QueryReply reply = BaseReply(request);
     std::lock_guard lock(mutex_);
-    reply.status(StatusMsg(model_.status(), Persistence()));
+    reply.status(StatusMsg(model_.status(), Service()));
     return {reply};
   }
 
@@ -323,6 +366,8 @@ class TwinService::Impl {
   // before, and destroyed after, the readers and threads at the end.
   TwinServiceOptions options_;
   TwinServiceCounters counters_;
+  dds::Participant& participant_;
+  WriterPartitions partitions_;
   mutable std::mutex mutex_;  // guards model_ and log_
   TwinModel model_;
   RejectionLog log_;
