@@ -6,5 +6,5 @@ add_library(swarmtwin::scenario ALIAS swarmtwin_scenario)
 target_include_directories(swarmtwin_scenario PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarmtwin_scenario
   PUBLIC swarmtwin::simcore swarmtwin::controller swarmtwin::field swarmtwin::surface
-         swarmtwin::coverage swarmtwin::common
+         swarmtwin::coverage swarmtwin::common swarmtwin::shell_field
   PRIVATE nlohmann_json::nlohmann_json swarmtwin::warnings)

@@ -255,24 +255,30 @@ void ParseSources(const Object& root, Scenario& scenario) {
   }
 }
 
+ShellFieldParams ParseShellField(const Object& field, const Scenario& scenario);  // at the end
+
 void ParseField(const Object& root, const std::string& base_dir, Scenario& scenario) {
   const json* item = root.Find("field");
   if (item == nullptr) return;
   const Object field(*item, root.PathOf("field"),
-                     {"model", "background_mps2", "obstacle_transmission", "grid_file"});
+                     {"model", "background_mps2", "obstacle_transmission", "grid_file", "shell"});
   const std::string model = field.String("model").value_or("gaussian");
-  if (model != "gaussian" && model != "gridded") {
+  if (model != "gaussian" && model != "gridded" && model != "shell") {
     Fail(field.PathOf("model"),
-         "expected \"gaussian\" or \"gridded\", got " + Got(*field.Find("model")));
+         "expected \"gaussian\", \"gridded\" or \"shell\", got " + Got(*field.Find("model")));
   }
   scenario.field.background_mps2 =
       field.Number("background_mps2", scenario.field.background_mps2, Closed(0.0, 100.0));
   scenario.field.obstacle_transmission =
       field.Number("obstacle_transmission", scenario.field.obstacle_transmission, Closed(0.0, 1.0));
   const std::optional<std::string> grid_file = field.String("grid_file");
-  if (model == "gaussian" && grid_file) {
+  if (model != "gridded" && grid_file) {
     Fail(field.PathOf("grid_file"), "only allowed with \"model\": \"gridded\"");
   }
+  if (model != "shell" && field.Find("shell") != nullptr) {
+    Fail(field.PathOf("shell"), "only allowed with \"model\": \"shell\"");
+  }
+  if (model == "shell") scenario.shell_field = ParseShellField(field, scenario);
   if (model == "gridded") {
     if (!grid_file || grid_file->empty()) {
       Fail(field.PathOf("grid_file"), "missing (expected the path of a gridded field file)");
@@ -544,11 +550,72 @@ std::unique_ptr<Surface> BuildSurface(const Scenario& scenario) {
 }
 
 std::unique_ptr<VibrationField> BuildField(const Scenario& scenario, const Surface& surface) {
+  if (scenario.shell_field) {
+    std::vector<Uv> sources;
+    for (const VibrationSource& source : scenario.field.sources) sources.push_back(source.uv_S);
+    return std::make_unique<GriddedVibrationField>(
+        ToGriddedField(SolveShellField(surface, sources, *scenario.shell_field)));
+  }
   if (scenario.grid_field_path) {
     return std::make_unique<GriddedVibrationField>(
         GriddedVibrationField::FromFile(*scenario.grid_field_path));
   }
   return std::make_unique<GaussianVibrationField>(surface, scenario.field);
 }
+
+// ----------------------------------------------------------------------------------------------
+// field.model "shell": the physical parameters of services/world/shell_field.hpp.
+
+namespace {
+
+ShellFieldParams ParseShellField(const Object& field, const Scenario& scenario) {
+  ShellFieldParams params;
+  params.background_mps2 = scenario.field.background_mps2;
+  const std::string path = field.PathOf("shell");
+  if (scenario.surface.kind != "cylinder") {
+    Fail(field.PathOf("model"), "\"shell\" needs a cylinder surface, got \"" +
+                                    scenario.surface.kind + "\"");
+  }
+  if (const json* item = field.Find("shell")) {
+    const Object shell(*item, path,
+                       {"length_m", "axial_offset_m", "arc_offset_m", "thickness_m",
+                        "youngs_modulus_pa", "poisson_ratio", "density_kgpm3", "foundation_npm3",
+                        "load_n", "frequency_hz", "resolution_m", "cutoff_factor"});
+    ShellParams& s = params.shell;
+    s.length_m = shell.Number("length_m", s.length_m, Positive(1000.0));
+    params.axial_offset_m = shell.Number("axial_offset_m", 0.5 * (s.length_m - scenario.surface.v_length_m),
+                                         Closed(0.0, 1000.0));
+    params.arc_offset_m = shell.Number("arc_offset_m", params.arc_offset_m, Closed(0.0, 1e4));
+    s.thickness_m = shell.Number("thickness_m", s.thickness_m, Positive(1.0));
+    s.youngs_modulus_pa = shell.Number("youngs_modulus_pa", s.youngs_modulus_pa, Positive(1e13));
+    s.poisson_ratio = shell.Number("poisson_ratio", s.poisson_ratio, Range{-1.0, 0.5, true, true});
+    s.density_kgpm3 = shell.Number("density_kgpm3", s.density_kgpm3, Positive(1e5));
+    s.foundation_npm3 = shell.Number("foundation_npm3", s.foundation_npm3, Closed(0.0, 1e12));
+    params.load_n = shell.Number("load_n", params.load_n, Positive(1e6));
+    s.frequency_hz = shell.Number("frequency_hz", s.frequency_hz, Closed(0.0, 1e5));
+    params.resolution_m = shell.Number("resolution_m", params.resolution_m, Closed(0.002, 1.0));
+    params.series.cutoff_factor =
+        shell.Number("cutoff_factor", params.series.cutoff_factor, Closed(1.0, 100.0));
+  }
+  if (params.axial_offset_m < 0.0 ||
+      params.axial_offset_m + scenario.surface.v_length_m > params.shell.length_m + 1e-9) {
+    Fail(path, "the patch (axial length " + FormatNumber(scenario.surface.v_length_m) +
+                   " m from axial_offset_m " + FormatNumber(params.axial_offset_m) +
+                   ") does not fit on the shell of length_m " +
+                   FormatNumber(params.shell.length_m));
+  }
+  // The rest (a frequency at or above the first resonance, sources on an end) is the solver's
+  // to say; it is said here, under the JSON path, rather than when the field is built.
+  ShellParams check = params.shell;
+  check.radius_m = scenario.surface.radius_m;
+  try {
+    const ShellSolver solver(check, params.series);
+  } catch (const Error& e) {
+    Fail(path, e.what());
+  }
+  return params;
+}
+
+}  // namespace
 
 }  // namespace swarmtwin

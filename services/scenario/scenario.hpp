@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "services/sim/mission.hpp"
+#include "services/world/shell_field.hpp"
 #include "twin/model/surface.hpp"
 #include "twin/model/vibration_field.hpp"
 
@@ -35,6 +36,7 @@ struct Scenario {
   std::vector<RectUv> obstacles;
   GaussianFieldParams field;                   ///< sources = ground truth (model "gaussian")
   std::optional<std::string> grid_field_path;  ///< model "gridded": resolved file path
+  std::optional<ShellFieldParams> shell_field;  ///< model "shell": solved at BuildField
   MissionConfig config;
 };
 
@@ -51,8 +53,9 @@ Scenario LoadScenarioFile(const std::string& path);
 /// The scenario's surface with its obstacles.
 std::unique_ptr<Surface> BuildSurface(const Scenario& scenario);
 
-/// The scenario's vibration field on `surface` (which must outlive it): the Gaussian model or
-/// the gridded file. @throws swarmtwin::Error as GriddedVibrationField::FromFile.
+/// The scenario's vibration field on `surface` (which must outlive it): the Gaussian model, the
+/// gridded file, or the shell solver's field of the sources (model "shell").
+/// @throws swarmtwin::Error as GriddedVibrationField::FromFile or SolveShellField.
 std::unique_ptr<VibrationField> BuildField(const Scenario& scenario, const Surface& surface);
 
 }  // namespace swarmtwin

@@ -3,7 +3,7 @@
 # JSON. Debian installs those headers in /usr/include where every target sees them, so the link
 # graph alone does not enforce this: this test does.
 cd "$(dirname "$0")/../.." || exit 2
-domain="twin/model services/common services/controller"
+domain="twin/model services/common services/controller services/world"
 # The DDS host of the simulator lives in services/sim too; only its files may include DDS/JSON.
 sim_core=$(ls services/sim/*.hpp services/sim/*.cpp | grep -vE '/(dds_|result_json|sim_main)')
 found=$(grep -nE '#include *[<"](fastdds|fastrtps|fastcdr|nlohmann|dds/|services/dds/)' \

@@ -136,7 +136,7 @@ TEST(ScenarioTest, FieldModelKeysAreChecked) {
   EXPECT_EQ(ErrorOf(R"({"name": "x", "field": {"model": "gridded"}})"),
             "/field/grid_file: missing (expected the path of a gridded field file)");
   EXPECT_EQ(ErrorOf(R"({"name": "x", "field": {"model": "ansys"}})"),
-            "/field/model: expected \"gaussian\" or \"gridded\", got \"ansys\"");
+            "/field/model: expected \"gaussian\", \"gridded\" or \"shell\", got \"ansys\"");
 }
 
 TEST(ScenarioTest, ParamsAreFilledFromTheFile) {
