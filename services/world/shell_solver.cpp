@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <unsupported/Eigen/FFT>
 
 #include <algorithm>
@@ -241,6 +242,15 @@ ShellSolver::ShellSolver(const ShellParams& params, const SeriesParams& series) 
       lowest = std::min(lowest, eigenvalue);
     }
   }
+  compliance_.resize(static_cast<std::size_t>(info_.axial_modes) *
+                     (info_.circumferential_modes + 1));
+  for (int m = 1; m <= info_.axial_modes; ++m) {
+    const double alpha = m * std::numbers::pi / params_.length_m;
+    for (int j = 0; j <= info_.circumferential_modes; ++j) {
+      compliance_[static_cast<std::size_t>(m - 1) * (info_.circumferential_modes + 1) + j] =
+          t.Compliance(alpha, 2.0 * std::numbers::pi * j / circumference_m_);
+    }
+  }
   info_.lowest_natural_frequency_hz = std::sqrt(std::max(lowest, 0.0) / rho_h) / (2.0 * std::numbers::pi);
   if (params_.frequency_hz >= info_.lowest_natural_frequency_hz) {
     ThrowInvalid("ShellSolver: frequency_hz = " + Num(params_.frequency_hz) +
@@ -292,7 +302,6 @@ ShellGrid ShellSolver::Solve(const std::vector<ShellLoad>& loads, double spacing
   const int rows = 2 * mg;
   const int m_max = info_.axial_modes;
   const int n_max = info_.circumferential_modes;
-  const ModeTerms t = TermsOf(params_);
 
   // Per load: the axial factor (2 / L) amplitude sin(alpha_m x_l) and, for point loads, the phase
   // of each wave number relative to the grid's first column, exp(i beta_j (s0 - s_l)) / C.
@@ -321,7 +330,6 @@ ShellGrid ShellSolver::Solve(const std::vector<ShellLoad>& loads, double spacing
   std::vector<Complex> spectrum(static_cast<std::size_t>(rows) * ng, Complex(0.0, 0.0));
   const Complex half_over_i(0.0, -0.5);  // 1 / (2 i)
   for (int m = 1; m <= m_max; ++m) {
-    const double alpha = m * std::numbers::pi / length;
     const int row_plus = m % rows;
     const int row_minus = (rows - row_plus) % rows;
     for (int j = -n_max; j <= n_max; ++j) {
@@ -330,8 +338,7 @@ ShellGrid ShellSolver::Solve(const std::vector<ShellLoad>& loads, double spacing
         load_coefficient += axial[l][m] * around[l * (2 * n_max + 1) + (j + n_max)];
       }
       if (load_coefficient == Complex(0.0, 0.0)) continue;
-      const double beta = 2.0 * std::numbers::pi * std::abs(j) / circumference;
-      const Complex a = t.Compliance(alpha, beta) * load_coefficient * half_over_i;
+      const Complex a = CompliancePerMode(m, std::abs(j)) * load_coefficient * half_over_i;
       const int column = ((j % ng) + ng) % ng;
       spectrum[static_cast<std::size_t>(row_plus) * ng + column] += a;
       spectrum[static_cast<std::size_t>(row_minus) * ng + column] -= a;
@@ -367,6 +374,153 @@ ShellGrid ShellSolver::Solve(const std::vector<ShellLoad>& loads, double spacing
     grid.w_m[static_cast<std::size_t>(mg) * ng + k] = 0.0;
   }
   return grid;
+}
+
+// Rigid add-ons, by collocation with the exact Green's function of the plain shell. Unknowns: the
+// normal forces f_q the add-ons exert on the shell at collocation nodes q (grid nodes under each
+// footprint, about collocation_spacing apart, edges included) and each add-on's rigid motion
+// (a, b, c). Equations: at every node p of add-on P the shell moves with it,
+//   sum_q G(p, q) f_q + w_0(p) = a_P + b_P (x_p - x_P) + c_P (s_p - s_P),
+// and the add-on is a free body: sum f_q = 0, sum f_q (x_q - x_P) = 0, sum f_q (s_q - s_P) = 0
+// over its nodes. G(p, q) = w at p from a unit force at q comes from one solve per distinct
+// collocation row x_q: the operator is invariant along s, so a force at (x_q, s_0 + k_q ds) gives
+// the same grid shifted by k_q columns. G is symmetric (reciprocity) and the system is the
+// saddle-point form of minimum energy under the rigid constraints. With a node spacing at or below
+// the bending length (about 5 cm for the paper's shell) the skin cannot bulge between nodes.
+ShellSolver::RigidSolution ShellSolver::SolveWithRigidPatches(
+    const std::vector<ShellLoad>& loads, const std::vector<RigidPatch>& patches, double spacing_m,
+    double s0_m, double collocation_spacing_m) const {
+  RigidSolution solution;
+  solution.grid = Solve(loads, spacing_m, s0_m);
+  if (patches.empty()) return solution;
+  ShellGrid& grid = solution.grid;
+  if (!(std::isfinite(collocation_spacing_m) && collocation_spacing_m > 0.0 &&
+        collocation_spacing_m <= 1.0)) {
+    ThrowInvalid("ShellSolver::SolveWithRigidPatches: collocation_spacing_m = " +
+                 Num(collocation_spacing_m) + " is not valid; expected a value in (0, 1]");
+  }
+  const int step_i = std::max(1, static_cast<int>(std::floor(collocation_spacing_m / grid.dx_m + 1e-9)));
+  const int step_k = std::max(1, static_cast<int>(std::floor(collocation_spacing_m / grid.ds_m + 1e-9)));
+  auto indices = [](int low, int high, int step) {
+    std::vector<int> out;
+    for (int i = low; i <= high; i += step) out.push_back(i);
+    if (!out.empty() && out.back() != high) out.push_back(high);
+    return out;
+  };
+
+  struct Node {
+    int i, k_unwrapped, patch;
+  };
+  std::vector<Node> nodes;
+  std::vector<std::pair<std::size_t, std::size_t>> patch_nodes;  // [begin, end) per patch
+  for (std::size_t p = 0; p < patches.size(); ++p) {
+    const RigidPatch& r = patches[p];
+    const std::string name = "ShellSolver::SolveWithRigidPatches: patches[" + std::to_string(p) + "] ";
+    if (!(std::isfinite(r.x_min_m) && std::isfinite(r.x_max_m) && std::isfinite(r.s_min_m) &&
+          std::isfinite(r.s_max_m) && r.x_min_m < r.x_max_m && r.s_min_m < r.s_max_m &&
+          r.x_min_m > 0.0 && r.x_max_m < params_.length_m &&
+          r.s_max_m - r.s_min_m < circumference_m_)) {
+      ThrowInvalid(name + "[" + Num(r.x_min_m) + ", " + Num(r.x_max_m) + "] x [" + Num(r.s_min_m) +
+                   ", " + Num(r.s_max_m) + "] is not valid; expected x_min < x_max inside (0, " +
+                   Num(params_.length_m) + ") and s_min < s_max spanning less than " +
+                   Num(circumference_m_));
+    }
+    const int i_low = static_cast<int>(std::ceil(r.x_min_m / grid.dx_m - 1e-9));
+    const int i_high = static_cast<int>(std::floor(r.x_max_m / grid.dx_m + 1e-9));
+    const int k_low = static_cast<int>(std::ceil((r.s_min_m - s0_m) / grid.ds_m - 1e-9));
+    const int k_high = static_cast<int>(std::floor((r.s_max_m - s0_m) / grid.ds_m + 1e-9));
+    if (i_low > i_high || k_low > k_high) {
+      ThrowInvalid(name + "covers no grid node; expected a footprint larger than the grid step (" +
+                   Num(grid.dx_m) + " x " + Num(grid.ds_m) + " m)");
+    }
+    const std::size_t begin = nodes.size();
+    for (const int i : indices(i_low, i_high, step_i)) {
+      for (const int k : indices(k_low, k_high, step_k)) nodes.push_back({i, k, static_cast<int>(p)});
+    }
+    patch_nodes.emplace_back(begin, nodes.size());
+  }
+
+  // One plain solve per distinct collocation row: a unit force at (x_i, s0).
+  std::vector<int> rows;
+  for (const Node& n : nodes) rows.push_back(n.i);
+  std::sort(rows.begin(), rows.end());
+  rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+  std::vector<ShellGrid> unit(rows.size());
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    unit[r] = Solve({{.kind = ShellLoad::Kind::kPoint, .x_m = rows[r] * grid.dx_m, .s_m = s0_m,
+                      .amplitude = 1.0}},
+                    spacing_m, s0_m);
+  }
+  auto row_of = [&](int i) {
+    return static_cast<std::size_t>(std::lower_bound(rows.begin(), rows.end(), i) - rows.begin());
+  };
+  const int ns = grid.ns;
+  auto wrap = [ns](int k) { return ((k % ns) + ns) % ns; };
+
+  // Rigid modes per patch: 1, x - x_c (if the nodes span more than one row), s - s_c (if more
+  // than one column).
+  struct Mode {
+    int patch;
+    int kind;  // 0: translation, 1: rotation about s, 2: rotation about x
+    double centre;
+  };
+  std::vector<Mode> modes;
+  for (std::size_t p = 0; p < patches.size(); ++p) {
+    const auto [begin, end] = patch_nodes[p];
+    double xc = 0.0, sc = 0.0;
+    bool several_i = false, several_k = false;
+    for (std::size_t q = begin; q < end; ++q) {
+      xc += nodes[q].i * grid.dx_m;
+      sc += nodes[q].k_unwrapped * grid.ds_m;
+      several_i = several_i || nodes[q].i != nodes[begin].i;
+      several_k = several_k || nodes[q].k_unwrapped != nodes[begin].k_unwrapped;
+    }
+    xc /= static_cast<double>(end - begin);
+    sc /= static_cast<double>(end - begin);
+    modes.push_back({static_cast<int>(p), 0, 0.0});
+    if (several_i) modes.push_back({static_cast<int>(p), 1, xc});
+    if (several_k) modes.push_back({static_cast<int>(p), 2, sc});
+  }
+  auto mode_value = [&](const Mode& mode, const Node& n) {
+    if (n.patch != mode.patch) return 0.0;
+    if (mode.kind == 0) return 1.0;
+    if (mode.kind == 1) return n.i * grid.dx_m - mode.centre;
+    return n.k_unwrapped * grid.ds_m - mode.centre;
+  };
+
+  const int nc = static_cast<int>(nodes.size());
+  const int size = nc + static_cast<int>(modes.size());
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(size, size);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(size);
+  for (int p = 0; p < nc; ++p) {
+    for (int q = 0; q < nc; ++q) {
+      A(p, q) = unit[row_of(nodes[q].i)].At(nodes[p].i, wrap(nodes[p].k_unwrapped - nodes[q].k_unwrapped));
+    }
+    rhs(p) = -grid.At(nodes[p].i, wrap(nodes[p].k_unwrapped));
+    for (std::size_t r = 0; r < modes.size(); ++r) {
+      const double phi = mode_value(modes[r], nodes[p]);
+      A(p, nc + static_cast<int>(r)) = -phi;
+      A(nc + static_cast<int>(r), p) = phi;
+    }
+  }
+  const Eigen::VectorXd unknowns = A.partialPivLu().solve(rhs);
+
+  for (int q = 0; q < nc; ++q) {
+    const double f = unknowns(q);
+    solution.reaction_n.push_back(f);
+    solution.reaction_i.push_back(nodes[q].i);
+    solution.reaction_k.push_back(wrap(nodes[q].k_unwrapped));
+    const ShellGrid& g = unit[row_of(nodes[q].i)];
+    const int shift = wrap(nodes[q].k_unwrapped);
+    for (int i = 0; i < grid.nx; ++i) {
+      double* out = &grid.w_m[static_cast<std::size_t>(i) * ns];
+      const double* in = &g.w_m[static_cast<std::size_t>(i) * ns];
+      // out[k] += f in[(k - shift) mod ns], in two runs without a modulo per node.
+      for (int k = shift; k < ns; ++k) out[k] += f * in[k - shift];
+      for (int k = 0; k < shift; ++k) out[k] += f * in[k - shift + ns];
+    }
+  }
+  return solution;
 }
 
 DecayLengths MeasureDecayLengths(const ShellGrid& grid, double fraction) {

@@ -82,6 +82,19 @@ struct ShellSolverInfo {
   int circumferential_modes{0};           ///< N used
 };
 
+/// A rigid add-on (a ridge, a box) bonded to the shell over the footprint [x_min, x_max] x
+/// [s_min, s_max] (shell coordinates, metres). It is the stiff limit of a stiffened strip: the
+/// shell's normal displacement under it is that of a rigid plate, w = a + b (x - x_c) + c (s - s_c),
+/// and, carrying no load and (at a quasi-static frequency) no inertia, the add-on is in
+/// equilibrium: the normal forces it exerts on the shell have zero resultant and zero moments.
+/// In-plane bonding is not modelled (shallow-shell normal coupling only).
+struct RigidPatch {
+  double x_min_m{0.0};
+  double x_max_m{0.0};
+  double s_min_m{0.0};
+  double s_max_m{0.0};
+};
+
 class ShellSolver {
  public:
   /// @throws swarmtwin::Error (kInvalidArgument) naming the field for a non-finite or
@@ -113,10 +126,31 @@ class ShellSolver {
   /// 2e7 nodes.
   ShellGrid Solve(const std::vector<ShellLoad>& loads, double spacing_m, double s0_m = 0.0) const;
 
+  /// As Solve, with rigid add-ons bonded to the shell (see RigidPatch). Returns the grid and the
+  /// normal forces the add-ons exert on the shell at their collocation nodes.
+  /// @throws swarmtwin::Error (kInvalidArgument) as Solve, and for a patch that is not finite,
+  /// has x_min >= x_max or s_min >= s_max, lies off (0, L) in x, covers no grid node, or for a
+  /// collocation_spacing_m not in (0, 1] m (below the grid step: every node).
+  struct RigidSolution {
+    ShellGrid grid;
+    std::vector<double> reaction_n;  ///< per collocation node, patch by patch
+    std::vector<int> reaction_i, reaction_k;  ///< the nodes' grid indices
+  };
+  RigidSolution SolveWithRigidPatches(const std::vector<ShellLoad>& loads,
+                                      const std::vector<RigidPatch>& patches,
+                                      double spacing_m, double s0_m = 0.0,
+                                      double collocation_spacing_m = 0.04) const;
+
  private:
+  /// Radial displacement per unit modal pressure, [m - 1][j] for m = 1..M, j = 0..N.
+  double CompliancePerMode(int m, int j) const {
+    return compliance_[static_cast<std::size_t>(m - 1) * (info_.circumferential_modes + 1) + j];
+  }
+
   ShellParams params_;
   double circumference_m_{0.0};
   ShellSolverInfo info_;
+  std::vector<double> compliance_;
 };
 
 /// The distance from the peak of |w| along +x and along +s (wrapping) beyond which |w| stays below

@@ -26,3 +26,5 @@ swarmtwin_add_unit_test(shell_solver_test SOURCES world/shell_solver_test.cpp
 swarmtwin_add_unit_test(shell_field_test SOURCES world/shell_field_test.cpp
   LIBS swarmtwin::shell_field swarmtwin::scenario)
 target_compile_definitions(shell_field_test PRIVATE SWARMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+swarmtwin_add_unit_test(shell_obstacle_test SOURCES world/shell_obstacle_test.cpp
+  LIBS swarmtwin::shell_field)
