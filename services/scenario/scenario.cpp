@@ -580,7 +580,7 @@ ShellFieldParams ParseShellField(const Object& field, const Scenario& scenario) 
     const Object shell(*item, path,
                        {"length_m", "axial_offset_m", "arc_offset_m", "thickness_m",
                         "youngs_modulus_pa", "poisson_ratio", "density_kgpm3", "foundation_npm3",
-                        "load_n", "frequency_hz", "resolution_m", "cutoff_factor"});
+                        "load_n", "frequency_hz", "resolution_m", "cutoff_factor", "obstacles"});
     ShellParams& s = params.shell;
     s.length_m = shell.Number("length_m", s.length_m, Positive(1000.0));
     params.axial_offset_m = shell.Number("axial_offset_m", 0.5 * (s.length_m - scenario.surface.v_length_m),
@@ -596,6 +596,13 @@ ShellFieldParams ParseShellField(const Object& field, const Scenario& scenario) 
     params.resolution_m = shell.Number("resolution_m", params.resolution_m, Closed(0.002, 1.0));
     params.series.cutoff_factor =
         shell.Number("cutoff_factor", params.series.cutoff_factor, Closed(1.0, 100.0));
+    const std::string obstacles = shell.String("obstacles").value_or("rigid");
+    if (obstacles != "rigid" && obstacles != "none") {
+      Fail(shell.PathOf("obstacles"), "expected \"rigid\" or \"none\", got " +
+                                          Got(*shell.Find("obstacles")));
+    }
+    params.obstacles = obstacles == "rigid" ? ShellFieldParams::Obstacles::kRigid
+                                            : ShellFieldParams::Obstacles::kNone;
   }
   if (params.axial_offset_m < 0.0 ||
       params.axial_offset_m + scenario.surface.v_length_m > params.shell.length_m + 1e-9) {

@@ -19,6 +19,7 @@ struct Options {
   std::string out_path;
   std::optional<double> resolution_m;
   std::optional<double> cutoff_factor;
+  std::string obstacles;
 };
 
 int Run(const Options& options) {
@@ -29,6 +30,8 @@ int Run(const Options& options) {
   if (!scenario.shell_field) params.background_mps2 = scenario.field.background_mps2;
   if (options.resolution_m) params.resolution_m = *options.resolution_m;
   if (options.cutoff_factor) params.series.cutoff_factor = *options.cutoff_factor;
+  if (options.obstacles == "rigid") params.obstacles = ShellFieldParams::Obstacles::kRigid;
+  if (options.obstacles == "none") params.obstacles = ShellFieldParams::Obstacles::kNone;
   std::vector<Uv> sources;
   for (const VibrationSource& source : scenario.field.sources) sources.push_back(source.uv_S);
   const auto surface = BuildSurface(scenario);
@@ -63,6 +66,9 @@ int main(int argc, char** argv) {
   app.add_option("--cutoff-factor", options.cutoff_factor,
                  "series cut-off in 1 / bending length (default 20)")
       ->check(CLI::Range(1.0, 100.0));
+  app.add_option("--obstacles", options.obstacles,
+                 "the surface's obstacles: rigid add-ons or not part of the structure")
+      ->check(CLI::IsMember({"rigid", "none"}));
   CLI11_PARSE(app, argc, argv);
   try {
     return swarmtwin::Run(options);

@@ -81,7 +81,19 @@ ShellPatchField SolveShellField(const Surface& surface, const std::vector<Uv>& s
                      .amplitude = params.load_n});
   }
 
-  const ShellGrid grid = solver.Solve(loads, params.resolution_m, params.arc_offset_m);
+  std::vector<RigidPatch> patches;
+  if (params.obstacles == ShellFieldParams::Obstacles::kRigid) {
+    for (const RectUv& obstacle : surface.obstacles()) {
+      patches.push_back({.x_min_m = offset + obstacle.v_min_m,
+                         .x_max_m = offset + obstacle.v_max_m,
+                         .s_min_m = params.arc_offset_m + obstacle.u_min_m,
+                         .s_max_m = params.arc_offset_m + obstacle.u_max_m});
+    }
+  }
+  const ShellGrid grid = solver
+                             .SolveWithRigidPatches(loads, patches, params.resolution_m,
+                                                    params.arc_offset_m, params.collocation_spacing_m)
+                             .grid;
   const double omega = 2.0 * std::numbers::pi * shell.frequency_hz;
 
   // Patch nodes: columns k = 0.. cover u in [0, u_length] (u_k = k ds, wrapping), rows cover
@@ -120,6 +132,20 @@ ShellPatchField SolveShellField(const Surface& surface, const std::vector<Uv>& s
   h.push_back("foundation_npm3 = " + Num(shell.foundation_npm3) + ", frequency_hz = " +
               Num(shell.frequency_hz) + ", load_n = " + Num(params.load_n) +
               ", background_mps2 = " + Num(params.background_mps2));
+  std::string obstacles = "obstacles = ";
+  if (surface.obstacles().empty()) {
+    obstacles += "none on the surface";
+  } else if (patches.empty()) {
+    obstacles += "not part of the structure (" + std::to_string(surface.obstacles().size()) +
+                 " on the surface)";
+  } else {
+    obstacles += "rigid add-ons, collocation_spacing_m = " + Num(params.collocation_spacing_m) + ":";
+    for (const RectUv& o : surface.obstacles()) {
+      obstacles += " u [" + Num(o.u_min_m) + ", " + Num(o.u_max_m) + "] v [" + Num(o.v_min_m) +
+                   ", " + Num(o.v_max_m) + "]";
+    }
+  }
+  h.push_back(obstacles);
   std::string sources = "sources_uv_m =";
   for (const Uv& uv : sources_uv_S) sources += " (" + Num(uv.x()) + ", " + Num(uv.y()) + ")";
   h.push_back(sources);

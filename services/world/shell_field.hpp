@@ -28,6 +28,11 @@ struct ShellFieldParams {
   double arc_offset_m{0.0};      ///< s of the patch's u = 0
   double resolution_m{0.02};     ///< grid spacing upper bound (the solver rounds it down)
   double background_mps2{2e-5};  ///< endemic background added everywhere (as the Gaussian model)
+  /// The surface's obstacles on the shell: kRigid = rigid add-ons bonded to it (RigidPatch, the
+  /// stiff limit of a stiffened strip), kNone = not part of the structure.
+  enum class Obstacles { kRigid, kNone };
+  Obstacles obstacles{Obstacles::kRigid};
+  double collocation_spacing_m{0.04};  ///< rigid add-ons: node spacing (<= the bending length)
 };
 
 /// A field on a regular patch grid, plus where it came from.

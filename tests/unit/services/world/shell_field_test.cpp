@@ -94,6 +94,7 @@ TEST(ShellScenario, ShellVariantsLoadAndBuildTheSolversField) {
     EXPECT_DOUBLE_EQ(scenario.shell_field->shell.thickness_m, 0.002);
     EXPECT_DOUBLE_EQ(scenario.shell_field->axial_offset_m, 1.0);
     EXPECT_DOUBLE_EQ(scenario.shell_field->background_mps2, 2e-5);
+    EXPECT_EQ(scenario.shell_field->obstacles, ShellFieldParams::Obstacles::kRigid);
     const auto surface = BuildSurface(scenario);
     const auto field = BuildField(scenario, *surface);
     // Each source stands out of the background by more than 10x the background.
@@ -107,7 +108,9 @@ TEST(ShellScenario, ShellKeysAreStrict) {
   EXPECT_EQ(ErrorOf(R"({"name": "x", "field": {"model": "shell", "shell": {"thicknes_m": 0.002}}})"),
             "/field/shell/thicknes_m: unknown key (expected one of: length_m, axial_offset_m, "
             "arc_offset_m, thickness_m, youngs_modulus_pa, poisson_ratio, density_kgpm3, "
-            "foundation_npm3, load_n, frequency_hz, resolution_m, cutoff_factor)");
+            "foundation_npm3, load_n, frequency_hz, resolution_m, cutoff_factor, obstacles)");
+  EXPECT_EQ(ErrorOf(R"({"name": "x", "field": {"model": "shell", "shell": {"obstacles": "soft"}}})"),
+            "/field/shell/obstacles: expected \"rigid\" or \"none\", got \"soft\"");
   EXPECT_EQ(ErrorOf(R"({"name": "x", "field": {"model": "gaussian", "shell": {}}})"),
             "/field/shell: only allowed with \"model\": \"shell\"");
   EXPECT_EQ(ErrorOf(R"({"name": "x", "field": {"model": "shell", "shell": {"poisson_ratio": 0.5}}})"),
