@@ -232,8 +232,10 @@ void Controller::HandleDeclarations(const std::vector<SourceDeclaration>& declar
       EnterDirectedWalk(replica);
       continue;
     }
+    const bool stronger =
+        pbest_.amplitude_mps2 > declaration.peak_mps2 + 3.0 * params_.cue.noise_sigma_mps2;
     const bool localising_it =
-        (mode_ == ControlState::kPso &&
+        (mode_ == ControlState::kPso && !stronger &&
          surface_.Distance(pbest_.uv_S, declaration.uv_S) <= params_.exclusion_radius_m) ||
         (mode_ == ControlState::kNicheApproach &&
          surface_.Distance(goal_uv_S_, declaration.uv_S) <= params_.exclusion_radius_m);
@@ -337,9 +339,15 @@ void Controller::HandleNicheMessages(const std::vector<NicheMessage>& messages,
   SendNiche(NicheMessageKind::kAccept, chosen->from, chosen->niche_id, chosen->target_uv_S, out);
 }
 
-bool Controller::NearDeclaredSource(const Uv& uv_S) const {
+bool Controller::NearDeclaredSource(const Uv& uv_S, double amplitude_mps2) const {
+  // A reading clearly stronger than a declared source's peak is not that source's field: the
+  // declaration was a weaker peak (a shell's side lobe) and the stronger one is still to find.
+  const double margin_mps2 = 3.0 * params_.cue.noise_sigma_mps2;
   for (const SourceDeclaration& source : known_sources_) {
-    if (surface_.Distance(uv_S, source.uv_S) <= params_.exclusion_radius_m) return true;
+    if (surface_.Distance(uv_S, source.uv_S) <= params_.exclusion_radius_m &&
+        amplitude_mps2 <= source.peak_mps2 + margin_mps2) {
+      return true;
+    }
   }
   return false;
 }
@@ -357,7 +365,8 @@ bool Controller::NearActiveNiche(const Uv& uv_S) const {
 }
 
 bool Controller::CueDetected(double amplitude_mps2) const {
-  return amplitude_mps2 > params_.cue.threshold_mps2() && !NearDeclaredSource(uv_S_) &&
+  return amplitude_mps2 > params_.cue.threshold_mps2() &&
+         !NearDeclaredSource(uv_S_, amplitude_mps2) &&
          !NearActiveNiche(uv_S_);
 }
 
@@ -420,7 +429,7 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
       TrackBest(pbest_, uv_S_, amplitude);
       if (initiator_) niche_bracket_.Add(surface_, uv_S_, amplitude);
       ++pso_steps_;
-      if (NearDeclaredSource(pbest_.uv_S)) {
+      if (NearDeclaredSource(pbest_.uv_S, pbest_.amplitude_mps2)) {
         // Climbing a peak that is already declared: re-initialise as after a declaration.
         LeaveNiche(out);
         EnterDirectedWalk(replica);

@@ -73,7 +73,9 @@ struct ControllerParams {
   NicheParams niche;
   ConfirmationParams confirmation;
   /// Cues within this distance of a declared source, or of a robot already in a niche, are
-  /// ignored (that peak is known or being localised). It is also the niche's radius: a partner's
+  /// ignored (that peak is known or being localised) — unless the reading is clearly (3 noise
+  /// sigmas) above the declared peak: then the declaration was a weaker neighbour peak (a shell's
+  /// side lobe, services/world) and the cue is followed. It is also the niche's radius: a partner's
   /// readings farther than this from the robot's pbest belong to another peak and are not used,
   /// and of two niches within this distance of each other the one whose lowest member id is
   /// higher dissolves (two niches formed on one peak in the same step). 1.0 m: about the cue
@@ -148,7 +150,9 @@ class Controller {
   bool IsActive() const;
   bool IsFree() const;
   bool CueDetected(double amplitude_mps2) const;
-  bool NearDeclaredSource(const Uv& uv_S) const;
+  /// Within exclusion_radius_m of a declared source whose peak is not clearly (3 noise sigmas)
+  /// below amplitude_mps2.
+  bool NearDeclaredSource(const Uv& uv_S, double amplitude_mps2) const;
   bool NearActiveNiche(const Uv& uv_S) const;
   bool ConfirmationHolds() const;
   bool YieldsToOtherNiche() const;
