@@ -583,8 +583,8 @@ ShellFieldParams ParseShellField(const Object& field, const Scenario& scenario) 
                         "load_n", "frequency_hz", "resolution_m", "cutoff_factor", "obstacles"});
     ShellParams& s = params.shell;
     s.length_m = shell.Number("length_m", s.length_m, Positive(1000.0));
-    params.axial_offset_m = shell.Number("axial_offset_m", 0.5 * (s.length_m - scenario.surface.v_length_m),
-                                         Closed(0.0, 1000.0));
+    const double centred_m = 0.5 * (s.length_m - scenario.surface.v_length_m);
+    params.axial_offset_m = shell.Number("axial_offset_m", centred_m, Closed(0.0, 1000.0));
     params.arc_offset_m = shell.Number("arc_offset_m", params.arc_offset_m, Closed(0.0, 1e4));
     s.thickness_m = shell.Number("thickness_m", s.thickness_m, Positive(1.0));
     s.youngs_modulus_pa = shell.Number("youngs_modulus_pa", s.youngs_modulus_pa, Positive(1e13));

@@ -1,7 +1,6 @@
 // swarmtwin-field: the shell solver's vibration field of a scenario's sources, written as a
 // gridded field file (the format GriddedVibrationField reads) with its parameters in a header.
 #include <CLI/CLI.hpp>
-
 #include <chrono>
 #include <cstdio>
 #include <optional>
@@ -42,12 +41,13 @@ int Run(const Options& options) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   field.header.push_back("scenario = " + scenario.name + " (" + options.scenario_path + ")");
   WriteGriddedFieldFile(options.out_path, field);
-  std::printf("%s: %d x %d nodes (du %.4g m, dv %.4g m), modes %d x %d, lowest natural frequency "
-              "%.2f Hz, peak |w| %.4g mm, peak amplitude %.4g m/s^2, solved in %.3f s\n",
-              options.out_path.c_str(), field.nu, field.nv, field.du_m, field.dv_m,
-              field.solver.axial_modes, field.solver.circumferential_modes,
-              field.solver.lowest_natural_frequency_hz, field.peak_displacement_m * 1e3,
-              field.peak_amplitude_mps2, seconds);
+  std::printf(
+      "%s: %d x %d nodes (du %.4g m, dv %.4g m), modes %d x %d, lowest natural frequency "
+      "%.2f Hz, peak |w| %.4g mm, peak amplitude %.4g m/s^2, solved in %.3f s\n",
+      options.out_path.c_str(), field.nu, field.nv, field.du_m, field.dv_m,
+      field.solver.axial_modes, field.solver.circumferential_modes,
+      field.solver.lowest_natural_frequency_hz, field.peak_displacement_m * 1e3,
+      field.peak_amplitude_mps2, seconds);
   return 0;
 }
 
@@ -56,8 +56,9 @@ int Run(const Options& options) {
 
 int main(int argc, char** argv) {
   swarmtwin::Options options;
-  CLI::App app{"Writes the shell solver's vibration field of a scenario's sources as a gridded "
-               "field file"};
+  CLI::App app{
+      "Writes the shell solver's vibration field of a scenario's sources as a gridded "
+      "field file"};
   app.add_option("--scenario", options.scenario_path, "scenario JSON (sources, surface, field)")
       ->required();
   app.add_option("--out", options.out_path, "the gridded field file to write")->required();

@@ -32,7 +32,8 @@ ShellPatchField SolveShellField(const Surface& surface, const std::vector<Uv>& s
   }
   if (sources_uv_S.empty()) ThrowInvalid(where + "no sources; expected at least one");
   if (!(std::isfinite(params.load_n) && params.load_n > 0.0)) {
-    ThrowInvalid(where + "load_n = " + Num(params.load_n) + " is not valid; expected a finite value > 0");
+    ThrowInvalid(where + "load_n = " + Num(params.load_n) +
+                 " is not valid; expected a finite value > 0");
   }
   if (!(std::isfinite(params.resolution_m) && params.resolution_m > 0.0)) {
     ThrowInvalid(where + "resolution_m = " + Num(params.resolution_m) +
@@ -43,8 +44,8 @@ ShellPatchField SolveShellField(const Surface& surface, const std::vector<Uv>& s
                  " is not valid; expected a finite value >= 0");
   }
   if (!std::isfinite(params.axial_offset_m) || !std::isfinite(params.arc_offset_m)) {
-    ThrowInvalid(where + "offsets (" + Num(params.arc_offset_m) + ", " + Num(params.axial_offset_m) +
-                 ") are not finite");
+    ThrowInvalid(where + "offsets (" + Num(params.arc_offset_m) + ", " +
+                 Num(params.axial_offset_m) + ") are not finite");
   }
 
   ShellParams shell = params.shell;
@@ -90,10 +91,11 @@ ShellPatchField SolveShellField(const Surface& surface, const std::vector<Uv>& s
                          .s_max_m = params.arc_offset_m + obstacle.u_max_m});
     }
   }
-  const ShellGrid grid = solver
-                             .SolveWithRigidPatches(loads, patches, params.resolution_m,
-                                                    params.arc_offset_m, params.collocation_spacing_m)
-                             .grid;
+  const ShellGrid grid =
+      solver
+          .SolveWithRigidPatches(loads, patches, params.resolution_m, params.arc_offset_m,
+                                 params.collocation_spacing_m)
+          .grid;
   const double omega = 2.0 * std::numbers::pi * shell.frequency_hz;
 
   // Patch nodes: columns k = 0.. cover u in [0, u_length] (u_k = k ds, wrapping), rows cover
@@ -122,15 +124,17 @@ ShellPatchField SolveShellField(const Surface& surface, const std::vector<Uv>& s
   }
 
   auto& h = field.header;
-  h.push_back("model = shell (Donnell-Mushtari cylinder on a Winkler foundation, simply supported "
-              "ends, Navier series; services/world/shell_solver.hpp)");
-  h.push_back("amplitude = background_mps2 + (2 pi frequency_hz)^2 |w|, m/s^2; all sources in phase");
+  h.push_back(
+      "model = shell (Donnell-Mushtari cylinder on a Winkler foundation, simply supported "
+      "ends, Navier series; services/world/shell_solver.hpp)");
+  h.push_back(
+      "amplitude = background_mps2 + (2 pi frequency_hz)^2 |w|, m/s^2; all sources in phase");
   h.push_back("radius_m = " + Num(shell.radius_m) + ", length_m = " + Num(length) +
               ", thickness_m = " + Num(shell.thickness_m));
   h.push_back("youngs_modulus_pa = " + Num(shell.youngs_modulus_pa) + ", poisson_ratio = " +
               Num(shell.poisson_ratio) + ", density_kgpm3 = " + Num(shell.density_kgpm3));
-  h.push_back("foundation_npm3 = " + Num(shell.foundation_npm3) + ", frequency_hz = " +
-              Num(shell.frequency_hz) + ", load_n = " + Num(params.load_n) +
+  h.push_back("foundation_npm3 = " + Num(shell.foundation_npm3) +
+              ", frequency_hz = " + Num(shell.frequency_hz) + ", load_n = " + Num(params.load_n) +
               ", background_mps2 = " + Num(params.background_mps2));
   std::string obstacles = "obstacles = ";
   if (surface.obstacles().empty()) {
@@ -139,7 +143,8 @@ ShellPatchField SolveShellField(const Surface& surface, const std::vector<Uv>& s
     obstacles += "not part of the structure (" + std::to_string(surface.obstacles().size()) +
                  " on the surface)";
   } else {
-    obstacles += "rigid add-ons, collocation_spacing_m = " + Num(params.collocation_spacing_m) + ":";
+    obstacles +=
+        "rigid add-ons, collocation_spacing_m = " + Num(params.collocation_spacing_m) + ":";
     for (const RectUv& o : surface.obstacles()) {
       obstacles += " u [" + Num(o.u_min_m) + ", " + Num(o.u_max_m) + "] v [" + Num(o.v_min_m) +
                    ", " + Num(o.v_max_m) + "]";
@@ -169,7 +174,8 @@ GriddedVibrationField ToGriddedField(const ShellPatchField& field) {
 void WriteGriddedFieldFile(const std::string& path, const ShellPatchField& field) {
   std::ofstream out(path);
   if (!out) {
-    throw Error(ErrorCode::kNotFound, "WriteGriddedFieldFile: cannot open " + path + " for writing");
+    throw Error(ErrorCode::kNotFound,
+                "WriteGriddedFieldFile: cannot open " + path + " for writing");
   }
   out << "# swarmtwin gridded vibration field: u_m v_m amplitude_mps2\n";
   for (const std::string& line : field.header) out << "# " << line << "\n";

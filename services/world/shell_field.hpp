@@ -44,7 +44,7 @@ struct ShellPatchField {
   double peak_amplitude_mps2{0.0};     ///< max amplitude on the patch grid (background included)
   double axial_offset_m{0.0};          ///< the offset used (after centring)
   ShellSolverInfo solver;
-  std::vector<std::string> header;     ///< "key = value" lines describing every input
+  std::vector<std::string> header;  ///< "key = value" lines describing every input
 };
 
 /// Solves the shell for the sources (patch coordinates) and samples the patch.

@@ -3,8 +3,6 @@
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
-#include <unsupported/Eigen/FFT>
-
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -12,6 +10,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <unsupported/Eigen/FFT>
 
 #include "services/common/error.hpp"
 
@@ -32,7 +31,8 @@
 //
 // Navier modes. With simply supported (shear-diaphragm) ends, w = 0, M_x = 0 (w_xx = 0), v = 0 and
 // N_x = 0 at x = 0 and x = L, the trial functions
-//   u = U cos(alpha x) cos(beta s),  v = V sin(alpha x) sin(beta s),  w = W sin(alpha x) cos(beta s),
+//   u = U cos(alpha x) cos(beta s),  v = V sin(alpha x) sin(beta s),
+//   w = W sin(alpha x) cos(beta s),
 // with alpha = m pi / L and beta = 2 pi j / C, satisfy every end condition, and on a periodic s the
 // modes do not couple (the operator has constant coefficients). Substituting, each strain is one
 // amplitude times sin*cos or cos*sin, whose squares average to the same 1/4 over the shell, so per
@@ -41,14 +41,16 @@
 //   g  = gamma amplitude = alpha V - beta U,
 //   K_UU = C (alpha^2 + (1 - nu)/2 beta^2)     K_UV = -C (1 + nu)/2 alpha beta
 //   K_VV = C (beta^2 + (1 - nu)/2 alpha^2)     K_UW = -C nu alpha / R
-//   K_WW = C / R^2 + D lambda^4 + k            K_VW =  C beta / R,       lambda^2 = alpha^2 + beta^2.
+//   K_WW = C / R^2 + D lambda^4 + k            K_VW =  C beta / R,
+// with lambda^2 = alpha^2 + beta^2.
 // Harmonic motion at omega = 2 pi f subtracts mu = rho h omega^2 from the diagonal. The load enters
 // the W equation only (a normal load), so the in-plane amplitudes condense out:
 //   W / q = 1 / (K_WW - mu - k_c^T (K_in - mu I)^-1 k_c),  k_c = (K_UW, K_VW).
-// At omega = 0 this equals Donnell's eighth-order equation D del^8 w + (E h / R^2) w_xxxx + k del^4 w
-// = del^4 p, whose mode compliance is 1 / (D lambda^4 + E h alpha^4 / (R^2 lambda^4) + k) — a
-// test checks the two. The term E h alpha^4 / (R^2 lambda^4) is the membrane (hoop) stiffness: large
-// for axially short waves (alpha >> beta), tiny for circumferentially short, axially long ones. That
+// At omega = 0 this equals Donnell's eighth-order equation
+//   D del^8 w + (E h / R^2) w_xxxx + k del^4 w = del^4 p,
+// whose mode compliance is 1 / (D lambda^4 + E h alpha^4 / (R^2 lambda^4) + k) — a test checks
+// the two. The term E h alpha^4 / (R^2 lambda^4) is the membrane (hoop) stiffness: large for
+// axially short waves (alpha >> beta), tiny for circumferentially short, axially long ones. That
 // is why a point load's response reaches much farther along the axis than around the shell.
 // For j = 0 (axisymmetric) v decouples and W / q = 1 / (E h / R^2 + D alpha^4 + k) at omega = 0: a
 // beam on an elastic foundation of modulus E h / R^2 + k, i.e. beta_b^4 = 3 (1 - nu^2) / (R^2 h^2)
@@ -58,8 +60,8 @@
 // Loads. A point force P at (x0, s0) is the pressure P delta(x - x0) delta(s - s0) with
 //   delta(x - x0) = (2 / L) sum_m sin(alpha_m x0) sin(alpha_m x),
 //   delta(s - s0) = (1 / C) sum_j exp(i beta_j (s - s0)),
-// and a ring line load Q (N/m) at x0 is Q delta(x - x0), the j = 0 term alone. The compliance depends
-// on beta^2 only, so the complex exponentials share the real modes' W / q, and
+// and a ring line load Q (N/m) at x0 is Q delta(x - x0), the j = 0 term alone. The compliance
+// depends on beta^2 only, so the complex exponentials share the real modes' W / q, and
 //   w(x, s) = sum_m sum_j (W / q)(alpha_m, beta_j) q_mj sin(alpha_m x) exp(i beta_j s).
 // The kernel sin(alpha x) sin(alpha x0) cos(beta (s - s0)) is symmetric in the two points, so
 // w(a <- b) = w(b <- a) (Maxwell–Betti reciprocity; a test checks the implementation keeps it).
@@ -90,8 +92,9 @@ void RequireRange(const char* name, double value, double min, bool min_open, dou
   const bool ok = std::isfinite(value) && (min_open ? value > min : value >= min) &&
                   (max_open ? value < max : value <= max);
   if (!ok) {
-    ThrowInvalid(std::string("ShellSolver: ") + name + " = " + Num(value) + " is not valid; expected a value in " +
-                 (min_open ? "(" : "[") + Num(min) + ", " + Num(max) + (max_open ? ")" : "]"));
+    ThrowInvalid(std::string("ShellSolver: ") + name + " = " + Num(value) +
+                 " is not valid; expected a value in " + (min_open ? "(" : "[") + Num(min) + ", " +
+                 Num(max) + (max_open ? ")" : "]"));
   }
 }
 
@@ -113,7 +116,7 @@ struct ModeTerms {
   double curvature;   // 1 / R (0 for a plate)
   double nu;
   double k;
-  double mu;          // rho h omega^2
+  double mu;  // rho h omega^2
 
   /// The 3 x 3 stiffness of mode (alpha, beta), inertia not subtracted.
   Eigen::Matrix3d Stiffness(double alpha, double beta) const {
@@ -188,8 +191,9 @@ ShellSolver::ShellSolver(const ShellParams& params, const SeriesParams& series) 
   }
   if (params.circumference_m == 0.0) {
     if (std::isinf(params.radius_m)) {
-      ThrowInvalid("ShellSolver: a flat plate (radius_m = inf) needs a circumference_m > 0 "
-                   "(its period in s)");
+      ThrowInvalid(
+          "ShellSolver: a flat plate (radius_m = inf) needs a circumference_m > 0 "
+          "(its period in s)");
     }
     circumference_m_ = 2.0 * std::numbers::pi * params.radius_m;
   } else {
@@ -207,8 +211,9 @@ ShellSolver::ShellSolver(const ShellParams& params, const SeriesParams& series) 
   const double hoop = t.c_membrane * (1.0 - t.nu * t.nu) * t.curvature * t.curvature;  // E h / R^2
   info_.bending_length_m = std::pow(t.d_bending / (t.k + hoop), 0.25);
   if (!std::isfinite(info_.bending_length_m)) {
-    ThrowInvalid("ShellSolver: a flat plate with foundation_npm3 = 0 has no bending length; "
-                 "give the series mode counts explicitly or a foundation_npm3 > 0");
+    ThrowInvalid(
+        "ShellSolver: a flat plate with foundation_npm3 = 0 has no bending length; "
+        "give the series mode counts explicitly or a foundation_npm3 > 0");
   }
   const double cutoff = series.cutoff_factor / info_.bending_length_m;
   auto automatic = [](double count) {
@@ -235,9 +240,11 @@ ShellSolver::ShellSolver(const ShellParams& params, const SeriesParams& series) 
       if (j == 0) {
         Eigen::Matrix2d k2;
         k2 << K(0, 0), K(0, 2), K(2, 0), K(2, 2);
-        eigenvalue = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>().computeDirect(k2).eigenvalues()(0);
+        eigenvalue =
+            Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>().computeDirect(k2).eigenvalues()(0);
       } else {
-        eigenvalue = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>().computeDirect(K).eigenvalues()(0);
+        eigenvalue =
+            Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>().computeDirect(K).eigenvalues()(0);
       }
       lowest = std::min(lowest, eigenvalue);
     }
@@ -251,7 +258,8 @@ ShellSolver::ShellSolver(const ShellParams& params, const SeriesParams& series) 
           t.Compliance(alpha, 2.0 * std::numbers::pi * j / circumference_m_);
     }
   }
-  info_.lowest_natural_frequency_hz = std::sqrt(std::max(lowest, 0.0) / rho_h) / (2.0 * std::numbers::pi);
+  info_.lowest_natural_frequency_hz =
+      std::sqrt(std::max(lowest, 0.0) / rho_h) / (2.0 * std::numbers::pi);
   if (params_.frequency_hz >= info_.lowest_natural_frequency_hz) {
     ThrowInvalid("ShellSolver: frequency_hz = " + Num(params_.frequency_hz) +
                  " is at or above the lowest natural frequency " +
@@ -281,15 +289,16 @@ ShellGrid ShellSolver::Solve(const std::vector<ShellLoad>& loads, double spacing
     const ShellLoad& load = loads[l];
     const std::string name = "ShellSolver::Solve: loads[" + std::to_string(l) + "].";
     if (!(load.x_m > 0.0 && load.x_m < length)) {
-      ThrowInvalid(name + "x_m = " + Num(load.x_m) + " is not on the shell; expected a value in (0, " +
-                   Num(length) + ")");
+      ThrowInvalid(name + "x_m = " + Num(load.x_m) +
+                   " is not on the shell; expected a value in (0, " + Num(length) + ")");
     }
     if (!std::isfinite(load.s_m)) ThrowInvalid(name + "s_m = " + Num(load.s_m) + " is not finite");
     if (!std::isfinite(load.amplitude)) {
       ThrowInvalid(name + "amplitude = " + Num(load.amplitude) + " is not finite");
     }
   }
-  if (!std::isfinite(s0_m)) ThrowInvalid("ShellSolver::Solve: s0_m = " + Num(s0_m) + " is not finite");
+  if (!std::isfinite(s0_m))
+    ThrowInvalid("ShellSolver::Solve: s0_m = " + Num(s0_m) + " is not finite");
   if (!(std::isfinite(spacing_m) && spacing_m > 0.0) ||
       (length / spacing_m) * (circumference / spacing_m) > 2e7) {
     ThrowInvalid("ShellSolver::Solve: spacing_m = " + Num(spacing_m) +
@@ -352,7 +361,8 @@ ShellGrid ShellSolver::Solve(const std::vector<ShellLoad>& loads, double spacing
   std::vector<Complex> out(std::max(rows, ng));
   for (int r = 0; r < rows; ++r) {
     Complex* row = &spectrum[static_cast<std::size_t>(r) * ng];
-    if (std::all_of(row, row + ng, [](const Complex& c) { return c == Complex(0.0, 0.0); })) continue;
+    if (std::all_of(row, row + ng, [](const Complex& c) { return c == Complex(0.0, 0.0); }))
+      continue;
     fft.inv(out.data(), row, ng);
     std::copy(out.begin(), out.begin() + ng, row);
   }
@@ -366,7 +376,8 @@ ShellGrid ShellSolver::Solve(const std::vector<ShellLoad>& loads, double spacing
   for (int k = 0; k < ng; ++k) {
     for (int r = 0; r < rows; ++r) in[r] = spectrum[static_cast<std::size_t>(r) * ng + k];
     fft.inv(out.data(), in.data(), rows);
-    for (int i = 0; i < grid.nx; ++i) grid.w_m[static_cast<std::size_t>(i) * ng + k] = out[i].real();
+    for (int i = 0; i < grid.nx; ++i)
+      grid.w_m[static_cast<std::size_t>(i) * ng + k] = out[i].real();
   }
   // The ends are nodes of every sine: exactly zero there.
   for (int k = 0; k < ng; ++k) {
@@ -399,8 +410,10 @@ ShellSolver::RigidSolution ShellSolver::SolveWithRigidPatches(
     ThrowInvalid("ShellSolver::SolveWithRigidPatches: collocation_spacing_m = " +
                  Num(collocation_spacing_m) + " is not valid; expected a value in (0, 1]");
   }
-  const int step_i = std::max(1, static_cast<int>(std::floor(collocation_spacing_m / grid.dx_m + 1e-9)));
-  const int step_k = std::max(1, static_cast<int>(std::floor(collocation_spacing_m / grid.ds_m + 1e-9)));
+  const int step_i =
+      std::max(1, static_cast<int>(std::floor(collocation_spacing_m / grid.dx_m + 1e-9)));
+  const int step_k =
+      std::max(1, static_cast<int>(std::floor(collocation_spacing_m / grid.ds_m + 1e-9)));
   auto indices = [](int low, int high, int step) {
     std::vector<int> out;
     for (int i = low; i <= high; i += step) out.push_back(i);
@@ -415,7 +428,8 @@ ShellSolver::RigidSolution ShellSolver::SolveWithRigidPatches(
   std::vector<std::pair<std::size_t, std::size_t>> patch_nodes;  // [begin, end) per patch
   for (std::size_t p = 0; p < patches.size(); ++p) {
     const RigidPatch& r = patches[p];
-    const std::string name = "ShellSolver::SolveWithRigidPatches: patches[" + std::to_string(p) + "] ";
+    const std::string name =
+        "ShellSolver::SolveWithRigidPatches: patches[" + std::to_string(p) + "] ";
     if (!(std::isfinite(r.x_min_m) && std::isfinite(r.x_max_m) && std::isfinite(r.s_min_m) &&
           std::isfinite(r.s_max_m) && r.x_min_m < r.x_max_m && r.s_min_m < r.s_max_m &&
           r.x_min_m > 0.0 && r.x_max_m < params_.length_m &&
@@ -435,7 +449,8 @@ ShellSolver::RigidSolution ShellSolver::SolveWithRigidPatches(
     }
     const std::size_t begin = nodes.size();
     for (const int i : indices(i_low, i_high, step_i)) {
-      for (const int k : indices(k_low, k_high, step_k)) nodes.push_back({i, k, static_cast<int>(p)});
+      for (const int k : indices(k_low, k_high, step_k))
+        nodes.push_back({i, k, static_cast<int>(p)});
     }
     patch_nodes.emplace_back(begin, nodes.size());
   }
@@ -447,7 +462,9 @@ ShellSolver::RigidSolution ShellSolver::SolveWithRigidPatches(
   rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
   std::vector<ShellGrid> unit(rows.size());
   for (std::size_t r = 0; r < rows.size(); ++r) {
-    unit[r] = Solve({{.kind = ShellLoad::Kind::kPoint, .x_m = rows[r] * grid.dx_m, .s_m = s0_m,
+    unit[r] = Solve({{.kind = ShellLoad::Kind::kPoint,
+                      .x_m = rows[r] * grid.dx_m,
+                      .s_m = s0_m,
                       .amplitude = 1.0}},
                     spacing_m, s0_m);
   }
@@ -494,7 +511,8 @@ ShellSolver::RigidSolution ShellSolver::SolveWithRigidPatches(
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(size);
   for (int p = 0; p < nc; ++p) {
     for (int q = 0; q < nc; ++q) {
-      A(p, q) = unit[row_of(nodes[q].i)].At(nodes[p].i, wrap(nodes[p].k_unwrapped - nodes[q].k_unwrapped));
+      A(p, q) = unit[row_of(nodes[q].i)].At(nodes[p].i,
+                                            wrap(nodes[p].k_unwrapped - nodes[q].k_unwrapped));
     }
     rhs(p) = -grid.At(nodes[p].i, wrap(nodes[p].k_unwrapped));
     for (std::size_t r = 0; r < modes.size(); ++r) {
@@ -556,9 +574,9 @@ DecayLengths MeasureDecayLengths(const ShellGrid& grid, double fraction) {
   };
   result.axial_m = reach([&](int d) { return std::abs(grid.At(result.peak_i + d, result.peak_k)); },
                          grid.nx - result.peak_i, grid.dx_m);
-  result.circumferential_m = reach(
-      [&](int d) { return std::abs(grid.At(result.peak_i, (result.peak_k + d) % grid.ns)); },
-      grid.ns / 2 + 1, grid.ds_m);
+  result.circumferential_m =
+      reach([&](int d) { return std::abs(grid.At(result.peak_i, (result.peak_k + d) % grid.ns)); },
+            grid.ns / 2 + 1, grid.ds_m);
   return result;
 }
 

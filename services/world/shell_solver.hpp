@@ -29,15 +29,15 @@ namespace swarmtwin {
 /// Defaults: the paper's ANSYS case (2 mm steel, R = 4 m, L = 6 m, 1e-4 N/mm^3, 1 Hz) with ANSYS's
 /// default structural steel.
 struct ShellParams {
-  double radius_m{4.0};               ///< R, > 0; +infinity gives a flat plate
-  double length_m{6.0};               ///< L, axial length between the simply supported ends
-  double circumference_m{0.0};        ///< C, the period in s; 0 = closed cylinder (2 pi R)
-  double thickness_m{0.002};          ///< h
-  double youngs_modulus_pa{200e9};    ///< E
-  double poisson_ratio{0.3};          ///< nu, in (-1, 0.5)
-  double density_kgpm3{7850.0};       ///< rho
-  double foundation_npm3{1e5};        ///< k, Winkler modulus (pressure per radial displacement)
-  double frequency_hz{1.0};           ///< f >= 0; 0 = static
+  double radius_m{4.0};             ///< R, > 0; +infinity gives a flat plate
+  double length_m{6.0};             ///< L, axial length between the simply supported ends
+  double circumference_m{0.0};      ///< C, the period in s; 0 = closed cylinder (2 pi R)
+  double thickness_m{0.002};        ///< h
+  double youngs_modulus_pa{200e9};  ///< E
+  double poisson_ratio{0.3};        ///< nu, in (-1, 0.5)
+  double density_kgpm3{7850.0};     ///< rho
+  double foundation_npm3{1e5};      ///< k, Winkler modulus (pressure per radial displacement)
+  double frequency_hz{1.0};         ///< f >= 0; 0 = static
 };
 
 /// Where the Navier series is cut off.
@@ -55,8 +55,8 @@ struct SeriesParams {
 struct ShellLoad {
   enum class Kind { kPoint, kRing };
   Kind kind{Kind::kPoint};
-  double x_m{0.0};          ///< axial position, in (0, L)
-  double s_m{0.0};          ///< arc position (point loads), any finite value (periodic)
+  double x_m{0.0};  ///< axial position, in (0, L)
+  double s_m{0.0};  ///< arc position (point loads), any finite value (periodic)
   /// Point load: force amplitude in N. Ring load: line load in N/m, uniform around the shell.
   double amplitude{1.0};
 };
@@ -75,18 +75,20 @@ struct ShellGrid {
 
 /// Summary numbers of a solver (for headers and reports).
 struct ShellSolverInfo {
-  double bending_stiffness_nm{0.0};       ///< D = E h^3 / (12 (1 - nu^2)), N m
-  double bending_length_m{0.0};           ///< l_c = (D / (k + E h / R^2))^(1/4)
-  double lowest_natural_frequency_hz{0.0};  ///< over the truncated series, in-plane inertia included
-  int axial_modes{0};                     ///< M used
-  int circumferential_modes{0};           ///< N used
+  double bending_stiffness_nm{0.0};  ///< D = E h^3 / (12 (1 - nu^2)), N m
+  double bending_length_m{0.0};      ///< l_c = (D / (k + E h / R^2))^(1/4)
+  /// Over the truncated series, in-plane inertia included.
+  double lowest_natural_frequency_hz{0.0};
+  int axial_modes{0};            ///< M used
+  int circumferential_modes{0};  ///< N used
 };
 
 /// A rigid add-on (a ridge, a box) bonded to the shell over the footprint [x_min, x_max] x
 /// [s_min, s_max] (shell coordinates, metres). It is the stiff limit of a stiffened strip: the
-/// shell's normal displacement under it is that of a rigid plate, w = a + b (x - x_c) + c (s - s_c),
-/// and, carrying no load and (at a quasi-static frequency) no inertia, the add-on is in
-/// equilibrium: the normal forces it exerts on the shell have zero resultant and zero moments.
+/// shell's normal displacement under it is that of a rigid plate,
+/// w = a + b (x - x_c) + c (s - s_c), and, carrying no load and (at a quasi-static frequency) no
+/// inertia, the add-on is in equilibrium: the normal forces it exerts on the shell have zero
+/// resultant and zero moments.
 /// In-plane bonding is not modelled (shallow-shell normal coupling only).
 struct RigidPatch {
   double x_min_m{0.0};
@@ -114,7 +116,8 @@ class ShellSolver {
   /// (in-plane and radial inertia included).
   double ModalCompliance(double alpha_per_m, double beta_per_m) const;
   /// The same from Donnell's single eighth-order equation (radial inertia only):
-  /// 1 / (D lambda^4 + E h alpha^4 / (R^2 lambda^4) + k - rho h omega^2), lambda^2 = alpha^2 + beta^2.
+  /// 1 / (D lambda^4 + E h alpha^4 / (R^2 lambda^4) + k - rho h omega^2),
+  /// lambda^2 = alpha^2 + beta^2.
   double DonnellCompliance(double alpha_per_m, double beta_per_m) const;
 
   /// The radial displacement amplitude over the whole shell under the sum of the loads, on a grid
@@ -133,13 +136,12 @@ class ShellSolver {
   /// collocation_spacing_m not in (0, 1] m (below the grid step: every node).
   struct RigidSolution {
     ShellGrid grid;
-    std::vector<double> reaction_n;  ///< per collocation node, patch by patch
+    std::vector<double> reaction_n;           ///< per collocation node, patch by patch
     std::vector<int> reaction_i, reaction_k;  ///< the nodes' grid indices
   };
   RigidSolution SolveWithRigidPatches(const std::vector<ShellLoad>& loads,
-                                      const std::vector<RigidPatch>& patches,
-                                      double spacing_m, double s0_m = 0.0,
-                                      double collocation_spacing_m = 0.04) const;
+                                      const std::vector<RigidPatch>& patches, double spacing_m,
+                                      double s0_m = 0.0, double collocation_spacing_m = 0.04) const;
 
  private:
   /// Radial displacement per unit modal pressure, [m - 1][j] for m = 1..M, j = 0..N.
@@ -156,7 +158,7 @@ class ShellSolver {
 /// The distance from the peak of |w| along +x and along +s (wrapping) beyond which |w| stays below
 /// fraction * peak. Used to state how anisotropic a field is.
 struct DecayLengths {
-  double peak_m{0.0};        ///< max |w| on the grid
+  double peak_m{0.0};  ///< max |w| on the grid
   int peak_i{0};
   int peak_k{0};
   double axial_m{0.0};

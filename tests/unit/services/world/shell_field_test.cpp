@@ -45,7 +45,8 @@ TEST(ShellField, PeaksAtTheSourceAndAddsTheBackground) {
   const double omega2 = std::pow(2.0 * std::numbers::pi, 2);
   EXPECT_NEAR(field.peak_amplitude_mps2, 1e-5 + omega2 * field.peak_displacement_m, 1e-12);
   const double at_source = gridded.AmplitudeAt(Uv(2.0, 2.0));
-  EXPECT_GT(at_source, 0.8 * field.peak_amplitude_mps2) << "the source is within a node of the peak";
+  EXPECT_GT(at_source, 0.8 * field.peak_amplitude_mps2)
+      << "the source is within a node of the peak";
   // Far around the shell only the background remains; far along the axis clearly more of it.
   EXPECT_NEAR(gridded.AmplitudeAt(Uv(0.0, 2.0)), 1e-5, 0.01 * field.peak_amplitude_mps2);
   EXPECT_GT(gridded.AmplitudeAt(Uv(2.0, 2.5)), gridded.AmplitudeAt(Uv(2.5, 2.0)));
@@ -62,7 +63,8 @@ TEST(ShellField, FileRoundTripsThroughTheGriddedReader) {
   std::getline(in, first);
   EXPECT_EQ(first, "# swarmtwin gridded vibration field: u_m v_m amplitude_mps2");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("# foundation_npm3 = 100000, frequency_hz = 1, load_n = 1"), std::string::npos);
+  EXPECT_NE(text.find("# foundation_npm3 = 100000, frequency_hz = 1, load_n = 1"),
+            std::string::npos);
   EXPECT_NE(text.find("# sources_uv_m = (2, 3) (1, 1)"), std::string::npos);
   const GriddedVibrationField read = GriddedVibrationField::FromFile(path);
   const GriddedVibrationField direct = ToGriddedField(field);
@@ -99,32 +101,39 @@ TEST(ShellScenario, ShellVariantsLoadAndBuildTheSolversField) {
     const auto field = BuildField(scenario, *surface);
     // Each source stands out of the background by more than 10x the background.
     for (const VibrationSource& source : scenario.field.sources) {
-      EXPECT_GT(field->AmplitudeAt(source.uv_S), 10.0 * 2e-5) << name << " " << source.uv_S.transpose();
+      EXPECT_GT(field->AmplitudeAt(source.uv_S), 10.0 * 2e-5)
+          << name << " " << source.uv_S.transpose();
     }
   }
 }
 
 TEST(ShellScenario, ShellKeysAreStrict) {
-  EXPECT_EQ(ErrorOf(R"({"name": "x", "field": {"model": "shell", "shell": {"thicknes_m": 0.002}}})"),
-            "/field/shell/thicknes_m: unknown key (expected one of: length_m, axial_offset_m, "
-            "arc_offset_m, thickness_m, youngs_modulus_pa, poisson_ratio, density_kgpm3, "
-            "foundation_npm3, load_n, frequency_hz, resolution_m, cutoff_factor, obstacles)");
-  EXPECT_EQ(ErrorOf(R"({"name": "x", "field": {"model": "shell", "shell": {"obstacles": "soft"}}})"),
-            "/field/shell/obstacles: expected \"rigid\" or \"none\", got \"soft\"");
+  EXPECT_EQ(
+      ErrorOf(R"({"name": "x", "field": {"model": "shell", "shell": {"thicknes_m": 0.002}}})"),
+      "/field/shell/thicknes_m: unknown key (expected one of: length_m, axial_offset_m, "
+      "arc_offset_m, thickness_m, youngs_modulus_pa, poisson_ratio, density_kgpm3, "
+      "foundation_npm3, load_n, frequency_hz, resolution_m, cutoff_factor, obstacles)");
+  EXPECT_EQ(
+      ErrorOf(R"({"name": "x", "field": {"model": "shell", "shell": {"obstacles": "soft"}}})"),
+      "/field/shell/obstacles: expected \"rigid\" or \"none\", got \"soft\"");
   EXPECT_EQ(ErrorOf(R"({"name": "x", "field": {"model": "gaussian", "shell": {}}})"),
             "/field/shell: only allowed with \"model\": \"shell\"");
-  EXPECT_EQ(ErrorOf(R"({"name": "x", "field": {"model": "shell", "shell": {"poisson_ratio": 0.5}}})"),
-            "/field/shell/poisson_ratio: expected a number in (-1, 0.5), got 0.5");
-  EXPECT_EQ(ErrorOf(R"({"name": "x", "field": {"model": "shell", "shell": {"length_m": 3}}})"),
-            "/field/shell: the patch (axial length 4 m from axial_offset_m -0.5) does not fit on the "
-            "shell of length_m 3");
+  EXPECT_EQ(
+      ErrorOf(R"({"name": "x", "field": {"model": "shell", "shell": {"poisson_ratio": 0.5}}})"),
+      "/field/shell/poisson_ratio: expected a number in (-1, 0.5), got 0.5");
+  EXPECT_EQ(
+      ErrorOf(R"({"name": "x", "field": {"model": "shell", "shell": {"length_m": 3}}})"),
+      "/field/shell: the patch (axial length 4 m from axial_offset_m -0.5) does not fit on the "
+      "shell of length_m 3");
   EXPECT_EQ(ErrorOf(R"({"name": "x", "surface": {"kind": "plane"}, "field": {"model": "shell"}})"),
             "/field/model: \"shell\" needs a cylinder surface, got \"plane\"");
   const std::string resonance =
       ErrorOf(R"({"name": "x", "field": {"model": "shell", "shell": {"frequency_hz": 50}}})");
-  EXPECT_EQ(resonance.rfind("/field/shell: ShellSolver: frequency_hz = 50 is at or above the lowest "
-                            "natural frequency", 0),
-            0u)
+  EXPECT_EQ(
+      resonance.rfind("/field/shell: ShellSolver: frequency_hz = 50 is at or above the lowest "
+                      "natural frequency",
+                      0),
+      0u)
       << resonance;
 }
 

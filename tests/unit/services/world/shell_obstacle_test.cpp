@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
-
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -46,7 +45,8 @@ TEST(ShellRigidPatch, ShellUnderTheAddOnMovesAsARigidPlateAndTheAddOnIsInEquilib
   for (int i = 0; i < g.nx; ++i) {
     for (int k = 0; k < g.ns / 2; ++k) {
       const double x = i * g.dx_m, s = k * g.ds_m;
-      if (x < kRidge.x_min_m || x > kRidge.x_max_m || s < kRidge.s_min_m || s > kRidge.s_max_m) continue;
+      if (x < kRidge.x_min_m || x > kRidge.x_max_m || s < kRidge.s_min_m || s > kRidge.s_max_m)
+        continue;
       rows.emplace_back(1.0, x - 3.0, s - 0.4);
       w.push_back(g.At(i, k));
       w_plain.push_back(plain.At(i, k));
@@ -72,9 +72,10 @@ TEST(ShellRigidPatch, DisplacementStaysReciprocalWithAnAddOn) {
   const double spacing = 0.04;
   const ShellGrid probe = solver.Solve({PointLoad(3.0, 0.0)}, spacing);
   const int ia = 70, ib = 80, kb = 20;  // a = (x_ia, 0), b = (x_ib, kb ds): the ridge between
-  const auto from_a = solver.SolveWithRigidPatches({PointLoad(ia * probe.dx_m, 0.0)}, {kRidge}, spacing);
-  const auto from_b =
-      solver.SolveWithRigidPatches({PointLoad(ib * probe.dx_m, kb * probe.ds_m)}, {kRidge}, spacing);
+  const auto from_a =
+      solver.SolveWithRigidPatches({PointLoad(ia * probe.dx_m, 0.0)}, {kRidge}, spacing);
+  const auto from_b = solver.SolveWithRigidPatches({PointLoad(ib * probe.dx_m, kb * probe.ds_m)},
+                                                   {kRidge}, spacing);
   const double w_ba = from_a.grid.At(ib, kb);
   const double w_ab = from_b.grid.At(ia, 0);
   EXPECT_GT(std::abs(w_ba), 1e-8);
@@ -102,8 +103,7 @@ TEST(ShellRigidPatch, AnAddOnStiffensTheLoadPointButDoesNotShadowTheFieldBeyondI
   // A free rigid ridge is no barrier, though: it moves with the shell and passes the motion on.
   const ShellSolver solver(ShellParams{});
   const ShellGrid plain = solver.Solve({PointLoad(3.0, 0.0)}, 0.02);
-  const ShellGrid ridged =
-      solver.SolveWithRigidPatches({PointLoad(3.0, 0.0)}, {kRidge}, 0.02).grid;
+  const ShellGrid ridged = solver.SolveWithRigidPatches({PointLoad(3.0, 0.0)}, {kRidge}, 0.02).grid;
   const int i0 = static_cast<int>(std::lround(3.0 / plain.dx_m));
   EXPECT_LT(ridged.At(i0, 0), 0.99 * plain.At(i0, 0));
   EXPECT_GT(ridged.At(i0, 0), 0.5 * plain.At(i0, 0));
@@ -117,10 +117,10 @@ TEST(ShellRigidPatch, AnAddOnStiffensTheLoadPointButDoesNotShadowTheFieldBeyondI
       }
     }
   }
-  std::printf("load point: %.4g m plain, %.4g m with the ridge; beyond the ridge: max |w| %.4g m "
-              "plain, %.4g m with it (x %.3f)\n",
-              plain.At(i0, 0), ridged.At(i0, 0), plain_beyond, ridged_beyond,
-              ridged_beyond / plain_beyond);
+  std::printf(
+      "load point: %.4g m plain, %.4g m with the ridge; beyond the ridge: max |w| %.4g m "
+      "plain, %.4g m with it (x %.3f)\n",
+      plain.At(i0, 0), ridged.At(i0, 0), plain_beyond, ridged_beyond, ridged_beyond / plain_beyond);
   EXPECT_GT(ridged_beyond, 0.7 * plain_beyond);
 }
 
@@ -128,10 +128,12 @@ TEST(ShellRigidPatch, RejectsAPatchOffTheShell) {
   const ShellSolver solver(ShellParams{});
   try {
     solver.SolveWithRigidPatches({PointLoad(3.0, 0.0)},
-                                 {{.x_min_m = 5.5, .x_max_m = 6.5, .s_min_m = 0.0, .s_max_m = 0.2}}, 0.05);
+                                 {{.x_min_m = 5.5, .x_max_m = 6.5, .s_min_m = 0.0, .s_max_m = 0.2}},
+                                 0.05);
     FAIL() << "expected a throw";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("patches[0] [5.5, 6.5] x [0, 0.2] is not valid"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("patches[0] [5.5, 6.5] x [0, 0.2] is not valid"),
+              std::string::npos)
         << e.what();
   }
 }

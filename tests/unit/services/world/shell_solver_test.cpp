@@ -54,7 +54,8 @@ TEST(ShellSolver, FlatPlateLimitApproachesPointLoadOnWinklerPlate) {
   ShellParams plate = Steel();
   plate.circumference_m = 6.0;
   plate.frequency_hz = 0.0;  // the closed form is static
-  const double closed_form = 1.0 / (8.0 * std::sqrt(BendingStiffness(plate) * plate.foundation_npm3));
+  const double closed_form =
+      1.0 / (8.0 * std::sqrt(BendingStiffness(plate) * plate.foundation_npm3));
   std::vector<double> ratios;
   for (const double radius : {4.0, 40.0, 400.0, 4000.0, std::numeric_limits<double>::infinity()}) {
     plate.radius_m = radius;
@@ -75,15 +76,16 @@ TEST(ShellSolver, AxisymmetricRingLoadMatchesBeamOnElasticFoundation) {
   const ShellParams steel = Steel();
   const ShellSolver solver(steel);
   const double q = 1.0;
-  const ShellGrid grid =
-      solver.Solve({{.kind = ShellLoad::Kind::kRing, .x_m = 3.0, .s_m = 0.0, .amplitude = q}}, 0.005);
+  const ShellGrid grid = solver.Solve(
+      {{.kind = ShellLoad::Kind::kRing, .x_m = 3.0, .s_m = 0.0, .amplitude = q}}, 0.005);
   const double D = BendingStiffness(steel);
-  const double hoop = steel.youngs_modulus_pa * steel.thickness_m / (steel.radius_m * steel.radius_m);
+  const double hoop =
+      steel.youngs_modulus_pa * steel.thickness_m / (steel.radius_m * steel.radius_m);
   const double K = hoop + steel.foundation_npm3;
   const double beta = std::pow(K / (4.0 * D), 0.25);
   const double nu = steel.poisson_ratio;
-  const double beta_shell = std::pow(
-      3.0 * (1.0 - nu * nu) / std::pow(steel.radius_m * steel.thickness_m, 2), 0.25);
+  const double beta_shell =
+      std::pow(3.0 * (1.0 - nu * nu) / std::pow(steel.radius_m * steel.thickness_m, 2), 0.25);
   EXPECT_NEAR(beta / beta_shell, 1.0, 0.002) << "k is small beside E h / R^2 here";
   const double w0 = q * beta / (2.0 * K);
   int compared = 0;
@@ -142,12 +144,13 @@ TEST(ShellSolver, PaperSteelCasePeakAndAxialBias) {
   const ShellGrid grid = solver.Solve({PointLoad(3.0, 0.0)}, 0.01);
   const DecayLengths e = MeasureDecayLengths(grid, std::exp(-1.0));
   const DecayLengths half = MeasureDecayLengths(grid, 0.5);
-  std::printf("steel case: peak %.4g mm, 1/e reach axial %.3f m circumferential %.3f m (ratio %.2f); "
-              "1/2 reach %.3f / %.3f m (ratio %.2f); lowest natural frequency %.2f Hz; modes %d x %d\n",
-              e.peak_m * 1e3, e.axial_m, e.circumferential_m, e.axial_m / e.circumferential_m,
-              half.axial_m, half.circumferential_m, half.axial_m / half.circumferential_m,
-              solver.info().lowest_natural_frequency_hz, solver.info().axial_modes,
-              solver.info().circumferential_modes);
+  std::printf(
+      "steel case: peak %.4g mm, 1/e reach axial %.3f m circumferential %.3f m (ratio %.2f); "
+      "1/2 reach %.3f / %.3f m (ratio %.2f); lowest natural frequency %.2f Hz; modes %d x %d\n",
+      e.peak_m * 1e3, e.axial_m, e.circumferential_m, e.axial_m / e.circumferential_m, half.axial_m,
+      half.circumferential_m, half.axial_m / half.circumferential_m,
+      solver.info().lowest_natural_frequency_hz, solver.info().axial_modes,
+      solver.info().circumferential_modes);
   EXPECT_GT(e.peak_m, 0.013e-3 / 1.5);
   EXPECT_LT(e.peak_m, 0.013e-3 * 1.5);
   EXPECT_NEAR(e.peak_i * grid.dx_m, 3.0, 1e-9) << "the peak is at the load";
@@ -180,8 +183,10 @@ TEST(ShellSolver, RejectsAFrequencyAtOrAboveTheFirstResonance) {
     FAIL() << "expected a throw";
   } catch (const Error& error) {
     EXPECT_EQ(error.code(), ErrorCode::kInvalidArgument);
-    EXPECT_NE(std::string(error.what()).find("frequency_hz = 40 is at or above the lowest natural frequency"),
-              std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what())
+                  .find("frequency_hz = 40 is at or above the lowest natural frequency"),
+              std::string::npos)
+        << error.what();
   }
 }
 
@@ -193,8 +198,9 @@ TEST(ShellSolver, RejectsBadParametersNamingThem) {
         try {
           ShellSolver solver(bad);
         } catch (const Error& error) {
-          EXPECT_STREQ(error.what(),
-                       "ShellSolver: thickness_m = -0.002 is not valid; expected a value in (0, 1000]");
+          EXPECT_STREQ(
+              error.what(),
+              "ShellSolver: thickness_m = -0.002 is not valid; expected a value in (0, 1000]");
           throw;
         }
       },
@@ -216,8 +222,9 @@ TEST(ShellSolver, RejectsALoadOffTheShell) {
     solver.Solve({PointLoad(3.0, 0.0), PointLoad(6.0, 1.0)}, 0.1);
     FAIL() << "expected a throw";
   } catch (const Error& error) {
-    EXPECT_STREQ(error.what(),
-                 "ShellSolver::Solve: loads[1].x_m = 6 is not on the shell; expected a value in (0, 6)");
+    EXPECT_STREQ(
+        error.what(),
+        "ShellSolver::Solve: loads[1].x_m = 6 is not on the shell; expected a value in (0, 6)");
   }
   EXPECT_THROW(solver.Solve({}, 0.1), Error);
   EXPECT_THROW(solver.Solve({PointLoad(3.0, 0.0)}, 0.0), Error);
