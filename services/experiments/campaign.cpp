@@ -7,6 +7,7 @@
 #include <chrono>
 #include <exception>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -115,9 +116,16 @@ CampaignResult RunCampaign(const std::vector<CampaignScenario>& scenarios,
   }
   CampaignResult result;
   std::vector<CoverageBound> bounds;
+  // One surface and one field per scenario, shared by its trials: both are immutable after
+  // construction and safe for concurrent reads, and a solved field (field.model "shell") costs
+  // seconds to build.
+  std::vector<std::unique_ptr<Surface>> surfaces;
+  std::vector<std::unique_ptr<VibrationField>> fields;
   for (const CampaignScenario& s : scenarios) {
     // Validates the scenario's config and the bound's factors before any worker starts.
-    const auto surface = BuildSurface(s.scenario);
+    surfaces.push_back(BuildSurface(s.scenario));
+    const auto& surface = surfaces.back();
+    fields.push_back(BuildField(s.scenario, *surface));
     TrialConfig(s.scenario, options.seed0).mission.Validate();
     bounds.push_back(CoverageLowerBound(s.scenario.config, *surface));
     ScenarioCampaign campaign;
@@ -145,9 +153,8 @@ CampaignResult RunCampaign(const std::vector<CampaignScenario>& scenarios,
       const TrialTask task = tasks[index];
       try {
         const Scenario& scenario = scenarios[task.scenario].scenario;
-        // Each trial builds its own surface and field: nothing is shared between threads.
-        const auto surface = BuildSurface(scenario);
-        const auto field = BuildField(scenario, *surface);
+        const Surface* surface = surfaces[task.scenario].get();
+        const VibrationField* field = fields[task.scenario].get();
         const std::uint64_t seed = options.seed0 + task.trial;
         Mission mission(*surface, *field, TrialConfig(scenario, seed));
         const MissionResult mission_result = mission.Run();
