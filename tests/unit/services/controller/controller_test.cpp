@@ -154,6 +154,30 @@ TEST_F(ControllerTest, CueNearADeclaredSourceIsIgnored) {
   EXPECT_EQ(controller.mode(), ControlState::kPso);
 }
 
+TEST_F(ControllerTest, CueClearlyAboveADeclaredPeakIsFollowedDespiteTheExclusionRadius) {
+  // A declared weaker peak (a shell's side lobe, 1.2e-4 m/s^2) must not hide a stronger one
+  // 0.5 m away: more than 3 noise sigmas (3 x 5e-6) above the declared peak is a new cue.
+  Controller controller(RobotId(1), surface_, ControllerParams{}, 1);
+  SwarmInbox inbox;
+  inbox.declarations = {
+      SourceDeclaration{RobotId(5), 0, 0.0, Uv(2.0, 2.0), 1.3e-4, {RobotId(5), RobotId(6)}}};
+  controller.Step(At(0.0, Uv(2.5, 2.0), 1.4e-4), inbox, replica_);
+  EXPECT_EQ(controller.mode(), ControlState::kRandomWalk) << "within 3 sigmas of the peak";
+  controller.Step(At(3.0, Uv(2.5, 2.0), kCue), {}, replica_);
+  EXPECT_EQ(controller.mode(), ControlState::kPso);
+}
+
+TEST_F(ControllerTest, ClimbingPastAWeakerDeclarationKeepsThePso) {
+  Controller controller(RobotId(1), surface_, ControllerParams{}, 1);
+  controller.Step(At(0.0, Uv(2.0, 2.0), kCue), {}, replica_);
+  ASSERT_EQ(controller.mode(), ControlState::kPso);
+  SwarmInbox inbox;
+  inbox.declarations = {
+      SourceDeclaration{RobotId(5), 0, 0.0, Uv(2.4, 2.0), 1.3e-4, {RobotId(5), RobotId(6)}}};
+  controller.Step(At(3.0, Uv(2.0, 2.0), kCue), inbox, replica_);
+  EXPECT_EQ(controller.mode(), ControlState::kPso);
+}
+
 TEST_F(ControllerTest, CueNearAnActiveNicheIsIgnored) {
   Controller controller(RobotId(1), surface_, ControllerParams{}, 1);
   SwarmInbox inbox;
