@@ -31,3 +31,8 @@ target_link_libraries(swarmtwin_sim_dds
 add_executable(swarmtwin-sim sim_main.cpp)
 target_link_libraries(swarmtwin-sim PRIVATE swarmtwin::sim_dds swarmtwin::scenario CLI11::CLI11
   swarmtwin::warnings)
+
+# swarmtwin-field: a scenario's sources -> a gridded field file of the shell solver
+# (services/world/shell_field.hpp), which any scenario can then use as field.model "gridded".
+add_executable(swarmtwin-field field_main.cpp)
+target_link_libraries(swarmtwin-field PRIVATE swarmtwin::scenario CLI11::CLI11 swarmtwin::warnings)

@@ -8,12 +8,14 @@
 
 #include "services/scenario/site.hpp"
 #include "services/sim/mission.hpp"
+#include "services/world/shell_field.hpp"
 #include "services/world/vibration_field.hpp"
 
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace swarmtwin {
 
@@ -25,6 +27,7 @@ struct Scenario {
   MissionSite site;
   GaussianFieldParams field;                   ///< sources = ground truth (model "gaussian")
   std::optional<std::string> grid_field_path;  ///< model "gridded": resolved file path
+  std::optional<ShellFieldParams> shell_field;  ///< model "shell": solved at BuildField
   MissionConfig config;
 };
 
@@ -38,8 +41,9 @@ Scenario ParseScenarioText(std::string_view text, const std::string& base_dir);
 /// ParseScenarioText, with the message prefixed by the file path.
 Scenario LoadScenarioFile(const std::string& path);
 
-/// The scenario's vibration field on `surface` (which must outlive it): the Gaussian model or
-/// the gridded file. @throws swarmtwin::Error as GriddedVibrationField::FromFile.
+/// The scenario's vibration field on `surface` (which must outlive it): the Gaussian model, the
+/// gridded file, or the shell solver's field of the sources (model "shell").
+/// @throws swarmtwin::Error as GriddedVibrationField::FromFile or SolveShellField.
 std::unique_ptr<VibrationField> BuildField(const Scenario& scenario, const Surface& surface);
 
 }  // namespace swarmtwin

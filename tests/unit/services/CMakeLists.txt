@@ -33,3 +33,10 @@ swarmtwin_add_unit_test(scenario_test SOURCES sim/scenario_test.cpp LIBS swarmtw
 target_compile_definitions(scenario_test PRIVATE SWARMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_subdirectory(experiments)
+swarmtwin_add_unit_test(shell_solver_test SOURCES world/shell_solver_test.cpp
+  LIBS swarmtwin::world)
+swarmtwin_add_unit_test(shell_field_test SOURCES world/shell_field_test.cpp
+  LIBS swarmtwin::world swarmtwin::scenario)
+target_compile_definitions(shell_field_test PRIVATE SWARMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+swarmtwin_add_unit_test(shell_obstacle_test SOURCES world/shell_obstacle_test.cpp
+  LIBS swarmtwin::world)
