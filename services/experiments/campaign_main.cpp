@@ -63,6 +63,7 @@ int Run(const Options& options) {
     WriteBoxPlotSvg(out, "swarmtwin campaign: paper Fig. 6 metrics", Fig6Rows(result));
   });
   PrintTables(stdout, result);
+  PrintHeadline(stdout, result);
   std::printf("\nwall %.1f s with %d worker(s): %.0f mission seconds, %.0fx real time overall\n",
               result.wall_s, result.jobs, result.simulated_s, result.simulated_s / std::max(result.wall_s, 1e-9));
   std::printf("wrote %s/campaign.csv, campaign_summary.csv, campaign.json, fig6.svg\n", dir.c_str());

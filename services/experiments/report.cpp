@@ -229,4 +229,57 @@ void PrintTables(std::FILE* out, const CampaignResult& result) {
   }
 }
 
+void PrintHeadline(std::FILE* out, const CampaignResult& result) {
+  std::fprintf(out, "\n| scenario | all sources found | trials with a stuck robot | false declarations |"
+                    " median time to threshold / bound | mean error [m] | time in CA |\n");
+  std::fprintf(out, "|---|---|---|---|---|---|---|\n");
+  for (const ScenarioCampaign& campaign : result.scenarios) {
+    const ScenarioSummary& s = campaign.summary;
+    std::string stuck_seeds;
+    std::string false_seeds;
+    int stuck_trials = 0;
+    int false_declarations = 0;
+    double error_sum = 0.0;
+    int errors = 0;
+    double ca_s = 0.0;
+    double total_s = 0.0;
+    for (const TrialMetrics& t : campaign.trials) {
+      if (t.stuck_robots > 0) {
+        ++stuck_trials;
+        stuck_seeds += (stuck_seeds.empty() ? "" : ", ") + std::to_string(t.seed);
+      }
+      if (t.unmatched_declarations > 0) {
+        false_declarations += t.unmatched_declarations;
+        false_seeds += (false_seeds.empty() ? "" : ", ") + std::to_string(t.seed);
+      }
+      for (const SourceMetrics& source : t.sources) {
+        if (!source.found) continue;
+        error_sum += source.error_m;
+        ++errors;
+      }
+      for (const auto& row : t.robot_seconds) {
+        for (std::size_t k = 0; k < row.size(); ++k) {
+          total_s += row[k];
+          if (kReportedStates[k] == ControlState::kCollisionAvoidance) ca_s += row[k];
+        }
+      }
+    }
+    const std::string stuck =
+        stuck_trials == 0 ? "0" : std::to_string(stuck_trials) + " (seeds " + stuck_seeds + ")";
+    const std::string false_text =
+        false_declarations == 0 ? "0"
+                                : std::to_string(false_declarations) + " (seeds " + false_seeds + ")";
+    char ratio[32] = "-";
+    if (s.threshold_to_bound_ratio) {
+      std::snprintf(ratio, sizeof ratio, "%.2fx", s.threshold_to_bound_ratio->median);
+    }
+    char error[32] = "-";
+    if (errors > 0) std::snprintf(error, sizeof error, "%.3f", error_sum / errors);
+    std::fprintf(out, "| %s | %zu/%zu | %s, longest still run %d ticks | %s | %s | %s | %.0f %% |\n",
+                 s.scenario.c_str(), s.all_sources_found.successes, s.all_sources_found.trials,
+                 stuck.c_str(), s.longest_still_ticks, false_text.c_str(), ratio, error,
+                 total_s > 0.0 ? 100.0 * ca_s / total_s : 0.0);
+  }
+}
+
 }  // namespace swarmtwin::experiments

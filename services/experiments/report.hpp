@@ -36,4 +36,11 @@ nlohmann::json ToJson(const CampaignResult& result, const CampaignOptions& optio
 /// per metric.
 void PrintTables(std::FILE* out, const CampaignResult& result);
 
+/// One row per scenario, the mission-quality headline: trials with every source found, trials
+/// with a stuck robot (their seeds and the longest still run), declarations near no true source
+/// (their seeds), the median ratio of the time to the coverage threshold to its lower bound, the
+/// mean localization error over every found source, and the share of robot time spent in CA.
+/// A Markdown table, so that EXPERIMENTS.md can quote it as printed.
+void PrintHeadline(std::FILE* out, const CampaignResult& result);
+
 }  // namespace swarmtwin::experiments

@@ -78,6 +78,28 @@ TEST(CampaignJson, HoldsTheSuccessRatesAndEveryTrial) {
   EXPECT_DOUBLE_EQ(s.at("coverage_lower_bound").at("seconds").get<double>(), 0.8 / 0.01);
 }
 
+TEST(Headline, NamesTheSeedsOfTrialsWithAStuckRobotOrAFalseDeclaration) {
+  CampaignResult result = Result();
+  ScenarioCampaign& campaign = result.scenarios[0];
+  campaign.trials[0].stuck_robots = 1;
+  campaign.trials[0].longest_still_ticks = 25;
+  campaign.trials[1].unmatched_declarations = 1;
+  campaign.summary = SummarizeScenario(campaign.trials, CoverageBound{0.8, 1.0, 1, 0.1, 0.1});
+  std::FILE* file = std::tmpfile();
+  ASSERT_NE(file, nullptr);
+  PrintHeadline(file, result);
+  std::rewind(file);
+  std::string text;
+  for (int c = std::fgetc(file); c != EOF; c = std::fgetc(file)) text.push_back(static_cast<char>(c));
+  std::fclose(file);
+  // Errors 0.125, 0.25 and 0.125 found; CA is 1 of 15 robot seconds; only seed 1 reached the
+  // threshold (27 s against a 10 s bound).
+  EXPECT_NE(text.find("| unit | 1/2 | 1 (seeds 1), longest still run 25 ticks | 1 (seeds 2) | 2.70x | "
+                      "0.167 | 7 % |"),
+            std::string::npos)
+      << text;
+}
+
 TEST(EscapeXml, ReplacesTheFiveSpecialCharactersAndDropsControlCharacters) {
   EXPECT_EQ(swarmtwin::EscapeXml("a<b & \"c\" > 'd'"), "a&lt;b &amp; &quot;c&quot; &gt; &apos;d&apos;");
   EXPECT_EQ(swarmtwin::EscapeXml("a\x01" "b\tc\n"), "ab\tc\n");
