@@ -453,9 +453,13 @@ Uv Controller::ModeVelocity(bool ca_active) {
   const double step_m = params_.motion.max_step_m;
   switch (mode_) {
     case ControlState::kRandomWalk: {
-      // A new walk when the current one is used up, and after a CA episode (the old heading
-      // led into the wall, obstacle or robot).
-      if (walk_steps_left_ <= 0 || (last_ca_ && !ca_active)) StartWalkSegment();
+      // A new walk when the current one is used up, after a CA episode (the old heading led
+      // into the wall, obstacle or robot), and when CA has cancelled the walk's last step (the
+      // heading points into a corner or wall whose repulsion balances it: without a new
+      // heading the robot stood still until the walk's budget ran out, up to 80 steps).
+      const bool cancelled = last_ca_ && ca_active && last_uv_S_ &&
+                             surface_.Distance(*last_uv_S_, uv_S_) < 0.1 * step_m;
+      if (walk_steps_left_ <= 0 || (last_ca_ && !ca_active) || cancelled) StartWalkSegment();
       --walk_steps_left_;
       return step_m * HeadingVector(walk_heading_rad_);
     }

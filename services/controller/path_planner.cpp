@@ -114,7 +114,9 @@ std::optional<int> WavefrontPlanner::FreeCellNear(const Uv& uv_S, bool need_dist
       const double offset = surface_.Distance(uv, Centre(ju, jv));
       if (offset > kSearchRadiusM) continue;
       const double score = offset + (need_distance ? distance_[cell] : 0.0);
-      if (score < best_score) {
+      // Only a cell in line of sight: the nearest free cell may lie across a thin obstacle (the
+      // 0.2 m ridges of Scenario II), and heading for it pinned the robot against the ridge.
+      if (score < best_score && SegmentClear(uv, Centre(ju, jv), 0.0)) {
         best_score = score;
         best = cell;
       }
@@ -170,10 +172,19 @@ std::optional<Uv> WavefrontPlanner::NextWaypoint(const Uv& uv_S) const {
   if (!goal_S_) return std::nullopt;
   // A robot already inside the margin (e.g. pushed there by collision avoidance) may move on
   // as long as it gets no closer.
-  const double clearance_m = std::max(0.0, std::min(params_.clearance_m, ClearanceAt(uv_S) - 0.01));
+  const double own_clearance_m = ClearanceAt(uv_S);
+  const double clearance_m = std::max(0.0, std::min(params_.clearance_m, own_clearance_m - 0.01));
+  const std::optional<int> start = FreeCellNear(uv_S, /*need_distance=*/true);
+  if (own_clearance_m < params_.clearance_m && start &&
+      surface_.Distance(uv_S, *goal_S_) > params_.lookahead_m) {
+    // Inside the margin (pushed there by collision avoidance) and not about to arrive: step back
+    // out to the free cell that leads on. Aiming along the obstacle's side instead, as a goal in
+    // plain sight at the reduced clearance would, points partly into the obstacle, and its
+    // repulsion then cancels the walk: the robot crept ~1 mm per step for up to 97 steps.
+    return Centre(*start % nu_, *start / nu_);
+  }
   // The goal in plain sight: head straight for it (the grid path would only approximate it).
   if (SegmentClear(uv_S, *goal_S_, clearance_m)) return *goal_S_;
-  const std::optional<int> start = FreeCellNear(uv_S, /*need_distance=*/true);
   if (!start) return std::nullopt;
   std::vector<int> path{*start};
   double travelled = 0.0;

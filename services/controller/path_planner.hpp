@@ -50,7 +50,7 @@ class WavefrontPlanner {
  private:
   int Index(int iu, int iv) const { return iv * nu_ + iu; }
   Uv Centre(int iu, int iv) const;
-  /// The cell of uv_S, or the nearest free cell within 0.5 m of it (nullopt if none).
+  /// The cell of uv_S, or the nearest free cell within 0.5 m of it in line of sight (nullopt if none).
   std::optional<int> FreeCellNear(const Uv& uv_S, bool need_distance) const;
   bool SegmentClear(const Uv& a_S, const Uv& b_S, double clearance_m) const;
   /// Distance to the nearest wall or obstacle; negative off the patch or inside an obstacle.

@@ -77,14 +77,12 @@ bool PeakBracket::Blocked(const Surface& surface, int sector) const {
   const double angle = (sector + 0.5) * 2.0 * std::numbers::pi / params_.sectors;
   const Uv probe_S = surface.Normalize(*best_uv_S_ + 2.0 * params_.probe_min_m *
                                                          Uv(std::cos(angle), std::sin(angle)));
-  if (!surface.IsInspectable(probe_S)) return true;
-  if (surface.WallDistance(probe_S) < params_.blocked_clearance_m) return true;
-  for (const RectUv& obstacle : surface.obstacles()) {
-    if ((obstacle.NearestPoint(probe_S) - probe_S).norm() < params_.blocked_clearance_m) {
-      return true;
-    }
-  }
-  return false;
+  // Only the patch's walls block a sector. An obstacle does not: it shadows the field behind
+  // it, and next to its corner the shadow's edge makes a real local maximum of the sensed field
+  // (seed 34 of Scenario II declared one, 1.4e-4 m/s² at the circumferential ridge's corner).
+  // A sector towards an obstacle must hold a lower reading taken beside the obstacle.
+  if (!surface.Contains(probe_S)) return true;
+  return surface.WallDistance(probe_S) < params_.blocked_clearance_m;
 }
 
 bool PeakBracket::Complete(const Surface& surface) const {

@@ -23,9 +23,11 @@ namespace swarmtwin {
 ///   beat it and a slope passes for a peak. At the paper's peaks the field drops by 2σ within
 ///   0.1 m across and 0.14 m along the cylinder, inside the ring.
 /// - blocked_clearance_m = 0.05: a sector whose probe point (2 · probe_min_m out) is off the
-///   patch, in an obstacle or closer than this to a wall or obstacle cannot be probed and counts
-///   as bracketed, so that sources next to walls can be confirmed; but at least half the sectors
-///   must hold a real lower reading (an obstacle's corner can shadow a slope into a false peak).
+///   patch or closer than this to one of its walls cannot be probed and counts as bracketed, so
+///   that sources next to walls can be confirmed; but at least half the sectors must hold a real
+///   lower reading. Obstacles do not block a sector: the field's shadow edge next to an
+///   obstacle's corner is a real local maximum, which only a lower reading beside the obstacle
+///   tells from a source (a source closer than ~0.1 m to an obstacle is therefore not confirmed).
 struct PeakBracketParams {
   int sectors{6};
   double probe_min_m{0.05};
@@ -49,7 +51,7 @@ class PeakBracket {
   /// Feeds one reading taken at uv_S. A reading above the best by more than the margin becomes
   /// the best and clears the sectors; a smaller gain moves the best there and keeps them.
   void Add(const Surface& surface, const Uv& uv_S, double amplitude_mps2);
-  /// True if every sector holds a lower reading or is blocked by a wall or obstacle, and at
+  /// True if every sector holds a lower reading or is blocked by a wall, and at
   /// least half of them hold a lower reading.
   bool Complete(const Surface& surface) const;
 

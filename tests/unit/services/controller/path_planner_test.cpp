@@ -14,6 +14,19 @@ TEST(PathPlannerTest, GoalInPlainSightIsTheWaypoint) {
   EXPECT_EQ(*planner.NextWaypoint(Uv(1.0, 1.0)), Uv(3.0, 3.0));
 }
 
+TEST(PathPlannerTest, ARobotInsideTheMarginOfAThinRidgeStepsOutOnItsOwnSide) {
+  PlaneSurface surface(4.0, 4.0);
+  surface.AddObstacle(RectUv{0.5, 1.7, 1.9, 2.1});
+  WavefrontPlanner planner(surface, PathPlannerParams{});
+  ASSERT_TRUE(planner.SetGoal(Uv(1.0, 1.5)));
+  // 5 cm above the ridge, where collision avoidance leaves a robot: the nearest free cells
+  // across the 0.2 m ridge are closer than those around its end, but not in line of sight.
+  const Uv uv(1.125, 2.15);
+  const std::optional<Uv> aim = planner.NextWaypoint(uv);
+  ASSERT_TRUE(aim.has_value());
+  EXPECT_GE(aim->y(), 2.1 + 0.12) << aim->transpose();
+}
+
 TEST(PathPlannerTest, WalksAroundAnObstacleBetweenRobotAndGoal) {
   PlaneSurface surface(4.0, 4.0);
   surface.AddObstacle(RectUv{0.8, 3.2, 1.9, 2.1});

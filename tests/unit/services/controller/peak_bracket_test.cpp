@@ -87,6 +87,22 @@ TEST(PeakBracketTest, SectorsBlockedByAWallCountButHalfMustBeProbed) {
   EXPECT_TRUE(bracket.Complete(surface));
 }
 
+TEST(PeakBracketTest, AnObstacleBesideTheBestDoesNotBlockASector) {
+  PlaneSurface surface(4.0, 4.0);
+  surface.AddObstacle(RectUv{0.5, 1.7, 1.9, 2.1});
+  PeakBracket bracket(PeakBracketParams{});
+  const Uv best(1.2, 1.82);  // 8 cm below the ridge: the upper sectors' probe points are in it
+  bracket.Add(surface, best, 1e-4);
+  bracket.Add(surface, Around(best, 0.2, 3.6), 5e-5);
+  bracket.Add(surface, Around(best, 0.2, 4.7), 5e-5);
+  bracket.Add(surface, Around(best, 0.2, 5.8), 5e-5);
+  bracket.Add(surface, best + Uv(0.1, 0.03), 5e-5);
+  bracket.Add(surface, best + Uv(-0.1, 0.03), 5e-5);
+  EXPECT_FALSE(bracket.Complete(surface));  // could be a shadow edge: nothing lower towards it
+  bracket.Add(surface, best + Uv(0.0, 0.06), 5e-5);  // 2 cm from the ridge, where a body fits
+  EXPECT_TRUE(bracket.Complete(surface));
+}
+
 TEST(PeakBracketTest, ValidateRejectsInvertedRing) {
   PeakBracketParams params;
   params.probe_max_m = 0.01;
