@@ -8,6 +8,9 @@ add_library(swarmtwin_controller
   peak_bracket.cpp peak_bracket.hpp
   potential_field.cpp potential_field.hpp
   pso.cpp pso.hpp
+  strategy.hpp
+  sweep.cpp sweep.hpp
+  sweep_plan.cpp sweep_plan.hpp
   swarm_messages.hpp)
 add_library(swarmtwin::controller ALIAS swarmtwin_controller)
 target_include_directories(swarmtwin_controller PUBLIC ${PROJECT_SOURCE_DIR})

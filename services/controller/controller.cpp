@@ -53,6 +53,7 @@ void ControllerParams::Validate() const {
   directed_walk.Validate();
   planner.Validate();
   collision.Validate();
+  sweep.Validate();
   RequireFiniteNonNegative(cue.background_mps2, "cue.background_mps2");
   RequireFiniteNonNegative(cue.noise_sigma_mps2, "cue.noise_sigma_mps2");
   RequireFinitePositive(cue.k_sigma, "cue.k_sigma");
@@ -88,6 +89,13 @@ Controller::Controller(RobotId id, const Surface& surface, ControllerParams para
     started_ = false;
     mode_ = ControlState::kPaused;
     reported_ = ControlState::kPaused;
+  }
+  if (params_.strategy == Strategy::kSweep) {
+    sweeper_.emplace(id_, surface_, params_.sweep);
+    if (started_) {
+      EnterSweep();
+      reported_ = mode_;
+    }
   }
   last_mode_ = mode_;
 }
@@ -129,13 +137,24 @@ ControllerOutput Controller::Step(const RobotObservation& observation, const Swa
   if (IsActive()) {
     UpdateMode(observation, replica, out);
     std::vector<Uv> peers_uv_S;
-    peers_uv_S.reserve(peers_.size());
-    for (const auto& [peer_id, peer] : peers_) peers_uv_S.push_back(peer.uv_S);
+    if (!sweeper_) {
+      // The sweep replaces the repulsion between robots by right of way (below).
+      peers_uv_S.reserve(peers_.size());
+      for (const auto& [peer_id, peer] : peers_) peers_uv_S.push_back(peer.uv_S);
+    }
     const RepulsionSum repulsion = TotalRepulsion(surface_, uv_S_, peers_uv_S, params_.collision);
     ca_active = repulsion.active_terms > 0;
     Uv velocity_S = ModeVelocity(ca_active);
+    if (ca_active) velocity_S += repulsion.velocity_S;
+    if (sweeper_) {
+      const RightOfWayOutcome way =
+          ApplyRightOfWay(surface_, uv_S_, velocity_S, NearbyForRightOfWay(), waited_steps_,
+                          params_.sweep.right_of_way);
+      velocity_S = way.velocity_S;
+      waited_steps_ = way.waited ? waited_steps_ + 1 : 0;
+      ca_active = ca_active || way.acted;
+    }
     if (ca_active) {
-      velocity_S += repulsion.velocity_S;
       reported_ = ControlState::kCollisionAvoidance;
     } else {
       reported_ = mode_;
@@ -182,8 +201,7 @@ void Controller::HandleCommands(const std::vector<MissionCommand>& commands,
       case MissionCommandKind::kStart:
         if (!started_) {
           started_ = true;
-          mode_ = ControlState::kRandomWalk;
-          walk_steps_left_ = 0;
+          EnterRandomWalk();
         }
         break;
       case MissionCommandKind::kPause:
@@ -397,6 +415,9 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
     case ControlState::kDirectedWalk:
       if (CueDetected(amplitude)) {
         EnterPso(amplitude, /*initiator=*/true, out);
+      } else if (mode_ == ControlState::kDirectedWalk && sweeping_) {
+        sweep_aim_S_ = sweeper_->Aim(uv_S_, peers_, replica);
+        if (!sweep_aim_S_) EnterDirectedWalk(replica);  // exhausted: the paper's DW from now on
       } else if (mode_ == ControlState::kDirectedWalk &&
                  (surface_.Distance(uv_S_, goal_uv_S_) <= params_.directed_walk.arrival_radius_m ||
                   goal_steps_left_ <= 0)) {
@@ -465,6 +486,9 @@ Uv Controller::ModeVelocity(bool ca_active) {
     }
     case ControlState::kDirectedWalk:
     case ControlState::kNicheApproach: {
+      if (mode_ == ControlState::kDirectedWalk && sweeping_ && sweep_aim_S_) {
+        return LimitLength(surface_.Displacement(uv_S_, *sweep_aim_S_), step_m);
+      }
       --goal_steps_left_;
       const Uv aim_S = planner_.NextWaypoint(uv_S_).value_or(goal_uv_S_);
       return LimitLength(surface_.Displacement(uv_S_, aim_S), step_m);
@@ -501,12 +525,38 @@ void Controller::StartWalkSegment() {
                      StepsFor(turn_rad, params_.motion.max_turn_rad);
 }
 
+bool Controller::EnterSweep() {
+  if (!sweeper_ || sweeper_->exhausted()) return false;
+  mode_ = ControlState::kDirectedWalk;
+  sweeping_ = true;
+  sweep_aim_S_.reset();
+  return true;
+}
+
+std::vector<NearbyRobot> Controller::NearbyForRightOfWay() const {
+  const auto localising = [](ControlState state, bool in_niche) {
+    return in_niche || state == ControlState::kPso || state == ControlState::kNicheApproach;
+  };
+  const bool own = localising(mode_, partner_.has_value());
+  std::vector<NearbyRobot> robots;
+  for (const auto& [peer_id, peer] : peers_) {
+    if (surface_.Distance(uv_S_, peer.uv_S) >= params_.sweep.right_of_way.distance_m) continue;
+    const bool theirs = localising(peer.state, peer.niche_partner.has_value());
+    robots.push_back(NearbyRobot{peer.uv_S, (theirs && !own) || (theirs == own && peer_id < id_)});
+  }
+  return robots;
+}
+
 void Controller::EnterRandomWalk() {
+  if (EnterSweep()) return;
+  sweeping_ = false;
   mode_ = ControlState::kRandomWalk;
   walk_steps_left_ = 0;
 }
 
 void Controller::EnterDirectedWalk(const CoverageMap& replica) {
+  if (EnterSweep()) return;
+  sweeping_ = false;
   const std::optional<Uv> goal_S = ChooseDirectedWalkGoal(replica, params_.directed_walk, rng_);
   if (!goal_S) {
     EnterRandomWalk();

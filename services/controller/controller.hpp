@@ -24,6 +24,8 @@
 #include "services/controller/peak_bracket.hpp"
 #include "services/controller/potential_field.hpp"
 #include "services/controller/pso.hpp"
+#include "services/controller/strategy.hpp"
+#include "services/controller/sweep.hpp"
 #include "services/controller/swarm_messages.hpp"
 #include "twin/model/coverage_map.hpp"
 #include "twin/model/surface.hpp"
@@ -85,6 +87,11 @@ struct ControllerParams {
   CollisionAvoidanceParams collision;
   double coverage_threshold{0.8};  ///< stop (kDone) when the replica's covered fraction reaches it
   bool wait_for_start{false};      ///< start in kPaused until a kStart command
+  /// The walking behaviour: the paper's (default) or the sweep (services/controller/sweep.hpp).
+  /// Under the sweep, sweeping a share and walking to it is reported as kDirectedWalk, and CA is
+  /// the potential field against walls and obstacles plus right of way between robots.
+  Strategy strategy{Strategy::kPaper};
+  SweepParams sweep;  ///< used by Strategy::kSweep only
   /// @throws swarmtwin::Error (kInvalidArgument) naming the offending field and its value.
   void Validate() const;
 };
@@ -155,6 +162,9 @@ class Controller {
 
   void EnterRandomWalk();
   void EnterDirectedWalk(const CoverageMap& replica);
+  /// Strategy::kSweep: back to sweeping, unless the sweep is exhausted. Returns whether it did.
+  bool EnterSweep();
+  std::vector<NearbyRobot> NearbyForRightOfWay() const;
   void EnterPso(double amplitude_mps2, bool initiator, ControllerOutput& out);
   void Recruit(ControllerOutput& out);
   void Declare(const CoverageMap& replica, ControllerOutput& out);
@@ -214,6 +224,12 @@ class Controller {
   std::optional<RobotId> pending_recruit_;
   int recruit_wait_steps_{0};
   std::set<RobotId> declined_;
+
+  // Strategy::kSweep.
+  std::optional<Sweeper> sweeper_;
+  bool sweeping_{false};
+  std::optional<Uv> sweep_aim_S_;
+  int waited_steps_{0};
 };
 
 }  // namespace swarmtwin

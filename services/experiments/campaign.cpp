@@ -48,6 +48,21 @@ void CampaignOptions::Validate() const {
   stuck.Validate();
 }
 
+std::vector<CampaignScenario> WithStrategies(const std::vector<CampaignScenario>& scenarios,
+                                             const std::vector<Strategy>& strategies) {
+  if (strategies.empty()) return scenarios;
+  std::vector<CampaignScenario> result;
+  for (const CampaignScenario& s : scenarios) {
+    for (const Strategy strategy : strategies) {
+      CampaignScenario copy = s;
+      copy.scenario.config.controller.strategy = strategy;
+      copy.scenario.name += "/" + std::string(ToString(strategy));
+      result.push_back(std::move(copy));
+    }
+  }
+  return result;
+}
+
 MissionConfig TrialConfig(const Scenario& scenario, std::uint64_t seed) {
   MissionConfig config = scenario.config;
   config.mission.seed = seed;

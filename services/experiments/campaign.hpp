@@ -72,6 +72,13 @@ struct CampaignScenario {
   Scenario scenario;
 };
 
+/// Every scenario once per strategy, side by side (scenario-major: s1/paper, s1/sweep, s2/paper,
+/// ...), each with controller.strategy set and "/<strategy>" appended to its name, so that one
+/// campaign runs them on the same seeds into one table and one set of box plots. No strategies:
+/// the scenarios as they are (names unchanged).
+std::vector<CampaignScenario> WithStrategies(const std::vector<CampaignScenario>& scenarios,
+                                             const std::vector<Strategy>& strategies);
+
 /// Called after each finished trial (from a worker thread, serialized by the runner).
 using TrialProgress = std::function<void(const TrialMetrics&, int done, int total)>;
 

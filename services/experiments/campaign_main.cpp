@@ -17,6 +17,7 @@ namespace {
 
 struct Options {
   std::vector<std::string> scenarios;
+  std::vector<std::string> strategies;
   CampaignOptions campaign;
   std::string out_dir{"campaign-out"};
   std::string dds_check_sim;
@@ -38,6 +39,9 @@ void WriteFile(const std::string& path, Write write) {
 int Run(const Options& options) {
   std::vector<CampaignScenario> scenarios;
   for (const std::string& path : options.scenarios) scenarios.push_back({path, LoadScenarioFile(path)});
+  std::vector<Strategy> strategies;
+  for (const std::string& name : options.strategies) strategies.push_back(*StrategyFromString(name));
+  scenarios = WithStrategies(scenarios, strategies);
   std::fprintf(stderr, "swarmtwin-campaign: %zu scenario(s) x %d trials, seeds %llu..%llu\n",
                scenarios.size(), options.campaign.trials,
                static_cast<unsigned long long>(options.campaign.seed0),
@@ -99,6 +103,14 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", options.scenarios, "scenario JSON (repeat for several)")
       ->required()
       ->check(CLI::ExistingFile);
+  app.add_option("--strategy", options.strategies,
+                 "controller.strategy to run every scenario with (repeat for side by side on the "
+                 "same seeds: --strategy paper --strategy sweep); default: each scenario's own")
+      ->check([](const std::string& name) {
+        return swarmtwin::StrategyFromString(name)
+                   ? std::string()
+                   : "expected one of " + std::string(swarmtwin::kStrategyNames) + ", got \"" + name + "\"";
+      });
   app.add_option("--trials", options.campaign.trials, "trials per scenario")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();

@@ -358,7 +358,7 @@ void ParseController(const Object& root, Scenario& scenario) {
   const Object controller(
       *item, root.PathOf("controller"),
       {"levy", "cue", "pso", "niche", "confirmation", "exclusion_radius_m", "directed_walk",
-       "collision_avoidance", "coverage_threshold", "wait_for_start"});
+       "collision_avoidance", "coverage_threshold", "wait_for_start", "strategy", "sweep"});
   if (const json* levy_item = controller.Find("levy")) {
     const Object levy(*levy_item, controller.PathOf("levy"),
                       {"exponent_mu", "min_length_m", "max_length_m"});
@@ -446,6 +446,28 @@ void ParseController(const Object& root, Scenario& scenario) {
   params.coverage_threshold =
       controller.Number("coverage_threshold", params.coverage_threshold, Positive(1.0));
   params.wait_for_start = controller.Bool("wait_for_start", params.wait_for_start);
+  if (const std::optional<std::string> name = controller.String("strategy")) {
+    const std::optional<Strategy> strategy = StrategyFromString(*name);
+    if (!strategy) {
+      Fail(controller.PathOf("strategy"),
+           "expected one of " + std::string(kStrategyNames) + ", got \"" + *name + "\"");
+    }
+    params.strategy = *strategy;
+  }
+  if (const json* sweep_item = controller.Find("sweep")) {
+    const Object sweep(*sweep_item, controller.PathOf("sweep"),
+                       {"lane_spacing_m", "side_clearance_m", "end_clearance_m",
+                        "right_of_way_distance_m", "max_wait_steps"});
+    SweepParams& w = params.sweep;
+    w.plan.lane_spacing_m = sweep.Number("lane_spacing_m", w.plan.lane_spacing_m, Positive(10.0));
+    w.plan.side_clearance_m =
+        sweep.Number("side_clearance_m", w.plan.side_clearance_m, Positive(10.0));
+    w.plan.end_clearance_m = sweep.Number("end_clearance_m", w.plan.end_clearance_m, Positive(10.0));
+    w.right_of_way.distance_m =
+        sweep.Number("right_of_way_distance_m", w.right_of_way.distance_m, Positive(10.0));
+    w.right_of_way.max_wait_steps = static_cast<int>(
+        sweep.Integer("max_wait_steps", w.right_of_way.max_wait_steps, 0, 1000));
+  }
 }
 
 void ParseMission(const Object& root, Scenario& scenario) {

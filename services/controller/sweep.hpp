@@ -1,0 +1,124 @@
+#pragma once
+/// The coverage-efficient strategy's walking behaviour (`controller.strategy: "sweep"`): every
+/// robot builds the same SweepPlan, the swarm's robots are ranked by where their first reported
+/// positions project onto the snake, and robot of rank r sweeps share r of the plan, from the end
+/// nearer to it. Lane points that the coverage replica already holds as covered are skipped, so
+/// ground swept by anyone (also during PSO) is not swept again. A robot whose share is done helps
+/// the share with the most uncovered points left, sweeping the half of it farther from that
+/// share's owner towards the middle. When no uncovered lane point is left, the sweep is exhausted
+/// and the controller falls back to the paper's directed walk.
+///
+/// Right of way replaces the potential-field dance between robots: a robot whose step heads
+/// towards a robot closer than distance_m waits if that robot has priority (it is localising a
+/// source and this one is not, or both are alike and it has the lower id), at most
+/// max_wait_steps steps, and otherwise slides past it (the step's component towards it removed).
+///
+/// Sees only what a robot has: the map (surface), its own position, its peers' states and the
+/// coverage replica. Thread-compatible, not thread-safe.
+
+#include <cstddef>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "services/common/id.hpp"
+#include "services/controller/path_planner.hpp"
+#include "services/controller/swarm_messages.hpp"
+#include "services/controller/sweep_plan.hpp"
+#include "twin/model/coverage_map.hpp"
+#include "twin/model/surface.hpp"
+
+namespace swarmtwin {
+
+/// Defaults and why:
+/// - distance_m = 0.15: the paper's robot–robot CA threshold; less than the lane spacing, so
+///   robots on neighbouring lanes pass without interfering.
+/// - cone_rad = 1.2: a peer counts as "ahead" within ±69° of the step's direction.
+/// - max_wait_steps = 3: a yielding robot slides past after 9 s of waiting (never still long).
+struct RightOfWayParams {
+  double distance_m{0.15};
+  double cone_rad{1.2};
+  int max_wait_steps{3};
+  /// @throws swarmtwin::Error (kInvalidArgument) naming the field.
+  void Validate() const;
+};
+
+/// Defaults and why:
+/// - arrival_radius_m = 0.06: a lane point is reached when the robot is a step from it.
+/// - direct_m = 0.3: targets closer than this are walked to straight (the next lane point, the
+///   turn into the next lane); farther ones (after PSO, across an obstacle) via the planner.
+/// - point_timeout_steps = 60: a lane point not reached in 3 min (a peer parked on it) is
+///   skipped.
+struct SweepParams {
+  SweepPlanParams plan;
+  RightOfWayParams right_of_way;
+  double arrival_radius_m{0.06};
+  double direct_m{0.3};
+  int point_timeout_steps{60};
+  /// @throws swarmtwin::Error (kInvalidArgument) naming the field.
+  void Validate() const;
+};
+
+/// A peer as right of way sees it.
+struct NearbyRobot {
+  Uv uv_S{0.0, 0.0};
+  bool has_priority{false};
+};
+
+struct RightOfWayOutcome {
+  Uv velocity_S{0.0, 0.0};
+  bool acted{false};   ///< the step was changed (reported as collision avoidance)
+  bool waited{false};  ///< the step was withheld
+};
+
+/// The step of a robot at uv_S that wants velocity_S, given the robots around it and how many
+/// steps in a row it has already waited.
+RightOfWayOutcome ApplyRightOfWay(const Surface& surface, const Uv& uv_S, const Uv& velocity_S,
+                                  const std::vector<NearbyRobot>& robots, int waited_steps,
+                                  const RightOfWayParams& params);
+
+class Sweeper {
+ public:
+  /// surface must outlive the sweeper. @throws swarmtwin::Error if params.Validate() throws.
+  Sweeper(RobotId id, const Surface& surface, const SweepParams& params);
+
+  /// Where to head next from uv_S: a lane point of the current work, or a waypoint towards it.
+  /// Ranks the swarm on the first call that knows peers (and again when new peers appear), from
+  /// each robot's first seen position. nullopt once no uncovered lane point is left anywhere
+  /// (exhausted() is then true).
+  std::optional<Uv> Aim(const Uv& uv_S, const std::map<RobotId, PeerState>& peers,
+                        const CoverageMap& replica);
+
+  bool exhausted() const { return exhausted_; }
+  const SweepPlan& plan() const { return plan_; }
+  /// This robot's share of the plan (valid after the first Aim), and whether it is helping.
+  std::pair<std::size_t, std::size_t> share() const { return share_; }
+  bool helping() const { return helping_; }
+
+ private:
+  void Rank(const Uv& uv_S, const std::map<RobotId, PeerState>& peers);
+  bool Covered(std::size_t point, const CoverageMap& replica) const;
+  /// The next work of a robot whose work list is used up: help the share with most points left.
+  bool Help(const Uv& uv_S, const std::map<RobotId, PeerState>& peers, const CoverageMap& replica);
+
+  RobotId id_;
+  const Surface& surface_;
+  SweepParams params_;
+  SweepPlan plan_;
+  WavefrontPlanner planner_;
+  std::optional<Uv> planner_goal_S_;
+
+  std::optional<Uv> first_uv_S_;
+  std::map<RobotId, Uv> first_seen_S_;  // peers' first reported positions
+  std::vector<RobotId> ranking_;        // robot of share r at ranking_[r]
+  std::vector<std::pair<std::size_t, std::size_t>> shares_;
+  std::pair<std::size_t, std::size_t> share_{0, 0};
+  std::vector<std::size_t> work_;  // lane point indices, in sweep order
+  std::size_t cursor_{0};
+  int steps_on_point_{0};
+  std::vector<bool> visited_;  // lane points this robot reached or gave up (the replica lags a tick)
+  bool helping_{false};
+  bool exhausted_{false};
+};
+
+}  // namespace swarmtwin
