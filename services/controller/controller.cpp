@@ -91,6 +91,7 @@ Controller::Controller(RobotId id, const Surface& surface, ControllerParams para
     reported_ = ControlState::kPaused;
   }
   if (params_.strategy == Strategy::kSweep) {
+    params_.exclusion_radius_m = params_.sweep.exclusion_radius_m;
     sweeper_.emplace(id_, surface_, params_.sweep);
     if (started_) {
       EnterSweep();
@@ -128,8 +129,15 @@ ControllerOutput Controller::Step(const RobotObservation& observation, const Swa
     HandleNicheMessages(inbox.niche_messages, out);
   }
   if (IsActive() && replica.covered_fraction() >= params_.coverage_threshold) {
-    LeaveNiche(out);
-    mode_ = ControlState::kDone;
+    if (!sweeper_) {
+      LeaveNiche(out);
+      mode_ = ControlState::kDone;
+    } else if (sweeper_->exhausted() && !partner_ && mode_ != ControlState::kPso &&
+               mode_ != ControlState::kNicheApproach) {
+      // The sweep finishes its plan and any localisation in progress before it stops: past the
+      // threshold, the rest of the lanes cost little and may hold a source.
+      mode_ = ControlState::kDone;
+    }
   }
 
   reported_ = mode_;
@@ -276,7 +284,10 @@ void Controller::HandleSamples(const std::vector<Sample>& samples) {
     } else {
       TrackBest(*partner_best_, sample.uv_S, sample.amplitude_mps2);
     }
-    if (initiator_) niche_bracket_.Add(surface_, sample.uv_S, sample.amplitude_mps2);
+    if (initiator_) {
+      niche_bracket_.Add(surface_, sample.uv_S, sample.amplitude_mps2);
+      if (sweeper_) niche_readings_.push_back(BestReading{sample.uv_S, sample.amplitude_mps2});
+    }
   }
 }
 
@@ -413,8 +424,29 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
   switch (mode_) {
     case ControlState::kRandomWalk:
     case ControlState::kDirectedWalk:
-      if (CueDetected(amplitude)) {
-        EnterPso(amplitude, /*initiator=*/true, out);
+      if (sweeping_ && (cue_track_ || CueDetected(amplitude))) {
+        // The sweep keeps to its lane while the cue rises (a line search along the lane), and
+        // starts PSO from the lane's best reading once it falls clearly below it, or after
+        // track_steps: the lane point nearest the peak is a better start than the cue's edge.
+        if (!cue_track_ || amplitude > cue_track_->amplitude_mps2) {
+          cue_track_ = BestReading{uv_S_, amplitude};
+        }
+        ++cue_track_steps_;
+        const double falling_mps2 = params_.sweep.cue_fall_sigmas * params_.cue.noise_sigma_mps2;
+        if (amplitude < cue_track_->amplitude_mps2 - falling_mps2 ||
+            cue_track_steps_ >= params_.sweep.track_steps) {
+          const BestReading start = *cue_track_;
+          cue_track_.reset();
+          cue_track_steps_ = 0;
+          if (!NearDeclaredSource(start.uv_S) && !NearActiveNiche(start.uv_S)) {
+            EnterPso(start, /*initiator=*/true, out);
+            break;
+          }
+        }
+        sweep_aim_S_ = sweeper_->Aim(uv_S_, peers_, replica);
+        if (!sweep_aim_S_) EnterDirectedWalk(replica);
+      } else if (CueDetected(amplitude)) {
+        EnterPso(BestReading{uv_S_, amplitude}, /*initiator=*/true, out);
       } else if (mode_ == ControlState::kDirectedWalk && sweeping_) {
         sweep_aim_S_ = sweeper_->Aim(uv_S_, peers_, replica);
         if (!sweep_aim_S_) EnterDirectedWalk(replica);  // exhausted: the paper's DW from now on
@@ -430,7 +462,7 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
       const double to_target_m = surface_.Distance(uv_S_, goal_uv_S_);
       if ((CueDetected(amplitude) && to_target_m <= params_.exclusion_radius_m) ||
           to_target_m <= params_.niche.approach_arrival_radius_m) {
-        EnterPso(amplitude, /*initiator=*/false, out);
+        EnterPso(BestReading{uv_S_, amplitude}, /*initiator=*/false, out);
       } else if (goal_steps_left_ <= 0) {
         LeaveNiche(out);
         EnterRandomWalk();
@@ -439,7 +471,10 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
     }
     case ControlState::kPso: {
       TrackBest(pbest_, uv_S_, amplitude);
-      if (initiator_) niche_bracket_.Add(surface_, uv_S_, amplitude);
+      if (initiator_) {
+        niche_bracket_.Add(surface_, uv_S_, amplitude);
+        if (sweeper_) niche_readings_.push_back(BestReading{uv_S_, amplitude});
+      }
       ++pso_steps_;
       if (NearDeclaredSource(pbest_.uv_S)) {
         // Climbing a peak that is already declared: re-initialise as after a declaration.
@@ -506,8 +541,16 @@ Uv Controller::ModeVelocity(bool ca_active) {
       if (velocity_S.norm() < params_.pso.min_step_m) {
         // Exploration step in a uniformly random direction (the body turns towards it by at most
         // max_turn_rad per step): keeping the current heading would explore only along one line.
-        std::uniform_real_distribution<double> direction(-std::numbers::pi, std::numbers::pi);
-        velocity_S = params_.pso.min_step_m * HeadingVector(direction(rng_));
+        if (sweeper_) {
+          // The sweep's PSO explores within the steering limit, so that every exploration step
+          // moves the robot (a direction behind it costs up to four steps of turning in place).
+          std::uniform_real_distribution<double> turn(-params_.motion.max_turn_rad,
+                                                      params_.motion.max_turn_rad);
+          velocity_S = params_.pso.min_step_m * HeadingVector(heading_rad_ + turn(rng_));
+        } else {
+          std::uniform_real_distribution<double> direction(-std::numbers::pi, std::numbers::pi);
+          velocity_S = params_.pso.min_step_m * HeadingVector(direction(rng_));
+        }
       }
       return velocity_S;
     }
@@ -571,14 +614,19 @@ void Controller::EnterDirectedWalk(const CoverageMap& replica) {
                      10;
 }
 
-void Controller::EnterPso(double amplitude_mps2, bool initiator, ControllerOutput& out) {
+void Controller::EnterPso(const BestReading& start, bool initiator, ControllerOutput& out) {
   mode_ = ControlState::kPso;
-  pbest_ = BestReading{uv_S_, amplitude_mps2};
+  sweeping_ = false;
+  cue_track_.reset();
+  cue_track_steps_ = 0;
+  pbest_ = start;
   pso_steps_ = 0;
   if (!initiator) return;  // a recruit keeps its niche
   initiator_ = true;
   niche_bracket_.Reset();
-  niche_bracket_.Add(surface_, uv_S_, amplitude_mps2);
+  niche_bracket_.Add(surface_, start.uv_S, start.amplitude_mps2);
+  niche_readings_.clear();
+  if (sweeper_) niche_readings_.push_back(start);
   niche_id_ = (static_cast<std::uint64_t>(id_.value()) << 32) | ++niche_counter_;
   partner_.reset();
   partner_best_.reset();
@@ -612,6 +660,7 @@ void Controller::Declare(const CoverageMap& replica, ControllerOutput& out) {
   declaration.seq = declaration_seq_++;
   declaration.time_s = time_s_;
   declaration.uv_S = *niche_bracket_.best_uv_S();
+  if (sweeper_) declaration.uv_S = PeakCentroid();
   declaration.peak_mps2 = niche_bracket_.best_mps2();
   declaration.niche_members = {id_, *partner_};
   seen_declarations_.insert({declaration.robot_id, declaration.seq});
@@ -619,6 +668,27 @@ void Controller::Declare(const CoverageMap& replica, ControllerOutput& out) {
   out.outbox.declarations.push_back(declaration);
   ClearNiche();
   EnterDirectedWalk(replica);
+}
+
+Uv Controller::PeakCentroid() const {
+  // The best reading is the maximum of many noisy readings and sits wherever the noise put it on
+  // the peak's flat top; the readings within peak_band_sigmas noise σ of it surround the peak,
+  // and their centroid (taken relative to the best, so it is right across a cylinder's seam)
+  // is a steadier estimate.
+  const Uv& best_S = *niche_bracket_.best_uv_S();
+  const double floor_mps2 =
+      niche_bracket_.best_mps2() - params_.sweep.peak_band_sigmas * params_.cue.noise_sigma_mps2;
+  Uv sum_S = Uv::Zero();
+  int count = 0;
+  for (const BestReading& reading : niche_readings_) {
+    if (reading.amplitude_mps2 < floor_mps2) continue;
+    const Uv d_S = surface_.Displacement(best_S, reading.uv_S);
+    if (d_S.norm() > params_.confirmation.bracket.probe_max_m) continue;
+    sum_S += d_S;
+    ++count;
+  }
+  if (count == 0) return best_S;
+  return surface_.Normalize(best_S + sum_S / count);
 }
 
 void Controller::SendNiche(NicheMessageKind kind, RobotId to, std::uint64_t niche_id,

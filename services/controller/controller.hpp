@@ -165,7 +165,8 @@ class Controller {
   /// Strategy::kSweep: back to sweeping, unless the sweep is exhausted. Returns whether it did.
   bool EnterSweep();
   std::vector<NearbyRobot> NearbyForRightOfWay() const;
-  void EnterPso(double amplitude_mps2, bool initiator, ControllerOutput& out);
+  Uv PeakCentroid() const;
+  void EnterPso(const BestReading& start, bool initiator, ControllerOutput& out);
   void Recruit(ControllerOutput& out);
   void Declare(const CoverageMap& replica, ControllerOutput& out);
   void LeaveNiche(ControllerOutput& out);
@@ -230,6 +231,9 @@ class Controller {
   bool sweeping_{false};
   std::optional<Uv> sweep_aim_S_;
   int waited_steps_{0};
+  std::vector<BestReading> niche_readings_;  // the niche's readings, for PeakCentroid
+  std::optional<BestReading> cue_track_;  // the lane's best reading while following a cue
+  int cue_track_steps_{0};
 };
 
 }  // namespace swarmtwin

@@ -44,6 +44,10 @@ void SweepParams::Validate() const {
   RequirePositive(arrival_radius_m, "SweepParams::arrival_radius_m");
   RequirePositive(direct_m, "SweepParams::direct_m");
   RequireAtLeast(point_timeout_steps, 1, "SweepParams::point_timeout_steps");
+  RequirePositive(cue_fall_sigmas, "SweepParams::cue_fall_sigmas");
+  RequireAtLeast(track_steps, 1, "SweepParams::track_steps");
+  RequirePositive(exclusion_radius_m, "SweepParams::exclusion_radius_m");
+  RequirePositive(peak_band_sigmas, "SweepParams::peak_band_sigmas");
 }
 
 RightOfWayOutcome ApplyRightOfWay(const Surface& surface, const Uv& uv_S, const Uv& velocity_S,
@@ -213,6 +217,10 @@ std::optional<Uv> Sweeper::Aim(const Uv& uv_S, const std::map<RobotId, PeerState
         visited_[point] = true;
         continue;
       }
+    }
+    if (!planner_.PathLength(uv_S)) {  // not connected to the robot (walled off)
+      visited_[point] = true;
+      continue;
     }
     return planner_.NextWaypoint(uv_S).value_or(target_S);
   }

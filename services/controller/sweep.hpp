@@ -49,12 +49,26 @@ struct RightOfWayParams {
 ///   turn into the next lane); farther ones (after PSO, across an obstacle) via the planner.
 /// - point_timeout_steps = 60: a lane point not reached in 3 min (a peer parked on it) is
 ///   skipped.
+/// - cue_fall_sigmas, track_steps: see below.
 struct SweepParams {
   SweepPlanParams plan;
   RightOfWayParams right_of_way;
   double arrival_radius_m{0.06};
   double direct_m{0.3};
   int point_timeout_steps{60};
+  /// A sweeping robot that picks up a cue follows its lane while the reading rises and starts
+  /// PSO from the lane's best reading once a reading falls cue_fall_sigmas noise σ below it
+  /// (3: a 3 σ drop is no noise), or after track_steps steps (a lane is 4 m: 80 steps).
+  double cue_fall_sigmas{3.0};
+  int track_steps{40};
+  /// Replaces ControllerParams::exclusion_radius_m under the sweep. 1.5 m: sweeping robots cross
+  /// every cue region, and the paper field's reaches ~1.3 m along the cylinder from its source
+  /// (k_sigma = 20); at 1.0 m, sweepers kept starting PSO on the flanks of declared sources.
+  /// Two sources closer than this are found as one.
+  double exclusion_radius_m{1.5};
+  /// The declared position is the centroid of the niche's readings within this many noise σ of
+  /// its best reading (and within the bracket's probe_max_m of it), not the best reading itself.
+  double peak_band_sigmas{2.0};
   /// @throws swarmtwin::Error (kInvalidArgument) naming the field.
   void Validate() const;
 };
