@@ -5,6 +5,7 @@ add_library(swarmtwin_experiments
   campaign.cpp campaign.hpp
   dds_check.cpp dds_check.hpp
   report.cpp report.hpp
+  scenario_generator.cpp scenario_generator.hpp
   statistics.cpp statistics.hpp
   trial_metrics.cpp trial_metrics.hpp)
 add_library(swarmtwin::experiments ALIAS swarmtwin_experiments)

@@ -5,6 +5,7 @@
 #include "services/experiments/campaign.hpp"
 #include "services/experiments/dds_check.hpp"
 #include "services/experiments/report.hpp"
+#include "services/experiments/scenario_generator.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -18,6 +19,8 @@ namespace {
 struct Options {
   std::vector<std::string> scenarios;
   std::vector<std::string> strategies;
+  int generate{0};
+  std::uint64_t generator_seed{1};
   CampaignOptions campaign;
   std::string out_dir{"campaign-out"};
   std::string dds_check_sim;
@@ -39,6 +42,17 @@ void WriteFile(const std::string& path, Write write) {
 int Run(const Options& options) {
   std::vector<CampaignScenario> scenarios;
   for (const std::string& path : options.scenarios) scenarios.push_back({path, LoadScenarioFile(path)});
+  if (options.generate > 0) {
+    // Every generated scenario is saved, so that any of them can be rerun with --scenario.
+    const std::string generated_dir = options.out_dir + "/generated";
+    std::filesystem::create_directories(generated_dir);
+    for (int i = 0; i < options.generate; ++i) {
+      const nlohmann::json doc = GenerateScenarioJson(options.generator_seed, i);
+      const std::string path = generated_dir + "/" + doc.at("name").get<std::string>() + ".json";
+      WriteFile(path, [&](std::ostream& out) { out << doc.dump(1) << "\n"; });
+      scenarios.push_back({path, ParseScenarioText(doc.dump(), generated_dir)});
+    }
+  }
   std::vector<Strategy> strategies;
   for (const std::string& name : options.strategies) strategies.push_back(*StrategyFromString(name));
   scenarios = WithStrategies(scenarios, strategies);
@@ -63,14 +77,17 @@ int Run(const Options& options) {
   WriteFile(dir + "/campaign.csv", [&](std::ostream& out) { WriteTrialsCsv(out, result); });
   WriteFile(dir + "/campaign_summary.csv", [&](std::ostream& out) { WriteSummaryCsv(out, result); });
   WriteFile(dir + "/campaign.json", [&](std::ostream& out) { out << ToJson(result, options.campaign).dump(1) << "\n"; });
-  WriteFile(dir + "/fig6.svg", [&](std::ostream& out) {
-    WriteBoxPlotSvg(out, "swarmtwin campaign: paper Fig. 6 metrics", Fig6Rows(result));
-  });
-  PrintTables(stdout, result);
-  PrintHeadline(stdout, result);
+  if (options.generate == 0) {
+    WriteFile(dir + "/fig6.svg", [&](std::ostream& out) {
+      WriteBoxPlotSvg(out, "swarmtwin campaign: paper Fig. 6 metrics", Fig6Rows(result));
+    });
+    PrintTables(stdout, result);
+    PrintHeadline(stdout, result);
+  }
+  PrintStrategySummary(stdout, result);
   std::printf("\nwall %.1f s with %d worker(s): %.0f mission seconds, %.0fx real time overall\n",
               result.wall_s, result.jobs, result.simulated_s, result.simulated_s / std::max(result.wall_s, 1e-9));
-  std::printf("wrote %s/campaign.csv, campaign_summary.csv, campaign.json, fig6.svg\n", dir.c_str());
+  std::printf("wrote %s/campaign.csv, campaign_summary.csv, campaign.json (and fig6.svg unless generated)\n", dir.c_str());
 
   if (options.dds_check_sim.empty()) return 0;
   int mismatches = 0;
@@ -101,8 +118,13 @@ int main(int argc, char** argv) {
       "seed0+M-1) in process on a thread pool, prints the Fig. 6 metrics per scenario and writes\n"
       "DIR/campaign.csv (one row per trial), campaign_summary.csv, campaign.json and fig6.svg."};
   app.add_option("--scenario", options.scenarios, "scenario JSON (repeat for several)")
-      ->required()
       ->check(CLI::ExistingFile);
+  app.add_option("--generate", options.generate,
+                 "also run N generated scenarios (saved to DIR/generated/; one trial each unless "
+                 "--trials is given; no per-scenario tables or fig6.svg)")
+      ->check(CLI::Range(0, 100000));
+  app.add_option("--seed", options.generator_seed, "seed of the generated scenarios")
+      ->capture_default_str();
   app.add_option("--strategy", options.strategies,
                  "controller.strategy to run every scenario with (repeat for side by side on the "
                  "same seeds: --strategy paper --strategy sweep); default: each scenario's own")
@@ -132,6 +154,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--quiet", options.quiet, "no line per finished trial");
   CLI11_PARSE(app, argc, argv);
+  if (options.scenarios.empty() && options.generate == 0) {
+    std::fprintf(stderr, "swarmtwin-campaign: give --scenario FILE (repeatable) or --generate N\n");
+    return 2;
+  }
+  if (options.generate > 0 && app.count("--trials") == 0) options.campaign.trials = 1;
   try {
     return swarmtwin::experiments::Run(options);
   } catch (const std::exception& e) {

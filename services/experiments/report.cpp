@@ -282,4 +282,54 @@ void PrintHeadline(std::FILE* out, const CampaignResult& result) {
   }
 }
 
+void PrintStrategySummary(std::FILE* out, const CampaignResult& result) {
+  struct Totals {
+    int scenarios{0};
+    int trials{0};
+    int all_found{0};
+    int sources{0};
+    int missed{0};
+    int false_declarations{0};
+    int reached{0};
+    int stuck{0};
+    std::vector<double> ratios;
+  };
+  std::vector<std::pair<std::string, Totals>> rows;
+  for (const ScenarioCampaign& campaign : result.scenarios) {
+    const std::string& name = campaign.summary.scenario;
+    const std::size_t slash = name.rfind('/');
+    const std::string strategy = slash == std::string::npos ? "-" : name.substr(slash + 1);
+    auto it = std::find_if(rows.begin(), rows.end(), [&](const auto& row) { return row.first == strategy; });
+    if (it == rows.end()) it = rows.insert(rows.end(), {strategy, Totals{}});
+    Totals& t = it->second;
+    ++t.scenarios;
+    for (const TrialMetrics& trial : campaign.trials) {
+      ++t.trials;
+      if (trial.all_sources_found()) ++t.all_found;
+      for (const SourceMetrics& source : trial.sources) {
+        ++t.sources;
+        if (!source.found) ++t.missed;
+      }
+      t.false_declarations += trial.unmatched_declarations;
+      if (trial.threshold_reached()) ++t.reached;
+      if (!trial.no_robot_stuck()) ++t.stuck;
+      if (trial.threshold_to_bound_ratio) t.ratios.push_back(*trial.threshold_to_bound_ratio);
+    }
+  }
+  std::fprintf(out, "\n| strategy | scenarios | trials | every source found | sources missed |"
+                    " false declarations per mission | coverage threshold reached |"
+                    " trials with a stuck robot | median time to threshold / bound |\n");
+  std::fprintf(out, "|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& [strategy, t] : rows) {
+    const std::optional<Summary> ratio = Summarize(t.ratios);
+    char ratio_text[32] = "-";
+    if (ratio) std::snprintf(ratio_text, sizeof ratio_text, "%.2fx", ratio->median);
+    const double trials = std::max(1, t.trials);
+    std::fprintf(out, "| %s | %d | %d | %.1f %% | %d of %d | %.3f | %.1f %% | %d | %s |\n",
+                 strategy.c_str(), t.scenarios, t.trials, 100.0 * t.all_found / trials, t.missed,
+                 t.sources, t.false_declarations / trials, 100.0 * t.reached / trials, t.stuck,
+                 ratio_text);
+  }
+}
+
 }  // namespace swarmtwin::experiments
