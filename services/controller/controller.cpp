@@ -367,8 +367,10 @@ void Controller::HandleNicheMessages(const std::vector<NicheMessage>& messages,
 }
 
 bool Controller::NearDeclaredSource(const Uv& uv_S) const {
+  const double radius_m =
+      sweeper_ ? params_.sweep.declared_exclusion_m : params_.exclusion_radius_m;
   for (const SourceDeclaration& source : known_sources_) {
-    if (surface_.Distance(uv_S, source.uv_S) <= params_.exclusion_radius_m) return true;
+    if (surface_.Distance(uv_S, source.uv_S) <= radius_m) return true;
   }
   return false;
 }
@@ -632,6 +634,13 @@ void Controller::EnterPso(const BestReading& start, bool initiator, ControllerOu
   partner_best_.reset();
   declined_.clear();
   pending_recruit_.reset();
+  if (sweeper_ && params_.sweep.recruit_delay_steps > 0) {
+    // Recruit once the climb has gone on for a while (the PSO step's counter reaches the retry
+    // count after the delay): a start on a declared source's flank is abandoned before anyone
+    // leaves its lane for it.
+    recruit_wait_steps_ = params_.niche.recruit_retry_steps - params_.sweep.recruit_delay_steps;
+    return;
+  }
   Recruit(out);
 }
 

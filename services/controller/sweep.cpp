@@ -47,6 +47,8 @@ void SweepParams::Validate() const {
   RequirePositive(cue_fall_sigmas, "SweepParams::cue_fall_sigmas");
   RequireAtLeast(track_steps, 1, "SweepParams::track_steps");
   RequirePositive(exclusion_radius_m, "SweepParams::exclusion_radius_m");
+  RequirePositive(declared_exclusion_m, "SweepParams::declared_exclusion_m");
+  RequireAtLeast(recruit_delay_steps, 0, "SweepParams::recruit_delay_steps");
   RequirePositive(peak_band_sigmas, "SweepParams::peak_band_sigmas");
 }
 

@@ -66,6 +66,10 @@ struct SweepParams {
   /// (k_sigma = 20); at 1.0 m, sweepers kept starting PSO on the flanks of declared sources.
   /// Two sources closer than this are found as one.
   double exclusion_radius_m{1.5};
+  /// Replaces exclusion_radius_m for declared sources only (cues and PSO near them).
+  double declared_exclusion_m{1.5};
+  /// The initiator of a niche recruits after this many PSO steps (0: at once, as the paper).
+  int recruit_delay_steps{0};
   /// The declared position is the centroid of the niche's readings within this many noise σ of
   /// its best reading (and within the bracket's probe_max_m of it), not the best reading itself.
   double peak_band_sigmas{2.0};

@@ -457,7 +457,8 @@ void ParseController(const Object& root, Scenario& scenario) {
   if (const json* sweep_item = controller.Find("sweep")) {
     const Object sweep(*sweep_item, controller.PathOf("sweep"),
                        {"lane_spacing_m", "side_clearance_m", "end_clearance_m",
-                        "right_of_way_distance_m", "max_wait_steps"});
+                        "right_of_way_distance_m", "max_wait_steps", "exclusion_radius_m",
+                        "declared_exclusion_m", "recruit_delay_steps"});
     SweepParams& w = params.sweep;
     w.plan.lane_spacing_m = sweep.Number("lane_spacing_m", w.plan.lane_spacing_m, Positive(10.0));
     w.plan.side_clearance_m =
@@ -467,6 +468,11 @@ void ParseController(const Object& root, Scenario& scenario) {
         sweep.Number("right_of_way_distance_m", w.right_of_way.distance_m, Positive(10.0));
     w.right_of_way.max_wait_steps = static_cast<int>(
         sweep.Integer("max_wait_steps", w.right_of_way.max_wait_steps, 0, 1000));
+    w.exclusion_radius_m = sweep.Number("exclusion_radius_m", w.exclusion_radius_m, Positive(100.0));
+    w.declared_exclusion_m =
+        sweep.Number("declared_exclusion_m", w.declared_exclusion_m, Positive(100.0));
+    w.recruit_delay_steps = static_cast<int>(
+        sweep.Integer("recruit_delay_steps", w.recruit_delay_steps, 0, 1000000));
   }
 }
 
