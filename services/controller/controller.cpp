@@ -575,6 +575,8 @@ bool Controller::EnterSweep() {
   mode_ = ControlState::kDirectedWalk;
   sweeping_ = true;
   sweep_aim_S_.reset();
+  cue_track_.reset();  // a cue followed before a niche or PSO is stale
+  cue_track_steps_ = 0;
   return true;
 }
 

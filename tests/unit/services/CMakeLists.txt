@@ -20,3 +20,4 @@ swarmtwin_add_unit_test(mission_test SOURCES sim/mission_test.cpp LIBS swarmtwin
 
 swarmtwin_add_unit_test(scenario_test SOURCES scenario/scenario_test.cpp LIBS swarmtwin::scenario)
 target_compile_definitions(scenario_test PRIVATE SWARMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+swarmtwin_add_unit_test(sweep_test SOURCES controller/sweep_test.cpp LIBS swarmtwin::controller)

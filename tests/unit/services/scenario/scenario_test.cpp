@@ -90,6 +90,21 @@ TEST(ScenarioTest, WrongTypeNamesThePath) {
             "/controller/wait_for_start: expected true or false, got 1");
 }
 
+TEST(ScenarioTest, StrategyDefaultsToThePapersAndAcceptsTheSweep) {
+  EXPECT_EQ(ParseScenarioText(R"({"name": "x"})", "").config.controller.strategy, Strategy::kPaper);
+  const Scenario sweep = ParseScenarioText(
+      R"({"name": "x", "controller": {"strategy": "sweep", "sweep": {"lane_spacing_m": 0.2}}})", "");
+  EXPECT_EQ(sweep.config.controller.strategy, Strategy::kSweep);
+  EXPECT_EQ(sweep.config.controller.sweep.plan.lane_spacing_m, 0.2);
+}
+
+TEST(ScenarioTest, UnknownStrategyNamesThePathAndTheValidNames) {
+  EXPECT_EQ(ErrorOf(R"({"name": "x", "controller": {"strategy": "spiral"}})"),
+            "/controller/strategy: expected one of \"paper\", \"sweep\", got \"spiral\"");
+  EXPECT_EQ(ErrorOf(R"({"name": "x", "controller": {"sweep": {"lane_spacing_m": 0}}})"),
+            "/controller/sweep/lane_spacing_m: expected a number in (0, 10], got 0");
+}
+
 TEST(ScenarioTest, UnknownKeyNamesThePath) {
   const std::string message = ErrorOf(R"({"name": "x", "robots": {"cout": 8}})");
   EXPECT_EQ(message.rfind("/robots/cout: unknown key (expected one of: count, seed", 0), 0u)
