@@ -159,6 +159,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (options.generate > 0 && app.count("--trials") == 0) options.campaign.trials = 1;
+  if (!options.dds_check_sim.empty() && !options.strategies.empty()) {
+    // The simulator reruns the scenario file as it is, with the file's own strategy.
+    std::fprintf(stderr, "swarmtwin-campaign: --dds-check cannot be combined with --strategy; give a "
+                         "scenario file whose controller.strategy is set instead\n");
+    return 2;
+  }
   try {
     return swarmtwin::experiments::Run(options);
   } catch (const std::exception& e) {
