@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "services/common/error.hpp"
@@ -292,6 +293,47 @@ TEST_F(ControllerTest, ParamsValidateNamesTheField) {
     EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
     EXPECT_NE(std::string(e.what()).find("coverage_threshold"), std::string::npos) << e.what();
   }
+}
+
+ControllerParams SweepParamsForTest() {
+  ControllerParams params;
+  params.strategy = Strategy::kSweep;
+  return params;
+}
+
+TEST_F(ControllerTest, SweepStartsSweepingItsShareReportedAsDirectedWalk) {
+  Controller controller(RobotId(1), surface_, SweepParamsForTest(), 1);
+  EXPECT_EQ(controller.mode(), ControlState::kDirectedWalk);
+  const ControllerOutput out = controller.Step(At(0.0, Uv(0.2, 0.3), kQuiet), {}, replica_);
+  EXPECT_EQ(out.outbox.state->state, ControlState::kDirectedWalk);
+  EXPECT_GT(out.command.step_m + std::abs(out.command.turn_rad), 0.0);
+}
+
+TEST_F(ControllerTest, SweepYieldsToALowerIdAheadInsteadOfBeingRepelled) {
+  Controller controller(RobotId(2), surface_, SweepParamsForTest(), 1);
+  // Robot 1 is first seen far away: robot 2 gets the first half of the snake and heads down the
+  // first lane towards its start (0.12, 0.15).
+  SwarmInbox inbox;
+  inbox.states = {Peer(1, Uv(3.8, 3.8), ControlState::kDirectedWalk, std::nullopt, 0)};
+  controller.Step(RobotObservation{0.0, Uv(0.12, 1.0), -1.5707963267948966, kQuiet}, inbox, replica_);
+  // Then robot 1 stands 5 cm ahead on that lane.
+  inbox.states = {Peer(1, Uv(0.12, 0.92), ControlState::kDirectedWalk, std::nullopt, 1)};
+  const ControllerOutput out = controller.Step(
+      RobotObservation{3.0, Uv(0.12, 0.97), -1.5707963267948966, kQuiet}, inbox, replica_);
+  EXPECT_EQ(out.outbox.state->state, ControlState::kCollisionAvoidance);
+  EXPECT_EQ(out.command.step_m, 0.0);  // waits: no repulsion pushes it backwards or sideways
+}
+
+TEST_F(ControllerTest, SweepFollowsTheCueAlongItsLaneBeforePso) {
+  Controller controller(RobotId(1), surface_, SweepParamsForTest(), 1);
+  controller.Step(At(0.0, Uv(0.12, 0.5), kQuiet), {}, replica_);
+  controller.Step(At(3.0, Uv(0.12, 0.55), kCue), {}, replica_);
+  EXPECT_EQ(controller.mode(), ControlState::kDirectedWalk);  // rising: keep to the lane
+  controller.Step(At(6.0, Uv(0.12, 0.6), 2.0 * kCue), {}, replica_);
+  EXPECT_EQ(controller.mode(), ControlState::kDirectedWalk);
+  controller.Step(At(9.0, Uv(0.12, 0.65), kCue), {}, replica_);  // clearly below the lane's best
+  EXPECT_EQ(controller.mode(), ControlState::kPso);
+  EXPECT_EQ(controller.pbest().uv_S, Uv(0.12, 0.6));  // PSO starts from the lane's best reading
 }
 
 }  // namespace
