@@ -375,6 +375,20 @@ bool Controller::NearDeclaredSource(const Uv& uv_S) const {
   return false;
 }
 
+bool Controller::OnDeclaredFlank(const Uv& uv_S) const {
+  // A lane crossing a known source's cue region has its best reading level with the source along
+  // the lane (the field falls off from the source), a second source's lane best lies level with
+  // that source instead.
+  if (!sweeper_ || params_.sweep.flank_band_m <= 0.0) return false;
+  for (const SourceDeclaration& source : known_sources_) {
+    const Uv d_S = surface_.Displacement(source.uv_S, uv_S);
+    if (d_S.norm() <= params_.exclusion_radius_m && std::abs(d_S.y()) < params_.sweep.flank_band_m) {
+      return true;
+    }
+  }
+  return false;
+}
+
 bool Controller::NearActiveNiche(const Uv& uv_S) const {
   for (const auto& [peer_id, peer] : peers_) {
     if (partner_ && peer_id == *partner_) continue;
@@ -440,7 +454,8 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
           const BestReading start = *cue_track_;
           cue_track_.reset();
           cue_track_steps_ = 0;
-          if (!NearDeclaredSource(start.uv_S) && !NearActiveNiche(start.uv_S)) {
+          if (!NearDeclaredSource(start.uv_S) && !OnDeclaredFlank(start.uv_S) &&
+              !NearActiveNiche(start.uv_S)) {
             EnterPso(start, /*initiator=*/true, out);
             break;
           }

@@ -157,6 +157,7 @@ class Controller {
   bool CueDetected(double amplitude_mps2) const;
   bool NearDeclaredSource(const Uv& uv_S) const;
   bool NearActiveNiche(const Uv& uv_S) const;
+  bool OnDeclaredFlank(const Uv& uv_S) const;
   bool ConfirmationHolds() const;
   bool YieldsToOtherNiche() const;
 

@@ -49,6 +49,11 @@ void SweepParams::Validate() const {
   RequirePositive(exclusion_radius_m, "SweepParams::exclusion_radius_m");
   RequirePositive(declared_exclusion_m, "SweepParams::declared_exclusion_m");
   RequireAtLeast(recruit_delay_steps, 0, "SweepParams::recruit_delay_steps");
+  if (!std::isfinite(flank_band_m) || flank_band_m < 0.0) {
+    throw Error(ErrorCode::kInvalidArgument,
+                "SweepParams::flank_band_m: expected a finite number >= 0, got " +
+                    std::to_string(flank_band_m));
+  }
   RequirePositive(peak_band_sigmas, "SweepParams::peak_band_sigmas");
 }
 

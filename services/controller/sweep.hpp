@@ -68,6 +68,11 @@ struct SweepParams {
   double exclusion_radius_m{1.5};
   /// Replaces exclusion_radius_m for declared sources only (cues and PSO near them).
   double declared_exclusion_m{1.5};
+  /// > 0: a lane's best reading within exclusion_radius_m of a declared source starts PSO unless
+  /// it lies within this distance of the source along the lane (v): the lane best of a known
+  /// source's flank is level with it, a second source's is not. Use with a declared_exclusion_m
+  /// below the distance of close sources. 0: off.
+  double flank_band_m{0.0};
   /// The initiator of a niche recruits after this many PSO steps (0: at once, as the paper).
   int recruit_delay_steps{0};
   /// The declared position is the centroid of the niche's readings within this many noise σ of

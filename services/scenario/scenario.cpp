@@ -458,7 +458,7 @@ void ParseController(const Object& root, Scenario& scenario) {
     const Object sweep(*sweep_item, controller.PathOf("sweep"),
                        {"lane_spacing_m", "side_clearance_m", "end_clearance_m",
                         "right_of_way_distance_m", "max_wait_steps", "exclusion_radius_m",
-                        "declared_exclusion_m", "recruit_delay_steps"});
+                        "declared_exclusion_m", "recruit_delay_steps", "flank_band_m"});
     SweepParams& w = params.sweep;
     w.plan.lane_spacing_m = sweep.Number("lane_spacing_m", w.plan.lane_spacing_m, Positive(10.0));
     w.plan.side_clearance_m =
@@ -473,6 +473,7 @@ void ParseController(const Object& root, Scenario& scenario) {
         sweep.Number("declared_exclusion_m", w.declared_exclusion_m, Positive(100.0));
     w.recruit_delay_steps = static_cast<int>(
         sweep.Integer("recruit_delay_steps", w.recruit_delay_steps, 0, 1000000));
+    w.flank_band_m = sweep.Number("flank_band_m", w.flank_band_m, Closed(0.0, 100.0));
   }
 }
 
