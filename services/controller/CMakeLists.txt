@@ -7,7 +7,10 @@ add_library(swarmtwin_controller
   path_planner.cpp path_planner.hpp
   peak_bracket.cpp peak_bracket.hpp
   potential_field.cpp potential_field.hpp
-  pso.cpp pso.hpp)
+  pso.cpp pso.hpp
+  strategy.hpp
+  sweep.cpp sweep.hpp
+  sweep_plan.cpp sweep_plan.hpp)
 add_library(swarmtwin::controller ALIAS swarmtwin_controller)
 target_link_libraries(swarmtwin_controller
   PUBLIC swarmtwin::common swarmtwin::geometry swarmtwin::coverage swarmtwin::messages Eigen3::Eigen

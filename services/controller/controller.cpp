@@ -53,6 +53,7 @@ void ControllerParams::Validate() const {
   directed_walk.Validate();
   planner.Validate();
   collision.Validate();
+  sweep.Validate();
   RequireFiniteNonNegative(cue.background_mps2, "cue.background_mps2");
   RequireFiniteNonNegative(cue.noise_sigma_mps2, "cue.noise_sigma_mps2");
   RequireFinitePositive(cue.k_sigma, "cue.k_sigma");
@@ -89,6 +90,14 @@ Controller::Controller(RobotId id, const Surface& surface, ControllerParams para
     mode_ = ControlState::kPaused;
     reported_ = ControlState::kPaused;
   }
+  if (params_.strategy == Strategy::kSweep) {
+    params_.exclusion_radius_m = params_.sweep.exclusion_radius_m;
+    sweeper_.emplace(id_, surface_, params_.sweep);
+    if (started_) {
+      EnterSweep();
+      reported_ = mode_;
+    }
+  }
   last_mode_ = mode_;
 }
 
@@ -120,8 +129,15 @@ ControllerOutput Controller::Step(const RobotObservation& observation, const Swa
     HandleNicheMessages(inbox.niche_messages, out);
   }
   if (IsActive() && replica.covered_fraction() >= params_.coverage_threshold) {
-    LeaveNiche(out);
-    mode_ = ControlState::kDone;
+    if (!sweeper_) {
+      LeaveNiche(out);
+      mode_ = ControlState::kDone;
+    } else if (sweeper_->exhausted() && !partner_ && mode_ != ControlState::kPso &&
+               mode_ != ControlState::kNicheApproach) {
+      // The sweep finishes its plan and any localisation in progress before it stops: past the
+      // threshold, the rest of the lanes cost little and may hold a source.
+      mode_ = ControlState::kDone;
+    }
   }
 
   reported_ = mode_;
@@ -129,13 +145,24 @@ ControllerOutput Controller::Step(const RobotObservation& observation, const Swa
   if (IsActive()) {
     UpdateMode(observation, replica, out);
     std::vector<Uv> peers_uv_S;
-    peers_uv_S.reserve(peers_.size());
-    for (const auto& [peer_id, peer] : peers_) peers_uv_S.push_back(peer.uv_S);
+    if (!sweeper_) {
+      // The sweep replaces the repulsion between robots by right of way (below).
+      peers_uv_S.reserve(peers_.size());
+      for (const auto& [peer_id, peer] : peers_) peers_uv_S.push_back(peer.uv_S);
+    }
     const RepulsionSum repulsion = TotalRepulsion(surface_, uv_S_, peers_uv_S, params_.collision);
     ca_active = repulsion.active_terms > 0;
     Uv velocity_S = ModeVelocity(ca_active);
+    if (ca_active) velocity_S += repulsion.velocity_S;
+    if (sweeper_) {
+      const RightOfWayOutcome way =
+          ApplyRightOfWay(surface_, uv_S_, velocity_S, NearbyForRightOfWay(), waited_steps_,
+                          params_.sweep.right_of_way);
+      velocity_S = way.velocity_S;
+      waited_steps_ = way.waited ? waited_steps_ + 1 : 0;
+      ca_active = ca_active || way.acted;
+    }
     if (ca_active) {
-      velocity_S += repulsion.velocity_S;
       reported_ = ControlState::kCollisionAvoidance;
     } else {
       reported_ = mode_;
@@ -182,8 +209,7 @@ void Controller::HandleCommands(const std::vector<MissionCommand>& commands,
       case MissionCommandKind::kStart:
         if (!started_) {
           started_ = true;
-          mode_ = ControlState::kRandomWalk;
-          walk_steps_left_ = 0;
+          EnterRandomWalk();
         }
         break;
       case MissionCommandKind::kPause:
@@ -260,7 +286,10 @@ void Controller::HandleSamples(const std::vector<Sample>& samples) {
     } else {
       TrackBest(*partner_best_, sample.uv_S, sample.amplitude_mps2);
     }
-    if (initiator_) niche_bracket_.Add(surface_, sample.uv_S, sample.amplitude_mps2);
+    if (initiator_) {
+      niche_bracket_.Add(surface_, sample.uv_S, sample.amplitude_mps2);
+      if (sweeper_) niche_readings_.push_back(BestReading{sample.uv_S, sample.amplitude_mps2});
+    }
   }
 }
 
@@ -340,12 +369,28 @@ void Controller::HandleNicheMessages(const std::vector<NicheMessage>& messages,
 }
 
 bool Controller::NearDeclaredSource(const Uv& uv_S, double amplitude_mps2) const {
+  const double radius_m =
+      sweeper_ ? params_.sweep.declared_exclusion_m : params_.exclusion_radius_m;
   // A reading clearly stronger than a declared source's peak is not that source's field: the
   // declaration was a weaker peak (a shell's side lobe) and the stronger one is still to find.
   const double margin_mps2 = 3.0 * params_.cue.noise_sigma_mps2;
   for (const SourceDeclaration& source : known_sources_) {
-    if (surface_.Distance(uv_S, source.uv_S) <= params_.exclusion_radius_m &&
+    if (surface_.Distance(uv_S, source.uv_S) <= radius_m &&
         amplitude_mps2 <= source.peak_mps2 + margin_mps2) {
+      return true;
+    }
+  }
+  return false;
+}
+
+bool Controller::OnDeclaredFlank(const Uv& uv_S) const {
+  // A lane crossing a known source's cue region has its best reading level with the source along
+  // the lane (the field falls off from the source), a second source's lane best lies level with
+  // that source instead.
+  if (!sweeper_ || params_.sweep.flank_band_m <= 0.0) return false;
+  for (const SourceDeclaration& source : known_sources_) {
+    const Uv d_S = surface_.Displacement(source.uv_S, uv_S);
+    if (d_S.norm() <= params_.exclusion_radius_m && std::abs(d_S.y()) < params_.sweep.flank_band_m) {
       return true;
     }
   }
@@ -404,8 +449,33 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
   switch (mode_) {
     case ControlState::kRandomWalk:
     case ControlState::kDirectedWalk:
-      if (CueDetected(amplitude)) {
-        EnterPso(amplitude, /*initiator=*/true, out);
+      if (sweeping_ && (cue_track_ || CueDetected(amplitude))) {
+        // The sweep keeps to its lane while the cue rises (a line search along the lane), and
+        // starts PSO from the lane's best reading once it falls clearly below it, or after
+        // track_steps: the lane point nearest the peak is a better start than the cue's edge.
+        if (!cue_track_ || amplitude > cue_track_->amplitude_mps2) {
+          cue_track_ = BestReading{uv_S_, amplitude};
+        }
+        ++cue_track_steps_;
+        const double falling_mps2 = params_.sweep.cue_fall_sigmas * params_.cue.noise_sigma_mps2;
+        if (amplitude < cue_track_->amplitude_mps2 - falling_mps2 ||
+            cue_track_steps_ >= params_.sweep.track_steps) {
+          const BestReading start = *cue_track_;
+          cue_track_.reset();
+          cue_track_steps_ = 0;
+          if (!NearDeclaredSource(start.uv_S, start.amplitude_mps2) && !OnDeclaredFlank(start.uv_S) &&
+              !NearActiveNiche(start.uv_S)) {
+            EnterPso(start, /*initiator=*/true, out);
+            break;
+          }
+        }
+        sweep_aim_S_ = sweeper_->Aim(uv_S_, peers_, replica);
+        if (!sweep_aim_S_) EnterDirectedWalk(replica);
+      } else if (CueDetected(amplitude)) {
+        EnterPso(BestReading{uv_S_, amplitude}, /*initiator=*/true, out);
+      } else if (mode_ == ControlState::kDirectedWalk && sweeping_) {
+        sweep_aim_S_ = sweeper_->Aim(uv_S_, peers_, replica);
+        if (!sweep_aim_S_) EnterDirectedWalk(replica);  // exhausted: the paper's DW from now on
       } else if (mode_ == ControlState::kDirectedWalk &&
                  (surface_.Distance(uv_S_, goal_uv_S_) <= params_.directed_walk.arrival_radius_m ||
                   goal_steps_left_ <= 0)) {
@@ -418,7 +488,7 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
       const double to_target_m = surface_.Distance(uv_S_, goal_uv_S_);
       if ((CueDetected(amplitude) && to_target_m <= params_.exclusion_radius_m) ||
           to_target_m <= params_.niche.approach_arrival_radius_m) {
-        EnterPso(amplitude, /*initiator=*/false, out);
+        EnterPso(BestReading{uv_S_, amplitude}, /*initiator=*/false, out);
       } else if (goal_steps_left_ <= 0) {
         LeaveNiche(out);
         EnterRandomWalk();
@@ -427,7 +497,10 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
     }
     case ControlState::kPso: {
       TrackBest(pbest_, uv_S_, amplitude);
-      if (initiator_) niche_bracket_.Add(surface_, uv_S_, amplitude);
+      if (initiator_) {
+        niche_bracket_.Add(surface_, uv_S_, amplitude);
+        if (sweeper_) niche_readings_.push_back(BestReading{uv_S_, amplitude});
+      }
       ++pso_steps_;
       if (NearDeclaredSource(pbest_.uv_S, pbest_.amplitude_mps2)) {
         // Climbing a peak that is already declared: re-initialise as after a declaration.
@@ -462,14 +535,21 @@ Uv Controller::ModeVelocity(bool ca_active) {
   const double step_m = params_.motion.max_step_m;
   switch (mode_) {
     case ControlState::kRandomWalk: {
-      // A new walk when the current one is used up, and after a CA episode (the old heading
-      // led into the wall, obstacle or robot).
-      if (walk_steps_left_ <= 0 || (last_ca_ && !ca_active)) StartWalkSegment();
+      // A new walk when the current one is used up, after a CA episode (the old heading led
+      // into the wall, obstacle or robot), and when CA has cancelled the walk's last step (the
+      // heading points into a corner or wall whose repulsion balances it: without a new
+      // heading the robot stood still until the walk's budget ran out, up to 80 steps).
+      const bool cancelled = last_ca_ && ca_active && last_uv_S_ &&
+                             surface_.Distance(*last_uv_S_, uv_S_) < 0.1 * step_m;
+      if (walk_steps_left_ <= 0 || (last_ca_ && !ca_active) || cancelled) StartWalkSegment();
       --walk_steps_left_;
       return step_m * HeadingVector(walk_heading_rad_);
     }
     case ControlState::kDirectedWalk:
     case ControlState::kNicheApproach: {
+      if (mode_ == ControlState::kDirectedWalk && sweeping_ && sweep_aim_S_) {
+        return LimitLength(surface_.Displacement(uv_S_, *sweep_aim_S_), step_m);
+      }
       --goal_steps_left_;
       const Uv aim_S = planner_.NextWaypoint(uv_S_).value_or(goal_uv_S_);
       return LimitLength(surface_.Displacement(uv_S_, aim_S), step_m);
@@ -487,8 +567,16 @@ Uv Controller::ModeVelocity(bool ca_active) {
       if (velocity_S.norm() < params_.pso.min_step_m) {
         // Exploration step in a uniformly random direction (the body turns towards it by at most
         // max_turn_rad per step): keeping the current heading would explore only along one line.
-        std::uniform_real_distribution<double> direction(-std::numbers::pi, std::numbers::pi);
-        velocity_S = params_.pso.min_step_m * HeadingVector(direction(rng_));
+        if (sweeper_) {
+          // The sweep's PSO explores within the steering limit, so that every exploration step
+          // moves the robot (a direction behind it costs up to four steps of turning in place).
+          std::uniform_real_distribution<double> turn(-params_.motion.max_turn_rad,
+                                                      params_.motion.max_turn_rad);
+          velocity_S = params_.pso.min_step_m * HeadingVector(heading_rad_ + turn(rng_));
+        } else {
+          std::uniform_real_distribution<double> direction(-std::numbers::pi, std::numbers::pi);
+          velocity_S = params_.pso.min_step_m * HeadingVector(direction(rng_));
+        }
       }
       return velocity_S;
     }
@@ -506,12 +594,40 @@ void Controller::StartWalkSegment() {
                      StepsFor(turn_rad, params_.motion.max_turn_rad);
 }
 
+bool Controller::EnterSweep() {
+  if (!sweeper_ || sweeper_->exhausted()) return false;
+  mode_ = ControlState::kDirectedWalk;
+  sweeping_ = true;
+  sweep_aim_S_.reset();
+  cue_track_.reset();  // a cue followed before a niche or PSO is stale
+  cue_track_steps_ = 0;
+  return true;
+}
+
+std::vector<NearbyRobot> Controller::NearbyForRightOfWay() const {
+  const auto localising = [](ControlState state, bool in_niche) {
+    return in_niche || state == ControlState::kPso || state == ControlState::kNicheApproach;
+  };
+  const bool own = localising(mode_, partner_.has_value());
+  std::vector<NearbyRobot> robots;
+  for (const auto& [peer_id, peer] : peers_) {
+    if (surface_.Distance(uv_S_, peer.uv_S) >= params_.sweep.right_of_way.distance_m) continue;
+    const bool theirs = localising(peer.state, peer.niche_partner.has_value());
+    robots.push_back(NearbyRobot{peer.uv_S, (theirs && !own) || (theirs == own && peer_id < id_)});
+  }
+  return robots;
+}
+
 void Controller::EnterRandomWalk() {
+  if (EnterSweep()) return;
+  sweeping_ = false;
   mode_ = ControlState::kRandomWalk;
   walk_steps_left_ = 0;
 }
 
 void Controller::EnterDirectedWalk(const CoverageMap& replica) {
+  if (EnterSweep()) return;
+  sweeping_ = false;
   const std::optional<Uv> goal_S = ChooseDirectedWalkGoal(replica, params_.directed_walk, rng_);
   if (!goal_S) {
     EnterRandomWalk();
@@ -526,19 +642,31 @@ void Controller::EnterDirectedWalk(const CoverageMap& replica) {
                      10;
 }
 
-void Controller::EnterPso(double amplitude_mps2, bool initiator, ControllerOutput& out) {
+void Controller::EnterPso(const BestReading& start, bool initiator, ControllerOutput& out) {
   mode_ = ControlState::kPso;
-  pbest_ = BestReading{uv_S_, amplitude_mps2};
+  sweeping_ = false;
+  cue_track_.reset();
+  cue_track_steps_ = 0;
+  pbest_ = start;
   pso_steps_ = 0;
   if (!initiator) return;  // a recruit keeps its niche
   initiator_ = true;
   niche_bracket_.Reset();
-  niche_bracket_.Add(surface_, uv_S_, amplitude_mps2);
+  niche_bracket_.Add(surface_, start.uv_S, start.amplitude_mps2);
+  niche_readings_.clear();
+  if (sweeper_) niche_readings_.push_back(start);
   niche_id_ = (static_cast<std::uint64_t>(id_.value()) << 32) | ++niche_counter_;
   partner_.reset();
   partner_best_.reset();
   declined_.clear();
   pending_recruit_.reset();
+  if (sweeper_ && params_.sweep.recruit_delay_steps > 0) {
+    // Recruit once the climb has gone on for a while (the PSO step's counter reaches the retry
+    // count after the delay): a start on a declared source's flank is abandoned before anyone
+    // leaves its lane for it.
+    recruit_wait_steps_ = params_.niche.recruit_retry_steps - params_.sweep.recruit_delay_steps;
+    return;
+  }
   Recruit(out);
 }
 
@@ -567,6 +695,7 @@ void Controller::Declare(const CoverageMap& replica, ControllerOutput& out) {
   declaration.seq = declaration_seq_++;
   declaration.time_s = time_s_;
   declaration.uv_S = *niche_bracket_.best_uv_S();
+  if (sweeper_) declaration.uv_S = PeakCentroid();
   declaration.peak_mps2 = niche_bracket_.best_mps2();
   declaration.niche_members = {id_, *partner_};
   seen_declarations_.insert({declaration.robot_id, declaration.seq});
@@ -574,6 +703,27 @@ void Controller::Declare(const CoverageMap& replica, ControllerOutput& out) {
   out.outbox.declarations.push_back(declaration);
   ClearNiche();
   EnterDirectedWalk(replica);
+}
+
+Uv Controller::PeakCentroid() const {
+  // The best reading is the maximum of many noisy readings and sits wherever the noise put it on
+  // the peak's flat top; the readings within peak_band_sigmas noise σ of it surround the peak,
+  // and their centroid (taken relative to the best, so it is right across a cylinder's seam)
+  // is a steadier estimate.
+  const Uv& best_S = *niche_bracket_.best_uv_S();
+  const double floor_mps2 =
+      niche_bracket_.best_mps2() - params_.sweep.peak_band_sigmas * params_.cue.noise_sigma_mps2;
+  Uv sum_S = Uv::Zero();
+  int count = 0;
+  for (const BestReading& reading : niche_readings_) {
+    if (reading.amplitude_mps2 < floor_mps2) continue;
+    const Uv d_S = surface_.Displacement(best_S, reading.uv_S);
+    if (d_S.norm() > params_.confirmation.bracket.probe_max_m) continue;
+    sum_S += d_S;
+    ++count;
+  }
+  if (count == 0) return best_S;
+  return surface_.Normalize(best_S + sum_S / count);
 }
 
 void Controller::SendNiche(NicheMessageKind kind, RobotId to, std::uint64_t niche_id,

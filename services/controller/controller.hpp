@@ -24,9 +24,11 @@
 #include "services/controller/peak_bracket.hpp"
 #include "services/controller/potential_field.hpp"
 #include "services/controller/pso.hpp"
-#include "services/messages/swarm_messages.hpp"
+#include "services/controller/strategy.hpp"
+#include "services/controller/sweep.hpp"
 #include "services/coverage/coverage_map.hpp"
 #include "services/geometry/surface.hpp"
+#include "services/messages/swarm_messages.hpp"
 
 namespace swarmtwin {
 
@@ -87,6 +89,11 @@ struct ControllerParams {
   CollisionAvoidanceParams collision;
   double coverage_threshold{0.8};  ///< stop (kDone) when the replica's covered fraction reaches it
   bool wait_for_start{false};      ///< start in kPaused until a kStart command
+  /// The walking behaviour: the paper's (default) or the sweep (services/controller/sweep.hpp).
+  /// Under the sweep, sweeping a share and walking to it is reported as kDirectedWalk, and CA is
+  /// the potential field against walls and obstacles plus right of way between robots.
+  Strategy strategy{Strategy::kPaper};
+  SweepParams sweep;  ///< used by Strategy::kSweep only
   /// @throws swarmtwin::Error (kInvalidArgument) naming the offending field and its value.
   void Validate() const;
 };
@@ -154,12 +161,17 @@ class Controller {
   /// below amplitude_mps2.
   bool NearDeclaredSource(const Uv& uv_S, double amplitude_mps2) const;
   bool NearActiveNiche(const Uv& uv_S) const;
+  bool OnDeclaredFlank(const Uv& uv_S) const;
   bool ConfirmationHolds() const;
   bool YieldsToOtherNiche() const;
 
   void EnterRandomWalk();
   void EnterDirectedWalk(const CoverageMap& replica);
-  void EnterPso(double amplitude_mps2, bool initiator, ControllerOutput& out);
+  /// Strategy::kSweep: back to sweeping, unless the sweep is exhausted. Returns whether it did.
+  bool EnterSweep();
+  std::vector<NearbyRobot> NearbyForRightOfWay() const;
+  Uv PeakCentroid() const;
+  void EnterPso(const BestReading& start, bool initiator, ControllerOutput& out);
   void Recruit(ControllerOutput& out);
   void Declare(const CoverageMap& replica, ControllerOutput& out);
   void LeaveNiche(ControllerOutput& out);
@@ -218,6 +230,15 @@ class Controller {
   std::optional<RobotId> pending_recruit_;
   int recruit_wait_steps_{0};
   std::set<RobotId> declined_;
+
+  // Strategy::kSweep.
+  std::optional<Sweeper> sweeper_;
+  bool sweeping_{false};
+  std::optional<Uv> sweep_aim_S_;
+  int waited_steps_{0};
+  std::vector<BestReading> niche_readings_;  // the niche's readings, for PeakCentroid
+  std::optional<BestReading> cue_track_;  // the lane's best reading while following a cue
+  int cue_track_steps_{0};
 };
 
 }  // namespace swarmtwin

@@ -127,7 +127,7 @@ void ParseController(const Object& root, Scenario& scenario) {
   const Object controller(
       *item, root.PathOf("controller"),
       {"levy", "cue", "pso", "niche", "confirmation", "exclusion_radius_m", "directed_walk",
-       "collision_avoidance", "coverage_threshold", "wait_for_start"});
+       "collision_avoidance", "coverage_threshold", "wait_for_start", "strategy", "sweep"});
   if (const json* levy_item = controller.Find("levy")) {
     const Object levy(*levy_item, controller.PathOf("levy"),
                       {"exponent_mu", "min_length_m", "max_length_m"});
@@ -214,6 +214,35 @@ void ParseController(const Object& root, Scenario& scenario) {
   }
   // coverage_threshold is the mission site's (site.cpp); Finish copies it.
   params.wait_for_start = controller.Bool("wait_for_start", params.wait_for_start);
+  if (const std::optional<std::string> name = controller.String("strategy")) {
+    const std::optional<Strategy> strategy = StrategyFromString(*name);
+    if (!strategy) {
+      Fail(controller.PathOf("strategy"),
+           "expected one of " + std::string(kStrategyNames) + ", got \"" + *name + "\"");
+    }
+    params.strategy = *strategy;
+  }
+  if (const json* sweep_item = controller.Find("sweep")) {
+    const Object sweep(*sweep_item, controller.PathOf("sweep"),
+                       {"lane_spacing_m", "side_clearance_m", "end_clearance_m",
+                        "right_of_way_distance_m", "max_wait_steps", "exclusion_radius_m",
+                        "declared_exclusion_m", "recruit_delay_steps", "flank_band_m"});
+    SweepParams& w = params.sweep;
+    w.plan.lane_spacing_m = sweep.Number("lane_spacing_m", w.plan.lane_spacing_m, Positive(10.0));
+    w.plan.side_clearance_m =
+        sweep.Number("side_clearance_m", w.plan.side_clearance_m, Positive(10.0));
+    w.plan.end_clearance_m = sweep.Number("end_clearance_m", w.plan.end_clearance_m, Positive(10.0));
+    w.right_of_way.distance_m =
+        sweep.Number("right_of_way_distance_m", w.right_of_way.distance_m, Positive(10.0));
+    w.right_of_way.max_wait_steps = static_cast<int>(
+        sweep.Integer("max_wait_steps", w.right_of_way.max_wait_steps, 0, 1000));
+    w.exclusion_radius_m = sweep.Number("exclusion_radius_m", w.exclusion_radius_m, Positive(100.0));
+    w.declared_exclusion_m =
+        sweep.Number("declared_exclusion_m", w.declared_exclusion_m, Positive(100.0));
+    w.recruit_delay_steps = static_cast<int>(
+        sweep.Integer("recruit_delay_steps", w.recruit_delay_steps, 0, 1000000));
+    w.flank_band_m = sweep.Number("flank_band_m", w.flank_band_m, Closed(0.0, 100.0));
+  }
 }
 
 void ParseMission(const Object& root, Scenario& scenario) {

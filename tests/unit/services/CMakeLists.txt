@@ -40,3 +40,4 @@ swarmtwin_add_unit_test(shell_field_test SOURCES world/shell_field_test.cpp
 target_compile_definitions(shell_field_test PRIVATE SWARMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 swarmtwin_add_unit_test(shell_obstacle_test SOURCES world/shell_obstacle_test.cpp
   LIBS swarmtwin::world)
+swarmtwin_add_unit_test(sweep_test SOURCES controller/sweep_test.cpp LIBS swarmtwin::controller)
