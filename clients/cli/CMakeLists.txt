@@ -8,6 +8,7 @@ add_library(swarmtwin_cli_core STATIC
   sim_result.cpp sim_result.hpp
   surface_svg.cpp surface_svg.hpp
   text_table.cpp text_table.hpp
+  tile_check.cpp tile_check.hpp
   twin_client.cpp twin_client.hpp
   watch.cpp
   wire_json.cpp wire_json.hpp)

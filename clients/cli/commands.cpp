@@ -6,6 +6,7 @@
 #include "clients/cli/sim_result.hpp"
 #include "clients/cli/surface_svg.hpp"
 #include "clients/cli/text_table.hpp"
+#include "clients/cli/tile_check.hpp"
 #include "clients/cli/wire_json.hpp"
 #include "services/dds/endpoint.hpp"
 #include "services/sim/scenario.hpp"
@@ -289,7 +290,7 @@ bool TilesComplete(const std::map<std::uint32_t, msg::CoverageTile>& tiles) {
     tiles_u = std::max(tiles_u, t.tile_u() + 1);
     tiles_v = std::max(tiles_v, t.tile_v() + 1);
   }
-  return !tiles.empty() && tiles.size() >= static_cast<std::size_t>(tiles_u * tiles_v);
+  return !tiles.empty() && tiles.size() >= static_cast<std::size_t>(tiles_u) * static_cast<std::size_t>(tiles_v);
 }
 }  // namespace
 
@@ -305,14 +306,26 @@ int RunMapShow(const GlobalOptions& options, const MapShowOptions& show) {
   constexpr auto kQuiet = std::chrono::milliseconds(250);
   Inbox<msg::CoverageTile> inbox(twin.participant());
   std::map<std::uint32_t, msg::CoverageTile> tiles;
+  std::optional<msg::CoverageTile> first;
+  std::size_t ignored = 0;
+  std::string first_error;
   auto last_new = Clock::now();
   while (Clock::now() < deadline) {
     for (auto& tile : inbox.WaitAndTake(std::chrono::milliseconds(50))) {
       if (tile.mission_id() != status.mission_id()) continue;
+      if (const auto error = TileError(tile, first)) {
+        if (ignored++ == 0) first_error = *error;
+        continue;
+      }
+      if (!first) first = tile;
       tiles[tile.tile_id()] = std::move(tile);
       last_new = Clock::now();
     }
     if (TilesComplete(tiles) && Clock::now() - last_new >= kQuiet) break;
+  }
+  if (ignored > 0) {
+    std::cerr << "swarmtwin: map show: ignored " << ignored << " malformed coverage tiles; the first: "
+              << first_error << "\n";
   }
   if (tiles.empty()) {
     throw Error(ErrorCode::kTimeout, "no coverage tiles of mission " + std::to_string(status.mission_id()) +

@@ -36,9 +36,11 @@ static void OnReply(const TopicSpec* spec, const void* sample, void* context) {
     ++wait->ignored;
     return;
   }
-  // A STATUS reply is a single chunk; only the plain members are used.
+  // A STATUS reply is a single chunk; only the plain members are used. Every sequence is cleared:
+  // its buffer belongs to the loan, which is returned after this call.
   wait->reply = *reply;
   memset(&wait->reply.robots, 0, sizeof wait->reply.robots);
+  memset(&wait->reply.robots_lost, 0, sizeof wait->reply.robots_lost);
   memset(&wait->reply.sources, 0, sizeof wait->reply.sources);
   memset(&wait->reply.regions, 0, sizeof wait->reply.regions);
   memset(&wait->reply.map_bytes, 0, sizeof wait->reply.map_bytes);

@@ -46,6 +46,15 @@ void QueryClient::OnReply(const msg::QueryReply& reply) {
       ++ignored_;
       return;
     }
+    // Replies come from the bus, where anyone may write: a chunk must fit the request's one
+    // chunk_count (set by its first chunk), or it is ignored.
+    const std::uint32_t count = reply.chunk_count();
+    const bool fits = count >= 1 && count <= kMaxReplyChunks && reply.chunk_index() < count &&
+                      (it->second.empty() || it->second.begin()->second.chunk_count() == count);
+    if (!fits) {
+      ++ignored_;
+      return;
+    }
     it->second[reply.chunk_index()] = reply;
   }
   cv_.notify_all();
@@ -73,6 +82,15 @@ std::vector<msg::QueryReply> QueryClient::Request(msg::QueryRequest request,
   }
   request.client_id(client_id_);
   request.request_id(id);
+  // However this call ends (a reply, a timeout, a write that throws), the request is forgotten.
+  struct Forget {
+    QueryClient* client;
+    std::uint64_t id;
+    ~Forget() {
+      std::lock_guard forget_lock(client->mutex_);
+      client->pending_.erase(id);
+    }
+  } forget{this, id};
 
   // A volatile request written right after discovery can reach the twin before the twin's reply
   // writer has matched this reader, and the reply is then lost. So a request with no reply yet is
@@ -82,7 +100,8 @@ std::vector<msg::QueryReply> QueryClient::Request(msg::QueryRequest request,
   std::unique_lock lock(mutex_);
   auto complete_now = [&] {
     const auto& chunks = pending_[id];
-    return !chunks.empty() && chunks.size() >= chunks.begin()->second.chunk_count();
+    // Indices are < chunk_count and unique (map keys): n of them are exactly 0..n-1.
+    return !chunks.empty() && chunks.size() == chunks.begin()->second.chunk_count();
   };
   bool complete = false;
   while (!complete && std::chrono::steady_clock::now() < deadline) {
@@ -98,7 +117,7 @@ std::vector<msg::QueryReply> QueryClient::Request(msg::QueryRequest request,
     resend_after *= 2;
   }
   auto chunks = std::move(pending_[id]);
-  pending_.erase(id);
+  lock.unlock();
   if (!complete) {
     throw Error(ErrorCode::kTimeout, "the twin did not complete its reply to the " + what +
                                          " (request " + std::to_string(id) + ") within " +

@@ -28,7 +28,13 @@ class QueryClient {
   std::vector<msg::QueryReply> Request(msg::QueryRequest request, std::chrono::milliseconds timeout);
 
   std::uint32_t client_id() const { return client_id_; }
+  /// Replies ignored: for another client or no request in flight, or a chunk that does not fit
+  /// its request (chunk_count 0 or over kMaxReplyChunks, an index >= chunk_count, a chunk_count
+  /// other than the request's first chunk's).
   std::uint64_t ignored_replies() const;
+
+  /// The most chunks a reply may have (a map export of 60000 bytes per chunk: 3.9 GB).
+  static constexpr std::uint32_t kMaxReplyChunks = 1u << 16;
 
  private:
   void OnReply(const msg::QueryReply& reply);

@@ -1,6 +1,7 @@
 # Socket-free unit tests; the folders mirror the source folders.
 add_subdirectory(services)
 add_subdirectory(twin)
+add_subdirectory(clients)
 
 # The include graph against the dependency order of the root CMakeLists.txt, and a self-test
 # that the check reports a planted violation of each of its rules.

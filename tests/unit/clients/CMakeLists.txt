@@ -1,0 +1,2 @@
+# Unit tests of clients/ (no sockets: nothing here creates a participant).
+swarmtwin_add_unit_test(tile_check_test SOURCES cli/tile_check_test.cpp LIBS swarmtwin::cli_core)
