@@ -1,5 +1,7 @@
 #include "services/controller/controller.hpp"
 
+#include "services/common/format.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -16,7 +18,7 @@ void RequireFinitePositive(double value, const std::string& name) {
   if (!std::isfinite(value) || value <= 0.0) {
     throw Error(ErrorCode::kInvalidArgument, "ControllerParams::" + name +
                                                  ": expected a finite number > 0, got " +
-                                                 std::to_string(value));
+                                                 FormatNumber(value));
   }
 }
 
@@ -24,7 +26,7 @@ void RequireFiniteNonNegative(double value, const std::string& name) {
   if (!std::isfinite(value) || value < 0.0) {
     throw Error(ErrorCode::kInvalidArgument, "ControllerParams::" + name +
                                                  ": expected a finite number >= 0, got " +
-                                                 std::to_string(value));
+                                                 FormatNumber(value));
   }
 }
 
@@ -32,7 +34,7 @@ void RequireAtLeast(int value, int minimum, const std::string& name) {
   if (value < minimum) {
     throw Error(ErrorCode::kInvalidArgument,
                 "ControllerParams::" + name + ": expected an integer >= " +
-                    std::to_string(minimum) + ", got " + std::to_string(value));
+                    FormatNumber(minimum) + ", got " + FormatNumber(value));
   }
 }
 
@@ -60,7 +62,7 @@ void ControllerParams::Validate() const {
   if (!(cue.threshold_mps2() > 0.0)) {
     throw Error(ErrorCode::kInvalidArgument,
                 "ControllerParams::cue: threshold background + k_sigma * noise must be > 0, got " +
-                    std::to_string(cue.threshold_mps2()));
+                    FormatNumber(cue.threshold_mps2()));
   }
   RequireAtLeast(niche.recruit_retry_steps, 1, "niche.recruit_retry_steps");
   RequireAtLeast(niche.approach_timeout_steps, 1, "niche.approach_timeout_steps");
@@ -72,7 +74,7 @@ void ControllerParams::Validate() const {
   if (!std::isfinite(coverage_threshold) || coverage_threshold <= 0.0 || coverage_threshold > 1.0) {
     throw Error(ErrorCode::kInvalidArgument,
                 "ControllerParams::coverage_threshold: expected a number in (0, 1], got " +
-                    std::to_string(coverage_threshold));
+                    FormatNumber(coverage_threshold));
   }
 }
 
@@ -111,8 +113,8 @@ ControllerOutput Controller::Step(const RobotObservation& observation, const Swa
   }
   if (last_time_s_ && observation.time_s < *last_time_s_) {
     throw Error(ErrorCode::kInvalidArgument, "Controller::Step: time must not decrease, got " +
-                                                 std::to_string(observation.time_s) + " after " +
-                                                 std::to_string(*last_time_s_));
+                                                 FormatNumber(observation.time_s) + " after " +
+                                                 FormatNumber(*last_time_s_));
   }
   AccountTime(observation.time_s);
   uv_S_ = observation.uv_S;

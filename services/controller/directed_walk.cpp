@@ -1,5 +1,7 @@
 #include "services/controller/directed_walk.hpp"
 
+#include "services/common/format.hpp"
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -13,7 +15,7 @@ void RequirePositive(double value, const char* name) {
   if (!std::isfinite(value) || value <= 0.0) {
     throw Error(ErrorCode::kInvalidArgument, std::string("DirectedWalkParams::") + name +
                                                  ": expected a finite number > 0, got " +
-                                                 std::to_string(value));
+                                                 FormatNumber(value));
   }
 }
 
@@ -32,7 +34,7 @@ void DirectedWalkParams::Validate() const {
   if (!std::isfinite(goal_clearance_m) || goal_clearance_m < 0.0) {
     throw Error(ErrorCode::kInvalidArgument,
                 "DirectedWalkParams::goal_clearance_m: expected a finite number >= 0, got " +
-                    std::to_string(goal_clearance_m));
+                    FormatNumber(goal_clearance_m));
   }
   if (candidate_windows == 0) {
     throw Error(ErrorCode::kInvalidArgument,

@@ -1,5 +1,7 @@
 #include "services/controller/levy_walk.hpp"
 
+#include "services/common/format.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -11,17 +13,17 @@ void LevyWalkParams::Validate() const {
   if (!std::isfinite(exponent_mu) || exponent_mu <= 1.0 || exponent_mu > 3.0) {
     throw Error(ErrorCode::kInvalidArgument,
                 "LevyWalkParams::exponent_mu: expected a number in (1, 3], got " +
-                    std::to_string(exponent_mu));
+                    FormatNumber(exponent_mu));
   }
   if (!std::isfinite(min_length_m) || min_length_m <= 0.0) {
     throw Error(ErrorCode::kInvalidArgument,
                 "LevyWalkParams::min_length_m: expected a finite number > 0, got " +
-                    std::to_string(min_length_m));
+                    FormatNumber(min_length_m));
   }
   if (!std::isfinite(max_length_m) || max_length_m <= min_length_m) {
     throw Error(ErrorCode::kInvalidArgument,
                 "LevyWalkParams::max_length_m: expected a finite number > min_length_m (" +
-                    std::to_string(min_length_m) + "), got " + std::to_string(max_length_m));
+                    FormatNumber(min_length_m) + "), got " + FormatNumber(max_length_m));
   }
 }
 

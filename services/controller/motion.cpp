@@ -1,5 +1,7 @@
 #include "services/controller/motion.hpp"
 
+#include "services/common/format.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -13,12 +15,12 @@ void MotionLimits::Validate() const {
   if (!std::isfinite(max_step_m) || max_step_m <= 0.0) {
     throw Error(ErrorCode::kInvalidArgument,
                 "MotionLimits::max_step_m: expected a finite number > 0, got " +
-                    std::to_string(max_step_m));
+                    FormatNumber(max_step_m));
   }
   if (!std::isfinite(max_turn_rad) || max_turn_rad <= 0.0 || max_turn_rad > std::numbers::pi) {
     throw Error(ErrorCode::kInvalidArgument,
                 "MotionLimits::max_turn_rad: expected a number in (0, pi], got " +
-                    std::to_string(max_turn_rad));
+                    FormatNumber(max_turn_rad));
   }
 }
 

@@ -1,5 +1,7 @@
 #include "services/controller/path_planner.hpp"
 
+#include "services/common/format.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -22,17 +24,17 @@ void PathPlannerParams::Validate() const {
   if (!std::isfinite(cell_m) || cell_m <= 0.0) {
     throw Error(
         ErrorCode::kInvalidArgument,
-        "PathPlannerParams::cell_m: expected a finite number > 0, got " + std::to_string(cell_m));
+        "PathPlannerParams::cell_m: expected a finite number > 0, got " + FormatNumber(cell_m));
   }
   if (!std::isfinite(clearance_m) || clearance_m < 0.0) {
     throw Error(ErrorCode::kInvalidArgument,
                 "PathPlannerParams::clearance_m: expected a finite number >= 0, got " +
-                    std::to_string(clearance_m));
+                    FormatNumber(clearance_m));
   }
   if (!std::isfinite(lookahead_m) || lookahead_m <= 0.0) {
     throw Error(ErrorCode::kInvalidArgument,
                 "PathPlannerParams::lookahead_m: expected a finite number > 0, got " +
-                    std::to_string(lookahead_m));
+                    FormatNumber(lookahead_m));
   }
 }
 

@@ -1,5 +1,7 @@
 #include "services/controller/peak_bracket.hpp"
 
+#include "services/common/format.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -17,27 +19,27 @@ void PeakBracketParams::Validate() const {
   if (!std::isfinite(probe_min_m) || probe_min_m <= 0.0) {
     throw Error(ErrorCode::kInvalidArgument,
                 "PeakBracketParams::probe_min_m: expected a finite number > 0, got " +
-                    std::to_string(probe_min_m));
+                    FormatNumber(probe_min_m));
   }
   if (!std::isfinite(probe_max_m) || probe_max_m <= probe_min_m) {
     throw Error(ErrorCode::kInvalidArgument,
                 "PeakBracketParams::probe_max_m: expected a finite number > probe_min_m (" +
-                    std::to_string(probe_min_m) + "), got " + std::to_string(probe_max_m));
+                    FormatNumber(probe_min_m) + "), got " + FormatNumber(probe_max_m));
   }
   if (!std::isfinite(improvement_margin_mps2) || improvement_margin_mps2 < 0.0) {
     throw Error(ErrorCode::kInvalidArgument,
                 "PeakBracketParams::improvement_margin_mps2: expected a finite number >= 0, got " +
-                    std::to_string(improvement_margin_mps2));
+                    FormatNumber(improvement_margin_mps2));
   }
   if (!std::isfinite(lower_margin_mps2) || lower_margin_mps2 < 0.0) {
     throw Error(ErrorCode::kInvalidArgument,
                 "PeakBracketParams::lower_margin_mps2: expected a finite number >= 0, got " +
-                    std::to_string(lower_margin_mps2));
+                    FormatNumber(lower_margin_mps2));
   }
   if (!std::isfinite(blocked_clearance_m) || blocked_clearance_m < 0.0) {
     throw Error(ErrorCode::kInvalidArgument,
                 "PeakBracketParams::blocked_clearance_m: expected a finite number >= 0, got " +
-                    std::to_string(blocked_clearance_m));
+                    FormatNumber(blocked_clearance_m));
   }
 }
 

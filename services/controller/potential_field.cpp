@@ -1,5 +1,7 @@
 #include "services/controller/potential_field.hpp"
 
+#include "services/common/format.hpp"
+
 #include <cmath>
 #include <string>
 
@@ -12,13 +14,13 @@ void ValidateKind(const RepulsionParams& params, const char* kind) {
   if (!std::isfinite(params.weight) || params.weight < 0.0) {
     throw Error(ErrorCode::kInvalidArgument, std::string("CollisionAvoidanceParams::") + kind +
                                                  ".weight: expected a finite number >= 0, got " +
-                                                 std::to_string(params.weight));
+                                                 FormatNumber(params.weight));
   }
   if (!std::isfinite(params.threshold_m) || params.threshold_m <= 0.0) {
     throw Error(ErrorCode::kInvalidArgument,
                 std::string("CollisionAvoidanceParams::") + kind +
                     ".threshold_m: expected a finite number > 0, got " +
-                    std::to_string(params.threshold_m));
+                    FormatNumber(params.threshold_m));
   }
 }
 

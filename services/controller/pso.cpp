@@ -1,5 +1,7 @@
 #include "services/controller/pso.hpp"
 
+#include "services/common/format.hpp"
+
 #include <cmath>
 #include <string>
 
@@ -12,7 +14,7 @@ void RequireNonNegative(double value, const char* name) {
   if (!std::isfinite(value) || value < 0.0) {
     throw Error(ErrorCode::kInvalidArgument, std::string("PsoParams::") + name +
                                                  ": expected a finite number >= 0, got " +
-                                                 std::to_string(value));
+                                                 FormatNumber(value));
   }
 }
 

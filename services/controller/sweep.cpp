@@ -1,5 +1,7 @@
 #include "services/controller/sweep.hpp"
 
+#include "services/common/format.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -14,15 +16,15 @@ namespace {
 void RequirePositive(double value, const std::string& name) {
   if (!std::isfinite(value) || value <= 0.0) {
     throw Error(ErrorCode::kInvalidArgument,
-                name + ": expected a finite number > 0, got " + std::to_string(value));
+                name + ": expected a finite number > 0, got " + FormatNumber(value));
   }
 }
 
 void RequireAtLeast(int value, int minimum, const std::string& name) {
   if (value < minimum) {
     throw Error(ErrorCode::kInvalidArgument, name + ": expected an integer >= " +
-                                                 std::to_string(minimum) + ", got " +
-                                                 std::to_string(value));
+                                                 FormatNumber(minimum) + ", got " +
+                                                 FormatNumber(value));
   }
 }
 
@@ -33,7 +35,7 @@ void RightOfWayParams::Validate() const {
   if (!std::isfinite(cone_rad) || cone_rad <= 0.0 || cone_rad > 1.5707963267948966) {
     throw Error(ErrorCode::kInvalidArgument,
                 "RightOfWayParams::cone_rad: expected a number in (0, pi/2], got " +
-                    std::to_string(cone_rad));
+                    FormatNumber(cone_rad));
   }
   RequireAtLeast(max_wait_steps, 0, "RightOfWayParams::max_wait_steps");
 }
@@ -52,7 +54,7 @@ void SweepParams::Validate() const {
   if (!std::isfinite(flank_band_m) || flank_band_m < 0.0) {
     throw Error(ErrorCode::kInvalidArgument,
                 "SweepParams::flank_band_m: expected a finite number >= 0, got " +
-                    std::to_string(flank_band_m));
+                    FormatNumber(flank_band_m));
   }
   RequirePositive(peak_band_sigmas, "SweepParams::peak_band_sigmas");
 }

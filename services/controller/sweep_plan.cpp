@@ -1,5 +1,7 @@
 #include "services/controller/sweep_plan.hpp"
 
+#include "services/common/format.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -14,7 +16,7 @@ void RequirePositive(double value, const char* name) {
   if (!std::isfinite(value) || value <= 0.0) {
     throw Error(ErrorCode::kInvalidArgument, std::string("SweepPlanParams::") + name +
                                                  ": expected a finite number > 0, got " +
-                                                 std::to_string(value));
+                                                 FormatNumber(value));
   }
 }
 

@@ -126,7 +126,7 @@ TEST(SweepParamsTest, ValidateNamesTheField) {
     params.Validate();
     FAIL() << "expected an Error";
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "RightOfWayParams::cone_rad: expected a number in (0, pi/2], got 2.000000");
+    EXPECT_STREQ(e.what(), "RightOfWayParams::cone_rad: expected a number in (0, pi/2], got 2");
   }
 }
 
