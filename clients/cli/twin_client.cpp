@@ -45,7 +45,7 @@ std::vector<msg::QueryReply> TwinClient::Ask(msg::QueryRequest request) {
     char budget[32];
     std::snprintf(budget, sizeof budget, "%g s", seconds);
     // QueryClient names the environment's domain; this names the one actually used.
-    const bool matched = std::string(e.what()).find("did not complete") != std::string::npos;
+    const bool matched = client_->TwinMatched();
     throw Error(ErrorCode::kTimeout,
                 matched ? "a twin on " + DescribeConnection(options_) + " did not complete its reply to the " +
                               what + " query within " + budget

@@ -28,6 +28,8 @@ class QueryClient {
   std::vector<msg::QueryReply> Request(msg::QueryRequest request, std::chrono::milliseconds timeout);
 
   std::uint32_t client_id() const { return client_id_; }
+  /// True while a twin's request reader and reply writer are both matched.
+  bool TwinMatched() const { return writer_.matched() > 0 && reader_.matched() > 0; }
   /// Replies ignored: for another client or no request in flight, or a chunk that does not fit
   /// its request (chunk_count 0 or over kMaxReplyChunks, an index >= chunk_count, a chunk_count
   /// other than the request's first chunk's).
