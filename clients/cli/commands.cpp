@@ -8,6 +8,7 @@
 #include "clients/cli/text_table.hpp"
 #include "clients/cli/tile_check.hpp"
 #include "clients/cli/wire_json.hpp"
+#include "services/common/reject_reason.hpp"
 #include "services/dds/endpoint.hpp"
 #include "services/sim/scenario.hpp"
 #include "services/coverage/coverage_map.hpp"
@@ -64,6 +65,17 @@ void PrintJson(const json& value) { std::cout << value.dump(2) << std::endl; }
 
 std::string Percent(double fraction) { return Format("%.1f %%", 100.0 * fraction); }
 
+// "none", or "off_surface 3, time_out_of_range 1": the reasons that occurred.
+std::string ReasonsLine(const msg::MissionStatus& s) {
+  std::string out;
+  for (std::size_t i = 0; i < kRejectReasonCount; ++i) {
+    if (s.rejected_by_reason()[i] == 0) continue;
+    out += (out.empty() ? "" : ", ") + std::string(ToString(static_cast<RejectReason>(i))) + " " +
+           std::to_string(s.rejected_by_reason()[i]);
+  }
+  return out.empty() ? "none" : out;
+}
+
 std::string StatesLine(const msg::MissionStatus& s) {
   std::string out;
   for (std::size_t i = 0; i < kControlStateCount; ++i) {
@@ -87,9 +99,9 @@ int RunStatus(const GlobalOptions& options) {
                                    Percent(s.coverage_fraction()).c_str(), s.covered_cells(),
                                    s.total_cells(), Percent(s.coverage_threshold()).c_str(),
                                    s.mean_certainty())});
-  table.AddRow({"mission time", Format("%.1f s (%s)", s.elapsed_s(), FormatDuration(s.elapsed_s()).c_str())});
+  table.AddRow({"mission time", Format("%s s (%s)", FormatSeconds(s.elapsed_s()).c_str(), FormatDuration(s.elapsed_s()).c_str())});
   table.AddRow({"threshold reached", s.time_complete_s() >= 0.0
-                                         ? Format("at %.1f s", s.time_complete_s())
+                                         ? "at " + FormatSeconds(s.time_complete_s()) + " s"
                                          : std::string("not yet")});
   table.AddRow({"sources confirmed", std::to_string(s.sources_confirmed())});
   table.AddRow({"robots", Format("%u alive, %u lost", s.robots_alive(), s.robots_lost())});
@@ -99,6 +111,19 @@ int RunStatus(const GlobalOptions& options) {
                                   static_cast<unsigned long long>(s.samples_duplicate()),
                                   static_cast<unsigned long long>(s.samples_rejected()),
                                   static_cast<unsigned long long>(s.sample_gaps()))});
+  table.AddRow({"states, reports", Format("%llu / %llu accepted, %llu / %llu rejected",
+                                          static_cast<unsigned long long>(s.states_accepted()),
+                                          static_cast<unsigned long long>(s.reports_accepted()),
+                                          static_cast<unsigned long long>(s.states_rejected()),
+                                          static_cast<unsigned long long>(s.reports_rejected()))});
+  table.AddRow({"rejected by reason", ReasonsLine(s)});
+  table.AddRow({"robot restarts", Format("%llu (%llu records of old processes ignored)",
+                                         static_cast<unsigned long long>(s.robot_restarts()),
+                                         static_cast<unsigned long long>(s.records_old_incarnation()))});
+  table.AddRow({"middleware drops", Format("%llu lost, %llu refused, %llu incompatible writers",
+                                           static_cast<unsigned long long>(s.dds_samples_lost()),
+                                           static_cast<unsigned long long>(s.dds_samples_rejected()),
+                                           static_cast<unsigned long long>(s.dds_incompatible_writers()))});
   table.AddRow({"persistence", s.checkpoint_failures() == 0
                                    ? std::string("ok")
                                    : Format("%llu checkpoint failures%s%s",
@@ -124,7 +149,7 @@ int RunRobots(const GlobalOptions& options) {
     table.AddRow({std::to_string(r.robot_id()), StateName(r.state()), Format("%.3f", r.uv().u_m()),
                   Format("%.3f", r.uv().v_m()), Format("%.2f", r.heading_rad()),
                   r.niche_partner() == msg::NO_ROBOT ? "-" : std::to_string(r.niche_partner()),
-                  Format("%.1f", r.mission_time_s()), std::to_string(r.samples_sent()),
+                  FormatSeconds(r.mission_time_s()), std::to_string(r.samples_sent()),
                   robots.lost[i] ? "LOST" : "ok"});
   }
   table.Print(std::cout, std::to_string(robots.robots.size()) + " robot(s)");
@@ -147,7 +172,7 @@ int RunSources(const GlobalOptions& options) {
     for (const auto id : s.confirmed_by()) by += (by.empty() ? "" : ",") + std::to_string(id);
     table.AddRow({std::to_string(s.source_id()), Format("%.3f", s.uv().u_m()), Format("%.3f", s.uv().v_m()),
                   Format("%.3f", s.uncertainty_m()), Format("%.3g", s.peak_mps2()),
-                  Format("%.1f", s.time_found_s()), by.empty() ? "-" : by,
+                  FormatSeconds(s.time_found_s()), by.empty() ? "-" : by,
                   s.has_ground_truth() ? Format("%.3f", s.error_m()) : "-"});
   }
   table.Print(std::cout, std::to_string(sources.size()) + " confirmed source(s)");

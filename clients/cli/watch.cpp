@@ -62,8 +62,8 @@ std::vector<std::string> Block(const msg::MissionStatus& s,
                                const std::map<std::uint32_t, msg::ConfirmedSource>& sources, bool utf8) {
   const double threshold = s.coverage_threshold();
   std::vector<std::string> lines;
-  lines.push_back(Format("mission %u  %-8s  mission time %s (%.0f s)", s.mission_id(), PhaseName(s.phase()).c_str(),
-                         FormatDuration(s.elapsed_s()).c_str(), s.elapsed_s()));
+  lines.push_back(Format("mission %u  %-8s  mission time %s (%s s)", s.mission_id(), PhaseName(s.phase()).c_str(),
+                         FormatDuration(s.elapsed_s()).c_str(), FormatSeconds(s.elapsed_s(), 0).c_str()));
   lines.push_back(Format("coverage %s %5.1f %% of %.0f %% threshold (%3.0f %% of the way)",
                          ProgressBar(s.coverage_fraction(), threshold, utf8).c_str(),
                          100.0 * s.coverage_fraction(), 100.0 * threshold,
@@ -78,7 +78,7 @@ std::vector<std::string> Block(const msg::MissionStatus& s,
 }
 
 std::string Line(const msg::MissionStatus& s) {
-  return Format("t=%.1fs phase=%s coverage=%.1f%%/%.0f%% sources=%u robots=%u lost=%u ", s.elapsed_s(),
+  return Format("t=%ss phase=%s coverage=%.1f%%/%.0f%% sources=%u robots=%u lost=%u ", FormatSeconds(s.elapsed_s()).c_str(),
                 PhaseName(s.phase()).c_str(), 100.0 * s.coverage_fraction(), 100.0 * s.coverage_threshold(),
                 s.sources_confirmed(), s.robots_alive(), s.robots_lost()) +
          StatesText(s, false);

@@ -1,6 +1,7 @@
 #include "clients/cli/wire_json.hpp"
 
 #include "services/common/control_state.hpp"
+#include "services/common/reject_reason.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -34,6 +35,10 @@ nlohmann::json Xyz(const msg::Vec3& p) { return {p.x(), p.y(), p.z()}; }
 nlohmann::json ToJson(const msg::MissionStatus& s) {
   nlohmann::json by_state = nlohmann::json::object();
   for (std::size_t i = 0; i < kControlStateCount; ++i) by_state[StateNameAt(i)] = s.robots_by_state()[i];
+  nlohmann::json by_reason = nlohmann::json::object();
+  for (std::size_t i = 0; i < kRejectReasonCount; ++i) {
+    by_reason[std::string(ToString(static_cast<RejectReason>(i)))] = s.rejected_by_reason()[i];
+  }
   return {
       {"mission_id", s.mission_id()},
       {"phase", PhaseName(s.phase())},
@@ -55,6 +60,16 @@ nlohmann::json ToJson(const msg::MissionStatus& s) {
       {"sample_gaps", s.sample_gaps()},
       {"checkpoint_failures", s.checkpoint_failures()},
       {"persistence_error", s.persistence_error().to_string()},
+      {"states_accepted", s.states_accepted()},
+      {"states_rejected", s.states_rejected()},
+      {"reports_accepted", s.reports_accepted()},
+      {"reports_rejected", s.reports_rejected()},
+      {"robot_restarts", s.robot_restarts()},
+      {"records_old_incarnation", s.records_old_incarnation()},
+      {"dds_samples_lost", s.dds_samples_lost()},
+      {"dds_samples_rejected", s.dds_samples_rejected()},
+      {"dds_incompatible_writers", s.dds_incompatible_writers()},
+      {"rejected_by_reason", by_reason},
   };
 }
 
@@ -102,8 +117,19 @@ nlohmann::json ToJson(const msg::RegionCoverage& r) {
   };
 }
 
+std::string FormatSeconds(double seconds, int decimals) {
+  char out[64];
+  if (std::isfinite(seconds) && std::fabs(seconds) < kFixedSecondsBelow) {
+    std::snprintf(out, sizeof out, "%.*f", decimals, seconds);
+  } else {
+    std::snprintf(out, sizeof out, "%.3e", seconds);  // also "inf", "nan": never 300 digits
+  }
+  return out;
+}
+
 std::string FormatDuration(double seconds) {
   if (!(seconds >= 0.0) || !std::isfinite(seconds)) return "-";
+  if (seconds >= kFixedSecondsBelow) return FormatSeconds(seconds, 0) + " s";
   const auto total = static_cast<long long>(std::llround(seconds));
   char out[48];
   std::snprintf(out, sizeof out, "%lld:%02lld:%02lld", total / 3600, (total / 60) % 60, total % 60);

@@ -22,7 +22,12 @@ nlohmann::json ToJson(const msg::RobotState& robot, bool lost);
 nlohmann::json ToJson(const msg::ConfirmedSource& source);
 nlohmann::json ToJson(const msg::RegionCoverage& region);
 
-/// "1:02:03" for 3723 s; "-" for a negative time.
+/// Seconds (mission times, which come off the wire) are printed in fixed point below this, else
+/// in scientific notation: a twin of any vendor may report 1e300, which "%.1f" prints in 302 digits.
+inline constexpr double kFixedSecondsBelow = 1e9;
+/// "12.5" (with `decimals` decimals) below kFixedSecondsBelow, else "1.000e+12"; "inf", "nan".
+std::string FormatSeconds(double seconds, int decimals = 1);
+/// "1:02:03" for 3723 s; "-" for a negative or non-finite time; "1.000e+12 s" from 1e9 s up.
 std::string FormatDuration(double seconds);
 
 }  // namespace swarmtwin::cli

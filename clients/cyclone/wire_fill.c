@@ -128,6 +128,16 @@ static void FillMissionStatusValue(Rng* rng, uint32_t index, swarmtwin_msg_Missi
   s->sample_gaps = RngNext(rng);
   s->checkpoint_failures = RngNext(rng);
   FillString(rng, index, s->persistence_error, (uint32_t)sizeof s->persistence_error - 1);
+  s->states_accepted = RngNext(rng);
+  s->states_rejected = RngNext(rng);
+  s->reports_accepted = RngNext(rng);
+  s->reports_rejected = RngNext(rng);
+  for (uint32_t i = 0; i < swarmtwin_msg_REJECT_REASON_COUNT; ++i) s->rejected_by_reason[i] = RngNext(rng);
+  s->robot_restarts = RngNext(rng);
+  s->records_old_incarnation = RngNext(rng);
+  s->dds_samples_lost = RngNext(rng);
+  s->dds_samples_rejected = RngNext(rng);
+  s->dds_incompatible_writers = RngNext(rng);
 }
 
 void FillRobotState(void* sample, Rng* rng, uint32_t index) {

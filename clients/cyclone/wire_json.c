@@ -142,6 +142,18 @@ void MissionStatusToJson(Json* json, const char* key, const swarmtwin_msg_Missio
   JsonUint(json, "sample_gaps", s->sample_gaps);
   JsonUint(json, "checkpoint_failures", s->checkpoint_failures);
   JsonString(json, "persistence_error", s->persistence_error);
+  JsonUint(json, "states_accepted", s->states_accepted);
+  JsonUint(json, "states_rejected", s->states_rejected);
+  JsonUint(json, "reports_accepted", s->reports_accepted);
+  JsonUint(json, "reports_rejected", s->reports_rejected);
+  JsonBeginArray(json, "rejected_by_reason");
+  for (uint32_t i = 0; i < swarmtwin_msg_REJECT_REASON_COUNT; ++i) JsonUint(json, NULL, s->rejected_by_reason[i]);
+  JsonEndArray(json);
+  JsonUint(json, "robot_restarts", s->robot_restarts);
+  JsonUint(json, "records_old_incarnation", s->records_old_incarnation);
+  JsonUint(json, "dds_samples_lost", s->dds_samples_lost);
+  JsonUint(json, "dds_samples_rejected", s->dds_samples_rejected);
+  JsonUint(json, "dds_incompatible_writers", s->dds_incompatible_writers);
   JsonEndObject(json);
 }
 

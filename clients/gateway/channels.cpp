@@ -1,6 +1,7 @@
 #include "clients/gateway/channels.hpp"
 
 #include "services/common/error.hpp"
+#include "services/common/reject_reason.hpp"
 
 namespace swarmtwin::gateway {
 
@@ -20,6 +21,17 @@ json PerState(const json& value) {
   json properties = json::object();
   for (const auto& s : kStates) properties[s] = value;
   return {{"type", "object"}, {"properties", properties}, {"required", kStates},
+          {"additionalProperties", false}};
+}
+
+json PerReason() {
+  json properties = json::object();
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < kRejectReasonCount; ++i) {
+    names.emplace_back(ToString(static_cast<RejectReason>(i)));
+    properties[names.back()] = Integer();
+  }
+  return {{"type", "object"}, {"properties", properties}, {"required", names},
           {"additionalProperties", false}};
 }
 
@@ -54,7 +66,17 @@ json StatusSchema() {
                  {"samples_rejected", Integer()},
                  {"sample_gaps", Integer()},
                  {"checkpoint_failures", Integer()},
-                 {"persistence_error", {{"type", "string"}}}});
+                 {"persistence_error", {{"type", "string"}}},
+                 {"states_accepted", Integer()},
+                 {"states_rejected", Integer()},
+                 {"reports_accepted", Integer()},
+                 {"reports_rejected", Integer()},
+                 {"robot_restarts", Integer()},
+                 {"records_old_incarnation", Integer()},
+                 {"dds_samples_lost", Integer()},
+                 {"dds_samples_rejected", Integer()},
+                 {"dds_incompatible_writers", Integer()},
+                 {"rejected_by_reason", PerReason()}});
 }
 
 json RobotSchema() {

@@ -767,6 +767,32 @@ std::string GatewayCore::MetricsText() {
     counter("swarmtwin_sample_gaps_total", "Gaps in the robots' sample sequence numbers", Num(s, "sample_gaps"));
     counter("swarmtwin_checkpoint_failures_total", "Checkpoint writes of the twin that failed",
             Num(s, "checkpoint_failures"));
+    counter("swarmtwin_states_accepted_total", "Robot states the twin accepted", Num(s, "states_accepted"));
+    counter("swarmtwin_states_rejected_total", "Robot states the twin's ingest gate rejected",
+            Num(s, "states_rejected"));
+    counter("swarmtwin_reports_accepted_total", "Source reports the twin accepted", Num(s, "reports_accepted"));
+    counter("swarmtwin_reports_rejected_total", "Source reports the twin's ingest gate rejected",
+            Num(s, "reports_rejected"));
+    counter("swarmtwin_robot_restarts_total", "Robots heard under a new incarnation (a restarted process)",
+            Num(s, "robot_restarts"));
+    counter("swarmtwin_records_old_incarnation_total",
+            "Records ignored because they came from a restarted robot's old process",
+            Num(s, "records_old_incarnation"));
+    counter("swarmtwin_dds_samples_lost_total", "Samples the middleware lost before the twin read them",
+            Num(s, "dds_samples_lost"));
+    counter("swarmtwin_dds_samples_rejected_total",
+            "Samples the middleware refused for a resource limit (e.g. the 4096-instance limit)",
+            Num(s, "dds_samples_rejected"));
+    counter("swarmtwin_dds_incompatible_writers_total",
+            "Writers that can never match the twin's readers (QoS or data representation)",
+            Num(s, "dds_incompatible_writers"));
+    auto by_reason = Family("swarmtwin_records_rejected_total",
+                            "Records (samples, states, reports) the twin's ingest gate rejected, by reason",
+                            MetricType::Counter);
+    for (const auto& [reason, n] : s.value("rejected_by_reason", json::object()).items()) {
+      AddSample(by_reason, n.is_number() ? n.get<double>() : 0.0, {{"reason", reason}});
+    }
+    families.push_back(by_reason);
     gauge("swarmtwin_coverage_fraction", "Covered cells / inspectable cells", Num(s, "coverage_fraction"));
     gauge("swarmtwin_coverage_threshold", "The coverage fraction at which the mission completes",
           Num(s, "coverage_threshold"));

@@ -55,6 +55,17 @@ class MatchWaiter {
 std::string TopicLabel(TopicId topic);
 }  // namespace detail
 
+/// The incarnation of the process that wrote a sample: a 64-bit FNV-1a hash of its writer's GUID
+/// prefix (one per participant, so a robot's samples, states and reports share it, and a
+/// restarted robot gets a new one). Never 0, which records use for "unknown".
+inline std::uint64_t IncarnationOf(const eprosima::fastdds::dds::SampleInfo& info) {
+  std::uint64_t hash = 14695981039346656037ULL;
+  for (const auto octet : info.sample_identity.writer_guid().guidPrefix.value) {
+    hash = (hash ^ static_cast<std::uint8_t>(octet)) * 1099511628211ULL;
+  }
+  return hash == 0 ? 1 : hash;
+}
+
 /// Wakes a thread of ours when any of the readers that share it has data: Fast DDS's listener
 /// thread only bumps a counter, it never runs our code or waits on our locks. Thread-safe.
 class DataSignal {
@@ -151,6 +162,22 @@ class Writer final : private eprosima::fastdds::dds::DataWriterListener {
   detail::MatchWaiter matches_;
 };
 
+/// What a reader's middleware dropped or could not match, from Fast DDS's status callbacks: a
+/// sample lost in transit or refused for a resource limit (e.g. beyond the instance limit), and
+/// writers that can never match (incompatible QoS or data representation). Without these an
+/// operator would see nothing at all.
+struct ReaderDrops {
+  std::uint64_t samples_lost{0};
+  std::uint64_t samples_rejected{0};
+  std::uint64_t incompatible_writers{0};
+  ReaderDrops& operator+=(const ReaderDrops& other) {
+    samples_lost += other.samples_lost;
+    samples_rejected += other.samples_rejected;
+    incompatible_writers += other.incompatible_writers;
+    return *this;
+  }
+};
+
 /// Reads samples of T from its topic. Either pass a callback (called from a middleware thread for
 /// each valid sample; exceptions are caught, logged and counted), or a DataSignal and call
 /// TakeEach() from a thread of your own when it fires (the reader's history is then the queue, and
@@ -240,6 +267,9 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
   }
   int matched() const { return matches_.count(); }
   std::uint64_t callback_failures() const { return callback_failures_; }
+  ReaderDrops drops() const {
+    return {samples_lost_.load(), samples_rejected_.load(), incompatible_writers_.load()};
+  }
   eprosima::fastdds::dds::DataReader* get() const { return reader_; }
 
  private:
@@ -286,6 +316,43 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus& info) override {
     matches_.Set(info.current_count);
   }
+  // The status callbacks only count and log (the first time, then every 1000th): they run on
+  // middleware threads.
+  static bool ShouldLog(std::uint64_t n) { return n == 1 || n % 1000 == 0; }
+  void on_sample_lost(eprosima::fastdds::dds::DataReader*,
+                      const eprosima::fastdds::dds::SampleLostStatus& status) override {
+    samples_lost_ = static_cast<std::uint64_t>(status.total_count);
+    if (ShouldLog(samples_lost_)) {
+      std::fprintf(stderr, "swarmtwin: %s: %llu samples lost by the middleware so far\n",
+                   detail::TopicLabel(TopicTraits<T>::kTopic).c_str(),
+                   static_cast<unsigned long long>(samples_lost_.load()));
+    }
+  }
+  void on_sample_rejected(eprosima::fastdds::dds::DataReader*,
+                          const eprosima::fastdds::dds::SampleRejectedStatus& status) override {
+    samples_rejected_ = static_cast<std::uint64_t>(status.total_count);
+    if (ShouldLog(samples_rejected_)) {
+      std::fprintf(stderr,
+                   "swarmtwin: %s: %llu samples refused by the middleware so far (last reason %d: "
+                   "1 instance limit, 2 sample limit, 3 per-instance limit; see idl/README.md)\n",
+                   detail::TopicLabel(TopicTraits<T>::kTopic).c_str(),
+                   static_cast<unsigned long long>(samples_rejected_.load()),
+                   static_cast<int>(status.last_reason));
+    }
+  }
+  void on_requested_incompatible_qos(
+      eprosima::fastdds::dds::DataReader*,
+      const eprosima::fastdds::dds::RequestedIncompatibleQosStatus& status) override {
+    incompatible_writers_ = static_cast<std::uint64_t>(status.total_count);
+    if (ShouldLog(incompatible_writers_)) {
+      std::fprintf(stderr,
+                   "swarmtwin: %s: a writer can never match this reader: incompatible QoS policy "
+                   "id %u (e.g. 23 data representation: offer XCDR1; 2 durability, 11 "
+                   "reliability; see idl/README.md)\n",
+                   detail::TopicLabel(TopicTraits<T>::kTopic).c_str(),
+                   static_cast<unsigned>(status.last_policy_id));
+    }
+  }
 
   Participant& participant_;
   eprosima::fastdds::dds::TypeSupport type_;
@@ -297,6 +364,9 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
   std::condition_variable data_cv_;
   std::uint64_t notifications_{0};  // guarded by data_mutex_
   std::atomic<std::uint64_t> callback_failures_{0};
+  std::atomic<std::uint64_t> samples_lost_{0};
+  std::atomic<std::uint64_t> samples_rejected_{0};
+  std::atomic<std::uint64_t> incompatible_writers_{0};
 };
 
 }  // namespace swarmtwin::dds

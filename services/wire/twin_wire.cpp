@@ -15,12 +15,14 @@ RobotStateRecord FromMsg(const msg::RobotState& state) {
   out.heading_rad = state.heading_rad();
   // Out-of-range values pass through: the ingest gate rejects and counts them.
   out.control_state = static_cast<ControlState>(state.state());
-  if (state.niche_partner() >= 0) {
+  // A negative id other than NO_ROBOT becomes one above INT32_MAX, which the gate rejects.
+  if (state.niche_partner() != msg::NO_ROBOT) {
     out.niche_partner = RobotId(static_cast<std::uint32_t>(state.niche_partner()));
   }
   for (std::size_t i = 0; i < kControlStateCount; ++i) {
     out.seconds_in_state[i] = state.seconds_in_state()[i];
   }
+  out.samples_sent = state.samples_sent();
   return out;
 }
 
@@ -39,6 +41,7 @@ msg::RobotState ToMsg(const RobotStateRecord& state) {
   for (std::size_t i = 0; i < kControlStateCount; ++i) {
     out.seconds_in_state()[i] = state.seconds_in_state[i];
   }
+  out.samples_sent(state.samples_sent);
   return out;
 }
 

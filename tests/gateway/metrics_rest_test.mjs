@@ -28,6 +28,15 @@ const twinFields = {
   swarmtwin_samples_rejected_total: "samples_rejected",
   swarmtwin_sample_gaps_total: "sample_gaps",
   swarmtwin_checkpoint_failures_total: "checkpoint_failures",
+  swarmtwin_states_accepted_total: "states_accepted",
+  swarmtwin_states_rejected_total: "states_rejected",
+  swarmtwin_reports_accepted_total: "reports_accepted",
+  swarmtwin_reports_rejected_total: "reports_rejected",
+  swarmtwin_robot_restarts_total: "robot_restarts",
+  swarmtwin_records_old_incarnation_total: "records_old_incarnation",
+  swarmtwin_dds_samples_lost_total: "dds_samples_lost",
+  swarmtwin_dds_samples_rejected_total: "dds_samples_rejected",
+  swarmtwin_dds_incompatible_writers_total: "dds_incompatible_writers",
   swarmtwin_mission_elapsed_seconds: "elapsed_s",
 };
 
@@ -71,6 +80,10 @@ await withMission({}, 240000, async (mission) => {
   for (const [state, n] of Object.entries(status.robots_by_state)) {
     if (samples.get(`swarmtwin_robots{state="${state}"}`) !== n) fail(`robots in state ${state}: metrics ${samples.get(`swarmtwin_robots{state="${state}"}`)} != ${n}`);
   }
+  for (const [reason, n] of Object.entries(status.rejected_by_reason)) {
+    if (samples.get(`swarmtwin_records_rejected_total{reason="${reason}"}`) !== n) fail(`rejections for ${reason}: metrics ${samples.get(`swarmtwin_records_rejected_total{reason="${reason}"}`)} != ${n}`);
+  }
+  check(Object.keys(status.rejected_by_reason).length === 11, "rejections by reason: 11 reasons, equal to status --json");
   check(samples.get('swarmtwin_mission_phase{phase="COMPLETE"}') === 1, "the phase gauge says COMPLETE");
   check(samples.get('swarmtwin_gateway_dds_matched_endpoints{endpoint="reader",topic="swarmtwin/twin/status"}') >= 1,
         "the gateway's status reader matched the twin's writer");

@@ -119,7 +119,17 @@ json ToJson(const msg::MissionStatus& s) {
           {"samples_rejected", s.samples_rejected()},
           {"sample_gaps", s.sample_gaps()},
           {"checkpoint_failures", s.checkpoint_failures()},
-          {"persistence_error", s.persistence_error().to_string()}};
+          {"persistence_error", s.persistence_error().to_string()},
+          {"states_accepted", s.states_accepted()},
+          {"states_rejected", s.states_rejected()},
+          {"reports_accepted", s.reports_accepted()},
+          {"reports_rejected", s.reports_rejected()},
+          {"rejected_by_reason", Array(s.rejected_by_reason())},
+          {"robot_restarts", s.robot_restarts()},
+          {"records_old_incarnation", s.records_old_incarnation()},
+          {"dds_samples_lost", s.dds_samples_lost()},
+          {"dds_samples_rejected", s.dds_samples_rejected()},
+          {"dds_incompatible_writers", s.dds_incompatible_writers()}};
 }
 
 json ToJson(const msg::CoverageTile& t) {
@@ -273,6 +283,16 @@ class Gen {
     s.sample_gaps(U64());
     s.checkpoint_failures(U64());
     s.persistence_error(String(msg::MAX_PERSISTENCE_ERROR));
+    s.states_accepted(U64());
+    s.states_rejected(U64());
+    s.reports_accepted(U64());
+    s.reports_rejected(U64());
+    for (auto& n : s.rejected_by_reason()) n = U64();
+    s.robot_restarts(U64());
+    s.records_old_incarnation(U64());
+    s.dds_samples_lost(U64());
+    s.dds_samples_rejected(U64());
+    s.dds_incompatible_writers(U64());
     return s;
   }
 

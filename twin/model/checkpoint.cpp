@@ -165,7 +165,7 @@ void WriteCounters(Writer& w, const IngestCounters& c) {
        {c.samples_accepted, c.samples_late, c.samples_duplicate, c.sample_gaps, c.samples_skipped,
         c.samples_missing, c.samples_forgotten, c.samples_rejected, c.states_accepted,
         c.states_stale, c.states_rejected, c.reports_accepted, c.reports_duplicate,
-        c.reports_rejected}) {
+        c.reports_rejected, c.robot_restarts, c.records_old_incarnation}) {
     w.U64(x);
   }
   w.Count(c.rejected_by_reason.size());
@@ -178,7 +178,8 @@ IngestCounters ReadCounters(Reader& r) {
        {&c.samples_accepted, &c.samples_late, &c.samples_duplicate, &c.sample_gaps,
         &c.samples_skipped, &c.samples_missing, &c.samples_forgotten, &c.samples_rejected,
         &c.states_accepted, &c.states_stale, &c.states_rejected, &c.reports_accepted,
-        &c.reports_duplicate, &c.reports_rejected}) {
+        &c.reports_duplicate, &c.reports_rejected, &c.robot_restarts,
+        &c.records_old_incarnation}) {
     *x = r.U64("ingest counter");
   }
   const std::size_t at = r.offset();
@@ -204,6 +205,8 @@ void WriteState(Writer& w, const RobotStateRecord& s) {
   w.U32(s.niche_partner ? s.niche_partner->value() : 0);
   w.Count(s.seconds_in_state.size());
   for (const double x : s.seconds_in_state) w.F64(x);
+  w.U64(s.samples_sent);
+  w.U64(s.incarnation);
 }
 
 RobotStateRecord ReadState(Reader& r) {
@@ -231,6 +234,8 @@ RobotStateRecord ReadState(Reader& r) {
            std::to_string(states) + " states; expected " + std::to_string(kControlStateCount));
   }
   for (double& x : s.seconds_in_state) x = r.F64("state.seconds_in_state");
+  s.samples_sent = r.U64("state.samples_sent");
+  s.incarnation = r.U64("state.incarnation");
   return s;
 }
 
@@ -278,7 +283,12 @@ void WritePayload(Writer& w, const TwinModelSnapshot& s) {
     w.Bool(robot.last_state_seq.has_value());
     w.U64(robot.last_state_seq.value_or(0));
     w.F64(robot.last_state_time_s);
+    w.U64(robot.incarnation);
+    w.Count(robot.retired_incarnations.size());
+    for (const std::uint64_t incarnation : robot.retired_incarnations) w.U64(incarnation);
   }
+  w.Bool(s.ingest.clock_s.has_value());
+  w.F64(s.ingest.clock_s.value_or(0.0));
 
   w.Count(s.robots.size());
   for (const RobotRegistry::RobotState& robot : s.robots) {
@@ -344,7 +354,7 @@ TwinModelSnapshot ReadPayload(Reader& r) {
   s.sources_version = r.U64("sources_version");
 
   s.ingest.counters = ReadCounters(r);
-  const std::size_t ingest_robots = r.Count("ingest.robots", 4 + 2 * 16 + 17);
+  const std::size_t ingest_robots = r.Count("ingest.robots", 4 + 2 * 16 + 17 + 16);
   for (std::size_t i = 0; i < ingest_robots; ++i) {
     IngestGate::RobotSequenceState robot;
     robot.robot_id = r.Robot("ingest.robot_id");
@@ -354,10 +364,18 @@ TwinModelSnapshot ReadPayload(Reader& r) {
     const std::uint64_t last = r.U64("ingest.last_state_seq");
     if (has_last) robot.last_state_seq = last;
     robot.last_state_time_s = r.F64("ingest.last_state_time_s");
+    robot.incarnation = r.U64("ingest.incarnation");
+    const std::size_t retired = r.Count("ingest.retired_incarnations", 8);
+    for (std::size_t k = 0; k < retired; ++k) {
+      robot.retired_incarnations.push_back(r.U64("ingest.retired_incarnation"));
+    }
     s.ingest.robots.push_back(std::move(robot));
   }
+  const bool has_clock = r.Bool("ingest.has_clock");
+  const double clock_s = r.F64("ingest.clock_s");
+  if (has_clock) s.ingest.clock_s = clock_s;
 
-  const std::size_t robots = r.Count("robots", 100);
+  const std::size_t robots = r.Count("robots", 116);
   for (std::size_t i = 0; i < robots; ++i) {
     RobotRegistry::RobotState robot;
     robot.state = ReadState(r);

@@ -27,20 +27,6 @@ void RequirePositiveParam(const char* name, double value) {
 
 }  // namespace
 
-std::string_view ToString(RejectReason reason) {
-  switch (reason) {
-    case RejectReason::kUnknownMission: return "unknown_mission";
-    case RejectReason::kNotFinite: return "not_finite";
-    case RejectReason::kOffSurface: return "off_surface";
-    case RejectReason::kInsideObstacle: return "inside_obstacle";
-    case RejectReason::kAmplitudeOutOfRange: return "amplitude_out_of_range";
-    case RejectReason::kNegativeTime: return "negative_time";
-    case RejectReason::kTimeBackwards: return "time_backwards";
-    case RejectReason::kInvalidValue: return "invalid_value";
-  }
-  return "unknown_reason";
-}
-
 std::uint64_t IngestCounters::rejected_total() const {
   std::uint64_t total = 0;
   for (const std::uint64_t count : rejected_by_reason) total += count;
@@ -143,15 +129,23 @@ IngestGate::IngestGate(const Surface& surface, MissionId mission_id, IngestParam
   RequirePositiveParam("surface_tolerance_m", params_.surface_tolerance_m);
   RequirePositiveParam("uv_tolerance_m", params_.uv_tolerance_m);
   RequirePositiveParam("max_amplitude_mps2", params_.max_amplitude_mps2);
-  if (params_.first_seq == kReservedSeq) {
+  RequirePositiveParam("max_mission_time_s", params_.max_mission_time_s);
+  RequirePositiveParam("max_time_lead_s", params_.max_time_lead_s);
+  if (params_.first_seq >= params_.max_seq || params_.max_seq == kReservedSeq) {
     throw Error(ErrorCode::kInvalidArgument,
                 "IngestGate: IngestParams.first_seq = " + std::to_string(params_.first_seq) +
-                    " is reserved; expected a value below 2^64 - 1");
+                    " and max_seq = " + std::to_string(params_.max_seq) +
+                    " are not valid; expected first_seq < max_seq < 2^64 - 1");
   }
-  if (params_.max_holes == 0) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "IngestGate: IngestParams.max_holes = 0 is not valid; expected >= 1");
-  }
+  const auto require_count = [](const char* name, std::size_t value) {
+    if (value == 0) {
+      throw Error(ErrorCode::kInvalidArgument,
+                  std::string("IngestGate: IngestParams.") + name + " = 0 is not valid; expected >= 1");
+    }
+  };
+  require_count("max_holes", params_.max_holes);
+  require_count("max_robots", params_.max_robots);
+  require_count("max_retired_incarnations", params_.max_retired_incarnations);
 }
 
 std::optional<Rejection> IngestGate::CheckMission(const RecordName& name,
@@ -232,12 +226,12 @@ std::optional<Rejection> IngestGate::CheckInspectable(const RecordName& name, co
   return std::nullopt;
 }
 
-std::optional<Rejection> IngestGate::CheckTrackedSeq(const RecordName& name) const {
-  if (name.seq < params_.first_seq || name.seq == kReservedSeq) {
+std::optional<Rejection> IngestGate::CheckSeq(const RecordName& name) const {
+  if (name.seq < params_.first_seq || name.seq >= params_.max_seq) {
     return MakeRejection(RejectReason::kInvalidValue,
                          name.str() + ": seq = " + std::to_string(name.seq) +
                              " is not valid; expected " + std::to_string(params_.first_seq) +
-                             " <= seq < 2^64 - 1");
+                             " <= seq < " + std::to_string(params_.max_seq));
   }
   return std::nullopt;
 }
@@ -260,6 +254,47 @@ std::optional<Rejection> IngestGate::CheckTime(const RecordName& name,
                          name.str() + ": mission_time_s = " + FormatNumber(mission_time_s) +
                              " is before the mission start; expected >= 0");
   }
+  if (mission_time_s > params_.max_mission_time_s) {
+    return MakeRejection(RejectReason::kTimeOutOfRange,
+                         name.str() + ": mission_time_s = " + FormatNumber(mission_time_s) +
+                             " is not a credible mission time; expected <= " +
+                             FormatNumber(params_.max_mission_time_s) + " s");
+  }
+  return std::nullopt;
+}
+
+std::optional<Rejection> IngestGate::CheckClock(const RecordName& name,
+                                                double mission_time_s) const {
+  if (!clock_s_ || mission_time_s <= *clock_s_ + params_.max_time_lead_s) return std::nullopt;
+  return MakeRejection(RejectReason::kTimeOutOfRange,
+                       name.str() + ": mission_time_s = " + FormatNumber(mission_time_s) + " is " +
+                           FormatNumber(mission_time_s - *clock_s_) +
+                           " s ahead of the mission clock " + FormatNumber(*clock_s_) +
+                           " s; expected at most " + FormatNumber(params_.max_time_lead_s) +
+                           " s ahead");
+}
+
+std::optional<Rejection> IngestGate::CheckCounters(const RecordName& name,
+                                                   const RobotStateRecord& state,
+                                                   const RobotStateRecord& previous) const {
+  const auto backwards = [&](const std::string& field, const std::string& value,
+                             const std::string& before) {
+    return MakeRejection(RejectReason::kCounterBackwards,
+                         name.str() + ": " + field + " = " + value +
+                             " is below the previous state's " + before + " (seq " +
+                             std::to_string(previous.seq) + "); expected a cumulative value >= " +
+                             before);
+  };
+  for (std::size_t i = 0; i < kControlStateCount; ++i) {
+    if (state.seconds_in_state[i] >= previous.seconds_in_state[i]) continue;
+    return backwards("seconds_in_state[" + std::string(ToString(static_cast<ControlState>(i))) + "]",
+                     FormatNumber(state.seconds_in_state[i]),
+                     FormatNumber(previous.seconds_in_state[i]));
+  }
+  if (state.samples_sent < previous.samples_sent) {
+    return backwards("samples_sent", std::to_string(state.samples_sent),
+                     std::to_string(previous.samples_sent));
+  }
   return std::nullopt;
 }
 
@@ -277,7 +312,7 @@ std::optional<Rejection> IngestGate::Check(const SampleRecord& sample) const {
   if (auto r = CheckFiniteNumber(name, "mission_time_s", sample.mission_time_s)) return r;
   if (auto r = CheckFiniteNumber(name, "amplitude_mps2", sample.amplitude_mps2)) return r;
   if (auto r = CheckFinitePlace(name, sample.p_W, sample.uv_S)) return r;
-  if (auto r = CheckTrackedSeq(name)) return r;
+  if (auto r = CheckSeq(name)) return r;
   if (auto r = CheckTime(name, sample.mission_time_s)) return r;
   if (auto r = CheckPlace(name, sample.p_W, sample.uv_S)) return r;
   return CheckAmplitude(name, "amplitude_mps2", sample.amplitude_mps2);
@@ -310,6 +345,16 @@ std::optional<Rejection> IngestGate::Check(const RobotStateRecord& state) const 
                              FormatNumber(state.seconds_in_state[i]) +
                              " is negative; expected cumulative seconds >= 0");
   }
+  // The wire's NO_ROBOT (-1) arrives as no partner; any other negative id as one above INT32_MAX.
+  constexpr std::uint32_t kMaxRobotId = std::numeric_limits<std::int32_t>::max();
+  if (state.niche_partner && state.niche_partner->value() > kMaxRobotId) {
+    return MakeRejection(RejectReason::kInvalidValue,
+                         name.str() + ": niche_partner = " +
+                             std::to_string(static_cast<std::int32_t>(state.niche_partner->value())) +
+                             " is not a robot id; expected -1 (NO_ROBOT) or 0.." +
+                             std::to_string(kMaxRobotId));
+  }
+  if (auto r = CheckSeq(name)) return r;
   if (auto r = CheckTime(name, state.mission_time_s)) return r;
   return CheckPlace(name, state.p_W, state.uv_S);
 }
@@ -320,22 +365,72 @@ std::optional<Rejection> IngestGate::Check(const SourceReportRecord& report) con
   if (auto r = CheckFiniteNumber(name, "mission_time_s", report.mission_time_s)) return r;
   if (auto r = CheckFiniteNumber(name, "peak_mps2", report.peak_mps2)) return r;
   if (auto r = CheckFinitePlace(name, report.p_W, report.uv_S)) return r;
-  if (auto r = CheckTrackedSeq(name)) return r;
+  if (auto r = CheckSeq(name)) return r;
   if (auto r = CheckTime(name, report.mission_time_s)) return r;
   if (auto r = CheckPlace(name, report.p_W, report.uv_S)) return r;
   return CheckAmplitude(name, "peak_mps2", report.peak_mps2);
 }
 
-IngestGate::RobotSequences& IngestGate::SequencesOf(RobotId robot_id) {
+std::pair<IngestGate::Lookup, IngestGate::RobotSequences*> IngestGate::SequencesOf(
+    RobotId robot_id, std::uint64_t incarnation) {
+  const auto fresh = [&] {
+    return RobotSequences{SequenceTracker(params_.first_seq, params_.max_holes),
+                          SequenceTracker(params_.first_seq, params_.max_holes),
+                          std::nullopt, 0.0, incarnation, {}};
+  };
   auto it = robots_.find(robot_id);
   if (it == robots_.end()) {
-    it = robots_
-             .emplace(robot_id, RobotSequences{SequenceTracker(params_.first_seq, params_.max_holes),
-                                               SequenceTracker(params_.first_seq, params_.max_holes),
-                                               std::nullopt, 0.0})
-             .first;
+    if (robots_.size() >= params_.max_robots) return {Lookup::kTooMany, nullptr};
+    return {Lookup::kFound, &robots_.emplace(robot_id, fresh()).first->second};
   }
-  return it->second;
+  RobotSequences& robot = it->second;
+  if (incarnation == 0 || incarnation == robot.incarnation) return {Lookup::kFound, &robot};
+  if (robot.incarnation == 0) {
+    robot.incarnation = incarnation;
+    return {Lookup::kFound, &robot};
+  }
+  std::vector<std::uint64_t>& retired = robot.retired_incarnations;
+  if (std::find(retired.begin(), retired.end(), incarnation) != retired.end()) {
+    return {Lookup::kOldIncarnation, nullptr};
+  }
+  retired.push_back(robot.incarnation);
+  if (retired.size() > params_.max_retired_incarnations) retired.erase(retired.begin());
+  std::vector<std::uint64_t> keep = std::move(retired);
+  robot = fresh();
+  robot.retired_incarnations = std::move(keep);
+  ++counters_.robot_restarts;
+  return {Lookup::kFound, &robot};
+}
+
+IngestGate::Admission IngestGate::Admit(const RecordName& name, std::uint64_t incarnation,
+                                        double mission_time_s, std::uint64_t& kind_counter) {
+  if (auto rejection = CheckClock(name, mission_time_s)) {
+    return {nullptr, Reject(std::move(*rejection), kind_counter)};
+  }
+  const auto [lookup, sequences] = SequencesOf(name.robot_id, incarnation);
+  switch (lookup) {
+    case Lookup::kFound: break;
+    case Lookup::kTooMany:
+      return {nullptr,
+              Reject(MakeRejection(RejectReason::kTooManyRobots,
+                                   name.str() + ": robot " + std::to_string(name.robot_id.value()) +
+                                       " is one more than the " +
+                                       std::to_string(params_.max_robots) +
+                                       " robots this twin tracks; expected at most max_robots = " +
+                                       std::to_string(params_.max_robots) + " distinct robot ids"),
+                     kind_counter)};
+    case Lookup::kOldIncarnation: {
+      ++counters_.records_old_incarnation;
+      IngestResult ignored;
+      ignored.outcome = IngestOutcome::kDuplicate;
+      return {nullptr, ignored};
+    }
+  }
+  return {sequences, std::nullopt};
+}
+
+void IngestGate::Advance(double mission_time_s) {
+  if (!clock_s_ || mission_time_s > *clock_s_) clock_s_ = mission_time_s;
 }
 
 IngestResult IngestGate::Reject(Rejection rejection, std::uint64_t& kind_counter) {
@@ -349,7 +444,11 @@ IngestResult IngestGate::Reject(Rejection rejection, std::uint64_t& kind_counter
 
 IngestResult IngestGate::AdmitSample(const SampleRecord& sample) {
   if (auto rejection = Check(sample)) return Reject(std::move(*rejection), counters_.samples_rejected);
-  const SequenceTracker::Result mark = SequencesOf(sample.robot_id).samples.Observe(sample.seq);
+  const RecordName name{"sample", sample.robot_id, sample.seq};
+  Admission admission =
+      Admit(name, sample.incarnation, sample.mission_time_s, counters_.samples_rejected);
+  if (admission.done) return std::move(*admission.done);
+  const SequenceTracker::Result mark = admission.sequences->samples.Observe(sample.seq);
   IngestResult result;
   switch (mark.mark) {
     case SequenceTracker::Mark::kDuplicate:
@@ -372,12 +471,18 @@ IngestResult IngestGate::AdmitSample(const SampleRecord& sample) {
       break;
   }
   ++counters_.samples_accepted;
+  Advance(sample.mission_time_s);
   return result;
 }
 
-IngestResult IngestGate::AdmitState(const RobotStateRecord& state) {
+IngestResult IngestGate::AdmitState(const RobotStateRecord& state,
+                                    const RobotStateRecord* previous) {
   if (auto rejection = Check(state)) return Reject(std::move(*rejection), counters_.states_rejected);
-  RobotSequences& sequences = SequencesOf(state.robot_id);
+  const RecordName name{"state", state.robot_id, state.seq};
+  Admission admission =
+      Admit(name, state.incarnation, state.mission_time_s, counters_.states_rejected);
+  if (admission.done) return std::move(*admission.done);
+  RobotSequences& sequences = *admission.sequences;
   IngestResult result;
   if (sequences.last_state_seq && state.seq <= *sequences.last_state_seq) {
     ++counters_.states_stale;
@@ -385,7 +490,6 @@ IngestResult IngestGate::AdmitState(const RobotStateRecord& state) {
     return result;
   }
   if (sequences.last_state_seq && state.mission_time_s < sequences.last_state_time_s) {
-    const RecordName name{"state", state.robot_id, state.seq};
     return Reject(MakeRejection(RejectReason::kTimeBackwards,
                                 name.str() + ": mission_time_s = " +
                                     FormatNumber(state.mission_time_s) +
@@ -396,15 +500,26 @@ IngestResult IngestGate::AdmitState(const RobotStateRecord& state) {
                                     FormatNumber(sequences.last_state_time_s)),
                   counters_.states_rejected);
   }
+  // The previous state counts only if it is of this incarnation: a restarted robot counts afresh.
+  if (sequences.last_state_seq && previous != nullptr) {
+    if (auto r = CheckCounters(name, state, *previous)) {
+      return Reject(std::move(*r), counters_.states_rejected);
+    }
+  }
   sequences.last_state_seq = state.seq;
   sequences.last_state_time_s = state.mission_time_s;
   ++counters_.states_accepted;
+  Advance(state.mission_time_s);
   return result;
 }
 
 IngestResult IngestGate::AdmitReport(const SourceReportRecord& report) {
   if (auto rejection = Check(report)) return Reject(std::move(*rejection), counters_.reports_rejected);
-  const SequenceTracker::Result mark = SequencesOf(report.robot_id).reports.Observe(report.seq);
+  const RecordName name{"report", report.robot_id, report.seq};
+  Admission admission =
+      Admit(name, report.incarnation, report.mission_time_s, counters_.reports_rejected);
+  if (admission.done) return std::move(*admission.done);
+  const SequenceTracker::Result mark = admission.sequences->reports.Observe(report.seq);
   IngestResult result;
   if (mark.mark == SequenceTracker::Mark::kDuplicate) {
     ++counters_.reports_duplicate;
@@ -413,6 +528,7 @@ IngestResult IngestGate::AdmitReport(const SourceReportRecord& report) {
   }
   result.late = mark.mark == SequenceTracker::Mark::kLate;
   ++counters_.reports_accepted;
+  Advance(report.mission_time_s);
   return result;
 }
 
@@ -423,8 +539,10 @@ IngestGate::State IngestGate::state() const {
   for (const auto& [robot_id, sequences] : robots_) {
     out.robots.push_back(RobotSequenceState{robot_id, sequences.samples.state(),
                                             sequences.reports.state(), sequences.last_state_seq,
-                                            sequences.last_state_time_s});
+                                            sequences.last_state_time_s, sequences.incarnation,
+                                            sequences.retired_incarnations});
   }
+  out.clock_s = clock_s_;
   return out;
 }
 
@@ -442,7 +560,8 @@ void IngestGate::Restore(const State& state) {
             .emplace(robot.robot_id,
                      RobotSequences{SequenceTracker::FromState(robot.samples, params_.max_holes),
                                     SequenceTracker::FromState(robot.reports, params_.max_holes),
-                                    robot.last_state_seq, robot.last_state_time_s})
+                                    robot.last_state_seq, robot.last_state_time_s,
+                                    robot.incarnation, robot.retired_incarnations})
             .second;
     if (!inserted) {
       throw Error(ErrorCode::kInvalidArgument,
@@ -450,8 +569,13 @@ void IngestGate::Restore(const State& state) {
                       " appears twice; expected each robot once");
     }
   }
+  if (state.clock_s && !std::isfinite(*state.clock_s)) {
+    throw Error(ErrorCode::kInvalidArgument, "IngestGate::Restore: clock_s = " +
+                                                 FormatNumber(*state.clock_s) + " is not finite");
+  }
   robots_ = std::move(robots);
   counters_ = state.counters;
+  clock_s_ = state.clock_s;
 }
 
 }  // namespace swarmtwin

@@ -7,6 +7,7 @@
 /// Thread-compatible, not thread-safe.
 
 #include "services/common/id.hpp"
+#include "services/common/reject_reason.hpp"
 #include "services/messages/records.hpp"
 #include "services/geometry/surface.hpp"
 
@@ -21,22 +22,6 @@
 #include <vector>
 
 namespace swarmtwin {
-
-/// Why a record was rejected. Every rejection carries one reason and a message.
-enum class RejectReason : int {
-  kUnknownMission = 0,      ///< mission id differs from the twin's
-  kNotFinite = 1,           ///< NaN or infinity in any number
-  kOffSurface = 2,          ///< p_W not on the surface, uv_S outside the patch, or they disagree
-  kInsideObstacle = 3,      ///< uv_S inside (or on the edge of) an obstacle
-  kAmplitudeOutOfRange = 4, ///< amplitude / peak negative or above IngestParams::max_amplitude_mps2
-  kNegativeTime = 5,        ///< mission_time_s < 0
-  kTimeBackwards = 6,       ///< a newer state of a robot with an older mission time
-  kInvalidValue = 7,        ///< an enum out of range, negative seconds in state, a reserved seq
-};
-inline constexpr std::size_t kRejectReasonCount = 8;
-
-/// Short stable name of a reason ("unknown_mission", "not_finite", ...), for logs and tables.
-std::string_view ToString(RejectReason reason);
 
 /// A rejected record: the reason and a message that names the record, the offending value and
 /// what would be valid, e.g. "sample robot 3 seq 17: amplitude_mps2 = 12.5 is outside [0, 10]".
@@ -64,6 +49,23 @@ struct IngestParams {
   /// ignored as a duplicate) and are counted in IngestCounters::samples_forgotten. 4096 holes is
   /// far more than a reliable DDS stream leaves; it only bites a robot sending garbage seqs.
   std::size_t max_holes{4096};
+  /// Largest credible mission time: 10^7 s ≈ 116 days, far beyond any inspection mission.
+  double max_mission_time_s{1e7};
+  /// How far a record may lie ahead of the mission clock (the latest mission time accepted from
+  /// any robot): robots share the mission clock, so honest records differ by a gait cycle or two
+  /// (3 s each); 10 minutes also absorbs a paused or partitioned swarm. Without this bound one
+  /// record at 1e12 s would become the mission's time for good. Known limit: the very first
+  /// record a fresh twin accepts has no clock to be judged against (a twin may join mid-mission).
+  double max_time_lead_s{600.0};
+  /// Largest credible sequence number, exclusive: 2^48 is 8900 years of records at 1 kHz. A seq
+  /// near 2^64 would otherwise lock a robot out (every later state "stale", every gap enormous).
+  std::uint64_t max_seq{std::uint64_t{1} << 48};
+  /// Most robots the twin tracks; a record of one more is rejected (kTooManyRobots), so memory is
+  /// bounded whatever ids arrive. Equal to the readers' DDS instance limit (services/dds/qos.cpp).
+  std::size_t max_robots{4096};
+  /// Incarnations remembered per robot as retired (see IngestGate); records of an older one are
+  /// ignored and counted, however late they arrive.
+  std::size_t max_retired_incarnations{8};
 };
 
 /// Which sequence numbers of one stream (one robot's samples, or reports) have been seen, in
@@ -122,6 +124,8 @@ struct IngestCounters {
   std::uint64_t reports_accepted{0};
   std::uint64_t reports_duplicate{0};
   std::uint64_t reports_rejected{0};
+  std::uint64_t robot_restarts{0};            ///< a robot heard under a new incarnation
+  std::uint64_t records_old_incarnation{0};   ///< ignored: from a robot's retired incarnation
   std::array<std::uint64_t, kRejectReasonCount> rejected_by_reason{};  ///< all record kinds
   std::uint64_t rejected(RejectReason reason) const {
     return rejected_by_reason[static_cast<std::size_t>(reason)];
@@ -149,9 +153,13 @@ struct IngestResult {
 /// - samples and reports: seq already seen -> kDuplicate; otherwise kAccepted (late if below the
 ///   high-water mark); gaps are counted when a seq skips ahead;
 /// - states (keep-last on the wire, gaps are normal): seq <= last accepted seq -> kDuplicate
-///   (stale); a newer seq with mission_time_s below the last accepted state's -> kTimeBackwards.
-/// Known limit: a robot that restarts its seq at 0 is ignored as duplicates; robots keep their
-/// seqs across restarts (or come back under a new RobotId).
+///   (stale); a newer seq with mission_time_s below the last accepted state's -> kTimeBackwards;
+///   cumulative seconds_in_state or samples_sent below the previous state's -> kCounterBackwards.
+/// Every record is also judged against the mission clock (IngestParams::max_time_lead_s) and the
+/// robot bound (max_robots). A robot restart is recognised by its incarnation (records.hpp): a
+/// record under a new non-zero incarnation starts the robot's sequence state afresh (counted in
+/// robot_restarts) and retires the old incarnation, whose late records are then ignored and
+/// counted (records_old_incarnation). A record with incarnation 0 belongs to the current one.
 /// Holds a reference to the surface, which must outlive it.
 class IngestGate {
  public:
@@ -162,14 +170,17 @@ class IngestGate {
     SequenceTracker::State reports;
     std::optional<std::uint64_t> last_state_seq;
     double last_state_time_s{0.0};
+    std::uint64_t incarnation{0};
+    std::vector<std::uint64_t> retired_incarnations;  ///< oldest first
   };
   struct State {
     IngestCounters counters;
     std::vector<RobotSequenceState> robots;  ///< sorted by robot id
+    std::optional<double> clock_s;           ///< the mission clock; none before the first record
   };
 
   /// @throws swarmtwin::Error (kInvalidArgument) for non-finite or non-positive tolerances or
-  /// bound, or first_seq == UINT64_MAX, or max_holes == 0.
+  /// bounds, first_seq >= max_seq, or max_holes, max_robots or max_retired_incarnations == 0.
   IngestGate(const Surface& surface, MissionId mission_id, IngestParams params = {});
 
   /// Content checks only; no state is read or changed.
@@ -177,10 +188,15 @@ class IngestGate {
   std::optional<Rejection> Check(const RobotStateRecord& state) const;
   std::optional<Rejection> Check(const SourceReportRecord& report) const;
 
-  /// Checks, dedupes and counts. On kAccepted the caller must apply the record.
+  /// Checks, dedupes and counts. On kAccepted the caller must apply the record. `previous` is
+  /// the robot's latest accepted state (nullptr if none), whose cumulative counters a new state
+  /// may not undercut.
   IngestResult AdmitSample(const SampleRecord& sample);
-  IngestResult AdmitState(const RobotStateRecord& state);
+  IngestResult AdmitState(const RobotStateRecord& state, const RobotStateRecord* previous = nullptr);
   IngestResult AdmitReport(const SourceReportRecord& report);
+
+  /// The latest mission time accepted from any robot; none before the first record.
+  std::optional<double> clock_s() const { return clock_s_; }
 
   const IngestCounters& counters() const { return counters_; }
   const IngestParams& params() const { return params_; }
@@ -192,12 +208,6 @@ class IngestGate {
   void Restore(const State& state);
 
  private:
-  struct RobotSequences {
-    SequenceTracker samples;
-    SequenceTracker reports;
-    std::optional<std::uint64_t> last_state_seq;
-    double last_state_time_s{0.0};
-  };
   /// Names a record in messages ("sample robot 3 seq 17"); formatted only on rejection.
   struct RecordName {
     const char* kind;
@@ -205,7 +215,26 @@ class IngestGate {
     std::uint64_t seq;
     std::string str() const;
   };
-  RobotSequences& SequencesOf(RobotId robot_id);
+  struct RobotSequences {
+    SequenceTracker samples;
+    SequenceTracker reports;
+    std::optional<std::uint64_t> last_state_seq;
+    double last_state_time_s{0.0};
+    std::uint64_t incarnation{0};
+    std::vector<std::uint64_t> retired_incarnations;
+  };
+  /// The robot's sequence state, created for a new robot; nullptr when the robot would exceed
+  /// max_robots. A record under a new incarnation restarts it; kOldIncarnation: a retired one.
+  enum class Lookup { kFound, kTooMany, kOldIncarnation };
+  std::pair<Lookup, RobotSequences*> SequencesOf(RobotId robot_id, std::uint64_t incarnation);
+  /// The stateful checks and bookkeeping common to every kind; returns the robot's sequences, or
+  /// the result to return instead.
+  struct Admission {
+    RobotSequences* sequences{nullptr};
+    std::optional<IngestResult> done;
+  };
+  Admission Admit(const RecordName& name, std::uint64_t incarnation, double mission_time_s,
+                  std::uint64_t& kind_counter);
   IngestResult Reject(Rejection rejection, std::uint64_t& kind_counter);
   std::optional<Rejection> CheckMission(const RecordName& name, MissionId mission_id) const;
   std::optional<Rejection> CheckFiniteNumber(const RecordName& name, const char* field,
@@ -213,12 +242,18 @@ class IngestGate {
   std::optional<Rejection> CheckFinitePlace(const RecordName& name, const Eigen::Vector3d& p_W,
                                             const Uv& uv_S) const;
   std::optional<Rejection> CheckTime(const RecordName& name, double mission_time_s) const;
+  std::optional<Rejection> CheckClock(const RecordName& name, double mission_time_s) const;
+  std::optional<Rejection> CheckCounters(const RecordName& name, const RobotStateRecord& state,
+                                         const RobotStateRecord& previous) const;
   std::optional<Rejection> CheckPlace(const RecordName& name, const Eigen::Vector3d& p_W,
                                       const Uv& uv_S) const;
   /// uv_S (normalized: uv) is not inside an obstacle.
   std::optional<Rejection> CheckInspectable(const RecordName& name, const Uv& uv_S,
                                             const Uv& uv) const;
-  std::optional<Rejection> CheckTrackedSeq(const RecordName& name) const;
+  /// first_seq <= seq < max_seq, for every kind.
+  std::optional<Rejection> CheckSeq(const RecordName& name) const;
+  /// Moves the mission clock to an accepted record's time.
+  void Advance(double mission_time_s);
   std::optional<Rejection> CheckAmplitude(const RecordName& name, const char* field,
                                           double value_mps2) const;
 
@@ -227,6 +262,7 @@ class IngestGate {
   IngestParams params_;
   IngestCounters counters_;
   std::map<RobotId, RobotSequences> robots_;
+  std::optional<double> clock_s_;
 };
 
 }  // namespace swarmtwin

@@ -88,7 +88,8 @@ IngestResult TwinModel::IngestSample(const SampleRecord& sample, SteadyTime now)
 }
 
 IngestResult TwinModel::IngestState(const RobotStateRecord& state, SteadyTime now) {
-  IngestResult result = gate_.AdmitState(state);
+  const RobotView* known = robots_.Find(state.robot_id);
+  IngestResult result = gate_.AdmitState(state, known != nullptr ? &known->state : nullptr);
   Bump();
   if (result.outcome == IngestOutcome::kRejected) return result;
   if (!result.accepted()) {

@@ -8,6 +8,8 @@ namespace swarmtwin::twin {
 
 // The tile encoding is the wire contract's (twin.idl): the model quantizes with the same levels.
 static_assert(msg::TILE_MAX_LEVEL == kTileMaxLevel && msg::TILE_NO_CELL == kTileNoCell);
+// The reasons are the wire contract's too (MissionStatus.rejected_by_reason, idl/README.md).
+static_assert(msg::REJECT_REASON_COUNT == kRejectReasonCount);
 
 msg::MissionStatus StatusMsg(const MissionStatus& s, const ServiceStatus& service) {
   msg::MissionStatus out;
@@ -34,6 +36,18 @@ msg::MissionStatus StatusMsg(const MissionStatus& s, const ServiceStatus& servic
   out.checkpoint_failures(persistence.checkpoint_failures);
   // Within the wire bound; the start names the system call and the file.
   out.persistence_error(persistence.last_error.substr(0, msg::MAX_PERSISTENCE_ERROR));
+  out.states_accepted(s.ingest.states_accepted);
+  out.states_rejected(s.ingest.states_rejected);
+  out.reports_accepted(s.ingest.reports_accepted);
+  out.reports_rejected(s.ingest.reports_rejected);
+  for (std::size_t i = 0; i < kRejectReasonCount; ++i) {
+    out.rejected_by_reason()[i] = s.ingest.rejected_by_reason[i];
+  }
+  out.robot_restarts(s.ingest.robot_restarts);
+  out.records_old_incarnation(s.ingest.records_old_incarnation);
+  out.dds_samples_lost(service.dds_drops.samples_lost);
+  out.dds_samples_rejected(service.dds_drops.samples_rejected);
+  out.dds_incompatible_writers(service.dds_drops.incompatible_writers);
   return out;
 }
 

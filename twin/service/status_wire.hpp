@@ -3,6 +3,7 @@
 /// wire types: the one place where twin/model's views meet the generated types. Robot records
 /// and geometry are services/wire's.
 
+#include "services/dds/endpoint.hpp"
 #include "services/dds/topic_traits.hpp"
 #include "twin/model/twin_model.hpp"
 #include "twin/service/checkpointer.hpp"
@@ -16,6 +17,8 @@ struct ServiceStatus {
   PersistenceHealth persistence;
   /// Samples the identity binding refused (writer_partitions.hpp): counted as rejected on the wire.
   std::uint64_t samples_refused{0};
+  /// What the middleware dropped on the twin's robot-facing readers (endpoint.hpp).
+  dds::ReaderDrops dds_drops;
 };
 
 msg::MissionStatus StatusMsg(const MissionStatus& status, const ServiceStatus& service);

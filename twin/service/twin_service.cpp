@@ -38,13 +38,15 @@ eprosima::fastdds::dds::DataReaderQos IngestQueueQos() {
   return qos;
 }
 
-/// Logs the first few rejections of each reason, then one in every kEvery, so that a robot
-/// sending garbage cannot flood the log. Called under the model mutex.
+/// Logs the first few rejections of each record kind and reason, then one in every kEvery, so
+/// that a robot sending garbage cannot flood the log, and a flood of bad samples cannot hide the
+/// first bad state. Called under the model mutex.
+enum class RecordKind : std::size_t { kSample, kState, kReport };
 class RejectionLog {
  public:
-  void Log(const Rejection& rejection) {
-    const auto i = static_cast<std::size_t>(rejection.reason);
-    const std::uint64_t n = ++seen_[i];
+  void Log(RecordKind kind, const Rejection& rejection) {
+    const std::uint64_t n =
+        ++seen_[static_cast<std::size_t>(kind)][static_cast<std::size_t>(rejection.reason)];
     if (n <= kFirst || n % kEvery == 0) {
       std::fprintf(stderr, "swarmtwin-twin: rejected (%s, %llu so far): %s\n",
                    std::string(ToString(rejection.reason)).c_str(),
@@ -55,7 +57,7 @@ class RejectionLog {
  private:
   static constexpr std::uint64_t kFirst = 5;
   static constexpr std::uint64_t kEvery = 1000;
-  std::array<std::uint64_t, kRejectReasonCount> seen_{};
+  std::array<std::array<std::uint64_t, kRejectReasonCount>, 3> seen_{};
 };
 }  // namespace
 
@@ -167,7 +169,12 @@ class TwinService::Impl {
     return checkpointer_ ? checkpointer_->health() : PersistenceHealth{};
   }
 
-  ServiceStatus Service() const { return {Persistence(), partitions_.samples_refused()}; }
+  ServiceStatus Service() const {
+    dds::ReaderDrops drops = state_reader_->drops();
+    drops += sample_reader_->drops();
+    drops += report_reader_->drops();
+    return {Persistence(), partitions_.samples_refused(), drops};
+  }
 
   const TwinServiceOptions& options() const { return options_; }
   const TwinServiceCounters& counters() const { return counters_; }
@@ -207,19 +214,23 @@ class TwinService::Impl {
   std::size_t DrainIngest() {
     std::size_t taken = state_reader_->TakeEach(
         [this](const msg::RobotState& wire, const auto& info) {
-          if (Admitted(partitions_.CheckState(WriterOf(info), wire.robot_id()))) Ingest(wire);
+          if (Admitted(partitions_.CheckState(WriterOf(info), wire.robot_id()))) {
+            Ingest(wire, dds::IncarnationOf(info));
+          }
         },
         kBatchesPerPass);
     taken += sample_reader_->TakeEach(
         [this](const msg::VibrationSampleBatch& batch, const auto& info) {
           const auto refusal =
               partitions_.CheckSamples(WriterOf(info), batch.robot_id(), batch.samples().size());
-          if (Admitted(refusal)) Ingest(batch);
+          if (Admitted(refusal)) Ingest(batch, dds::IncarnationOf(info));
         },
         kBatchesPerPass);
     taken += report_reader_->TakeEach(
         [this](const msg::SourceReport& wire, const auto& info) {
-          if (Admitted(partitions_.CheckReport(WriterOf(info), wire.robot_id()))) Ingest(wire);
+          if (Admitted(partitions_.CheckReport(WriterOf(info), wire.robot_id()))) {
+            Ingest(wire, dds::IncarnationOf(info));
+          }
         },
         kBatchesPerPass);
     if (taken > 0) NotifyChanged();
@@ -267,30 +278,33 @@ class TwinService::Impl {
     return false;
   }
 
-  void Ingest(const msg::RobotState& wire) {
-    const RobotStateRecord record = wire::FromMsg(wire);
+  void Ingest(const msg::RobotState& wire, std::uint64_t incarnation) {
+    RobotStateRecord record = wire::FromMsg(wire);
+    record.incarnation = incarnation;
     std::lock_guard lock(mutex_);
     const IngestResult result = model_.IngestState(record, Clock::now());
-    if (result.rejection) log_.Log(*result.rejection);
+    if (result.rejection) log_.Log(RecordKind::kState, *result.rejection);
   }
 
-  void Ingest(const msg::VibrationSampleBatch& batch) {
+  void Ingest(const msg::VibrationSampleBatch& batch, std::uint64_t incarnation) {
     ++counters_.batches;
-    const std::vector<SampleRecord> records = wire::FromMsg(batch);
+    std::vector<SampleRecord> records = wire::FromMsg(batch);
     const auto now = Clock::now();
     // One model lock per batch: a query waits for one batch at most.
     std::lock_guard lock(mutex_);
-    for (const auto& record : records) {
+    for (auto& record : records) {
+      record.incarnation = incarnation;
       const IngestResult result = model_.IngestSample(record, now);
-      if (result.rejection) log_.Log(*result.rejection);
+      if (result.rejection) log_.Log(RecordKind::kSample, *result.rejection);
     }
   }
 
-  void Ingest(const msg::SourceReport& wire) {
-    const SourceReportRecord record = wire::FromMsg(wire);
+  void Ingest(const msg::SourceReport& wire, std::uint64_t incarnation) {
+    SourceReportRecord record = wire::FromMsg(wire);
+    record.incarnation = incarnation;
     std::lock_guard lock(mutex_);
     const ReportIngestResult result = model_.IngestReport(record, Clock::now());
-    if (result.ingest.rejection) log_.Log(*result.ingest.rejection);
+    if (result.ingest.rejection) log_.Log(RecordKind::kReport, *result.ingest.rejection);
   }
 
   CommandResult OnCommand(const msg::MissionCommand& wire) {

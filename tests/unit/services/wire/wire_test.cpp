@@ -49,10 +49,21 @@ TEST(WireTest, ARobotStateReadsBackAsTheSamePeerStateAndTheTwinsRecord) {
   EXPECT_TRUE(record.p_W.isApprox(kSurface.PointAt(sent.uv_S)));
   EXPECT_EQ(record.control_state, sent.state);
   EXPECT_EQ(record.seconds_in_state, sent.seconds_per_state);
+  EXPECT_EQ(record.samples_sent, 99u);
   // And back: the twin republishes the record (robots query) unchanged.
   const msg::RobotState again = ToMsg(record);
   EXPECT_EQ(FromMsg(again).uv_S, record.uv_S);
   EXPECT_EQ(again.niche_partner(), 5);
+  EXPECT_EQ(again.samples_sent(), 99u);
+}
+
+TEST(WireTest, NoRobotIsNoPartnerAndOtherNegativePartnersReachTheGate) {
+  msg::RobotState wire = ToMsg(SomePeerState(), 0, kContext);
+  wire.niche_partner(msg::NO_ROBOT);
+  EXPECT_FALSE(FromMsg(wire).niche_partner.has_value());
+  wire.niche_partner(-5);
+  ASSERT_TRUE(FromMsg(wire).niche_partner.has_value());
+  EXPECT_EQ(static_cast<std::int32_t>(FromMsg(wire).niche_partner->value()), -5);  // rejected there
 }
 
 TEST(WireTest, AnOutOfRangeControlStateReachesTheTwinsGateUnchanged) {

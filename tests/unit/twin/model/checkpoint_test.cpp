@@ -258,7 +258,7 @@ TEST_F(CheckpointTest, ForeignFileAndOtherVersionAreRejected) {
     DecodeCheckpoint(bytes, "ckpt");
     FAIL() << "expected an Error";
   } catch (const Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("ckpt: format version 9 is not supported; expected 1"));
+    EXPECT_THAT(e.what(), HasSubstr("ckpt: format version 9 is not supported; expected " + std::to_string(kCheckpointFormatVersion)));
   }
 }
 

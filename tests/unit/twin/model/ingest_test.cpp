@@ -325,6 +325,138 @@ TEST_F(IngestTest, GateStateRoundTripsThroughRestore) {
   EXPECT_EQ(restored.AdmitReport(Report(1)).outcome, IngestOutcome::kAccepted);
 }
 
+// --- One record must never poison later ones (far-future times, huge seqs, restarts) -----------
+
+TEST_F(IngestTest, RejectsAFarFutureMissionTimeNamingTheBound) {
+  SampleRecord s = Sample(0);
+  s.mission_time_s = 1e300;
+  ExpectRejected(s, RejectReason::kTimeOutOfRange,
+                 "mission_time_s = 1e+300 is not a credible mission time; expected <= 10000000 s");
+}
+
+TEST_F(IngestTest, RejectsARecordFarAheadOfTheMissionClockAndKeepsTheClock) {
+  ASSERT_TRUE(gate_.AdmitSample(Sample(0)).accepted());  // the clock is now 10 s
+  SampleRecord ahead = Sample(1);
+  ahead.mission_time_s = 1e6;
+  const IngestResult result = gate_.AdmitSample(ahead);
+  ASSERT_EQ(result.outcome, IngestOutcome::kRejected);
+  EXPECT_EQ(result.rejection->reason, RejectReason::kTimeOutOfRange);
+  EXPECT_THAT(result.rejection->message,
+              HasSubstr("mission_time_s = 1000000 is 999990 s ahead of the mission clock 10 s; "
+                        "expected at most 600 s ahead"));
+  EXPECT_EQ(gate_.clock_s(), 10.0);
+  EXPECT_TRUE(gate_.AdmitSample(Sample(2)).accepted());  // the robot's next sane sample passes
+}
+
+TEST_F(IngestTest, AFarFutureStateDoesNotFreezeTheRobot) {
+  ASSERT_TRUE(gate_.AdmitState(State(0, 10.0)).accepted());
+  EXPECT_EQ(gate_.AdmitState(State(1, 1e12)).outcome, IngestOutcome::kRejected);
+  EXPECT_TRUE(gate_.AdmitState(State(2, 13.0)).accepted());
+  EXPECT_TRUE(gate_.AdmitState(State(3, 16.0)).accepted());
+  EXPECT_EQ(gate_.counters().rejected(RejectReason::kTimeOutOfRange), 1U);
+}
+
+TEST_F(IngestTest, AHugeStateSeqIsRejectedAndDoesNotLockTheRobotOut) {
+  ASSERT_TRUE(gate_.AdmitState(State(0, 10.0)).accepted());
+  const IngestResult result = gate_.AdmitState(State(std::numeric_limits<std::uint64_t>::max() - 1, 11.0));
+  ASSERT_EQ(result.outcome, IngestOutcome::kRejected);
+  EXPECT_EQ(result.rejection->reason, RejectReason::kInvalidValue);
+  EXPECT_THAT(result.rejection->message,
+              HasSubstr("seq = 18446744073709551614 is not valid; expected 0 <= seq < 281474976710656"));
+  EXPECT_TRUE(gate_.AdmitState(State(1, 12.0)).accepted());
+}
+
+TEST_F(IngestTest, ANewIncarnationRestartsTheRobotsSequences) {
+  SampleRecord first = Sample(5);
+  first.incarnation = 11;
+  ASSERT_TRUE(gate_.AdmitSample(first).accepted());
+  RobotStateRecord state = State(40, 12.0);
+  state.incarnation = 11;
+  ASSERT_TRUE(gate_.AdmitState(state).accepted());
+  // The robot's process restarts: its seqs start at 0 again, under a new incarnation.
+  SampleRecord restarted = Sample(0);
+  restarted.incarnation = 12;
+  EXPECT_TRUE(gate_.AdmitSample(restarted).accepted());
+  RobotStateRecord restarted_state = State(0, 13.0);
+  restarted_state.incarnation = 12;
+  EXPECT_TRUE(gate_.AdmitState(restarted_state).accepted());
+  EXPECT_EQ(gate_.counters().robot_restarts, 1U);
+  // A late record of the old process is ignored and counted, not applied.
+  SampleRecord late = Sample(6);
+  late.incarnation = 11;
+  EXPECT_EQ(gate_.AdmitSample(late).outcome, IngestOutcome::kDuplicate);
+  EXPECT_EQ(gate_.counters().records_old_incarnation, 1U);
+  EXPECT_EQ(gate_.counters().samples_accepted, 2U);
+}
+
+TEST_F(IngestTest, RecordsOfUnknownIncarnationBelongToTheCurrentOne) {
+  SampleRecord s = Sample(0);
+  s.incarnation = 11;
+  ASSERT_TRUE(gate_.AdmitSample(s).accepted());
+  EXPECT_EQ(gate_.AdmitSample(Sample(0)).outcome, IngestOutcome::kDuplicate);
+  EXPECT_EQ(gate_.counters().robot_restarts, 0U);
+}
+
+TEST_F(IngestTest, RejectsANegativeNichePartnerOtherThanNoRobot) {
+  RobotStateRecord state = State(0, 10.0);
+  state.niche_partner = RobotId(static_cast<std::uint32_t>(-5));
+  const IngestResult result = gate_.AdmitState(state);
+  ASSERT_EQ(result.outcome, IngestOutcome::kRejected);
+  EXPECT_EQ(result.rejection->reason, RejectReason::kInvalidValue);
+  EXPECT_THAT(result.rejection->message,
+              HasSubstr("niche_partner = -5 is not a robot id; expected -1 (NO_ROBOT) or 0..2147483647"));
+}
+
+TEST_F(IngestTest, RejectsCumulativeCountersGoingBackwards) {
+  RobotStateRecord previous = State(0, 10.0);
+  previous.seconds_in_state[static_cast<std::size_t>(ControlState::kPso)] = 8.0;
+  previous.samples_sent = 40;
+  ASSERT_TRUE(gate_.AdmitState(previous, nullptr).accepted());
+  RobotStateRecord fewer_seconds = State(1, 11.0);
+  fewer_seconds.seconds_in_state[static_cast<std::size_t>(ControlState::kPso)] = 7.5;
+  fewer_seconds.samples_sent = 41;
+  IngestResult result = gate_.AdmitState(fewer_seconds, &previous);
+  ASSERT_EQ(result.outcome, IngestOutcome::kRejected);
+  EXPECT_EQ(result.rejection->reason, RejectReason::kCounterBackwards);
+  EXPECT_THAT(result.rejection->message,
+              HasSubstr("seconds_in_state[PSO] = 7.5 is below the previous state's 8 (seq 0); "
+                        "expected a cumulative value >= 8"));
+  RobotStateRecord fewer_samples = State(2, 12.0);
+  fewer_samples.seconds_in_state = previous.seconds_in_state;
+  fewer_samples.samples_sent = 39;
+  result = gate_.AdmitState(fewer_samples, &previous);
+  ASSERT_EQ(result.outcome, IngestOutcome::kRejected);
+  EXPECT_THAT(result.rejection->message, HasSubstr("samples_sent = 39 is below the previous state's 40"));
+  EXPECT_EQ(gate_.counters().states_rejected, 2U);
+}
+
+TEST_F(IngestTest, RejectsOneRobotMoreThanTheBound) {
+  IngestGate gate = MakeGate(IngestParams{.max_robots = 2});
+  EXPECT_TRUE(gate.AdmitSample(Sample(0, Uv(1.0, 1.0), 1)).accepted());
+  EXPECT_TRUE(gate.AdmitSample(Sample(0, Uv(1.0, 1.0), 2)).accepted());
+  const IngestResult result = gate.AdmitSample(Sample(0, Uv(1.0, 1.0), 3));
+  ASSERT_EQ(result.outcome, IngestOutcome::kRejected);
+  EXPECT_EQ(result.rejection->reason, RejectReason::kTooManyRobots);
+  EXPECT_THAT(result.rejection->message,
+              HasSubstr("robot 3 is one more than the 2 robots this twin tracks; expected at most "
+                        "max_robots = 2 distinct robot ids"));
+  EXPECT_TRUE(gate.AdmitSample(Sample(1, Uv(1.0, 1.0), 2)).accepted());  // known robots go on
+}
+
+TEST_F(IngestTest, IncarnationsAndTheClockRoundTripThroughRestore) {
+  SampleRecord s = Sample(0);
+  s.incarnation = 11;
+  gate_.AdmitSample(s);
+  s.incarnation = 12;
+  gate_.AdmitSample(s);
+  IngestGate restored = MakeGate();
+  restored.Restore(gate_.state());
+  EXPECT_EQ(restored.clock_s(), gate_.clock_s());
+  s.incarnation = 11;
+  EXPECT_EQ(restored.AdmitSample(s).outcome, IngestOutcome::kDuplicate);
+  EXPECT_EQ(restored.counters().records_old_incarnation, 1U);
+}
+
 // --- SequenceTracker ---------------------------------------------------------------------------
 
 TEST(SequenceTrackerTest, HugeJumpCostsOneHole) {
