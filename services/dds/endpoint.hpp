@@ -102,6 +102,27 @@ class DataSignal {
   bool stopped_{false};
 };
 
+/// T's generated type support, plus: a payload that fails to deserialize (a sequence length
+/// beyond its bound, data cut short) is counted and leaves a default-constructed T. Fast DDS 2.9.1
+/// still hands such a sample to take(), holding whatever an earlier sample left in the reused
+/// buffer, so without this a garbled batch could replay another robot's samples under its id.
+template <typename T>
+class CheckedType final : public TopicTraits<T>::PubSubType {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    if (TopicTraits<T>::PubSubType::deserialize(payload, data)) return true;
+    *static_cast<T*>(data) = T();
+    ++failures_;
+    return false;
+  }
+  /// Failures of every CheckedType<T> of this process: whichever endpoint registered the type
+  /// first, its instance decodes for the participant's every reader of T.
+  static std::uint64_t failures() { return failures_.load(); }
+
+ private:
+  static inline std::atomic<std::uint64_t> failures_{0};
+};
+
 /// Writes samples of T on its topic. Thread-safe (Fast DDS writers are).
 template <typename T>
 class Writer final : private eprosima::fastdds::dds::DataWriterListener {
@@ -109,7 +130,7 @@ class Writer final : private eprosima::fastdds::dds::DataWriterListener {
   explicit Writer(Participant& participant)
       : Writer(participant, WriterQos(TopicTraits<T>::kTopic)) {}
   Writer(Participant& participant, const eprosima::fastdds::dds::DataWriterQos& qos)
-      : participant_(participant), type_(new typename TopicTraits<T>::PubSubType()) {
+      : participant_(participant), type_(new CheckedType<T>()) {
     const std::string name(TopicName(TopicTraits<T>::kTopic));
     auto* topic = participant.TopicFor(name, type_);
     writer_ = CheckCreated(participant.PublisherFor(TopicTraits<T>::kTopic)->create_datawriter(
@@ -192,7 +213,7 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
   Reader(Participant& participant, const eprosima::fastdds::dds::DataReaderQos& qos,
          Callback callback, DataSignal* signal = nullptr)
       : participant_(participant),
-        type_(new typename TopicTraits<T>::PubSubType()),
+        type_(new CheckedType<T>()),
         callback_(std::move(callback)),
         signal_(signal) {
     const std::string name(TopicName(TopicTraits<T>::kTopic));
@@ -267,8 +288,10 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
   }
   int matched() const { return matches_.count(); }
   std::uint64_t callback_failures() const { return callback_failures_; }
+  /// samples_lost includes the payloads that failed to deserialize.
   ReaderDrops drops() const {
-    return {samples_lost_.load(), samples_rejected_.load(), incompatible_writers_.load()};
+    return {samples_lost_.load() + CheckedType<T>::failures(), samples_rejected_.load(),
+            incompatible_writers_.load()};
   }
   eprosima::fastdds::dds::DataReader* get() const { return reader_; }
 

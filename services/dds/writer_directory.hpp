@@ -24,6 +24,10 @@ class WriterDirectory final : public eprosima::fastdds::dds::DomainParticipantLi
   /// such writer was discovered (a writer of this same participant). Writers that went are kept.
   std::optional<std::vector<std::string>> PartitionsOf(const eprosima::fastrtps::rtps::GUID_t& writer) const;
   std::size_t size() const;
+  /// Discovered writers of a swarmtwin topic that do not offer XCDR1, the only representation
+  /// swarmtwin's readers accept (idl/README.md): they never match, and Fast DDS 2.9.1 raises no
+  /// incompatible-QoS status for it, so they are counted (and logged) here.
+  std::size_t writers_without_xcdr1() const;
 
  private:
   void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
@@ -31,6 +35,7 @@ class WriterDirectory final : public eprosima::fastdds::dds::DomainParticipantLi
 
   mutable std::shared_mutex mutex_;
   std::map<eprosima::fastrtps::rtps::GUID_t, std::vector<std::string>> partitions_;
+  std::map<eprosima::fastrtps::rtps::GUID_t, std::string> without_xcdr1_;  // -> topic
 };
 
 }  // namespace swarmtwin::dds

@@ -19,3 +19,7 @@ swarmtwin_add_isolated_test(cli_test LABEL integration TIMEOUT 300
   SOURCES cli_test.cpp
   LIBS swarmtwin::cli_core swarmtwin::test_support)
 add_dependencies(cli_test swarmtwin_cli swarmtwin-twin)
+swarmtwin_add_isolated_test(foreign_writer_test LABEL integration TIMEOUT 180
+  SOURCES foreign_writer_test.cpp
+  LIBS swarmtwin::test_twin_client swarmtwin::test_support swarmtwin::scenario)
+add_dependencies(foreign_writer_test swarmtwin-twin)

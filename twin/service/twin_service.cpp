@@ -1,5 +1,6 @@
 #include "twin/service/twin_service.hpp"
 
+#include "services/dds/middleware_log.hpp"
 #include "services/dds/request_reply.hpp"
 #include "services/dds/shutdown.hpp"
 #include "services/wire/twin_wire.hpp"
@@ -79,6 +80,7 @@ class TwinService::Impl {
                             CheckpointerParams{.period = options_.checkpoint_period}, Clock::now());
       if (options_.restore) Restore();
     }
+    dds::CountMiddlewareDrops();
     // Readers, then the threads that take from them: both use everything above.
     state_reader_ = std::make_unique<dds::Reader<msg::RobotState>>(
         participant, dds::ReaderQos(dds::TopicId::kRobotState), ingest_signal_);
@@ -173,6 +175,8 @@ class TwinService::Impl {
     dds::ReaderDrops drops = state_reader_->drops();
     drops += sample_reader_->drops();
     drops += report_reader_->drops();
+    drops.samples_lost += dds::OversizedSamplesDropped();
+    drops.incompatible_writers += participant_.writers().writers_without_xcdr1();
     return {Persistence(), partitions_.samples_refused(), drops};
   }
 
