@@ -789,7 +789,8 @@ std::string GatewayCore::MetricsText() {
     auto by_reason = Family("swarmtwin_records_rejected_total",
                             "Records (samples, states, reports) the twin's ingest gate rejected, by reason",
                             MetricType::Counter);
-    for (const auto& [reason, n] : s.value("rejected_by_reason", json::object()).items()) {
+    const json reasons = s.value("rejected_by_reason", json::object());
+    for (const auto& [reason, n] : reasons.items()) {
       AddSample(by_reason, n.is_number() ? n.get<double>() : 0.0, {{"reason", reason}});
     }
     families.push_back(by_reason);
