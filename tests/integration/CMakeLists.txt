@@ -23,3 +23,6 @@ swarmtwin_add_isolated_test(foreign_writer_test LABEL integration TIMEOUT 180
   SOURCES foreign_writer_test.cpp
   LIBS swarmtwin::test_twin_client swarmtwin::test_support swarmtwin::scenario)
 add_dependencies(foreign_writer_test swarmtwin-twin)
+swarmtwin_add_isolated_test(query_client_test LABEL integration TIMEOUT 120
+  SOURCES query_client_test.cpp
+  LIBS swarmtwin::dds swarmtwin::test_support)
