@@ -794,10 +794,10 @@ std::string GatewayCore::MetricsText() {
       AddSample(by_reason, n.is_number() ? n.get<double>() : 0.0, {{"reason", reason}});
     }
     families.push_back(by_reason);
-    gauge("swarmtwin_coverage_fraction", "Covered cells / inspectable cells", Num(s, "coverage_fraction"));
+    gauge("swarmtwin_coverage_fraction", "Covered area / inspectable area (cells weighted by the surface they hold)", Num(s, "coverage_fraction"));
     gauge("swarmtwin_coverage_threshold", "The coverage fraction at which the mission completes",
           Num(s, "coverage_threshold"));
-    gauge("swarmtwin_mean_certainty", "Mean coverage certainty over the inspectable cells", Num(s, "mean_certainty"));
+    gauge("swarmtwin_mean_certainty", "Area-weighted mean coverage certainty over the inspectable surface", Num(s, "mean_certainty"));
     gauge("swarmtwin_covered_cells", "Cells whose certainty reached the covered threshold", Num(s, "covered_cells"));
     gauge("swarmtwin_inspectable_cells", "Inspectable cells of the surface", Num(s, "total_cells"));
     gauge("swarmtwin_sources_confirmed", "Failure sources the twin confirmed", Num(s, "sources_confirmed"));

@@ -206,6 +206,18 @@ std::vector<double> SampleCoordinates(const Surface& s, double resolution, bool 
   return samples;
 }
 
+// The width each of the sorted sample coordinates stands for: from the midpoint to its left
+// neighbour (or 0) to the midpoint to its right one (or length). They sum to length.
+std::vector<double> SampleWidths(const std::vector<double>& samples, double length) {
+  std::vector<double> widths(samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const double left = i == 0 ? 0.0 : 0.5 * (samples[i - 1] + samples[i]);
+    const double right = i + 1 == samples.size() ? length : 0.5 * (samples[i] + samples[i + 1]);
+    widths[i] = right - left;
+  }
+  return widths;
+}
+
 void ValidateParams(const CoverageMapParams& params) {
   const std::string where = "CoverageMap: params.";
   if (!std::isfinite(params.resolution_m) || params.resolution_m <= 0.0) {
@@ -255,8 +267,9 @@ double SensorModelParams::SweepWidth(double threshold) const {
 class CoverageMap::Impl {
  public:
   Impl(const Surface& surface, const CoverageMapParams& params);
-  // Deep copy: the tree is copied and every cached node pointer re-found in the copy.
-  Impl(const Impl& other);
+  // Deep copy of every member but the node cache, which points into the other tree: the copy
+  // calls CacheNodes() (Clone does).
+  Impl(const Impl& other) = default;
   Impl& operator=(const Impl&) = delete;
 
   std::optional<std::size_t> IndexOf(const Eigen::Vector3d& p_W) const;
@@ -270,9 +283,17 @@ class CoverageMap::Impl {
   octomap::OcTree tree;
   std::vector<CoverageCell> cells;
   std::vector<octomap::OcTreeKey> keys;
-  std::vector<octomap::OcTreeNode*> nodes;
+  // Leaf pointers into `tree`, by cell. A copy starts empty: CacheNodes() fills it.
+  struct NodeCache {
+    std::vector<octomap::OcTreeNode*> of_cell;
+    NodeCache() = default;
+    NodeCache(const NodeCache&) {}
+    NodeCache& operator=(const NodeCache&) = delete;
+  };
+  NodeCache nodes;
   std::vector<double> certainty;
   std::unordered_map<std::uint64_t, std::uint32_t> index_of_key;
+  double area_m2{0.0};  // Σ the cells' areas
 
   // Uniform (u, v) bucket grid over the representative points, bucket size >= the sensor cutoff,
   // so that every cell within the cutoff of a sample lies in the 3 x 3 buckets around it.
@@ -309,14 +330,16 @@ class CoverageMap::Impl {
   /// The one place a cell's certainty rises: flat array, tree node, raise bound and the running
   /// totals together. The caller then refreshes the bucket's maximum (RefreshBucketMax), once per
   /// pass over the bucket.
-  bool Raise(std::size_t i, double value, double threshold, std::size_t& covered_cells,
-             double& certainty_sum) {
+  bool Raise(std::size_t i, double value, double threshold, Totals& totals) {
     const double old = certainty[i];
     if (!(value > old)) return false;
     certainty[i] = value;
-    certainty_sum += value - old;
-    if (old < threshold && value >= threshold) ++covered_cells;
-    nodes[i]->setLogOdds(StoredLogOdds(value));
+    totals.certainty_area_m2 += (value - old) * cells[i].area_m2;
+    if (old < threshold && value >= threshold) {
+      ++totals.covered_cells;
+      totals.covered_area_m2 += cells[i].area_m2;
+    }
+    nodes.of_cell[i]->setLogOdds(StoredLogOdds(value));
     bucket_raise_d2[slot_of_cell[i]] = RaiseWithinD2(value);
     return true;
   }
@@ -337,7 +360,7 @@ class CoverageMap::Impl {
     return std::clamp(static_cast<int>(std::floor(v / bucket_v_m)), 0, buckets_v - 1);
   }
 
- private:
+ public:
   void CacheNodes();
 };
 
@@ -359,17 +382,24 @@ CoverageMap::Impl::Impl(const Surface& surface_in, const CoverageMapParams& para
   const std::vector<double> us = SampleCoordinates(s, resolution, /*along_u=*/true);
   const std::vector<double> vs = SampleCoordinates(s, resolution, /*along_u=*/false);
 
+  // Each sample stands for the rectangle between the midpoints to its neighbours (the surfaces
+  // are developable: (u, v) metres are surface metres), so a voxel's samples sum to its area.
+  const std::vector<double> us_width = SampleWidths(us, u_length);
+  const std::vector<double> vs_width = SampleWidths(vs, v_length);
   struct Candidate {
     octomap::OcTreeKey key;
     Uv uv_S;
     double distance2;
+    double area_m2;
   };
   std::vector<Candidate> candidates;
   std::unordered_map<std::uint64_t, std::uint32_t> candidate_of_key;
   std::uint64_t last_packed = std::numeric_limits<std::uint64_t>::max();
   std::uint32_t last_index = 0;
-  for (const double v : vs) {
-    for (const double u : us) {
+  for (std::size_t j = 0; j < vs.size(); ++j) {
+    const double v = vs[j];
+    for (std::size_t i = 0; i < us.size(); ++i) {
+      const double u = us[i];
       const Uv uv_S(u, v);
       if (!s.IsInspectable(uv_S)) continue;
       const Eigen::Vector3d p_W = s.PointAt(uv_S);
@@ -385,13 +415,14 @@ CoverageMap::Impl::Impl(const Surface& surface_in, const CoverageMapParams& para
         const auto [it, inserted] =
             candidate_of_key.try_emplace(packed, static_cast<std::uint32_t>(candidates.size()));
         if (inserted) {
-          candidates.push_back({key, uv_S, std::numeric_limits<double>::infinity()});
+          candidates.push_back({key, uv_S, std::numeric_limits<double>::infinity(), 0.0});
         }
         index = it->second;
         last_packed = packed;
         last_index = index;
       }
       Candidate& candidate = candidates[index];
+      candidate.area_m2 += us_width[i] * vs_width[j];
       const octomap::point3d c = tree.keyToCoord(key);
       const double d2 = (p_W - Eigen::Vector3d(c.x(), c.y(), c.z())).squaredNorm();
       if (d2 < candidate.distance2) {
@@ -424,7 +455,8 @@ CoverageMap::Impl::Impl(const Surface& surface_in, const CoverageMapParams& para
       }
     }
     index_of_key.emplace(Pack(candidate.key), static_cast<std::uint32_t>(cells.size()));
-    cells.push_back({uv_S, center_W});
+    cells.push_back({uv_S, center_W, candidate.area_m2});
+    area_m2 += candidate.area_m2;
     keys.push_back(candidate.key);
   }
   certainty.assign(count, 0.0);
@@ -488,24 +520,11 @@ CoverageMap::Impl::Impl(const Surface& surface_in, const CoverageMapParams& para
   RefreshAllBucketMax();
 }
 
-CoverageMap::Impl::Impl(const Impl& other)
-    : surface(other.surface), tree(other.tree), cells(other.cells), keys(other.keys),
-      certainty(other.certainty), index_of_key(other.index_of_key),
-      bucket_u_m(other.bucket_u_m), bucket_v_m(other.bucket_v_m), buckets_u(other.buckets_u),
-      buckets_v(other.buckets_v), bucket_begin(other.bucket_begin),
-      bucket_cell_u(other.bucket_cell_u), bucket_cell_v(other.bucket_cell_v),
-      bucket_cell(other.bucket_cell), bucket_raise_d2(other.bucket_raise_d2),
-      slot_of_cell(other.slot_of_cell), bucket_of_cell(other.bucket_of_cell),
-      bucket_max_raise_d2(other.bucket_max_raise_d2), two_sigma2(other.two_sigma2), peak(other.peak),
-      reach_d2(other.reach_d2) {
-  CacheNodes();
-}
-
 void CoverageMap::Impl::CacheNodes() {
-  nodes.resize(keys.size());
+  nodes.of_cell.resize(keys.size());
   for (std::size_t i = 0; i < keys.size(); ++i) {
-    nodes[i] = tree.search(keys[i]);
-    SWARMTWIN_DEMAND(nodes[i] != nullptr && !tree.nodeHasChildren(nodes[i]));
+    nodes.of_cell[i] = tree.search(keys[i]);
+    SWARMTWIN_DEMAND(nodes.of_cell[i] != nullptr && !tree.nodeHasChildren(nodes.of_cell[i]));
   }
 }
 
@@ -566,16 +585,18 @@ void CoverageMap::Impl::ForEachCellIn(const RectUv& region, Fn&& fn) const {
 RegionCoverage CoverageMap::Impl::Coverage(const RectUv& region, double threshold) const {
   RegionCoverage result;
   result.region = region;
-  std::size_t covered = 0;
-  double sum = 0.0;
+  double covered_m2 = 0.0;
+  double certainty_m2 = 0.0;
   ForEachCellIn(region, [&](std::uint32_t i) {
+    const double area = cells[i].area_m2;
     ++result.cells;
-    sum += certainty[i];
-    if (certainty[i] >= threshold) ++covered;
+    result.area_m2 += area;
+    certainty_m2 += certainty[i] * area;
+    if (certainty[i] >= threshold) covered_m2 += area;
   });
-  if (result.cells > 0) {
-    result.covered_fraction = static_cast<double>(covered) / static_cast<double>(result.cells);
-    result.mean_certainty = sum / static_cast<double>(result.cells);
+  if (result.area_m2 > 0.0) {
+    result.covered_fraction = std::min(1.0, covered_m2 / result.area_m2);
+    result.mean_certainty = std::min(1.0, certainty_m2 / result.area_m2);
   }
   return result;
 }
@@ -590,18 +611,17 @@ CoverageMap::CoverageMap(const Surface& surface, const CoverageMapParams& params
 }
 
 CoverageMap::CoverageMap(const Surface* surface, const CoverageMapParams& params,
-                         std::unique_ptr<Impl> impl, std::size_t covered_cells,
-                         double certainty_sum)
-    : surface_(surface), params_(params), impl_(std::move(impl)), covered_cells_(covered_cells),
-      certainty_sum_(certainty_sum) {}
+                         std::unique_ptr<Impl> impl, Totals totals)
+    : surface_(surface), params_(params), impl_(std::move(impl)), totals_(totals) {}
 
 CoverageMap::~CoverageMap() = default;
 CoverageMap::CoverageMap(CoverageMap&&) noexcept = default;
 CoverageMap& CoverageMap::operator=(CoverageMap&&) noexcept = default;
 
 CoverageMap CoverageMap::Clone() const {
-  return CoverageMap(surface_, params_, std::make_unique<Impl>(*impl_), covered_cells_,
-                     certainty_sum_);
+  auto copy = std::make_unique<Impl>(*impl_);
+  copy->CacheNodes();
+  return CoverageMap(surface_, params_, std::move(copy), totals_);
 }
 
 std::size_t CoverageMap::Observe(const Uv& uv_S) {
@@ -658,7 +678,7 @@ std::size_t CoverageMap::Observe(const Uv& uv_S) {
         const double d2 = d_u * d_u + d_v * d_v;
         if (!(d2 < m.bucket_raise_d2[slot])) continue;
         const double value = peak * std::exp(-d2 * inv_two_sigma2);
-        if (m.Raise(m.bucket_cell[slot], value, threshold, covered_cells_, certainty_sum_)) {
+        if (m.Raise(m.bucket_cell[slot], value, threshold, totals_)) {
           ++raised;
         }
       }
@@ -679,7 +699,7 @@ bool CoverageMap::Raise(std::size_t cell, double certainty) {
                  std::to_string(cell) + " is not valid; expected a value in [0, 1]");
   }
   const bool raised =
-      impl_->Raise(cell, certainty, params_.covered_threshold, covered_cells_, certainty_sum_);
+      impl_->Raise(cell, certainty, params_.covered_threshold, totals_);
   if (raised) impl_->RefreshBucketMax(impl_->bucket_of_cell[cell]);
   return raised;
 }
@@ -696,7 +716,7 @@ void CoverageMap::MergeFrom(const CoverageMap& other) {
                  "; expected maps built for the same surface and params");
   }
   for (std::size_t i = 0; i < theirs.certainty.size(); ++i) {
-    impl_->Raise(i, theirs.certainty[i], params_.covered_threshold, covered_cells_, certainty_sum_);
+    impl_->Raise(i, theirs.certainty[i], params_.covered_threshold, totals_);
   }
   impl_->RefreshAllBucketMax();
 }
@@ -731,14 +751,16 @@ std::optional<double> CoverageMap::CertaintyAtUv(const Uv& uv_S) const {
 }
 
 double CoverageMap::covered_fraction() const {
-  const std::size_t n = impl_->cells.size();
-  return n == 0 ? 0.0 : static_cast<double>(covered_cells_) / static_cast<double>(n);
+  const double area = impl_->area_m2;
+  return area > 0.0 ? std::min(1.0, totals_.covered_area_m2 / area) : 0.0;
 }
 
 double CoverageMap::mean_certainty() const {
-  const std::size_t n = impl_->cells.size();
-  return n == 0 ? 0.0 : certainty_sum_ / static_cast<double>(n);
+  const double area = impl_->area_m2;
+  return area > 0.0 ? std::min(1.0, totals_.certainty_area_m2 / area) : 0.0;
 }
+
+double CoverageMap::area_m2() const { return impl_->area_m2; }
 
 RegionCoverage CoverageMap::CoverageOf(const RectUv& region) const {
   const bool finite = std::isfinite(region.u_min_m) && std::isfinite(region.u_max_m) &&
@@ -903,7 +925,7 @@ void CoverageMap::RaiseFromOt(std::istream& in) {
                  " cells; expected a file written by WriteOt for the same surface and params");
   }
   for (std::size_t i = 0; i < values.size(); ++i) {
-    impl_->Raise(i, values[i], params_.covered_threshold, covered_cells_, certainty_sum_);
+    impl_->Raise(i, values[i], params_.covered_threshold, totals_);
   }
   impl_->RefreshAllBucketMax();
 }

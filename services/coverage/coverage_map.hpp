@@ -7,7 +7,9 @@
 /// Each sample raises every cell near it to max(old, SensorModel(distance along the surface from
 /// the sample to the cell's representative surface point)): a grow-only max-register per cell, so
 /// observing is idempotent and order-free, and merging two maps is element-wise max.
-/// A cell counts as covered when its certainty >= covered_threshold.
+/// A cell counts as covered when its certainty >= covered_threshold. Fractions and means are by
+/// surface area: every cell weighs the area of inspectable surface its voxel holds (computed once,
+/// when the map is built), so a voxel the curved surface only clips counts for the sliver it holds.
 /// Thread-compatible, not thread-safe.
 
 #include "services/geometry/surface.hpp"
@@ -44,14 +46,16 @@ struct CoverageMapParams {
 struct CoverageCell {
   Uv uv_S;                   ///< representative surface point (surface point nearest the voxel centre)
   Eigen::Vector3d center_W;  ///< the voxel centre
+  double area_m2{0.0};       ///< inspectable surface inside the voxel, m² (> 0)
 };
 
 /// The coverage of a rectangle of the surface.
 struct RegionCoverage {
   RectUv region;
-  double covered_fraction{0.0};  ///< of the region's cells; 0 if it has none
-  double mean_certainty{0.0};
+  double covered_fraction{0.0};  ///< of the region's cells' area; 0 if it has none
+  double mean_certainty{0.0};    ///< area-weighted
   std::size_t cells{0};
+  double area_m2{0.0};           ///< the region's cells' area
 };
 
 class CoverageMap {
@@ -96,15 +100,19 @@ class CoverageMap {
   /// inspectable surface.
   std::optional<std::size_t> CellAtUv(const Uv& uv_S) const;
 
-  std::size_t covered_cells() const { return covered_cells_; }
-  double covered_fraction() const;   ///< O(1), kept incrementally
-  double mean_certainty() const;     ///< O(1), kept incrementally
-  /// Cells whose representative uv lies in region (closed). On a closed cylinder u is taken
+  std::size_t covered_cells() const { return totals_.covered_cells; }
+  /// Covered area / inspectable area (the cells' areas). O(1), kept incrementally.
+  double covered_fraction() const;
+  /// Area-weighted mean certainty. O(1), kept incrementally.
+  double mean_certainty() const;
+  /// The cells' total area: the inspectable surface, m².
+  double area_m2() const;
+  /// Cells whose representative uv lies in region (closed), weighted by area. On a closed cylinder u is taken
   /// modulo the circumference, so a region with u_max > u_length runs across the seam.
   /// @throws swarmtwin::Error (kInvalidArgument) for non-finite or inverted bounds.
   RegionCoverage CoverageOf(const RectUv& region) const;
   /// The k windows of window_m × window_m (sliding in steps of stride_m over the patch, windows
-  /// with no cells skipped) with the lowest covered fraction, lowest first (ties: lower mean
+  /// with no cells skipped) with the lowest covered fraction (by area), lowest first (ties: lower mean
   /// certainty, then lower u, then lower v). Origins are 0, stride, 2 stride, ... plus one window
   /// flush with the far edge; a window larger than the patch is clipped to it. On a closed
   /// cylinder the windows run across the seam (region.u_max_m may exceed u_length).
@@ -141,14 +149,19 @@ class CoverageMap {
 
  private:
   class Impl;
+  /// The running totals behind covered_cells(), covered_fraction() and mean_certainty().
+  struct Totals {
+    std::size_t covered_cells{0};
+    double covered_area_m2{0.0};
+    double certainty_area_m2{0.0};  ///< Σ certainty · area
+  };
   CoverageMap(const Surface* surface, const CoverageMapParams& params, std::unique_ptr<Impl> impl,
-              std::size_t covered_cells, double certainty_sum);
+              Totals totals);
 
   const Surface* surface_;
   CoverageMapParams params_;
   std::unique_ptr<Impl> impl_;
-  std::size_t covered_cells_{0};
-  double certainty_sum_{0.0};
+  Totals totals_;
 };
 
 }  // namespace swarmtwin

@@ -50,7 +50,7 @@ int LongestStillRun(const std::vector<TrackPoint>& track, const Surface& surface
 /// never overlapping, at full speed (step length / gait cycle), must cover
 /// coverage_threshold × inspectable area: t >= threshold × A / (N × w × v).
 struct CoverageBound {
-  double coverage_threshold{0.0};  ///< fraction of the inspectable cells that ends the mission
+  double coverage_threshold{0.0};  ///< fraction of the inspectable area that ends the mission
   double inspectable_area_m2{0.0};
   int robot_count{0};
   double sweep_width_m{0.0};       ///< SensorModelParams::SweepWidth(covered_threshold)

@@ -253,22 +253,55 @@ TEST(CoverageMapTest, ObservingInAnyOrderGivesTheSameMap) {
   EXPECT_NEAR(forward.mean_certainty(), shuffled.mean_certainty(), 1e-12);
 }
 
-TEST(CoverageMapTest, CoveredFractionAndMeanMatchABruteForceRecount) {
+TEST(CoverageMapTest, CoveredFractionAndMeanMatchABruteForceRecountByArea) {
   const auto s = PaperCylinderWithObstacles();
   CoverageMap map(*s, CoverageMapParams{});
   for (const Uv& uv : RandomInspectable(*s, 300, 31)) map.Observe(uv);
   std::size_t covered = 0;
-  double sum = 0.0;
+  double covered_m2 = 0.0;
+  double certainty_m2 = 0.0;
+  double area_m2 = 0.0;
   for (std::size_t i = 0; i < map.cell_count(); ++i) {
-    if (map.certainty(i) >= map.params().covered_threshold) ++covered;
-    sum += map.certainty(i);
+    const double area = map.cell(i).area_m2;
+    area_m2 += area;
+    certainty_m2 += map.certainty(i) * area;
+    if (map.certainty(i) >= map.params().covered_threshold) ++covered, covered_m2 += area;
   }
   EXPECT_EQ(map.covered_cells(), covered);
-  EXPECT_DOUBLE_EQ(map.covered_fraction(),
-                   static_cast<double>(covered) / static_cast<double>(map.cell_count()));
-  EXPECT_NEAR(map.mean_certainty(), sum / static_cast<double>(map.cell_count()), 1e-12);
+  EXPECT_NEAR(map.area_m2(), area_m2, 1e-9);
+  EXPECT_NEAR(map.covered_fraction(), covered_m2 / area_m2, 1e-12);
+  EXPECT_NEAR(map.mean_certainty(), certainty_m2 / area_m2, 1e-12);
   EXPECT_GT(covered, 0u);
   EXPECT_LT(covered, map.cell_count());
+}
+
+TEST(CoverageMapTest, TheCellsHoldTheInspectableAreaAndSliversWeighLess) {
+  // Scenario I's patch: a 4 x 4 m window of a 4 m radius cylinder, no obstacles: 16 m².
+  const CylinderSurface cylinder(4.0, 4.0, 4.0);
+  const CoverageMap map(cylinder, CoverageMapParams{});
+  EXPECT_NEAR(map.area_m2(), 16.0, 1e-9);
+  double smallest = 1.0;
+  double largest = 0.0;
+  for (std::size_t i = 0; i < map.cell_count(); ++i) {
+    EXPECT_GT(map.cell(i).area_m2, 0.0);
+    smallest = std::min(smallest, map.cell(i).area_m2);
+    largest = std::max(largest, map.cell(i).area_m2);
+  }
+  // More voxels than 10 cm squares (the surface crosses some obliquely), and the slivers are a
+  // small part of a square.
+  EXPECT_GT(map.cell_count(), 1600u);
+  EXPECT_LT(smallest, 0.25 * 0.1 * 0.1);
+  // A plane cuts a cube in at most √2 a²; a 4 m radius barely bends within a 10 cm voxel.
+  EXPECT_LE(largest, std::sqrt(2.0) * 0.1 * 0.1 * 1.01);
+}
+
+TEST(CoverageMapTest, ObstaclesHoldNoArea) {
+  const auto s = PaperCylinderWithObstacles();
+  const CoverageMap map(*s, CoverageMapParams{});
+  double obstacles_m2 = 0.0;
+  for (const RectUv& o : s->obstacles()) obstacles_m2 += (o.u_max_m - o.u_min_m) * (o.v_max_m - o.v_min_m);
+  // Within the sampling step: the samples on an obstacle's edge count as inside it.
+  EXPECT_NEAR(map.area_m2(), s->u_length_m() * s->v_length_m() - obstacles_m2, 1e-3);
 }
 
 TEST(CoverageMapTest, MergeIsElementWiseMaxAndCommutative) {

@@ -254,22 +254,26 @@ TEST_F(TwinModelTest, ShuffledInputsWithDuplicatesGiveTheSameModelState) {
   for (std::size_t i = 0; i < ta.size(); ++i) EXPECT_EQ(ta[i].levels, tb[i].levels);
 }
 
-TEST_F(TwinModelTest, CoveredFractionEqualsABruteForceRecount) {
+TEST_F(TwinModelTest, CoveredFractionEqualsABruteForceRecountByArea) {
   TwinModel model(surface_, Params());
   for (const SampleRecord& s : RandomSamples(300, 2, 3)) model.IngestSample(s, kT0);
   const CoverageMap& map = model.map();
   std::size_t covered = 0;
-  double sum = 0.0;
+  double covered_m2 = 0.0;
+  double certainty_m2 = 0.0;
   for (std::size_t i = 0; i < map.cell_count(); ++i) {
-    covered += map.certainty(i) >= model.params().coverage.covered_threshold ? 1 : 0;
-    sum += map.certainty(i);
+    const bool is_covered = map.certainty(i) >= model.params().coverage.covered_threshold;
+    covered += is_covered ? 1 : 0;
+    covered_m2 += is_covered ? map.cell(i).area_m2 : 0.0;
+    certainty_m2 += map.certainty(i) * map.cell(i).area_m2;
   }
   const MissionStatus status = model.status();
   ASSERT_GT(covered, 0U);
   EXPECT_EQ(status.covered_cells, covered);
   EXPECT_EQ(status.total_cells, map.cell_count());
-  EXPECT_DOUBLE_EQ(status.coverage_fraction, static_cast<double>(covered) / map.cell_count());
-  EXPECT_NEAR(status.mean_certainty, sum / map.cell_count(), 1e-9);
+  // Fractions are by area (coverage_map.hpp); the cell counts stay counts.
+  EXPECT_NEAR(status.coverage_fraction, covered_m2 / map.area_m2(), 1e-12);
+  EXPECT_NEAR(status.mean_certainty, certainty_m2 / map.area_m2(), 1e-9);
 }
 
 TEST_F(TwinModelTest, StatusReportsRobotsSourcesAndTimes) {
