@@ -2,6 +2,7 @@
 find_package(OpenSSL REQUIRED)
 add_library(swarmtwin_dds
   check.cpp check.hpp
+  discovery.cpp discovery.hpp
   endpoint.cpp endpoint.hpp
   participant.cpp participant.hpp
   partitions.cpp partitions.hpp

@@ -2,6 +2,7 @@
 
 #include "services/common/error.hpp"
 #include "services/dds/check.hpp"
+#include "services/dds/discovery.hpp"
 #include "services/dds/partitions.hpp"
 #include "services/dds/security.hpp"
 
@@ -24,6 +25,8 @@ std::string DefaultProfileFile() {
   if (const char* env = std::getenv("SWARMTWIN_DDS_PROFILE"); env != nullptr && *env != '\0') {
     return env;
   }
+  // SWARMTWIN_DISCOVERY=ds (services/dds/discovery.hpp): the Discovery Server's client profile.
+  if (DiscoveryProfileName()) return std::string(SWARMTWIN_CONFIG_DIR) + "/dds/fastdds-discovery-server.xml";
   return std::string(SWARMTWIN_CONFIG_DIR) + "/dds/fastdds-loopback.xml";
 }
 
@@ -73,10 +76,11 @@ Participant::Participant(const ParticipantOptions& options) {
   fdds::DomainParticipantQos qos;
   // The secure profile has names of its own, so that secure and plain participants can live in
   // one process (Fast DDS refuses a second profile or transport of the same name).
+  const std::string requested = ResolveParticipantProfile(options.profile_name, secure_);
   const std::string profile = secure_ && file == std::string(SWARMTWIN_CONFIG_DIR) + "/dds/fastdds-secure.xml" &&
-                                          options.profile_name == "swarmtwin_participant"
+                                          requested == "swarmtwin_participant"
                                   ? "swarmtwin_secure_participant"
-                                  : options.profile_name;
+                                  : requested;
   CheckDds(factory->get_participant_qos_from_profile(profile, qos),
            "get_participant_qos_from_profile(" + profile + " in " + file + ")");
   qos.name(options.name.empty() ? "swarmtwin" : options.name);

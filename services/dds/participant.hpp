@@ -19,11 +19,13 @@ namespace swarmtwin::dds {
 
 struct ParticipantOptions {
   /// Fast DDS XML profile file. Empty: $SWARMTWIN_DDS_PROFILE, else the installed default
-  /// config/dds/fastdds-loopback.xml (loopback and shared memory only), or with security
+  /// config/dds/fastdds-loopback.xml (loopback and shared memory only; with $SWARMTWIN_DISCOVERY
+  /// set, config/dds/fastdds-discovery-server.xml), or with security
   /// config/dds/fastdds-secure.xml (the same transports; its profile is swarmtwin_secure_participant,
   /// used when profile_name is left at its default).
   std::string profile_file;
-  /// Participant profile inside the file.
+  /// Participant profile inside the file. Left at this default, $SWARMTWIN_DISCOVERY may name
+  /// another (services/dds/discovery.hpp: "ds" is the Discovery Server's client).
   std::string profile_name{"swarmtwin_participant"};
   /// DDS domain. Negative: $SWARMTWIN_DOMAIN_ID, else 0.
   int domain_id{-1};
