@@ -5,3 +5,16 @@
 add_executable(swarmtwin_discovery_probe discovery_probe.cpp)
 set_target_properties(swarmtwin_discovery_probe PROPERTIES OUTPUT_NAME swarmtwin-discovery-probe)
 target_link_libraries(swarmtwin_discovery_probe PRIVATE swarmtwin::dds CLI11::CLI11 swarmtwin::warnings)
+
+# The multihost tier: a mission with the twin, the swarm and the CLI on three hosts of the bed,
+# with simple discovery and with the Discovery Server (needs root for the namespaces).
+add_executable(multihost_mission_test mission_test.cpp)
+target_link_libraries(multihost_mission_test PRIVATE swarmtwin::test_twin_client swarmtwin::test_support
+  swarmtwin::scenario nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main swarmtwin::warnings)
+target_compile_definitions(multihost_mission_test PRIVATE
+  SWARMTWIN_BINARY_DIR="${PROJECT_BINARY_DIR}" SWARMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(multihost_mission_test swarmtwin-twin swarmtwin-sim swarmtwin_cli)
+add_test(NAME multihost_mission
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testbed.sh --hosts 3 -- $<TARGET_FILE:multihost_mission_test>)
+# testbed.sh exits 77 where it cannot build namespaces (not root).
+set_tests_properties(multihost_mission PROPERTIES LABELS multihost TIMEOUT 180 SKIP_RETURN_CODE 77)

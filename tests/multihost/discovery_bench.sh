@@ -81,11 +81,21 @@ created = max((r["created_s"] for r in rows if r), default=float("nan"))
 disc = ("%.2f" % max(r["matched_s"] for r in rows)) if ok else "timeout (%d/%s)" % (done, count)
 robots = [r for r in rows if r and r["role"] == "robot"]
 rss = sum(r["rss_kib"] for r in robots) / max(1, sum(r["participants"] for r in robots))
+if not ok:
+    open(sys.argv[7].rsplit(".p-", 1)[0] + ".timed-out", "w").close()
 print("%-7s %6s %5s %9.2f %16s %12.1f %10s %9s %9.0f" % (
     mode, count, hosts, created, disc, int(bytes_) / 1e6, pkts, idle, rss))
 EOF
+  # Stop everything, bounded: SIGTERM, then after 10 s SIGKILL (an overloaded participant may take
+  # long to say goodbye to every peer).
   for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
-  for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null || true; done
+  for _ in $(seq 1 100); do
+    alive=0
+    for pid in "${pids[@]}"; do kill -0 "$pid" 2>/dev/null && alive=1; done
+    [ $alive -eq 0 ] && break
+    sleep 0.1
+  done
+  for pid in "${pids[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
   exit 0
 fi
 
@@ -97,16 +107,22 @@ modes=${5:-simple,ds}
 [ -x "$build/tests/multihost/swarmtwin-discovery-probe" ] || { echo "discovery_bench.sh: build swarmtwin_discovery_probe first" >&2; exit 2; }
 command -v fastdds >/dev/null || { echo "discovery_bench.sh: no 'fastdds' tool (Debian package fastdds-tools)" >&2; exit 2; }
 work=$(mktemp -d /tmp/discovery-bench.XXXXXX)
-trap 'rm -rf "$work"' EXIT
+[ -n "${DISCOVERY_BENCH_KEEP:-}" ] && echo "discovery_bench.sh: logs kept in $work" || trap 'rm -rf "$work"' EXIT
 ulimit -n 65536 2>/dev/null || true
 
 echo "== discovery: N participants (1 twin + N-1 robots) over $hosts hosts, timeout ${timeout} s"
 printf "%-7s %6s %5s %9s %16s %12s %10s %9s %9s\n" mode N hosts created_s discovered_s "MB sent" pkts "idle B/s" "RSS/part"
 for count in ${counts//,/ }; do
   for mode in ${modes//,/ }; do
+    # A mode that did not finish at a smaller N is not run at a larger one (it only gets worse, and
+    # the machine is shared): the row says so.
+    if ls "$work"/"$mode"-*.timed-out >/dev/null 2>&1; then
+      printf "%-7s %6s %5s %9s %16s\n" "$mode" "$count" "$hosts" - "skipped (timed out at a smaller N)"
+      continue
+    fi
     range=$(( (count - 1 + hosts - 1) / hosts + 2 ))
     [ "$range" -gt 120 ] && range=120
-    "$here/testbed.sh" --hosts "$hosts" --peers-range "$range" --dir "$work/bed-$mode-$count" -- \
+    timeout -s TERM $((timeout + 120)) "$here/testbed.sh" --hosts "$hosts" --peers-range "$range" --dir "$work/bed-$mode-$count" -- \
       "$here/discovery_bench.sh" --case "$build" "$mode" "$count" "$timeout" "$work/$mode-$count" \
       || echo "$mode $count: the case failed (exit $?)"
   done

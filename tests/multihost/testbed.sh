@@ -68,6 +68,7 @@ dir=$(cd "$dir" && pwd)
 teardown() {
   local status=$?
   trap - EXIT INT TERM
+  [ -n "${command_pid:-}" ] && kill -TERM "$command_pid" 2>/dev/null || true
   # Every process still on a host is ended (by the pids in the hosts' namespaces), then the hosts.
   for k in $(seq 0 $((hosts - 1))); do
     for pid in $(ip netns pids "mh-h$k" 2>/dev/null); do kill -TERM "$pid" 2>/dev/null || true; done
@@ -116,8 +117,12 @@ done
 
 export MULTIHOST_DIR="$dir" MULTIHOST_HOSTS="$hosts"
 export MULTIHOST_ON="$here/on-host" MULTIHOST_TRAFFIC="$here/traffic"
+# In the background, so that a signal to this script runs the teardown at once (bash defers traps
+# while a foreground child runs).
 set +e
-"$@"
+"$@" &
+command_pid=$!
+wait "$command_pid"
 status=$?
 set -e
 exit $status
