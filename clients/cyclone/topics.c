@@ -118,6 +118,15 @@ dds_domainid_t DomainId(void) {
 }
 
 dds_entity_t CreateParticipant(void) {
+  // Cyclone DDS does not speak Fast DDS's Discovery Server protocol: with SWARMTWIN_DISCOVERY=ds
+  // this client would wait for peers it can never discover, so it says why instead.
+  const char* discovery = getenv("SWARMTWIN_DISCOVERY");
+  if (discovery != NULL && *discovery != '\0' && strcmp(discovery, "simple") != 0) {
+    Fail(kExitInvalidArgument,
+         "SWARMTWIN_DISCOVERY=%s: Cyclone DDS does not implement Fast DDS's Discovery Server; this client "
+         "uses simple discovery only (unset SWARMTWIN_DISCOVERY, or \"simple\"), against a twin that does too",
+         discovery);
+  }
   const dds_domainid_t domain = DomainId();
   char what[64];
   snprintf(what, sizeof what, "dds_create_participant(domain %u)", (unsigned)domain);
