@@ -14,8 +14,12 @@
 #                 all N-1 writers (the slowest process); "timeout (D/N)" if not within TIMEOUT_S
 #   bytes, pkts   Ethernet bytes and frames all hosts sent from t0 until then (testbed.sh's veth
 #                 counters): the discovery traffic, servers included
-#   idle B/s      what they send per second for the 5 s after that (announcements, lease upkeep)
-#   RSS/part      resident memory per participant, KiB (the robots' processes)
+#   srv pkts      of those, the packets to the Discovery Servers' port (UDP 11811, hosts 0 and 1)
+#   idle B/s      what they send per second for the 5 s after that (announcements, lease upkeep),
+#   srv p/s       and the packets per second to the servers' port then
+#   RSS KiB       resident memory per robot participant (their processes' RSS / participants)
+# Modes: simple; ds (server on host 0 + BACKUP server on host 1, as config/dds/ profiles);
+# ds2 (the same with a plain SERVER on host 1: what the backup's database costs).
 # Simple discovery probes ceil((N-1)/H)+1 participant slots per host (maxInitialPeersRange); at most
 # 120 fit in one domain's port range per host.
 set -euo pipefail
@@ -27,8 +31,32 @@ if [ "${1:-}" = "--case" ]; then
   probe="$build/tests/multihost/swarmtwin-discovery-probe"
   hosts=$MULTIHOST_HOSTS
   pids=()
-  if [ "$mode" = ds ]; then
+  # Packets to the servers' port (UDP 11811) on hosts 0 and 1, counted by nftables in those hosts.
+  for k in 0 1; do
+    [ "$k" -lt "$hosts" ] || continue
+    "$MULTIHOST_ON" "$k" nft -f - <<'NFT'
+table inet bench {
+  counter to_server {}
+  chain in {
+    type filter hook input priority 0;
+    udp dport 11811 counter name to_server
+  }
+}
+NFT
+  done
+  server_packets() {
+    local sum=0 n
+    for k in 0 1; do
+      [ "$k" -lt "$hosts" ] || continue
+      n=$("$MULTIHOST_ON" "$k" nft list counter inet bench to_server | awk '/packets/ { print $2 }')
+      sum=$((sum + n))
+    done
+    echo "$sum"
+  }
+  if [ "$mode" = ds ] || [ "$mode" = ds2 ]; then
     export SWARMTWIN_DISCOVERY=ds
+    # ds2: the second server is a plain SERVER (no backup database), to see what the backup costs.
+    [ "$mode" = ds2 ] && sed -i 's/>BACKUP</>SERVER</' "$MULTIHOST_DIR/h1/fastdds.xml"
     (cd "$MULTIHOST_DIR/h0" && exec "$MULTIHOST_ON" 0 fastdds discovery \
         -x "swarmtwin_ds_server@$MULTIHOST_DIR/h0/fastdds.xml" >"$out.server0.log" 2>&1) &
     pids+=($!)
@@ -40,6 +68,7 @@ if [ "${1:-}" = "--case" ]; then
     sleep 2
   fi
   read -r b0 p0 < <("$MULTIHOST_TRAFFIC")
+  s0=$(server_packets)
   t0=$(date +%s%N)
   robots=$((count - 1))
   "$MULTIHOST_ON" 0 "$probe" --role twin --participants 1 --expect-writers "$robots" \
@@ -64,13 +93,15 @@ if [ "${1:-}" = "--case" ]; then
     sleep 0.2
   done
   read -r b1 p1 < <("$MULTIHOST_TRAFFIC")
+  s1=$(server_packets)
   sleep 5
   read -r b2 p2 < <("$MULTIHOST_TRAFFIC")
-  python3 - "$mode" "$count" "$hosts" "$((b1 - b0))" "$((p1 - p0))" "$(( (b2 - b1) / 5 ))" "${nproc_logs[@]}" <<'EOF'
+  s2=$(server_packets)
+  python3 - "$mode" "$count" "$hosts" "$((b1 - b0))" "$((p1 - p0))" "$(( (b2 - b1) / 5 ))" "$((s1 - s0))" "$(( (s2 - s1) / 5 ))" "${nproc_logs[@]}" <<'EOF'
 import json, sys
-mode, count, hosts, bytes_, pkts, idle = sys.argv[1:7]
+mode, count, hosts, bytes_, pkts, idle, srv, srv_idle = sys.argv[1:9]
 rows = []
-for f in sys.argv[7:]:
+for f in sys.argv[9:]:
     try:
         rows.append(json.loads(open(f).read().strip().splitlines()[-1]))
     except Exception:
@@ -82,9 +113,9 @@ disc = ("%.2f" % max(r["matched_s"] for r in rows)) if ok else "timeout (%d/%s)"
 robots = [r for r in rows if r and r["role"] == "robot"]
 rss = sum(r["rss_kib"] for r in robots) / max(1, sum(r["participants"] for r in robots))
 if not ok:
-    open(sys.argv[7].rsplit(".p-", 1)[0] + ".timed-out", "w").close()
-print("%-7s %6s %5s %9.2f %16s %12.1f %10s %9s %9.0f" % (
-    mode, count, hosts, created, disc, int(bytes_) / 1e6, pkts, idle, rss))
+    open(sys.argv[9].rsplit(".p-", 1)[0] + ".timed-out", "w").close()
+print("%-7s %6s %5s %9.2f %16s %9.1f %9s %10s %9s %8s %9.0f" % (
+    mode, count, hosts, created, disc, int(bytes_) / 1e6, pkts, srv, idle, srv_idle, rss))
 EOF
   # Stop everything, bounded: SIGTERM, then after 10 s SIGKILL (an overloaded participant may take
   # long to say goodbye to every peer).
@@ -111,7 +142,7 @@ work=$(mktemp -d /tmp/discovery-bench.XXXXXX)
 ulimit -n 65536 2>/dev/null || true
 
 echo "== discovery: N participants (1 twin + N-1 robots) over $hosts hosts, timeout ${timeout} s"
-printf "%-7s %6s %5s %9s %16s %12s %10s %9s %9s\n" mode N hosts created_s discovered_s "MB sent" pkts "idle B/s" "RSS/part"
+printf "%-7s %6s %5s %9s %16s %9s %9s %10s %9s %8s %9s\n" mode N hosts created_s discovered_s "MB sent" pkts "srv pkts" "idle B/s" "srv p/s" "RSS KiB"
 for count in ${counts//,/ }; do
   for mode in ${modes//,/ }; do
     # A mode that did not finish at a smaller N is not run at a larger one (it only gets worse, and
