@@ -18,3 +18,9 @@ add_test(NAME multihost_mission
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testbed.sh --hosts 3 -- $<TARGET_FILE:multihost_mission_test>)
 # testbed.sh exits 77 where it cannot build namespaces (not root).
 set_tests_properties(multihost_mission PROPERTIES LABELS multihost TIMEOUT 180 SKIP_RETURN_CODE 77)
+
+# The measured inputs for sharding the twin (SCALE.md): map build, memory, observe and merge
+# costs by patch size, and the boundary share of region strips. Prints tables.
+add_executable(swarmtwin_shard_inputs shard_inputs.cpp)
+set_target_properties(swarmtwin_shard_inputs PROPERTIES OUTPUT_NAME swarmtwin-shard-inputs)
+target_link_libraries(swarmtwin_shard_inputs PRIVATE swarmtwin::coverage swarmtwin::geometry swarmtwin::warnings)
