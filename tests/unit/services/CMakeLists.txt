@@ -43,3 +43,5 @@ swarmtwin_add_unit_test(shell_obstacle_test SOURCES world/shell_obstacle_test.cp
 swarmtwin_add_unit_test(sweep_test SOURCES controller/sweep_test.cpp LIBS swarmtwin::controller)
 
 swarmtwin_add_unit_test(wire_test SOURCES wire/wire_test.cpp LIBS swarmtwin::wire)
+swarmtwin_add_unit_test(region_shards_test SOURCES coverage/region_shards_test.cpp
+  LIBS swarmtwin::coverage)

@@ -1,0 +1,117 @@
+// Region shards: each sample goes to every shard it can raise a cell of, so the shards' owned cells
+// together are the single-twin map cell by cell.
+#include "services/coverage/region_shards.hpp"
+
+#include "services/common/error.hpp"
+#include "services/coverage/coverage_map.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <vector>
+
+namespace swarmtwin {
+namespace {
+
+TEST(ParseShard, ReadsKOfM) {
+  const ShardId id = ParseShard("2/4");
+  EXPECT_EQ(id.index, 2);
+  EXPECT_EQ(id.count, 4);
+}
+
+TEST(ParseShard, RejectsAnIndexOutsideTheCountNamingTheForm) {
+  for (const char* bad : {"4/4", "-1/4", "1/0", "1", "a/b", "1/300", "1/4x"}) {
+    try {
+      ParseShard(bad);
+      FAIL() << bad;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
+      EXPECT_EQ(std::string(e.what()),
+                std::string("--shard: expected K/M with integers 0 <= K < M <= 256, got \"") + bad + "\"");
+    }
+  }
+}
+
+TEST(RegionShards, RejectsAZeroCountNamingTheRange) {
+  try {
+    RegionShards(10.0, 0, 0.3, false);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "RegionShards: shard count must be in [1, 256], got 0");
+  }
+}
+
+TEST(RegionShards, ASampleNearABoundaryGoesToBothStripsOwnerFirst) {
+  const RegionShards shards(9.0, 3, 0.3, false);
+  EXPECT_EQ(shards.ShardsTouching(Uv(1.5, 0.0)), (std::vector<int>{0}));
+  EXPECT_EQ(shards.ShardsTouching(Uv(2.8, 0.0)), (std::vector<int>{0, 1}));
+  EXPECT_EQ(shards.ShardsTouching(Uv(3.1, 0.0)), (std::vector<int>{1, 0}));
+  EXPECT_EQ(shards.ShardsTouching(Uv(8.9, 0.0)), (std::vector<int>{2}));  // no wrap on an open patch
+}
+
+TEST(RegionShards, OnAClosedCylinderTheLastStripNeighboursTheFirst) {
+  const RegionShards shards(9.0, 3, 0.3, true);
+  EXPECT_EQ(shards.ShardsTouching(Uv(8.9, 0.0)), (std::vector<int>{2, 0}));
+  EXPECT_EQ(shards.ShardsTouching(Uv(0.1, 0.0)), (std::vector<int>{0, 2}));
+  EXPECT_EQ(shards.OwnerOf(Uv(9.5, 0.0)), 0);
+}
+
+TEST(RegionShards, StripsNarrowerThanTheMarginReachSeveral) {
+  const RegionShards shards(1.0, 10, 0.22, false);
+  auto touched = shards.ShardsTouching(Uv(0.55, 0.0));
+  std::sort(touched.begin(), touched.end());
+  EXPECT_EQ(touched, (std::vector<int>{3, 4, 5, 6, 7}));
+}
+
+// Applies seeded samples to one map, and to M shard maps as ShardsTouching says (or, with
+// owner_only, to the owner alone); returns the cells whose owner's certainty differs from the
+// single map's.
+std::size_t OwnedCellsDiffering(const Surface& surface, int m, bool owner_only) {
+  const CoverageMapParams params{};
+  const RegionShards shards(surface, m, params.sensor.cutoff_m());
+  CoverageMap single(surface, params);
+  std::vector<CoverageMap> shard_maps;
+  for (int k = 0; k < m; ++k) shard_maps.push_back(single.Clone());
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, surface.u_length_m());
+  std::uniform_real_distribution<double> v(0.0, surface.v_length_m());
+  for (int i = 0; i < 400; ++i) {
+    const Uv uv(u(rng), v(rng));
+    single.Observe(uv);
+    const auto touched = shards.ShardsTouching(uv);
+    for (const int k : touched) {
+      shard_maps[static_cast<std::size_t>(k)].Observe(uv);
+      if (owner_only) break;
+    }
+  }
+  std::size_t differing = 0;
+  std::vector<ShardCoverage> coverage(static_cast<std::size_t>(m));
+  for (std::size_t i = 0; i < single.cell_count(); ++i) {
+    const auto owner = static_cast<std::size_t>(shards.OwnerOf(single.cell(i).uv_S));
+    const double c = shard_maps[owner].certainty(i);
+    differing += c == single.certainty(i) ? 0 : 1;
+    ++coverage[owner].total_cells;
+    coverage[owner].covered_cells += c >= params.covered_threshold ? 1 : 0;
+  }
+  if (!owner_only) {
+    EXPECT_DOUBLE_EQ(MergedCoveredFraction(coverage), single.covered_fraction());
+  }
+  return differing;
+}
+
+TEST(RegionShards, OwnedCellsOfAllShardsEqualTheSingleMapCellByCell) {
+  const PlaneSurface plane(6.0, 2.0);
+  EXPECT_EQ(OwnedCellsDiffering(plane, 4, /*owner_only=*/false), 0u);
+  const CylinderSurface closed(1.0, 2.0 * 3.141592653589793, 2.0);
+  EXPECT_EQ(OwnedCellsDiffering(closed, 3, /*owner_only=*/false), 0u);
+}
+
+TEST(RegionShards, ApplyingSamplesOnlyAtTheirOwnerLosesBoundaryCells) {
+  // The margin is what makes the merge exact: without it cells next to a boundary fall short.
+  const PlaneSurface plane(6.0, 2.0);
+  EXPECT_GT(OwnedCellsDiffering(plane, 4, /*owner_only=*/true), 0u);
+}
+
+}  // namespace
+}  // namespace swarmtwin
