@@ -1,5 +1,5 @@
 #pragma once
-/// How a twin split into M shards by surface region divides the coverage map (SCALE.md §5):
+/// How a twin split into M shards by surface region divides the coverage map (SCALE.md §6):
 /// M strips of equal width along u, shard K owning the cells whose representative point lies in
 /// strip K. A sample is applied by every shard whose strip lies within `margin_m` (the sensor
 /// cutoff) of it in u, so each shard's owned cells get exactly the samples that can raise them,
