@@ -1,4 +1,4 @@
-// swarmtwin-shard-inputs: the measured inputs for choosing how to shard the twin (SCALE.md §4).
+// swarmtwin-shard-inputs: the measured inputs for choosing how to shard the twin (SCALE.md §6).
 // For flat patches of growing area (10 cm cells, the default coverage parameters), one process:
 //   build     wall time to build the CoverageMap (every cell of the patch), and its resident memory
 //             (VmRSS before and after, per cell)
