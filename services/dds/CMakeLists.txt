@@ -2,6 +2,7 @@
 find_package(OpenSSL REQUIRED)
 add_library(swarmtwin_dds
   check.cpp check.hpp
+  discovery.cpp discovery.hpp
   endpoint.cpp endpoint.hpp
   middleware_log.cpp middleware_log.hpp
   participant.cpp participant.hpp
