@@ -95,10 +95,10 @@ int RunStatus(const GlobalOptions& options) {
   }
   TextTable table({"mission " + std::to_string(s.mission_id()), PhaseName(s.phase())});
   table.set_numbers_right(false);
-  table.AddRow({"coverage", Format("%s (%u of %u cells), threshold %s, mean certainty %.3f",
-                                   Percent(s.coverage_fraction()).c_str(), s.covered_cells(),
-                                   s.total_cells(), Percent(s.coverage_threshold()).c_str(),
-                                   s.mean_certainty())});
+  table.AddRow({"coverage", Format("%s (%.2f of %.2f m2, %u of %u cells), threshold %s, mean certainty %.3f",
+                                   Percent(s.coverage_fraction()).c_str(), s.covered_area_m2(),
+                                   s.total_area_m2(), s.covered_cells(), s.total_cells(),
+                                   Percent(s.coverage_threshold()).c_str(), s.mean_certainty())});
   table.AddRow({"mission time", Format("%s s (%s)", FormatSeconds(s.elapsed_s()).c_str(), FormatDuration(s.elapsed_s()).c_str())});
   table.AddRow({"threshold reached", s.time_complete_s() >= 0.0
                                          ? "at " + FormatSeconds(s.time_complete_s()) + " s"

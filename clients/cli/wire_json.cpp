@@ -46,6 +46,8 @@ nlohmann::json ToJson(const msg::MissionStatus& s) {
       {"mean_certainty", s.mean_certainty()},
       {"covered_cells", s.covered_cells()},
       {"total_cells", s.total_cells()},
+      {"covered_area_m2", s.covered_area_m2()},
+      {"total_area_m2", s.total_area_m2()},
       {"coverage_threshold", s.coverage_threshold()},
       {"sources_confirmed", s.sources_confirmed()},
       {"robots_alive", s.robots_alive()},

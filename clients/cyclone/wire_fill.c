@@ -115,6 +115,8 @@ static void FillMissionStatusValue(Rng* rng, uint32_t index, swarmtwin_msg_Missi
   s->mean_certainty = Value(rng);
   s->covered_cells = U32(rng);
   s->total_cells = U32(rng);
+  s->covered_area_m2 = Value(rng);
+  s->total_area_m2 = Value(rng);
   s->coverage_threshold = Value(rng);
   s->sources_confirmed = U32(rng);
   s->robots_alive = U32(rng);

@@ -129,6 +129,8 @@ void MissionStatusToJson(Json* json, const char* key, const swarmtwin_msg_Missio
   JsonDouble(json, "mean_certainty", s->mean_certainty);
   JsonUint(json, "covered_cells", s->covered_cells);
   JsonUint(json, "total_cells", s->total_cells);
+  JsonDouble(json, "covered_area_m2", s->covered_area_m2);
+  JsonDouble(json, "total_area_m2", s->total_area_m2);
   JsonDouble(json, "coverage_threshold", s->coverage_threshold);
   JsonUint(json, "sources_confirmed", s->sources_confirmed);
   JsonUint(json, "robots_alive", s->robots_alive);

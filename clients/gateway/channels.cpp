@@ -54,6 +54,8 @@ json StatusSchema() {
                  {"mean_certainty", Fraction()},
                  {"covered_cells", Integer()},
                  {"total_cells", Integer()},
+                 {"covered_area_m2", Number()},
+                 {"total_area_m2", Number()},
                  {"coverage_threshold", Fraction()},
                  {"sources_confirmed", Integer()},
                  {"robots_alive", Integer()},

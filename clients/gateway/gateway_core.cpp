@@ -800,6 +800,9 @@ std::string GatewayCore::MetricsText() {
     gauge("swarmtwin_mean_certainty", "Area-weighted mean coverage certainty over the inspectable surface", Num(s, "mean_certainty"));
     gauge("swarmtwin_covered_cells", "Cells whose certainty reached the covered threshold", Num(s, "covered_cells"));
     gauge("swarmtwin_inspectable_cells", "Inspectable cells of the surface", Num(s, "total_cells"));
+    gauge("swarmtwin_covered_area_square_metres", "Surface area whose certainty reached the covered threshold",
+          Num(s, "covered_area_m2"));
+    gauge("swarmtwin_inspectable_area_square_metres", "The inspectable surface", Num(s, "total_area_m2"));
     gauge("swarmtwin_sources_confirmed", "Failure sources the twin confirmed", Num(s, "sources_confirmed"));
     gauge("swarmtwin_robots_alive", "Robots heard within the lease", Num(s, "robots_alive"));
     gauge("swarmtwin_robots_lost", "Robots not heard within the lease (LOST)", Num(s, "robots_lost"));

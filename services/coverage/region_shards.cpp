@@ -97,13 +97,13 @@ std::vector<int> RegionShards::ShardsTouching(const Uv& uv_S) const {
 }
 
 double MergedCoveredFraction(const std::vector<ShardCoverage>& shards) {
-  std::size_t covered = 0;
-  std::size_t total = 0;
+  double covered = 0.0;
+  double total = 0.0;
   for (const auto& s : shards) {
-    covered += s.covered_cells;
-    total += s.total_cells;
+    covered += s.covered_area_m2;
+    total += s.total_area_m2;
   }
-  return total == 0 ? 0.0 : static_cast<double>(covered) / static_cast<double>(total);
+  return total > 0.0 ? covered / total : 0.0;
 }
 
 }  // namespace swarmtwin

@@ -5,7 +5,7 @@
 /// cutoff) of it in u, so each shard's owned cells get exactly the samples that can raise them,
 /// and the owned cells of all shards together are the single-twin map cell by cell (max-register:
 /// the samples applied twice near a boundary change nothing). Ownership is disjoint, so the mission's
-/// coverage is the sum of the shards' covered cells over the sum of their cells.
+/// coverage is the sum of the shards' covered areas over the sum of their areas.
 /// Surface coordinates (u, v) in metres. Immutable after construction; thread-safe to share.
 
 #include "services/geometry/surface.hpp"
@@ -53,12 +53,13 @@ class RegionShards {
   double width_m_;
 };
 
-/// The covered and total cells one shard owns (from its status).
+/// The covered and total area of the cells one shard owns (MissionStatus.covered_area_m2,
+/// total_area_m2), m².
 struct ShardCoverage {
-  std::size_t covered_cells{0};
-  std::size_t total_cells{0};
+  double covered_area_m2{0.0};
+  double total_area_m2{0.0};
 };
-/// The mission's covered fraction over region shards: Σ covered / Σ total; 0 if no cells.
+/// The mission's covered fraction over region shards: Σ covered / Σ total; 0 if no area.
 double MergedCoveredFraction(const std::vector<ShardCoverage>& shards);
 
 }  // namespace swarmtwin

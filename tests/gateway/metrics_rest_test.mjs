@@ -20,6 +20,8 @@ const twinFields = {
   swarmtwin_mean_certainty: "mean_certainty",
   swarmtwin_covered_cells: "covered_cells",
   swarmtwin_inspectable_cells: "total_cells",
+  swarmtwin_covered_area_square_metres: "covered_area_m2",
+  swarmtwin_inspectable_area_square_metres: "total_area_m2",
   swarmtwin_sources_confirmed: "sources_confirmed",
   swarmtwin_robots_alive: "robots_alive",
   swarmtwin_robots_lost: "robots_lost",

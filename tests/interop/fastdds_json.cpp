@@ -107,6 +107,8 @@ json ToJson(const msg::MissionStatus& s) {
           {"mean_certainty", s.mean_certainty()},
           {"covered_cells", s.covered_cells()},
           {"total_cells", s.total_cells()},
+          {"covered_area_m2", s.covered_area_m2()},
+          {"total_area_m2", s.total_area_m2()},
           {"coverage_threshold", s.coverage_threshold()},
           {"sources_confirmed", s.sources_confirmed()},
           {"robots_alive", s.robots_alive()},
@@ -270,6 +272,8 @@ class Gen {
     s.mean_certainty(Value());
     s.covered_cells(U32());
     s.total_cells(U32());
+    s.covered_area_m2(Value());
+    s.total_area_m2(Value());
     s.coverage_threshold(Value());
     s.sources_confirmed(U32());
     s.robots_alive(U32());

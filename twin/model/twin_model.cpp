@@ -180,6 +180,8 @@ MissionStatus TwinModel::status() const {
   s.mean_certainty = map_.mean_certainty();
   s.covered_cells = map_.covered_cells();
   s.total_cells = map_.cell_count();
+  s.total_area_m2 = map_.area_m2();
+  s.covered_area_m2 = map_.covered_fraction() * s.total_area_m2;
   s.completion_coverage = params_.completion_coverage;
   s.covered_threshold = params_.coverage.covered_threshold;
   s.sources_confirmed = sources_.sources().size();

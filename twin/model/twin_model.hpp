@@ -63,10 +63,12 @@ struct TwinModelParams {
 struct MissionStatus {
   MissionId mission_id;
   MissionPhase phase{MissionPhase::kPending};
-  double coverage_fraction{0.0};   ///< covered cells / total cells
-  double mean_certainty{0.0};
+  double coverage_fraction{0.0};   ///< covered area / inspectable area
+  double mean_certainty{0.0};      ///< area-weighted
   std::size_t covered_cells{0};
   std::size_t total_cells{0};
+  double covered_area_m2{0.0};
+  double total_area_m2{0.0};       ///< the inspectable surface
   double completion_coverage{0.0};  ///< the threshold
   double covered_threshold{0.0};    ///< certainty at which a cell counts as covered
   std::size_t sources_confirmed{0};

@@ -19,6 +19,8 @@ msg::MissionStatus StatusMsg(const MissionStatus& s, const ServiceStatus& servic
   out.mean_certainty(s.mean_certainty);
   out.covered_cells(static_cast<std::uint32_t>(s.covered_cells));
   out.total_cells(static_cast<std::uint32_t>(s.total_cells));
+  out.covered_area_m2(s.covered_area_m2);
+  out.total_area_m2(s.total_area_m2);
   out.coverage_threshold(s.completion_coverage);
   out.sources_confirmed(static_cast<std::uint32_t>(s.sources_confirmed));
   out.robots_alive(static_cast<std::uint32_t>(s.robots_alive));

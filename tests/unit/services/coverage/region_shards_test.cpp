@@ -91,11 +91,11 @@ std::size_t OwnedCellsDiffering(const Surface& surface, int m, bool owner_only) 
     const auto owner = static_cast<std::size_t>(shards.OwnerOf(single.cell(i).uv_S));
     const double c = shard_maps[owner].certainty(i);
     differing += c == single.certainty(i) ? 0 : 1;
-    ++coverage[owner].total_cells;
-    coverage[owner].covered_cells += c >= params.covered_threshold ? 1 : 0;
+    coverage[owner].total_area_m2 += single.cell(i).area_m2;
+    coverage[owner].covered_area_m2 += c >= params.covered_threshold ? single.cell(i).area_m2 : 0.0;
   }
   if (!owner_only) {
-    EXPECT_DOUBLE_EQ(MergedCoveredFraction(coverage), single.covered_fraction());
+    EXPECT_NEAR(MergedCoveredFraction(coverage), single.covered_fraction(), 1e-12);
   }
   return differing;
 }
