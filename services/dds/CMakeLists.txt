@@ -3,6 +3,7 @@ find_package(OpenSSL REQUIRED)
 add_library(swarmtwin_dds
   check.cpp check.hpp
   endpoint.cpp endpoint.hpp
+  loss_injection.cpp loss_injection.hpp
   participant.cpp participant.hpp
   partitions.cpp partitions.hpp
   qos.cpp qos.hpp

@@ -46,6 +46,9 @@ std::string DefaultProfileFile();
 int DefaultDomainId();
 
 /// Thread-safe: topics may be created from several threads.
+/// Fault tests: with $SWARMTWIN_DDS_TEST_LOSS set, the profile's transports are replaced by Fast
+/// DDS's loss-injecting UDPv4 test transport on 127.0.0.1, shared memory off
+/// (services/dds/loss_injection.hpp). Unset (the default), nothing changes.
 class Participant {
  public:
   /// @throws swarmtwin::Error (kNotFound) if the profile file cannot be loaded, (kMiddleware) if a

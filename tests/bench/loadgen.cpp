@@ -23,6 +23,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
+#include <limits>
 #include <mutex>
 #include <numbers>
 #include <random>
@@ -48,6 +49,7 @@ struct Options {
   double drain_timeout_s{30.0};
   int probe_ms{0};  // 0: no latency probes
   double state_hz{1.0};
+  std::uint64_t samples_per_robot{0};  // 0: publish for duration_s; else exactly this many each
 };
 
 // Positions each robot cycles through: a 1024-step walk is 51 m of track, plenty to spread
@@ -238,13 +240,20 @@ int Run(const Options& o) {
   msg::VibrationSampleBatch batch;
   batch.mission_id(o.mission_id);
   batch.samples().resize(static_cast<std::size_t>(o.batch));
-  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.duration_s));
+  const auto deadline =
+      o.samples_per_robot > 0
+          ? Clock::time_point::max()
+          : t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.duration_s));
+  const std::uint64_t batch_limit =
+      o.samples_per_robot > 0 ? o.samples_per_robot / static_cast<std::uint64_t>(o.batch) *
+                                    static_cast<std::uint64_t>(o.robots)
+                              : std::numeric_limits<std::uint64_t>::max();
   const auto probe_period = std::chrono::milliseconds(o.probe_ms);
   auto next_probe = t0;
   auto next_states = t0;
   std::uint64_t batches = 0;
   std::uint64_t states = 0;
-  for (std::uint64_t k = 0;; ++k) {
+  for (std::uint64_t k = 0; k < batch_limit; ++k) {
     if (o.rate > 0.0) {
       const auto due = t0 + std::chrono::duration_cast<Clock::duration>(
                                 std::chrono::duration<double>(static_cast<double>(k) * o.batch / o.rate));
@@ -390,7 +399,15 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 600.0))->capture_default_str();
   app.add_option("--probe-ms", o.probe_ms, "latency probe period (0: no probes)")->check(CLI::Range(0, 10000))->capture_default_str();
   app.add_option("--state-hz", o.state_hz, "RobotState messages per robot and second")->check(CLI::Range(0.01, 1000.0))->capture_default_str();
+  app.add_option("--samples-per-robot", o.samples_per_robot,
+                 "publish exactly this many samples per robot (a multiple of --batch), whatever the duration")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  if (o.samples_per_robot % static_cast<std::uint64_t>(o.batch) != 0) {
+    std::fprintf(stderr, "swarmtwin-loadgen: --samples-per-robot %llu is not a multiple of --batch %d\n",
+                 static_cast<unsigned long long>(o.samples_per_robot), o.batch);
+    return 2;
+  }
   try {
     return swarmtwin::bench::Run(o);
   } catch (const std::exception& e) {

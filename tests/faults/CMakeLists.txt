@@ -1,0 +1,15 @@
+# The fault tier: packet loss, partitions, crashes, full disks, dead robots and overload, each
+# inside a private network namespace (tests/isolated.sh), bounded in time. Longer variants of the
+# same tests: scripts/soak (RELIABILITY.md).
+add_library(swarmtwin_test_faults STATIC fault_support.cpp fault_support.hpp)
+target_link_libraries(swarmtwin_test_faults PUBLIC swarmtwin::test_twin_client swarmtwin::test_support
+  nlohmann_json::nlohmann_json PRIVATE swarmtwin::warnings)
+target_compile_definitions(swarmtwin_test_faults PUBLIC
+  SWARMTWIN_BINARY_DIR="${PROJECT_BINARY_DIR}" SWARMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+if(TARGET swarmtwin_bench_loadgen)
+  swarmtwin_add_isolated_test(fault_loss_test LABEL faults TIMEOUT 600
+    SOURCES loss_test.cpp
+    LIBS swarmtwin_test_faults swarmtwin::scenario)
+  add_dependencies(fault_loss_test swarmtwin-twin swarmtwin_bench_loadgen)
+endif()

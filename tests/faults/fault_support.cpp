@@ -1,0 +1,133 @@
+#include "tests/faults/fault_support.hpp"
+
+#include "tests/support/twin_client.hpp"
+#include "services/common/error.hpp"
+
+#include <dirent.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace swarmtwin::test {
+
+std::vector<std::string> WithEnv(const std::map<std::string, std::string>& env,
+                                 std::vector<std::string> argv) {
+  std::vector<std::string> out{"/usr/bin/env"};
+  for (const auto& [key, value] : env) out.push_back(key + "=" + value);
+  out.insert(out.end(), argv.begin(), argv.end());
+  return out;
+}
+
+nlohmann::json RunLoadgen(const std::vector<std::string>& args,
+                          const std::map<std::string, std::string>& env,
+                          std::chrono::milliseconds timeout, const std::string& log_file) {
+  std::vector<std::string> argv{kLoadgenExecutable};
+  argv.insert(argv.end(), args.begin(), args.end());
+  ChildProcess loadgen(WithEnv(env, argv), log_file);
+  const auto code = loadgen.WaitExit(timeout);
+  const std::string output = loadgen.Output();
+  if (!code || *code != 0) {
+    throw std::runtime_error("swarmtwin-loadgen " +
+                             (code ? "exited with " + std::to_string(*code) : std::string("timed out")) +
+                             ":\n" + output);
+  }
+  std::istringstream lines(output);
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.starts_with("{")) return nlohmann::json::parse(line);
+  }
+  throw std::runtime_error("swarmtwin-loadgen printed no JSON result:\n" + output);
+}
+
+void Nft(const std::string& script) {
+  const std::string file = MakeTempDir("nft") + "/rules.nft";
+  std::ofstream(file) << script << "\n";
+  const auto [code, output] = RunCommand({"/usr/sbin/nft", "-f", file}, std::chrono::seconds(10));
+  if (code != 0) throw std::runtime_error("nft -f " + file + " failed (" + std::to_string(code) + "): " + output + "\n" + script);
+}
+
+std::uint64_t ProcStatusKb(pid_t pid, const std::string& field) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.starts_with(field + ":")) return std::stoull(line.substr(field.size() + 1));
+  }
+  return 0;
+}
+
+std::vector<unsigned> UdpPortsOf(pid_t pid) {
+  std::set<std::string> inodes;
+  const std::string fd_dir = "/proc/" + std::to_string(pid) + "/fd";
+  if (DIR* dir = ::opendir(fd_dir.c_str())) {
+    while (const dirent* entry = ::readdir(dir)) {
+      char target[256];
+      const std::string link = fd_dir + "/" + entry->d_name;
+      const ssize_t n = ::readlink(link.c_str(), target, sizeof(target) - 1);
+      if (n <= 0) continue;
+      const std::string t(target, static_cast<std::size_t>(n));
+      if (t.starts_with("socket:[")) inodes.insert(t.substr(8, t.size() - 9));
+    }
+    ::closedir(dir);
+  }
+  std::vector<unsigned> ports;
+  std::ifstream udp("/proc/net/udp");
+  std::string line;
+  std::getline(udp, line);  // header
+  while (std::getline(udp, line)) {
+    std::istringstream fields(line);
+    std::string slot, local, remote, state, queues, timer, retransmits, uid, timeout, inode;
+    fields >> slot >> local >> remote >> state >> queues >> timer >> retransmits >> uid >> timeout >> inode;
+    if (inodes.count(inode) == 0) continue;
+    ports.push_back(static_cast<unsigned>(std::stoul(local.substr(local.find(':') + 1), nullptr, 16)));
+  }
+  return ports;
+}
+
+msg::MissionStatus WaitForStatus(dds::QueryClient& client,
+                                 const std::function<bool(const msg::MissionStatus&)>& condition,
+                                 std::chrono::milliseconds timeout, const std::string& what) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  msg::MissionStatus last;
+  std::string error = "no reply yet";
+  while (std::chrono::steady_clock::now() < deadline) {
+    try {
+      last = QueryStatus(client, std::chrono::seconds(2));
+      error.clear();
+      if (condition(last)) return last;
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  throw std::runtime_error("timed out waiting for " + what + "; last status: accepted " +
+                           std::to_string(last.samples_accepted()) + ", covered cells " +
+                           std::to_string(last.covered_cells()) + ", robots alive " +
+                           std::to_string(last.robots_alive()) + ", lost " +
+                           std::to_string(last.robots_lost()) + (error.empty() ? "" : "; " + error));
+}
+
+std::vector<msg::QueryReply> Ask(dds::QueryClient& client, msg::QueryKind kind,
+                                 std::chrono::milliseconds timeout) {
+  msg::QueryRequest request;
+  request.kind(kind);
+  auto replies = client.Request(request, timeout);
+  if (replies.front().error_code() != 0) {
+    throw Error(static_cast<ErrorCode>(replies.front().error_code()), replies.front().error_msg().to_string());
+  }
+  return replies;
+}
+
+std::string ReadFileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace swarmtwin::test

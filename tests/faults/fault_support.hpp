@@ -1,0 +1,57 @@
+#pragma once
+/// Helpers of the fault tests (tests/faults): processes with extra environment, the load
+/// generator, nftables rules inside the test's private network namespace, /proc readings.
+
+#include "services/dds/request_reply.hpp"
+#include "tests/support/paths.hpp"
+#include "tests/support/process.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace swarmtwin::test {
+
+inline const std::string kLoadgenExecutable = kBinaryDir + "/tests/bench/swarmtwin-loadgen";
+
+/// argv run through /usr/bin/env with these variables set.
+std::vector<std::string> WithEnv(const std::map<std::string, std::string>& env,
+                                 std::vector<std::string> argv);
+
+/// Runs swarmtwin-loadgen with `args` (and `env`) to completion and returns its JSON result.
+/// @throws std::runtime_error with its output if it fails or prints no JSON within timeout.
+nlohmann::json RunLoadgen(const std::vector<std::string>& args,
+                          const std::map<std::string, std::string>& env,
+                          std::chrono::milliseconds timeout, const std::string& log_file);
+
+/// Runs `nft -f -` with the given script in this (the test's private) network namespace.
+/// @throws std::runtime_error with nft's output if it fails.
+void Nft(const std::string& script);
+
+/// A field of /proc/PID/status in kB (VmRSS, VmHWM); 0 if the process is gone.
+std::uint64_t ProcStatusKb(pid_t pid, const std::string& field);
+
+/// The local UDP ports of every socket process `pid` owns (from /proc/PID/fd and /proc/net/udp).
+std::vector<unsigned> UdpPortsOf(pid_t pid);
+
+/// The twin's status once `condition` holds for it (queries every 50 ms, errors are retried).
+/// @throws std::runtime_error naming `what` and the last status seen on timeout.
+msg::MissionStatus WaitForStatus(dds::QueryClient& client,
+                                 const std::function<bool(const msg::MissionStatus&)>& condition,
+                                 std::chrono::milliseconds timeout, const std::string& what);
+
+/// Every reply of one query of `kind` to the twin.
+/// @throws swarmtwin::Error on timeout or an error reply.
+std::vector<msg::QueryReply> Ask(dds::QueryClient& client, msg::QueryKind kind,
+                                 std::chrono::milliseconds timeout = std::chrono::seconds(5));
+
+/// Whole file as bytes ("" if missing).
+std::string ReadFileBytes(const std::string& path);
+
+}  // namespace swarmtwin::test
