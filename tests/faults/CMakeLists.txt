@@ -13,3 +13,8 @@ if(TARGET swarmtwin_bench_loadgen)
     LIBS swarmtwin_test_faults swarmtwin::scenario)
   add_dependencies(fault_loss_test swarmtwin-twin swarmtwin_bench_loadgen)
 endif()
+
+swarmtwin_add_isolated_test(fault_crash_test LABEL faults TIMEOUT 600
+  SOURCES crash_test.cpp
+  LIBS swarmtwin_test_faults swarmtwin::scenario)
+add_dependencies(fault_crash_test swarmtwin-twin swarmtwin-sim)
