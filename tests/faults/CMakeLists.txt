@@ -18,3 +18,8 @@ swarmtwin_add_isolated_test(fault_crash_test LABEL faults TIMEOUT 600
   SOURCES crash_test.cpp
   LIBS swarmtwin_test_faults swarmtwin::scenario)
 add_dependencies(fault_crash_test swarmtwin-twin swarmtwin-sim)
+
+swarmtwin_add_isolated_test(fault_disk_test LABEL faults TIMEOUT 600
+  SOURCES disk_test.cpp
+  LIBS swarmtwin_test_faults swarmtwin::scenario swarmtwin::twin_model)
+add_dependencies(fault_disk_test swarmtwin-twin swarmtwin-sim)

@@ -189,6 +189,11 @@ class TwinService::Impl {
     if (report.loaded) {
       std::fprintf(stderr, "swarmtwin-twin: resumed from %s (coverage %.1f %%)\n",
                    report.loaded->c_str(), 100.0 * model_.status().coverage_fraction);
+    } else if (!report.skipped.empty()) {
+      std::fprintf(stderr,
+                   "swarmtwin-twin: no valid checkpoint in %s (%zu skipped); starting empty, the "
+                   "robots' transient-local history replays what they still hold\n",
+                   checkpointer_->store().directory().c_str(), report.skipped.size());
     }
   }
 
