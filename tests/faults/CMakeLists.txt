@@ -23,3 +23,8 @@ swarmtwin_add_isolated_test(fault_disk_test LABEL faults TIMEOUT 600
   SOURCES disk_test.cpp
   LIBS swarmtwin_test_faults swarmtwin::scenario swarmtwin::twin_model)
 add_dependencies(fault_disk_test swarmtwin-twin swarmtwin-sim)
+
+swarmtwin_add_isolated_test(fault_dead_robot_test LABEL faults TIMEOUT 600
+  SOURCES dead_robot_test.cpp
+  LIBS swarmtwin_test_faults swarmtwin::scenario)
+add_dependencies(fault_dead_robot_test swarmtwin-twin swarmtwin-sim)
