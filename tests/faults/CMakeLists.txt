@@ -28,3 +28,10 @@ swarmtwin_add_isolated_test(fault_dead_robot_test LABEL faults TIMEOUT 600
   SOURCES dead_robot_test.cpp
   LIBS swarmtwin_test_faults swarmtwin::scenario)
 add_dependencies(fault_dead_robot_test swarmtwin-twin swarmtwin-sim)
+
+if(TARGET swarmtwin_bench_loadgen)
+  swarmtwin_add_isolated_test(fault_partition_test LABEL faults TIMEOUT 600
+    SOURCES partition_test.cpp
+    LIBS swarmtwin_test_faults swarmtwin::scenario)
+  add_dependencies(fault_partition_test swarmtwin-twin swarmtwin-sim swarmtwin_bench_loadgen)
+endif()
