@@ -35,3 +35,10 @@ if(TARGET swarmtwin_bench_loadgen)
     LIBS swarmtwin_test_faults swarmtwin::scenario)
   add_dependencies(fault_partition_test swarmtwin-twin swarmtwin-sim swarmtwin_bench_loadgen)
 endif()
+
+if(TARGET swarmtwin_bench_loadgen)
+  swarmtwin_add_isolated_test(fault_overload_test LABEL faults TIMEOUT 600
+    SOURCES overload_test.cpp
+    LIBS swarmtwin_test_faults)
+  add_dependencies(fault_overload_test swarmtwin-twin swarmtwin_bench_loadgen)
+endif()

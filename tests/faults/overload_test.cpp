@@ -1,0 +1,73 @@
+// Overload: the load generator, unpaced (as fast as it can write, at or above the twin's ingest
+// ceiling of BENCHMARKS.md), for 10 s. The twin's memory stays within the bound its ingest queue
+// sets, it accepts every sample it was sent, and its latency is back to normal within a measured
+// time. The bound: the sample reader keeps at most 256 unread batches per robot (twin_service.cpp),
+// 8 robots x 256 batches x 256 samples x ~80 bytes (VibrationSample in memory) = 42 MB of queue,
+// on top of the twin's resident size at rest; the test allows 64 MB of growth.
+#include "tests/faults/fault_support.hpp"
+#include "tests/support/twin_client.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <thread>
+
+namespace test = swarmtwin::test;
+namespace sdds = swarmtwin::dds;
+using namespace std::chrono_literals;
+
+namespace {
+const std::string kScenario = test::ScenarioPath("scenario-1");
+
+// A paced run with latency probes: samples in batches of 10 at 10k samples/s for 3 s.
+// Robot ids from id_base: a robot id's seqs must not start again (its samples would be duplicates).
+nlohmann::json ProbeLatency(const std::string& dir, const std::string& name, int id_base) {
+  return test::RunLoadgen({"--scenario", kScenario, "--robots", "8", "--batch", "10", "--rate", "10000",
+                           "--duration", "3", "--probe-ms", "20", "--wait", "30", "--robot-id-base", std::to_string(id_base)},
+                          {}, 120s, dir + "/" + name + ".log");
+}
+}  // namespace
+
+
+TEST(OverloadTest, UnpacedPublisherForTenSecondsKeepsMemoryBoundedLosesNothingAndLatencyRecovers) {
+  const std::string dir = test::MakeTempDir("overload");
+  test::ChildProcess twin({test::kTwinExecutable, "--scenario", kScenario, "--lease", "600"}, dir + "/twin.log");
+  const auto before = ProbeLatency(dir, "before", 100);
+  const std::uint64_t rest_kb = test::ProcStatusKb(twin.pid(), "VmRSS");
+  std::atomic<bool> sampling{true};
+  std::uint64_t peak_kb = rest_kb;
+  std::thread sampler([&] {
+    while (sampling) {
+      peak_kb = std::max(peak_kb, test::ProcStatusKb(twin.pid(), "VmRSS"));
+      std::this_thread::sleep_for(50ms);
+    }
+  });
+  const auto overload = test::RunLoadgen({"--scenario", kScenario, "--robots", "8", "--batch", "256", "--rate", "0",
+                                          "--duration", "10", "--wait", "30", "--monitor-ms", "100",
+                                          "--drain-timeout", "120", "--robot-id-base", "1"},
+                                         {}, 300s, dir + "/overload.log");
+  sampling = false;
+  sampler.join();
+  const auto after = ProbeLatency(dir, "after", 200);
+  const std::uint64_t after_kb = test::ProcStatusKb(twin.pid(), "VmRSS");
+
+  EXPECT_TRUE(overload.at("complete").get<bool>()) << overload.dump();
+  EXPECT_EQ(overload.at("delivered").get<std::uint64_t>(), overload.at("sent_samples").get<std::uint64_t>());
+  EXPECT_TRUE(after.at("complete").get<bool>()) << after.dump();
+  EXPECT_LT(peak_kb - rest_kb, 64u * 1024u) << "the twin grew by " << (peak_kb - rest_kb) << " kB";
+  const double p99_before = before.at("latency_query_ms").at("p99").get<double>();
+  const double p99_after = after.at("latency_query_ms").at("p99").get<double>();
+  EXPECT_LT(p99_after, 3.0 * p99_before + 10.0) << "latency did not recover: " << after.dump();
+  std::printf("| overload: unpaced 8 robots x batches of 256 for 10 s | offered %.0f S/s, delivered %.0f S/s | sent %llu, accepted %llu | drain %.2f s after publishing | RSS rest %llu kB, peak %llu kB (+%llu kB), after %llu kB | probe p50/p99 before %.2f/%.2f ms, after %.2f/%.2f ms |\n",
+              overload.at("offered_rate").get<double>(), overload.at("delivered_rate").get<double>(),
+              static_cast<unsigned long long>(overload.at("sent_samples").get<std::uint64_t>()),
+              static_cast<unsigned long long>(overload.at("delivered").get<std::uint64_t>()),
+              overload.at("drain_s").get<double>(), static_cast<unsigned long long>(rest_kb),
+              static_cast<unsigned long long>(peak_kb), static_cast<unsigned long long>(peak_kb - rest_kb),
+              static_cast<unsigned long long>(after_kb), before.at("latency_query_ms").at("p50").get<double>(),
+              p99_before, after.at("latency_query_ms").at("p50").get<double>(), p99_after);
+  twin.Signal(SIGTERM);
+  EXPECT_EQ(twin.WaitExit(30s), 0) << twin.Output();
+}
