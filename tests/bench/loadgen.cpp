@@ -50,6 +50,7 @@ struct Options {
   int probe_ms{0};  // 0: no latency probes
   double state_hz{1.0};
   std::uint64_t samples_per_robot{0};  // 0: publish for duration_s; else exactly this many each
+  double ack_timeout_s{0.0};           // > 0: before exiting, wait this long for every reader's acks
 };
 
 // Positions each robot cycles through: a 1024-step walk is 51 m of track, plenty to spread
@@ -315,6 +316,10 @@ int Run(const Options& o) {
   stop_monitor = true;
   monitor_cv.notify_all();
   monitor.join();
+  // The writer's history is gone with the process: wait until the readers have everything.
+  const bool acknowledged =
+      o.ack_timeout_s > 0.0 &&
+      sample_writer.WaitForAcknowledgments(std::chrono::milliseconds(static_cast<std::int64_t>(o.ack_timeout_s * 1000)));
   // Let the status topic's last update arrive for the probes (the twin publishes within 2 ms).
   for (int i = 0; i < 20 && status_probes.pending(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
 
@@ -356,6 +361,7 @@ int Run(const Options& o) {
       {"delivered_s", delivered_s},
       {"delivered_rate", delivered_s > 0.0 ? static_cast<double>(last_accepted) / delivered_s : 0.0},
       {"complete", last_accepted >= total_sent},
+      {"acknowledged", acknowledged},
       {"drain_s", std::max(0.0, delivered_s - publish_s)},
       {"max_backlog", max_backlog},
       {"backlog_at_publish_end", backlog_at_end},
@@ -402,6 +408,9 @@ int main(int argc, char** argv) {
   app.add_option("--samples-per-robot", o.samples_per_robot,
                  "publish exactly this many samples per robot (a multiple of --batch), whatever the duration")
       ->capture_default_str();
+  app.add_option("--ack-timeout", o.ack_timeout_s,
+                 "before exiting, wait up to this many seconds until every reader acknowledged every sample (0: no wait)")
+      ->check(CLI::Range(0.0, 600.0))->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   if (o.samples_per_robot % static_cast<std::uint64_t>(o.batch) != 0) {
     std::fprintf(stderr, "swarmtwin-loadgen: --samples-per-robot %llu is not a multiple of --batch %d\n",

@@ -103,7 +103,7 @@ msg::MissionStatus WaitForStatus(dds::QueryClient& client,
     } catch (const std::exception& e) {
       error = e.what();
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   throw std::runtime_error("timed out waiting for " + what + "; last status: accepted " +
                            std::to_string(last.samples_accepted()) + ", covered cells " +

@@ -40,7 +40,7 @@ std::uint64_t ProcStatusKb(pid_t pid, const std::string& field);
 /// The local UDP ports of every socket process `pid` owns (from /proc/PID/fd and /proc/net/udp).
 std::vector<unsigned> UdpPortsOf(pid_t pid);
 
-/// The twin's status once `condition` holds for it (queries every 50 ms, errors are retried).
+/// The twin's status once `condition` holds for it (queries every 10 ms, errors are retried).
 /// @throws std::runtime_error naming `what` and the last status seen on timeout.
 msg::MissionStatus WaitForStatus(dds::QueryClient& client,
                                  const std::function<bool(const msg::MissionStatus&)>& condition,

@@ -14,10 +14,12 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
 
 namespace test = swarmtwin::test;
 namespace sdds = swarmtwin::dds;
 using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
 
 namespace {
 const std::string kScenario = test::ScenarioPath("scenario-1");
@@ -42,8 +44,7 @@ struct LossRun {
   std::uint64_t sent{0};
   std::uint64_t accepted{0};
   std::uint64_t gaps{0};
-  double publish_s{0};
-  double delivered_s{0};
+  double delivered_s{0};  // from the twin's first accepted sample to its last
   std::string map_ot;
 };
 
@@ -62,30 +63,42 @@ class LossTest : public ::testing::Test {
                                                 "--lease", "600"}),
                             dir + "/twin.log");
     const std::uint64_t per_robot = SamplesPerRobot();
-    const auto result = test::RunLoadgen(
-        {"--scenario", kScenario, "--robots", std::to_string(kRobots), "--batch", std::to_string(kBatch),
-         "--samples-per-robot", std::to_string(per_robot), "--seed", "7", "--wait", "30",
-         "--monitor-ms", "100", "--drain-timeout", "120"},
-        env, 400s, dir + "/loadgen.log");
+    const std::uint64_t expected = static_cast<std::uint64_t>(kRobots) * per_robot;
+    // The load generator's own status queries travel through the loss too: the delivery is timed
+    // here, by a loss-free client, and the generator waits for the acknowledgments before exiting
+    // (its history is what repairs the losses).
+    test::ChildProcess loadgen(
+        test::WithEnv(env, {test::kLoadgenExecutable, "--scenario", kScenario, "--robots", std::to_string(kRobots),
+                            "--batch", std::to_string(kBatch), "--samples-per-robot", std::to_string(per_robot),
+                            "--seed", "7", "--wait", "30", "--monitor-ms", "1000", "--drain-timeout", "0",
+                            "--ack-timeout", "300"}),
+        dir + "/loadgen.log");
     sdds::Participant participant;
     sdds::QueryClient client(participant);
-    const std::uint64_t sent = result.at("sent_samples").get<std::uint64_t>();
-    // The load generator's drain gives up after 3 s without progress: wait here for the twin.
+    test::WaitForStatus(
+        client, [&](const auto& s) { return s.samples_accepted() > 0; }, 60s, "a first sample (" + label + ")");
+    const auto first_at = Clock::now();
     const auto status = test::WaitForStatus(
-        client, [&](const auto& s) { return s.samples_accepted() >= sent; }, 60s,
-        "the twin to accept all " + std::to_string(sent) + " samples (" + label + ")");
+        client, [&](const auto& s) { return s.samples_accepted() >= expected; }, 300s,
+        "the twin to accept all " + std::to_string(expected) + " samples (" + label + ")");
+    const double delivered_s = std::chrono::duration<double>(Clock::now() - first_at).count();
+    EXPECT_EQ(loadgen.WaitExit(60s), 0) << loadgen.Output();
+    std::uint64_t sent = 0;
+    std::istringstream lines(loadgen.Output());
+    for (std::string line; std::getline(lines, line);) {
+      if (line.starts_with("{")) sent = nlohmann::json::parse(line).at("sent_samples").get<std::uint64_t>();
+    }
     LossRun run{label,
                 sent,
                 status.samples_accepted(),
                 status.sample_gaps(),
-                result.at("publish_s").get<double>(),
-                result.at("delivered_s").get<double>(),
+                delivered_s,
                 test::ExportMap(client, 30s)};
     twin.Signal(SIGTERM);
     EXPECT_EQ(twin.WaitExit(20s), 0) << twin.Output();
-    std::printf("| %-28s | %9llu | %9llu | %4llu | %8.2f | %8.2f | %10.0f |\n", label.c_str(),
+    std::printf("| %-28s | %9llu | %9llu | %4llu | %11.2f | %10.0f |\n", label.c_str(),
                 static_cast<unsigned long long>(run.sent), static_cast<unsigned long long>(run.accepted),
-                static_cast<unsigned long long>(run.gaps), run.publish_s, run.delivered_s,
+                static_cast<unsigned long long>(run.gaps), run.delivered_s,
                 static_cast<double>(run.accepted) / std::max(run.delivered_s, 1e-9));
     std::fflush(stdout);
     EXPECT_EQ(run.sent, static_cast<std::uint64_t>(kRobots) * per_robot);
@@ -95,7 +108,7 @@ class LossTest : public ::testing::Test {
   // The loss-free run over the same UDP-only transport, once per test program.
   const LossRun& Baseline() {
     static const LossRun baseline = [this] {
-      std::printf("| loss                         | sent      | accepted  | gaps | publish s | delivered s | samples/s |\n");
+      std::printf("| loss                         | sent      | accepted  | gaps | delivered s | samples/s  |\n");
       return Run("none (UDP only)", "0");
     }();
     return baseline;
