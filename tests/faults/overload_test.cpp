@@ -3,7 +3,10 @@
 // sets, it accepts every sample it was sent, and its latency is back to normal within a measured
 // time. The bound: the sample reader keeps at most 256 unread batches per robot (twin_service.cpp),
 // 8 robots x 256 batches x 256 samples x ~80 bytes (VibrationSample in memory) = 42 MB of queue,
-// on top of the twin's resident size at rest; the test allows 64 MB of growth.
+// on top of the twin's resident size at rest; the test allows 64 MB of growth. A second test
+// throttles the twin to a third of its speed (SIGSTOP 200 ms / SIGCONT 100 ms), so that the same
+// publisher is three times above what it can take: the queue still bounds its memory, and what
+// the writers' histories (4096 batches per robot) could no longer hold is a counted gap.
 #include "tests/faults/fault_support.hpp"
 #include "tests/support/twin_client.hpp"
 
@@ -13,6 +16,9 @@
 #include <csignal>
 #include <cstdio>
 #include <thread>
+#include <sstream>
+
+#include <signal.h>
 
 namespace test = swarmtwin::test;
 namespace sdds = swarmtwin::dds;
@@ -68,6 +74,57 @@ TEST(OverloadTest, UnpacedPublisherForTenSecondsKeepsMemoryBoundedLosesNothingAn
               static_cast<unsigned long long>(peak_kb), static_cast<unsigned long long>(peak_kb - rest_kb),
               static_cast<unsigned long long>(after_kb), before.at("latency_query_ms").at("p50").get<double>(),
               p99_before, after.at("latency_query_ms").at("p50").get<double>(), p99_after);
+  twin.Signal(SIGTERM);
+  EXPECT_EQ(twin.WaitExit(30s), 0) << twin.Output();
+}
+
+TEST(OverloadTest, TwinThrottledToAThirdStaysBoundedAndCountsWhatTheWritersDropped) {
+  const std::string dir = test::MakeTempDir("overload-throttled");
+  test::ChildProcess twin({test::kTwinExecutable, "--scenario", kScenario, "--lease", "600"}, dir + "/twin.log");
+  sdds::Participant participant;
+  sdds::QueryClient client(participant);
+  test::QueryStatus(client, 30s);
+  const std::uint64_t rest_kb = test::ProcStatusKb(twin.pid(), "VmRSS");
+  std::atomic<bool> throttling{true};
+  std::uint64_t peak_kb = rest_kb;
+  std::thread throttle([&] {
+    while (throttling) {
+      ::kill(twin.pid(), SIGSTOP);
+      std::this_thread::sleep_for(200ms);
+      ::kill(twin.pid(), SIGCONT);
+      peak_kb = std::max(peak_kb, test::ProcStatusKb(twin.pid(), "VmRSS"));
+      std::this_thread::sleep_for(100ms);
+    }
+    ::kill(twin.pid(), SIGCONT);
+  });
+  test::ChildProcess loadgen({test::kLoadgenExecutable, "--scenario", kScenario, "--robots", "8", "--batch", "256",
+                              "--rate", "0", "--duration", "10", "--wait", "30", "--monitor-ms", "1000",
+                              "--drain-timeout", "0", "--ack-timeout", "60"},
+                             dir + "/loadgen.log");
+  const auto code = loadgen.WaitExit(10s + 30s);
+  throttling = false;
+  throttle.join();
+  // Unthrottled: the twin takes what is left in its queue and the writers' histories.
+  const auto code_after = code ? code : loadgen.WaitExit(120s);
+  ASSERT_EQ(code_after, 0) << loadgen.Output();
+  std::uint64_t sent = 0;
+  std::istringstream lines(loadgen.Output());
+  for (std::string line; std::getline(lines, line);) {
+    if (line.starts_with("{")) sent = nlohmann::json::parse(line).at("sent_samples").get<std::uint64_t>();
+  }
+  std::this_thread::sleep_for(2s);
+  const auto end = test::QueryStatus(client, 10s);
+  const std::uint64_t not_delivered = sent - end.samples_accepted();
+  EXPECT_LT(peak_kb - rest_kb, 64u * 1024u) << "the twin grew by " << (peak_kb - rest_kb) << " kB";
+  EXPECT_EQ(end.samples_rejected(), 0u);
+  if (not_delivered > 0) {
+    EXPECT_GE(end.sample_gaps(), 1u) << not_delivered << " samples missing without a counted gap";
+  }
+  std::printf("| overload 3x the throttled twin: unpaced 8 robots x 256 for 10 s | sent %llu, accepted %llu, not delivered %llu, gap events %llu | RSS rest %llu kB, peak %llu kB (+%llu kB) |\n",
+              static_cast<unsigned long long>(sent), static_cast<unsigned long long>(end.samples_accepted()),
+              static_cast<unsigned long long>(not_delivered), static_cast<unsigned long long>(end.sample_gaps()),
+              static_cast<unsigned long long>(rest_kb), static_cast<unsigned long long>(peak_kb),
+              static_cast<unsigned long long>(peak_kb - rest_kb));
   twin.Signal(SIGTERM);
   EXPECT_EQ(twin.WaitExit(30s), 0) << twin.Output();
 }
