@@ -1,4 +1,4 @@
-// Packet loss between robots and the twin: Fast DDS's own loss-injecting transport
+// Packet loss between robots and the twin (and, last, a whole mission of the simulated swarm): Fast DDS's own loss-injecting transport
 // (SWARMTWIN_DDS_TEST_LOSS, services/dds/loss_injection.hpp) at 10 % and 30 % of every RTPS message
 // kind, and random kernel drops (nftables in this test's private network namespace). Eight robots
 // of the load generator publish a fixed set of samples; the twin must accept every one of them and
@@ -158,4 +158,64 @@ TEST_F(LossTest, RandomKernelDropsOfTenPercentLoseNothing) {
   EXPECT_EQ(counters.find("counter packets 0 "), std::string::npos) << "the rule dropped nothing";
   EXPECT_EQ(run.accepted, run.sent);
   ExpectSameMapAsBaseline(run);
+}
+
+// A whole mission of the simulated swarm (all robots in one lockstep process) with the twin and
+// the swarm at 30 % loss: the swarm's mission is the loss-free one (its robots deliver to each
+// other in process), and the twin ends with its map, its accepted count and its sources.
+TEST_F(LossTest, MissionAtThirtyPercentLossEndsWithTheLossFreeTwin) {
+  const std::string scenario = test::ScenarioPath("scenario-1-short");
+  const auto site = swarmtwin::LoadMissionSiteFile(scenario);
+  const auto surface = swarmtwin::BuildSurface(site);
+  struct Outcome {
+    std::string replica;
+    std::string map;
+    std::uint64_t accepted{0};
+    std::uint32_t sources{0};
+    double caught_up_s{0};
+  };
+  const auto mission = [&](const std::string& loss) {
+    const std::string dir = test::MakeTempDir("loss-mission");
+    const std::map<std::string, std::string> env{{"SWARMTWIN_DDS_TEST_LOSS", loss}};
+    test::ChildProcess twin(test::WithEnv(env, {test::kTwinExecutable, "--scenario", scenario, "--lease", "600"}),
+                            dir + "/twin.log");
+    test::ChildProcess sim(test::WithEnv(env, {test::kSimExecutable, "--scenario", scenario, "--seed", "4",
+                                               "--wait-for-twin", "60", "--linger", "120", "--replica-out",
+                                               dir + "/replica.ot"}),
+                           dir + "/sim.log");
+    EXPECT_TRUE(test::WaitUntil([&] { return sim.Output().find("finished at") != std::string::npos; }, 180s))
+        << sim.Output();
+    const auto finished_at = Clock::now();
+    EXPECT_TRUE(test::WaitUntil([&] { return !test::ReadFileBytes(dir + "/replica.ot").empty(); }, 30s));
+    Outcome out;
+    out.replica = test::ReadFileBytes(dir + "/replica.ot");
+    const auto replica = test::MapFromOt(*surface, site.coverage, out.replica);
+    sdds::Participant participant;
+    sdds::QueryClient client(participant);
+    const auto status = test::WaitForStatus(
+        client, [&](const auto& st) { return st.covered_cells() == replica.covered_cells(); }, 120s,
+        "the twin to hold the replica's covered cells (" + loss + " % loss)");
+    out.caught_up_s = std::chrono::duration<double>(Clock::now() - finished_at).count();
+    std::this_thread::sleep_for(2s);  // the last states and reports
+    const auto end = test::QueryStatus(client, 10s);
+    out.accepted = end.samples_accepted();
+    out.sources = end.sources_confirmed();
+    out.map = test::ExportMap(client, 30s);
+    EXPECT_EQ(test::DifferingCells(test::MapFromOt(*surface, site.coverage, out.map), replica, 1e-6), 0u);
+    sim.Signal(SIGTERM);
+    twin.Signal(SIGTERM);
+    EXPECT_EQ(twin.WaitExit(20s), 0) << twin.Output();
+    (void)status;
+    return out;
+  };
+  const Outcome clean = mission("0");
+  const Outcome lossy = mission(WithMode("30"));
+  EXPECT_EQ(lossy.replica, clean.replica) << "the swarm's mission changed under loss";
+  EXPECT_EQ(test::DifferingCells(test::MapFromOt(*surface, site.coverage, lossy.map),
+                                 test::MapFromOt(*surface, site.coverage, clean.map), 0.0),
+            0u);
+  EXPECT_EQ(lossy.accepted, clean.accepted);
+  EXPECT_EQ(lossy.sources, clean.sources);
+  std::printf("| mission at 30 %% loss (Scenario I-short, 4 robots) | %llu samples, %u sources, as without loss | twin caught up %.2f s after the swarm finished (%.2f s without loss) |\n",
+              static_cast<unsigned long long>(lossy.accepted), lossy.sources, lossy.caught_up_s, clean.caught_up_s);
 }
