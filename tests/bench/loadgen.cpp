@@ -197,6 +197,8 @@ int Run(const Options& o) {
   std::vector<MonitorPoint> points;
   std::vector<double> rtt_ms;
   std::uint64_t last_accepted = 0;
+  std::fprintf(stderr, "swarmtwin-loadgen: publishing\n");
+  std::fflush(stderr);
   const Clock::time_point t0 = Clock::now();
   Clock::time_point last_change = t0;
   const auto period = std::chrono::milliseconds(o.monitor_ms);

@@ -44,7 +44,7 @@ struct LossRun {
   std::uint64_t sent{0};
   std::uint64_t accepted{0};
   std::uint64_t gaps{0};
-  double delivered_s{0};  // from the twin's first accepted sample to its last
+  double delivered_s{0};  // from the load generator's first write to the twin's last accepted sample
   std::string map_ot;
 };
 
@@ -75,8 +75,9 @@ class LossTest : public ::testing::Test {
         dir + "/loadgen.log");
     sdds::Participant participant;
     sdds::QueryClient client(participant);
-    test::WaitForStatus(
-        client, [&](const auto& s) { return s.samples_accepted() > 0; }, 60s, "a first sample (" + label + ")");
+    EXPECT_TRUE(test::WaitUntil(
+        [&] { return loadgen.Output().find("swarmtwin-loadgen: publishing") != std::string::npos; }, 60s))
+        << loadgen.Output();
     const auto first_at = Clock::now();
     const auto status = test::WaitForStatus(
         client, [&](const auto& s) { return s.samples_accepted() >= expected; }, 300s,
