@@ -12,6 +12,12 @@ if(TARGET swarmtwin_bench_loadgen)
     SOURCES loss_test.cpp
     LIBS swarmtwin_test_faults swarmtwin::scenario)
   add_dependencies(fault_loss_test swarmtwin-twin swarmtwin_bench_loadgen)
+  add_dependencies(fault_loss_test swarmtwin-sim)
+  if(TARGET swarmtwin_cyclone_client)
+    add_dependencies(fault_loss_test swarmtwin_cyclone_client)
+    target_compile_definitions(fault_loss_test PRIVATE
+      SWARMTWIN_CYCLONE_CLIENT="$<TARGET_FILE:swarmtwin_cyclone_client>")
+  endif()
 endif()
 
 swarmtwin_add_isolated_test(fault_crash_test LABEL faults TIMEOUT 600
