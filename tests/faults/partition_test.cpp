@@ -5,7 +5,11 @@
 //    mission time: the robots keep sampling (they deliver to themselves in process), and after the
 //    heal the samples arrive from the writers' history; the twin's map equals the robots' replica
 //    and the replica equals that of an uncut run of the same seed, cell by cell.
-// 2. Past the history: a robot writing faster than its transient-local history (4096 batches per
+// 2. One robot process of a swarm of separate robot processes (swarmtwin-sim --robot-id) cut off
+//    from everyone: it keeps sampling; after the heal its samples arrive from its writer's history,
+//    and the twin holds every sample every robot reports having sent and the max-merge of all the
+//    robots' replicas.
+// 3. Past the history: a robot writing faster than its transient-local history (4096 batches per
 //    robot) can hold for the partition's length. After the heal the twin counts the gap
 //    (sample_gaps) and every sample it did not get is one the writer no longer had; nothing is
 //    lost silently. At the paper's rate (one sample per 3 s gait cycle, one batch per robot and
@@ -171,6 +175,53 @@ TEST_F(PartitionTest, PartitionLongerThanTheWritersHistoryIsACountedGap) {
               static_cast<unsigned long long>(lost), static_cast<double>(lost) / 10.0,
               static_cast<unsigned long long>(end.sample_gaps()));
   (void)flowing;
+  twin.Signal(SIGTERM);
+  EXPECT_EQ(twin.WaitExit(20s), 0) << twin.Output();
+}
+
+TEST_F(PartitionTest, OneRobotCutOffFromEveryoneDeliversItsSamplesAfterTheHeal) {
+  constexpr int kRobots = 4;
+  constexpr double kRealTimeFactor = 60.0;
+  const double partition_s = PartitionMissionS();
+  test::ChildProcess twin({test::kTwinExecutable, "--scenario", kScenario, "--lease", "600"}, dir_ + "/twin.log");
+  std::vector<std::unique_ptr<test::ChildProcess>> robots;
+  for (int id = 1; id <= kRobots; ++id) {
+    const std::string name = "robot-" + std::to_string(id);
+    robots.push_back(std::make_unique<test::ChildProcess>(
+        std::vector<std::string>{test::kSimExecutable, "--scenario", kScenario, "--robot-id", std::to_string(id),
+                                 "--wait-for-twin", "30", "--real-time-factor", std::to_string(kRealTimeFactor),
+                                 "--linger", "10", "--replica-out", dir_ + "/" + name + ".ot"},
+        dir_ + "/" + name + ".log"));
+  }
+  sdds::Participant participant;
+  sdds::QueryClient client(participant);
+  const auto before = test::WaitForStatus(
+      client, [](const auto& s) { return s.robots_alive() == kRobots && s.coverage_fraction() > 0.2; }, 120s,
+      "all robots alive and 20 % coverage");
+  CutOff(robots[1]->pid());
+  const auto cut_at = Clock::now();
+  std::this_thread::sleep_for(std::chrono::duration<double>(partition_s / kRealTimeFactor));
+  Heal();
+  const double cut_s = std::chrono::duration<double>(Clock::now() - cut_at).count();
+  for (auto& robot : robots) EXPECT_EQ(robot->WaitExit(300s), 0) << robot->Output();
+
+  // Every cell any robot's replica holds (each replica has its own robot's every sample), and no
+  // hole in any robot's sample seqs.
+  auto merged = test::MapFromOt(*surface_, scenario_.config.coverage, test::ReadFileBytes(dir_ + "/robot-1.ot"));
+  for (int id = 2; id <= kRobots; ++id) {
+    std::istringstream in(test::ReadFileBytes(dir_ + "/robot-" + std::to_string(id) + ".ot"));
+    merged.RaiseFromOt(in);
+  }
+  const auto end = test::WaitForStatus(
+      client, [&](const auto& s) { return s.covered_cells() >= merged.covered_cells(); }, 60s,
+      "the twin to hold the " + std::to_string(merged.covered_cells()) + " covered cells of the robots' replicas");
+  EXPECT_EQ(end.sample_gaps(), 0u);
+  const auto map = test::MapFromOt(*surface_, scenario_.config.coverage, test::ExportMap(client, 30s));
+  EXPECT_EQ(test::DifferingCells(map, merged, 1e-6), 0u);
+  std::printf("| robot 2 of 4 cut off from everyone | %.0f s of mission time (%.2f s wall) | twin: %llu samples accepted, gaps %llu, map = max of the 4 replicas (%zu covered cells) |\n",
+              partition_s, cut_s, static_cast<unsigned long long>(end.samples_accepted()),
+              static_cast<unsigned long long>(end.sample_gaps()), merged.covered_cells());
+  (void)before;
   twin.Signal(SIGTERM);
   EXPECT_EQ(twin.WaitExit(20s), 0) << twin.Output();
 }
