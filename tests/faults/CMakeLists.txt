@@ -13,11 +13,6 @@ if(TARGET swarmtwin_bench_loadgen)
     LIBS swarmtwin_test_faults swarmtwin::scenario)
   add_dependencies(fault_loss_test swarmtwin-twin swarmtwin_bench_loadgen)
   add_dependencies(fault_loss_test swarmtwin-sim)
-  if(TARGET swarmtwin_cyclone_client)
-    add_dependencies(fault_loss_test swarmtwin_cyclone_client)
-    target_compile_definitions(fault_loss_test PRIVATE
-      SWARMTWIN_CYCLONE_CLIENT="$<TARGET_FILE:swarmtwin_cyclone_client>")
-  endif()
 endif()
 
 swarmtwin_add_isolated_test(fault_crash_test LABEL faults TIMEOUT 600
@@ -47,4 +42,13 @@ if(TARGET swarmtwin_bench_loadgen)
     SOURCES overload_test.cpp
     LIBS swarmtwin_test_faults)
   add_dependencies(fault_overload_test swarmtwin-twin swarmtwin_bench_loadgen)
+endif()
+
+if(TARGET swarmtwin_cyclone_client)
+  swarmtwin_add_isolated_test(fault_cyclone_loss_test LABEL faults TIMEOUT 300
+    SOURCES cyclone_loss_test.cpp
+    LIBS swarmtwin_test_faults swarmtwin::scenario)
+  add_dependencies(fault_cyclone_loss_test swarmtwin-twin swarmtwin_cyclone_client)
+  target_compile_definitions(fault_cyclone_loss_test PRIVATE
+    SWARMTWIN_CYCLONE_CLIENT="$<TARGET_FILE:swarmtwin_cyclone_client>")
 endif()
