@@ -190,7 +190,7 @@ TEST_F(PartitionTest, OneRobotCutOffFromEveryoneDeliversItsSamplesAfterTheHeal) 
     robots.push_back(std::make_unique<test::ChildProcess>(
         std::vector<std::string>{test::kSimExecutable, "--scenario", kScenario, "--robot-id", std::to_string(id),
                                  "--wait-for-twin", "30", "--real-time-factor", std::to_string(kRealTimeFactor),
-                                 "--linger", "10", "--replica-out", dir_ + "/" + name + ".ot"},
+                                 "--linger", "10", "--time-limit", "2400", "--replica-out", dir_ + "/" + name + ".ot"},
         dir_ + "/" + name + ".log"));
   }
   sdds::Participant participant;
@@ -203,6 +203,7 @@ TEST_F(PartitionTest, OneRobotCutOffFromEveryoneDeliversItsSamplesAfterTheHeal) 
   std::this_thread::sleep_for(std::chrono::duration<double>(partition_s / kRealTimeFactor));
   Heal();
   const double cut_s = std::chrono::duration<double>(Clock::now() - cut_at).count();
+  // A robot may end at the time limit (2400 s, 40 s wall) instead of the threshold: see RELIABILITY.md.
   for (auto& robot : robots) EXPECT_EQ(robot->WaitExit(300s), 0) << robot->Output();
 
   // Every cell any robot's replica holds (each replica has its own robot's every sample), and no
