@@ -5,6 +5,7 @@ add_library(swarmtwin_dds
   discovery.cpp discovery.hpp
   endpoint.cpp endpoint.hpp
   middleware_log.cpp middleware_log.hpp
+  loss_injection.cpp loss_injection.hpp
   participant.cpp participant.hpp
   partitions.cpp partitions.hpp
   qos.cpp qos.hpp

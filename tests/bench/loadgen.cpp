@@ -23,6 +23,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
+#include <limits>
 #include <mutex>
 #include <numbers>
 #include <random>
@@ -48,6 +49,8 @@ struct Options {
   double drain_timeout_s{30.0};
   int probe_ms{0};  // 0: no latency probes
   double state_hz{1.0};
+  std::uint64_t samples_per_robot{0};  // 0: publish for duration_s; else exactly this many each
+  double ack_timeout_s{0.0};           // > 0: before exiting, wait this long for every reader's acks
 };
 
 // Positions each robot cycles through: a 1024-step walk is 51 m of track, plenty to spread
@@ -194,6 +197,8 @@ int Run(const Options& o) {
   std::vector<MonitorPoint> points;
   std::vector<double> rtt_ms;
   std::uint64_t last_accepted = 0;
+  std::fprintf(stderr, "swarmtwin-loadgen: publishing\n");
+  std::fflush(stderr);
   const Clock::time_point t0 = Clock::now();
   Clock::time_point last_change = t0;
   const auto period = std::chrono::milliseconds(o.monitor_ms);
@@ -238,13 +243,20 @@ int Run(const Options& o) {
   msg::VibrationSampleBatch batch;
   batch.mission_id(o.mission_id);
   batch.samples().resize(static_cast<std::size_t>(o.batch));
-  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.duration_s));
+  const auto deadline =
+      o.samples_per_robot > 0
+          ? Clock::time_point::max()
+          : t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.duration_s));
+  const std::uint64_t batch_limit =
+      o.samples_per_robot > 0 ? o.samples_per_robot / static_cast<std::uint64_t>(o.batch) *
+                                    static_cast<std::uint64_t>(o.robots)
+                              : std::numeric_limits<std::uint64_t>::max();
   const auto probe_period = std::chrono::milliseconds(o.probe_ms);
   auto next_probe = t0;
   auto next_states = t0;
   std::uint64_t batches = 0;
   std::uint64_t states = 0;
-  for (std::uint64_t k = 0;; ++k) {
+  for (std::uint64_t k = 0; k < batch_limit; ++k) {
     if (o.rate > 0.0) {
       const auto due = t0 + std::chrono::duration_cast<Clock::duration>(
                                 std::chrono::duration<double>(static_cast<double>(k) * o.batch / o.rate));
@@ -306,6 +318,10 @@ int Run(const Options& o) {
   stop_monitor = true;
   monitor_cv.notify_all();
   monitor.join();
+  // The writer's history is gone with the process: wait until the readers have everything.
+  const bool acknowledged =
+      o.ack_timeout_s > 0.0 &&
+      sample_writer.WaitForAcknowledgments(std::chrono::milliseconds(static_cast<std::int64_t>(o.ack_timeout_s * 1000)));
   // Let the status topic's last update arrive for the probes (the twin publishes within 2 ms).
   for (int i = 0; i < 20 && status_probes.pending(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
 
@@ -347,6 +363,7 @@ int Run(const Options& o) {
       {"delivered_s", delivered_s},
       {"delivered_rate", delivered_s > 0.0 ? static_cast<double>(last_accepted) / delivered_s : 0.0},
       {"complete", last_accepted >= total_sent},
+      {"acknowledged", acknowledged},
       {"drain_s", std::max(0.0, delivered_s - publish_s)},
       {"max_backlog", max_backlog},
       {"backlog_at_publish_end", backlog_at_end},
@@ -390,7 +407,18 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 600.0))->capture_default_str();
   app.add_option("--probe-ms", o.probe_ms, "latency probe period (0: no probes)")->check(CLI::Range(0, 10000))->capture_default_str();
   app.add_option("--state-hz", o.state_hz, "RobotState messages per robot and second")->check(CLI::Range(0.01, 1000.0))->capture_default_str();
+  app.add_option("--samples-per-robot", o.samples_per_robot,
+                 "publish exactly this many samples per robot (a multiple of --batch), whatever the duration")
+      ->capture_default_str();
+  app.add_option("--ack-timeout", o.ack_timeout_s,
+                 "before exiting, wait up to this many seconds until every reader acknowledged every sample (0: no wait)")
+      ->check(CLI::Range(0.0, 600.0))->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  if (o.samples_per_robot % static_cast<std::uint64_t>(o.batch) != 0) {
+    std::fprintf(stderr, "swarmtwin-loadgen: --samples-per-robot %llu is not a multiple of --batch %d\n",
+                 static_cast<unsigned long long>(o.samples_per_robot), o.batch);
+    return 2;
+  }
   try {
     return swarmtwin::bench::Run(o);
   } catch (const std::exception& e) {
