@@ -102,7 +102,7 @@ TEST_F(DeadRobotTest, KilledRobotIsLostWithinOneAndAHalfLeasesAndTheRestComplete
               end.time_complete_s());
 }
 
-TEST_F(DeadRobotTest, DISABLED_RestartedRobotRejoinsOnceAndItsSamplesCount) {
+TEST_F(DeadRobotTest, RestartedRobotRejoinsOnceAndItsSamplesCount) {
   StartAndKillTheVictim();
   const auto before = test::QueryStatus(client_);
   robots_[kVictim - 1] = StartRobot(kVictim, "robot-3-restarted");
@@ -119,5 +119,8 @@ TEST_F(DeadRobotTest, DISABLED_RestartedRobotRejoinsOnceAndItsSamplesCount) {
               static_cast<unsigned long long>(later.samples_accepted() - before.samples_accepted()));
   EXPECT_EQ(later.samples_duplicate(), before.samples_duplicate())
       << "the restarted robot's samples were ignored as duplicates of its previous incarnation";
+  EXPECT_GT(later.samples_accepted(), before.samples_accepted());
+  EXPECT_EQ(later.robot_restarts(), 1u);  // one new incarnation, the same robot id
+  EXPECT_EQ(later.records_old_incarnation(), 0u);
   ExpectTheOthersComplete();
 }
