@@ -112,17 +112,6 @@ msg::MissionStatus WaitForStatus(dds::QueryClient& client,
                            std::to_string(last.robots_lost()) + (error.empty() ? "" : "; " + error));
 }
 
-std::vector<msg::QueryReply> Ask(dds::QueryClient& client, msg::QueryKind kind,
-                                 std::chrono::milliseconds timeout) {
-  msg::QueryRequest request;
-  request.kind(kind);
-  auto replies = client.Request(request, timeout);
-  if (replies.front().error_code() != 0) {
-    throw Error(static_cast<ErrorCode>(replies.front().error_code()), replies.front().error_msg().to_string());
-  }
-  return replies;
-}
-
 std::string ReadFileBytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream ss;

@@ -46,10 +46,6 @@ msg::MissionStatus WaitForStatus(dds::QueryClient& client,
                                  const std::function<bool(const msg::MissionStatus&)>& condition,
                                  std::chrono::milliseconds timeout, const std::string& what);
 
-/// Every reply of one query of `kind` to the twin.
-/// @throws swarmtwin::Error on timeout or an error reply.
-std::vector<msg::QueryReply> Ask(dds::QueryClient& client, msg::QueryKind kind,
-                                 std::chrono::milliseconds timeout = std::chrono::seconds(5));
 
 /// Whole file as bytes ("" if missing).
 std::string ReadFileBytes(const std::string& path);

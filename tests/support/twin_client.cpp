@@ -5,7 +5,6 @@
 
 namespace swarmtwin::test {
 
-namespace {
 std::vector<msg::QueryReply> Ask(dds::QueryClient& client, msg::QueryKind kind,
                                  std::chrono::milliseconds timeout) {
   msg::QueryRequest request;
@@ -16,7 +15,6 @@ std::vector<msg::QueryReply> Ask(dds::QueryClient& client, msg::QueryKind kind,
   }
   return replies;
 }
-}  // namespace
 
 msg::MissionStatus QueryStatus(dds::QueryClient& client, std::chrono::milliseconds timeout) {
   return Ask(client, msg::QUERY_KIND_STATUS, timeout).front().status();

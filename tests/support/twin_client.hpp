@@ -9,6 +9,10 @@
 
 namespace swarmtwin::test {
 
+/// Every chunk of the twin's answer to a query of `kind`; throws swarmtwin::Error on timeout or
+/// an error reply (with the reply's code and message).
+std::vector<msg::QueryReply> Ask(dds::QueryClient& client, msg::QueryKind kind,
+                                 std::chrono::milliseconds timeout = std::chrono::seconds(10));
 /// The twin's status; throws swarmtwin::Error on timeout or an error reply.
 msg::MissionStatus QueryStatus(dds::QueryClient& client,
                                std::chrono::milliseconds timeout = std::chrono::seconds(5));
