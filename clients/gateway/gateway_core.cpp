@@ -30,12 +30,16 @@ std::uint64_t NowNs() {
                                         .count());
 }
 
+// Client bytes reach these texts (a path, a JSON parser's error that quotes the input): invalid
+// UTF-8 is replaced with U+FFFD instead of throwing type_error 316 out of the handler.
+std::string Dump(const json& value) { return value.dump(-1, ' ', false, json::error_handler_t::replace); }
+
 std::shared_ptr<const std::string> Text(const json& value) {
-  return std::make_shared<const std::string>(value.dump());
+  return std::make_shared<const std::string>(Dump(value));
 }
 
 HttpResponse JsonResponse(int status, const json& body) {
-  return {.status = status, .content_type = "application/json", .body = body.dump() + "\n"};
+  return {.status = status, .content_type = "application/json", .body = Dump(body) + "\n"};
 }
 
 HttpResponse ErrorResponse(int status, const std::string& message) {

@@ -330,11 +330,13 @@ class CoverageMap::Impl {
     for (std::size_t b = 0; b < bucket_max_raise_d2.size(); ++b) RefreshBucketMax(b);
   }
 
+  // Clamped as doubles before the cast: a far-off finite coordinate (a query region of 1e300 m)
+  // would overflow int.
   int BucketU(double u) const {
-    return std::clamp(static_cast<int>(std::floor(u / bucket_u_m)), 0, buckets_u - 1);
+    return static_cast<int>(std::clamp(std::floor(u / bucket_u_m), 0.0, static_cast<double>(buckets_u - 1)));
   }
   int BucketV(double v) const {
-    return std::clamp(static_cast<int>(std::floor(v / bucket_v_m)), 0, buckets_v - 1);
+    return static_cast<int>(std::clamp(std::floor(v / bucket_v_m), 0.0, static_cast<double>(buckets_v - 1)));
   }
 
  private:

@@ -57,7 +57,9 @@ class Object {
   Object(const json& value, std::string path, std::initializer_list<const char*> allowed)
       : value_(value), path_(std::move(path)) {
     if (!value_.is_object()) Fail(path_, "expected an object, got " + Got(value_));
-    for (const auto& [key, item] : value_.items()) {
+    for (const auto& entry : value_.items()) {
+      // Not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
+      const std::string& key = entry.key();
       const bool known = std::any_of(allowed.begin(), allowed.end(),
                                      [&](const char* name) { return key == name; });
       if (!known) {

@@ -29,8 +29,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (int i = 0; i < 4; ++i) file[file.size() - 4 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
   }
 
-  TwinModel model(fuzz::Surface(), fuzz::ModelParams());
-  const std::uint64_t version_before = model.version();
   TwinModelSnapshot snapshot;
   try {
     snapshot = DecodeCheckpoint(file, "fuzz-input.ckpt");
@@ -38,6 +36,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fuzz::DemandReason(kHarness, e);
     return 0;
   }
+  // Built only for a decoded file: an OcTree costs more than decoding most inputs.
+  TwinModel model(fuzz::Surface(), fuzz::ModelParams());
+  const std::uint64_t version_before = model.version();
   try {
     model.Restore(snapshot);
   } catch (const Error& e) {
