@@ -49,6 +49,12 @@ if(SWARMTWIN_FUZZ)
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# A sanitizer build of everything (scripts/test-sanitized): "address,undefined" or "thread".
+set(SWARMTWIN_SANITIZE "" CACHE STRING "Sanitizers for the whole build (address,undefined or thread)")
+if(SWARMTWIN_SANITIZE)
+  add_compile_options(-fsanitize=${SWARMTWIN_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${SWARMTWIN_SANITIZE})
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(octomap REQUIRED)

@@ -761,6 +761,14 @@ std::vector<RegionCoverage> CoverageMap::LeastCovered(double window_m, double st
                  Num(stride_m) + " are not valid; expected finite values > 0");
   }
   constexpr double kEdge = 1e-9;
+  // Counted before the origins are listed: a tiny stride would otherwise grow them without bound.
+  constexpr double kMaxWindows = 1e7;
+  const double per_u = surface_->u_length_m() / stride_m + 2.0;
+  const double per_v = surface_->v_length_m() / stride_m + 2.0;
+  if (per_u * per_v > kMaxWindows) {
+    ThrowInvalid("CoverageMap::LeastCovered: stride_m = " + Num(stride_m) +
+                 " gives more than 1e7 windows; expected a larger stride");
+  }
   // Window origins along one axis; `wraps`: windows may run across the seam.
   auto origins = [&](double length, bool wraps, double& width) {
     std::vector<double> result;

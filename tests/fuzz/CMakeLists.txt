@@ -30,7 +30,7 @@ function(swarmtwin_add_fuzz_harness name)
   set(SWARMTWIN_FUZZ_HARNESSES ${SWARMTWIN_FUZZ_HARNESSES} ${_target} PARENT_SCOPE)
 endfunction()
 
-swarmtwin_add_fuzz_harness(scenario LIBS swarmtwin::scenario)
+swarmtwin_add_fuzz_harness(scenario LIBS swarmtwin::scenario nlohmann_json::nlohmann_json)
 swarmtwin_add_fuzz_harness(grid_field LIBS swarmtwin::world)
 swarmtwin_add_fuzz_harness(ot_import LIBS swarmtwin::twin_model)
 swarmtwin_add_fuzz_harness(checkpoint LIBS swarmtwin::twin_model)

@@ -97,6 +97,8 @@ void CheckResponse(const HttpRequest& request, const HttpResponse& response) {
 void CheckQueued(Session& session) {
   while (auto frame = session.queue().Pop(std::chrono::milliseconds(0))) {
     if (frame->frame_class != FrameClass::kControl) continue;
+    // serverInfo and advertise are the gateway's own (and large): only replies to input are checked.
+    if (frame->payload->find("\"op\":\"status\"") == std::string::npos) continue;
     json message;
     try {
       message = json::parse(*frame->payload);

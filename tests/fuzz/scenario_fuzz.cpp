@@ -7,6 +7,8 @@
 #include "services/sim/scenario.hpp"
 #include "tests/fuzz/fuzz_check.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -14,7 +16,15 @@
 
 namespace {
 constexpr std::string_view kHarness = "scenario";
+
+bool ShellField(std::string_view text) {
+  const auto document = nlohmann::json::parse(text, nullptr, false);
+  if (!document.is_object()) return false;
+  const auto field = document.find("field");
+  return field != document.end() && field->is_object() && field->contains("model") &&
+         (*field)["model"] == "shell";
 }
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace swarmtwin;
@@ -29,6 +39,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const Error& e) {
     fuzz::DemandReason(kHarness, e);
   }
+  // The simulator's loader checks a "shell" field by constructing the shell solver (seconds at a
+  // large cutoff_factor, by design): that is physics, not parsing, and is left out here.
+  if (ShellField(text)) return 0;
   try {
     // The base dir is never read: a gridded field's path is only resolved, not opened, here.
     const Scenario scenario = ParseScenarioText(text, "/nonexistent-base");

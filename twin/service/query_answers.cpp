@@ -111,7 +111,16 @@ std::vector<msg::QueryReply> AnswerRead(const msg::QueryRequest& request, std::m
       return {reply};
     }
     case msg::QUERY_KIND_LEAST_COVERED: {
-      const double window = request.window_m() > 0.0 ? request.window_m() : kDefaultWindowM;
+      const double window = request.window_m() == 0.0 ? kDefaultWindowM : request.window_m();
+      // A window below one cell means nothing and, by the number of windows, holds the model lock
+      // for as long as the client likes (1e-300 m: without end).
+      const double min_window = model.params().coverage.resolution_m;
+      if (!(window >= min_window) || !std::isfinite(window)) {
+        throw Error(ErrorCode::kInvalidArgument,
+                    kind + ": window_m = " + FormatNumber(request.window_m()) + " is outside [" +
+                        FormatNumber(min_window) + " (the map's resolution), inf); 0 = the default " +
+                        FormatNumber(kDefaultWindowM));
+      }
       const std::size_t k = request.k() == 0 ? kDefaultLeastCovered : request.k();
       if (k > msg::MAX_REGIONS_PER_REPLY) {
         throw Error(ErrorCode::kInvalidArgument,
