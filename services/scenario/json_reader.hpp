@@ -164,7 +164,7 @@ inline std::string UvText(const Uv& uv_S) {
 inline json ParseDocument(std::string_view text) {
   try {
     return json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number like 5e888
     Fail("/", std::string("invalid JSON: ") + e.what());
   }
 }

@@ -185,6 +185,20 @@ TEST(GatewayCore, MalformedAndUnsupportedMessagesAreAnsweredAndCounted) {
   EXPECT_NE(metrics.find("swarmtwin_gateway_bad_client_messages_total{reason=\"oversized\"} 1"), std::string::npos);
 }
 
+TEST(GatewayCore, InvalidUtf8FromAClientIsAnsweredNotThrown) {
+  // Found by fuzzing: the parse error quoted the byte 0x99 and dumping it threw type_error 316
+  // out of the handler (civetweb's worker thread: the process ended).
+  FixedTwin twin;
+  GatewayCore core(Options(), twin);
+  auto s = core.OpenSession();
+  Drain(*s);
+  EXPECT_TRUE(core.HandleClientText(*s, "{\"\x99p\": "));
+  EXPECT_NE(LastControl(*s)["message"].get<std::string>().find("malformed JSON message"), std::string::npos);
+  const HttpResponse r = core.HandleHttp(Get("/no\xff-such"));
+  EXPECT_EQ(r.status, 404);
+  EXPECT_NE(json::parse(r.body)["error"].get<std::string>().find("no resource /no"), std::string::npos);
+}
+
 TEST(GatewayCore, RefusesAWebSocketFromAForeignOriginOrWithoutOurSubprotocol) {
   FixedTwin twin;
   GatewayCore core(Options(), twin);

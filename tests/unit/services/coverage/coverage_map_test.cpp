@@ -547,6 +547,22 @@ TEST(CoverageMapTest, LeastCoveredFindsTheUnobservedWindowsFirst) {
             std::string::npos);
 }
 
+TEST(CoverageMapTest, LeastCoveredRefusesAStrideOfTooManyWindowsBeforeListingThem) {
+  // Found by fuzzing: a 1e-300 m stride listed window origins without end.
+  const PlaneSurface s(4.0, 4.0);
+  const CoverageMap map(s, CoverageMapParams{});
+  EXPECT_NE(ErrorMessage([&] { map.LeastCovered(1e-300, 1e-300, 1); }).find("gives more than 1e7 windows"),
+            std::string::npos);
+}
+
+TEST(CoverageMapTest, CoverageOfAFarOffFiniteRegionCountsTheCellsInside) {
+  // Found by fuzzing: a bound of 1e234 m overflowed the bucket index (undefined behaviour).
+  const PlaneSurface s(2.0, 1.0);
+  const CoverageMap map(s, CoverageMapParams{});
+  EXPECT_EQ(map.CoverageOf(RectUv{-1e234, 1e234, -1e300, 1e300}).cells, map.cell_count());
+  EXPECT_EQ(map.CoverageOf(RectUv{1e234, 2e234, 0.0, 1.0}).cells, 0u);
+}
+
 TEST(CoverageMapTest, LeastCoveredAddsAWindowFlushWithTheFarEdge) {
   const PlaneSurface s(2.5, 1.0);
   const CoverageMap map(s, CoverageMapParams{});

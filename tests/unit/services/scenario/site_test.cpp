@@ -61,6 +61,13 @@ TEST(MissionSiteTest, RejectsASourceOffThePatch) {
             "/sources/0/uv_m: expected a point of the patch [0, 4] x [0, 4], got [5,1]");
 }
 
+TEST(MissionSiteTest, RejectsANumberTooLargeForADoubleAsInvalidJson) {
+  // Found by fuzzing: nlohmann's out_of_range (406) escaped the loader instead of an Error.
+  const std::string message = ErrorOf(R"({"name": "x", "coverage": {"resolution_m": 5e888}})");
+  EXPECT_EQ(message.rfind("/: invalid JSON: ", 0), 0u) << message;
+  EXPECT_NE(message.find("number overflow"), std::string::npos) << message;
+}
+
 TEST(MissionSiteTest, NamesTheFileThatCannotBeRead) {
   try {
     LoadMissionSiteFile("/nonexistent/s.json");
