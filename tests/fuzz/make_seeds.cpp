@@ -249,7 +249,6 @@ void OtSeeds() {
 
 void CheckpointSeeds() {
   TwinModel model(fuzz::Surface(), fuzz::ModelParams());
-  Bytes ingest;  // reuse the wire path so the checkpoint holds what a mission holds
   const auto states = {WireState(1, 1, 1.0, Uv(0.2, 0.3)), WireState(2, 1, 2.0, Uv(0.7, 0.2))};
   for (const auto& s : states) model.IngestState(wire::FromMsg(s), fuzz::Now());
   for (const auto& r : wire::FromMsg(Batch(1, 0, {WireSample(0, Uv(0.2, 0.3), 2e-4), WireSample(3, Uv(0.3, 0.3), 2e-4)}))) {
