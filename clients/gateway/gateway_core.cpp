@@ -527,7 +527,7 @@ bool GatewayCore::HandleClientText(Session& session, std::string_view text) {
   json message;
   try {
     message = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number like 1E999
     RefuseMessage(session, "malformed", std::string("malformed JSON message: ") + e.what());
     return true;
   }

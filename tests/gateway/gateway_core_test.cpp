@@ -194,6 +194,9 @@ TEST(GatewayCore, InvalidUtf8FromAClientIsAnsweredNotThrown) {
   Drain(*s);
   EXPECT_TRUE(core.HandleClientText(*s, "{\"\x99p\": "));
   EXPECT_NE(LastControl(*s)["message"].get<std::string>().find("malformed JSON message"), std::string::npos);
+  // Also found by fuzzing: a number too large for a double is nlohmann's out_of_range, not parse_error.
+  EXPECT_TRUE(core.HandleClientText(*s, R"({"op": 1E999})"));
+  EXPECT_NE(LastControl(*s)["message"].get<std::string>().find("number overflow"), std::string::npos);
   const HttpResponse r = core.HandleHttp(Get("/no\xff-such"));
   EXPECT_EQ(r.status, 404);
   EXPECT_NE(json::parse(r.body)["error"].get<std::string>().find("no resource /no"), std::string::npos);

@@ -289,9 +289,12 @@ void TwinModel::Restore(const TwinModelSnapshot& s) {
   if (static_cast<std::size_t>(s.phase) >= kMissionPhaseCount) {
     Invalid(where + "phase = " + std::to_string(static_cast<int>(s.phase)) + " is not a phase");
   }
-  if (!std::isfinite(s.elapsed_s) || !std::isfinite(s.latest_sample_time_s) ||
-      (s.time_complete_s && !std::isfinite(*s.time_complete_s))) {
-    Invalid(where + "a mission time is not finite");
+  // Mission times are maxima from 0: a negative one is as corrupt as a non-finite one.
+  auto time_ok = [](double t) { return std::isfinite(t) && t >= 0.0; };
+  if (!time_ok(s.elapsed_s) || !time_ok(s.latest_sample_time_s) ||
+      (s.time_complete_s && !time_ok(*s.time_complete_s))) {
+    Invalid(where + "a mission time is negative or not finite (elapsed_s " + FormatNumber(s.elapsed_s) +
+            ", latest_sample_time_s " + FormatNumber(s.latest_sample_time_s) + "); expected finite values >= 0");
   }
   for (const auto& robot : s.robots) {
     if (!ControlStateFromIndex(static_cast<int>(robot.state.control_state))) {

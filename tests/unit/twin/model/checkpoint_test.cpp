@@ -344,6 +344,21 @@ TEST_F(CheckpointTest, LoadWithEveryCheckpointCorruptLeavesTheModelUnchanged) {
   EXPECT_EQ(fresh.map().covered_cells(), 0U);
 }
 
+TEST_F(CheckpointTest, RestoreRefusesANegativeMissionTimeAndChangesNothing) {
+  // Found by fuzzing: a checkpoint with elapsed_s = -5 (CRC fixed up) was restored.
+  TwinModel model(surface_, Params());
+  TwinModelSnapshot snapshot = model.Snapshot();
+  snapshot.elapsed_s = -5.0;
+  const std::uint64_t version = model.version();
+  try {
+    model.Restore(DecodeCheckpoint(EncodeCheckpoint(snapshot), "memory"));
+    ADD_FAILURE() << "a negative mission time was restored";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("a mission time is negative or not finite (elapsed_s -5"));
+  }
+  EXPECT_EQ(model.version(), version);
+}
+
 TEST_F(CheckpointTest, LoadFromAnEmptyFolderLoadsNothing) {
   CheckpointStore store(directory_);
   TwinModel model(surface_, Params());
