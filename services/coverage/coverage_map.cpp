@@ -353,11 +353,13 @@ class CoverageMap::Impl {
     for (std::size_t b = 0; b < bucket_max_raise_d2.size(); ++b) RefreshBucketMax(b);
   }
 
+  // Clamped as doubles before the cast: a far-off finite coordinate (a query region of 1e300 m)
+  // would overflow int.
   int BucketU(double u) const {
-    return std::clamp(static_cast<int>(std::floor(u / bucket_u_m)), 0, buckets_u - 1);
+    return static_cast<int>(std::clamp(std::floor(u / bucket_u_m), 0.0, static_cast<double>(buckets_u - 1)));
   }
   int BucketV(double v) const {
-    return std::clamp(static_cast<int>(std::floor(v / bucket_v_m)), 0, buckets_v - 1);
+    return static_cast<int>(std::clamp(std::floor(v / bucket_v_m), 0.0, static_cast<double>(buckets_v - 1)));
   }
 
  public:
@@ -781,6 +783,14 @@ std::vector<RegionCoverage> CoverageMap::LeastCovered(double window_m, double st
                  Num(stride_m) + " are not valid; expected finite values > 0");
   }
   constexpr double kEdge = 1e-9;
+  // Counted before the origins are listed: a tiny stride would otherwise grow them without bound.
+  constexpr double kMaxWindows = 1e7;
+  const double per_u = surface_->u_length_m() / stride_m + 2.0;
+  const double per_v = surface_->v_length_m() / stride_m + 2.0;
+  if (per_u * per_v > kMaxWindows) {
+    ThrowInvalid("CoverageMap::LeastCovered: stride_m = " + Num(stride_m) +
+                 " gives more than 1e7 windows; expected a larger stride");
+  }
   // Window origins along one axis; `wraps`: windows may run across the seam.
   auto origins = [&](double length, bool wraps, double& width) {
     std::vector<double> result;
