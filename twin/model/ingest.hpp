@@ -54,8 +54,10 @@ struct IngestParams {
   /// How far a record may lie ahead of the mission clock (the latest mission time accepted from
   /// any robot): robots share the mission clock, so honest records differ by a gait cycle or two
   /// (3 s each); 10 minutes also absorbs a paused or partitioned swarm. Without this bound one
-  /// record at 1e12 s would become the mission's time for good. Known limit: the very first
-  /// record a fresh twin accepts has no clock to be judged against (a twin may join mid-mission).
+  /// record at 1e12 s would become the mission's time for good. Known limits: the very first
+  /// record a fresh twin accepts has no clock to be judged against (a twin may join mid-mission);
+  /// and a fresh twin (no checkpoint) replaying the robots' history may reject a robot's latest
+  /// state as ahead of the clock when older samples arrived first: the robot's next state passes.
   double max_time_lead_s{600.0};
   /// Largest credible sequence number, exclusive: 2^48 is 8900 years of records at 1 kHz. A seq
   /// near 2^64 would otherwise lock a robot out (every later state "stale", every gap enormous).
