@@ -10,8 +10,17 @@
 namespace swarmtwin {
 
 namespace {
-std::mutex g_mutex;
-std::condition_variable g_cv;
+// Never destroyed: the signal thread is detached and may still be notifying while the program's
+// static objects are torn down at exit (ThreadSanitizer caught the condition variable destroyed
+// under a running notify_all).
+std::mutex& Mutex() {
+  static auto* mutex = new std::mutex;
+  return *mutex;
+}
+std::condition_variable& Cv() {
+  static auto* cv = new std::condition_variable;
+  return *cv;
+}
 std::atomic<bool> g_requested{false};
 std::atomic<int> g_signal{0};
 std::once_flag g_once;
@@ -40,15 +49,15 @@ int ShutdownSignal::signal_number() { return g_signal; }
 
 void ShutdownSignal::Request() {
   {
-    std::lock_guard lock(g_mutex);
+    std::lock_guard lock(Mutex());
     g_requested = true;
   }
-  g_cv.notify_all();
+  Cv().notify_all();
 }
 
 bool ShutdownSignal::WaitFor(std::chrono::milliseconds timeout) {
-  std::unique_lock lock(g_mutex);
-  return g_cv.wait_for(lock, timeout, [] { return g_requested.load(); });
+  std::unique_lock lock(Mutex());
+  return Cv().wait_for(lock, timeout, [] { return g_requested.load(); });
 }
 
 }  // namespace swarmtwin
