@@ -130,7 +130,7 @@ IngestGate::IngestGate(const Surface& surface, MissionId mission_id, IngestParam
   RequirePositiveParam("uv_tolerance_m", params_.uv_tolerance_m);
   RequirePositiveParam("max_amplitude_mps2", params_.max_amplitude_mps2);
   RequirePositiveParam("max_mission_time_s", params_.max_mission_time_s);
-  RequirePositiveParam("max_time_lead_s", params_.max_time_lead_s);
+  if (params_.max_time_lead_s) RequirePositiveParam("max_time_lead_s", *params_.max_time_lead_s);
   if (params_.first_seq >= params_.max_seq || params_.max_seq == kReservedSeq) {
     throw Error(ErrorCode::kInvalidArgument,
                 "IngestGate: IngestParams.first_seq = " + std::to_string(params_.first_seq) +
@@ -265,12 +265,15 @@ std::optional<Rejection> IngestGate::CheckTime(const RecordName& name,
 
 std::optional<Rejection> IngestGate::CheckClock(const RecordName& name,
                                                 double mission_time_s) const {
-  if (!clock_s_ || mission_time_s <= *clock_s_ + params_.max_time_lead_s) return std::nullopt;
+  if (!params_.max_time_lead_s || !clock_s_ ||
+      mission_time_s <= *clock_s_ + *params_.max_time_lead_s) {
+    return std::nullopt;
+  }
   return MakeRejection(RejectReason::kTimeOutOfRange,
                        name.str() + ": mission_time_s = " + FormatNumber(mission_time_s) + " is " +
                            FormatNumber(mission_time_s - *clock_s_) +
                            " s ahead of the mission clock " + FormatNumber(*clock_s_) +
-                           " s; expected at most " + FormatNumber(params_.max_time_lead_s) +
+                           " s; expected at most " + FormatNumber(*params_.max_time_lead_s) +
                            " s ahead");
 }
 

@@ -51,14 +51,17 @@ struct IngestParams {
   std::size_t max_holes{4096};
   /// Largest credible mission time: 10^7 s ≈ 116 days, far beyond any inspection mission.
   double max_mission_time_s{1e7};
-  /// How far a record may lie ahead of the mission clock (the latest mission time accepted from
+  /// How far a record may lie ahead of the mission clock, if set (the latest mission time accepted from
   /// any robot): robots share the mission clock, so honest records differ by a gait cycle or two
   /// (3 s each); 10 minutes also absorbs a paused or partitioned swarm. Without this bound one
   /// record at 1e12 s would become the mission's time for good. Known limits: the very first
   /// record a fresh twin accepts has no clock to be judged against (a twin may join mid-mission);
   /// and a fresh twin (no checkpoint) replaying the robots' history may reject a robot's latest
   /// state as ahead of the clock when older samples arrived first: the robot's next state passes.
-  double max_time_lead_s{600.0};
+  /// Off by default (nullopt): a simulator running at 300x real time legitimately moves the
+  /// mission clock by more than 10 minutes while a twin restarts, and the twin would then refuse
+  /// every new record (seen in the fault and restart tests). Set it for real-time missions.
+  std::optional<double> max_time_lead_s;
   /// Largest credible sequence number, exclusive: 2^48 is 8900 years of records at 1 kHz. A seq
   /// near 2^64 would otherwise lock a robot out (every later state "stale", every gap enormous).
   std::uint64_t max_seq{std::uint64_t{1} << 48};

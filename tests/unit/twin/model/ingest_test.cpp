@@ -335,6 +335,7 @@ TEST_F(IngestTest, RejectsAFarFutureMissionTimeNamingTheBound) {
 }
 
 TEST_F(IngestTest, RejectsARecordFarAheadOfTheMissionClockAndKeepsTheClock) {
+  gate_ = MakeGate(IngestParams{.max_time_lead_s = 600.0});
   ASSERT_TRUE(gate_.AdmitSample(Sample(0)).accepted());  // the clock is now 10 s
   SampleRecord ahead = Sample(1);
   ahead.mission_time_s = 1e6;
