@@ -31,6 +31,11 @@ class Error : public std::runtime_error {
   ErrorCode code_;
 };
 
+/// Throws Error(kInvalidArgument, message): the one spelling of "this input is out of range".
+[[noreturn]] inline void ThrowInvalidArgument(const std::string& message) {
+  throw Error(ErrorCode::kInvalidArgument, message);
+}
+
 [[noreturn]] void AbortOnFailedDemand(const char* condition, const char* file, int line);
 
 }  // namespace swarmtwin

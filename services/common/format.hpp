@@ -1,5 +1,5 @@
 #pragma once
-/// Number formatting for error and rejection messages of the twin model (internal helper).
+/// Number formatting for error and rejection messages, the one formatter of the tree.
 
 #include <Eigen/Core>
 

@@ -1,13 +1,13 @@
 #include "services/coverage/coverage_map.hpp"
 
 #include "services/common/error.hpp"
+#include "services/common/format.hpp"
 
 #include <octomap/OcTree.h>
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -31,18 +31,6 @@ constexpr double kDecodeSlack = kMinStored * 1.001;
 constexpr double kSamplesPerVoxel = 4.0;
 // Largest raster Unrolled() builds (about 400 MB of floats): beyond it pixel_m is surely a typo.
 constexpr std::size_t kMaxRasterPixels = 100'000'000;
-
-std::string Num(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.10g", x);
-  return buffer;
-}
-
-std::string UvText(const Uv& uv_S) { return "(" + Num(uv_S.x()) + ", " + Num(uv_S.y()) + ")"; }
-
-[[noreturn]] void ThrowInvalid(const std::string& message) {
-  throw Error(ErrorCode::kInvalidArgument, message);
-}
 
 std::uint64_t Pack(const octomap::OcTreeKey& key) {
   return (static_cast<std::uint64_t>(key[0]) << 32) | (static_cast<std::uint64_t>(key[1]) << 16) |
@@ -72,7 +60,7 @@ struct OtHeader {
 OtHeader ValidateOtBytes(const std::string& bytes, const std::string& where) {
   static const std::string kFirstLine = "# Octomap OcTree file";
   if (bytes.compare(0, kFirstLine.size(), kFirstLine) != 0) {
-    ThrowInvalid(where + "the stream does not start with \"" + kFirstLine + "\" (not an .ot file)");
+    ThrowInvalidArgument(where + "the stream does not start with \"" + kFirstLine + "\" (not an .ot file)");
   }
   std::size_t pos = 0;
   OtHeader header;
@@ -98,11 +86,11 @@ OtHeader ValidateOtBytes(const std::string& bytes, const std::string& where) {
     if (token == "id") tokens >> header.id;
   }
   if (!have_data || !have_size || !have_res || header.id.empty()) {
-    ThrowInvalid(where + "the .ot header lacks an \"id\", \"size\", \"res\" (> 0) or \"data\" line");
+    ThrowInvalidArgument(where + "the .ot header lacks an \"id\", \"size\", \"res\" (> 0) or \"data\" line");
   }
   header.data_pos = pos;
   if (declared_size == 0) {  // an empty tree (a map without cells): no node data at all
-    if (pos != bytes.size()) ThrowInvalid(where + "an empty .ot tree is followed by data");
+    if (pos != bytes.size()) ThrowInvalidArgument(where + "an empty .ot tree is followed by data");
     return header;
   }
   constexpr std::size_t kNodeBytes = sizeof(float) + 1;
@@ -121,7 +109,7 @@ OtHeader ValidateOtBytes(const std::string& bytes, const std::string& where) {
     }
     root = false;
     if (bytes.size() - pos < kNodeBytes) {
-      ThrowInvalid(where + "the .ot data ends after " + std::to_string(nodes) +
+      ThrowInvalidArgument(where + "the .ot data ends after " + std::to_string(nodes) +
                    " nodes (truncated)");
     }
     const unsigned char mask = static_cast<unsigned char>(bytes[pos + sizeof(float)]);
@@ -130,18 +118,18 @@ OtHeader ValidateOtBytes(const std::string& bytes, const std::string& where) {
     const int children = std::popcount(mask);
     if (children > 0) {
       if (static_cast<int>(pending.size()) >= kMaxDepth) {
-        ThrowInvalid(where + "the .ot data nests deeper than " + std::to_string(kMaxDepth) +
+        ThrowInvalidArgument(where + "the .ot data nests deeper than " + std::to_string(kMaxDepth) +
                      " levels (corrupt)");
       }
       pending.push_back(children);
     }
   }
   if (nodes != declared_size) {
-    ThrowInvalid(where + "the .ot header declares " + std::to_string(declared_size) +
+    ThrowInvalidArgument(where + "the .ot header declares " + std::to_string(declared_size) +
                  " nodes, the data holds " + std::to_string(nodes));
   }
   if (pos != bytes.size()) {
-    ThrowInvalid(where + std::to_string(bytes.size() - pos) +
+    ThrowInvalidArgument(where + std::to_string(bytes.size() - pos) +
                  " bytes follow the .ot data (corrupt or concatenated)");
   }
   return header;
@@ -221,23 +209,23 @@ std::vector<double> SampleWidths(const std::vector<double>& samples, double leng
 void ValidateParams(const CoverageMapParams& params) {
   const std::string where = "CoverageMap: params.";
   if (!std::isfinite(params.resolution_m) || params.resolution_m <= 0.0) {
-    ThrowInvalid(where + "resolution_m = " + Num(params.resolution_m) +
+    ThrowInvalidArgument(where + "resolution_m = " + FormatNumber(params.resolution_m) +
                  " is not valid; expected a finite value > 0");
   }
   if (!(params.covered_threshold > 0.0 && params.covered_threshold <= 1.0)) {
-    ThrowInvalid(where + "covered_threshold = " + Num(params.covered_threshold) +
+    ThrowInvalidArgument(where + "covered_threshold = " + FormatNumber(params.covered_threshold) +
                  " is not valid; expected a value in (0, 1]");
   }
   if (!std::isfinite(params.sensor.sigma_m) || params.sensor.sigma_m <= 0.0) {
-    ThrowInvalid(where + "sensor.sigma_m = " + Num(params.sensor.sigma_m) +
+    ThrowInvalidArgument(where + "sensor.sigma_m = " + FormatNumber(params.sensor.sigma_m) +
                  " is not valid; expected a finite value > 0");
   }
   if (!(params.sensor.peak_certainty > 0.0 && params.sensor.peak_certainty <= 1.0)) {
-    ThrowInvalid(where + "sensor.peak_certainty = " + Num(params.sensor.peak_certainty) +
+    ThrowInvalidArgument(where + "sensor.peak_certainty = " + FormatNumber(params.sensor.peak_certainty) +
                  " is not valid; expected a value in (0, 1]");
   }
   if (!std::isfinite(params.sensor.cutoff_sigmas) || params.sensor.cutoff_sigmas <= 0.0) {
-    ThrowInvalid(where + "sensor.cutoff_sigmas = " + Num(params.sensor.cutoff_sigmas) +
+    ThrowInvalidArgument(where + "sensor.cutoff_sigmas = " + FormatNumber(params.sensor.cutoff_sigmas) +
                  " is not valid; expected a finite value > 0");
   }
 }
@@ -377,8 +365,8 @@ CoverageMap::Impl::Impl(const Surface& surface_in, const CoverageMapParams& para
   //    plus the midpoint of every piece between voxel-boundary crossings and obstacle edges, so
   //    that no voxel the inspectable surface passes through is missed, however thin its sliver.
   if ((u_length / resolution) * (v_length / resolution) > 1e9) {
-    ThrowInvalid("CoverageMap: a " + Num(u_length) + " m x " + Num(v_length) +
-                 " m surface at resolution_m = " + Num(resolution) +
+    ThrowInvalidArgument("CoverageMap: a " + FormatNumber(u_length) + " m x " + FormatNumber(v_length) +
+                 " m surface at resolution_m = " + FormatNumber(resolution) +
                  " needs too many cells; expected a coarser resolution");
   }
   const std::vector<double> us = SampleCoordinates(s, resolution, /*along_u=*/true);
@@ -407,8 +395,8 @@ CoverageMap::Impl::Impl(const Surface& surface_in, const CoverageMapParams& para
       const Eigen::Vector3d p_W = s.PointAt(uv_S);
       octomap::OcTreeKey key;
       if (!tree.coordToKeyChecked(p_W.x(), p_W.y(), p_W.z(), key)) {
-        ThrowInvalid("CoverageMap: surface point " + UvText(uv_S) +
-                     " lies outside the octree's range at resolution_m = " + Num(resolution) +
+        ThrowInvalidArgument("CoverageMap: surface point " + FormatVector(uv_S) +
+                     " lies outside the octree's range at resolution_m = " + FormatNumber(resolution) +
                      "; expected a smaller surface or a coarser resolution");
       }
       const std::uint64_t packed = Pack(key);
@@ -488,8 +476,8 @@ CoverageMap::Impl::Impl(const Surface& surface_in, const CoverageMapParams& para
   buckets_v = std::max(1, static_cast<int>(std::ceil(v_length / cutoff_m)));
   bucket_v_m = cutoff_m;
   if (static_cast<double>(buckets_u) * buckets_v > 1e8) {
-    ThrowInvalid("CoverageMap: params.sensor.cutoff_m() = " + Num(cutoff_m) +
-                 " is too small for a " + Num(u_length) + " m x " + Num(v_length) +
+    ThrowInvalidArgument("CoverageMap: params.sensor.cutoff_m() = " + FormatNumber(cutoff_m) +
+                 " is too small for a " + FormatNumber(u_length) + " m x " + FormatNumber(v_length) +
                  " m surface; expected a larger sensor sigma");
   }
   const std::size_t bucket_count = static_cast<std::size_t>(buckets_u) * buckets_v;
@@ -628,13 +616,13 @@ CoverageMap CoverageMap::Clone() const {
 
 std::size_t CoverageMap::Observe(const Uv& uv_S) {
   if (!std::isfinite(uv_S.x()) || !std::isfinite(uv_S.y())) {
-    ThrowInvalid("CoverageMap::Observe: uv_S = " + UvText(uv_S) + " is not finite");
+    ThrowInvalidArgument("CoverageMap::Observe: uv_S = " + FormatVector(uv_S) + " is not finite");
   }
   if (!surface_->IsInspectable(uv_S)) {
-    std::string why = "outside the patch [0, " + Num(surface_->u_length_m()) + "] x [0, " +
-                      Num(surface_->v_length_m()) + "]";
+    std::string why = "outside the patch [0, " + FormatNumber(surface_->u_length_m()) + "] x [0, " +
+                      FormatNumber(surface_->v_length_m()) + "]";
     if (surface_->Contains(uv_S)) why = "inside an obstacle";
-    ThrowInvalid("CoverageMap::Observe: uv_S = " + UvText(uv_S) + " is not inspectable (" + why +
+    ThrowInvalidArgument("CoverageMap::Observe: uv_S = " + FormatVector(uv_S) + " is not inspectable (" + why +
                  "); expected a point of the inspectable surface");
   }
   Impl& m = *impl_;
@@ -692,12 +680,12 @@ std::size_t CoverageMap::Observe(const Uv& uv_S) {
 
 bool CoverageMap::Raise(std::size_t cell, double certainty) {
   if (cell >= impl_->cells.size()) {
-    ThrowInvalid("CoverageMap::Raise: cell " + std::to_string(cell) +
+    ThrowInvalidArgument("CoverageMap::Raise: cell " + std::to_string(cell) +
                  " does not exist; expected an index below " +
                  std::to_string(impl_->cells.size()));
   }
   if (!(certainty >= 0.0 && certainty <= 1.0)) {
-    ThrowInvalid("CoverageMap::Raise: certainty " + Num(certainty) + " for cell " +
+    ThrowInvalidArgument("CoverageMap::Raise: certainty " + FormatNumber(certainty) + " for cell " +
                  std::to_string(cell) + " is not valid; expected a value in [0, 1]");
   }
   const bool raised =
@@ -711,10 +699,10 @@ void CoverageMap::MergeFrom(const CoverageMap& other) {
   const Impl& theirs = *other.impl_;
   if (theirs.keys.size() != impl_->keys.size() ||
       other.params_.resolution_m != params_.resolution_m || theirs.keys != impl_->keys) {
-    ThrowInvalid("CoverageMap::MergeFrom: the other map has " +
+    ThrowInvalidArgument("CoverageMap::MergeFrom: the other map has " +
                  std::to_string(theirs.keys.size()) + " cells at resolution_m = " +
-                 Num(other.params_.resolution_m) + ", this one " +
-                 std::to_string(impl_->keys.size()) + " at " + Num(params_.resolution_m) +
+                 FormatNumber(other.params_.resolution_m) + ", this one " +
+                 std::to_string(impl_->keys.size()) + " at " + FormatNumber(params_.resolution_m) +
                  "; expected maps built for the same surface and params");
   }
   for (std::size_t i = 0; i < theirs.certainty.size(); ++i) {
@@ -768,9 +756,9 @@ RegionCoverage CoverageMap::CoverageOf(const RectUv& region) const {
   const bool finite = std::isfinite(region.u_min_m) && std::isfinite(region.u_max_m) &&
                       std::isfinite(region.v_min_m) && std::isfinite(region.v_max_m);
   if (!finite || region.u_min_m > region.u_max_m || region.v_min_m > region.v_max_m) {
-    ThrowInvalid("CoverageMap::CoverageOf: region [" + Num(region.u_min_m) + ", " +
-                 Num(region.u_max_m) + "] x [" + Num(region.v_min_m) + ", " +
-                 Num(region.v_max_m) + "] is not valid; expected finite bounds with min <= max");
+    ThrowInvalidArgument("CoverageMap::CoverageOf: region [" + FormatNumber(region.u_min_m) + ", " +
+                 FormatNumber(region.u_max_m) + "] x [" + FormatNumber(region.v_min_m) + ", " +
+                 FormatNumber(region.v_max_m) + "] is not valid; expected finite bounds with min <= max");
   }
   return impl_->Coverage(region, params_.covered_threshold);
 }
@@ -779,8 +767,8 @@ std::vector<RegionCoverage> CoverageMap::LeastCovered(double window_m, double st
                                                       std::size_t k) const {
   if (!std::isfinite(window_m) || window_m <= 0.0 || !std::isfinite(stride_m) ||
       stride_m <= 0.0) {
-    ThrowInvalid("CoverageMap::LeastCovered: window_m = " + Num(window_m) + ", stride_m = " +
-                 Num(stride_m) + " are not valid; expected finite values > 0");
+    ThrowInvalidArgument("CoverageMap::LeastCovered: window_m = " + FormatNumber(window_m) + ", stride_m = " +
+                 FormatNumber(stride_m) + " are not valid; expected finite values > 0");
   }
   constexpr double kEdge = 1e-9;
   // Counted before the origins are listed: a tiny stride would otherwise grow them without bound.
@@ -788,7 +776,7 @@ std::vector<RegionCoverage> CoverageMap::LeastCovered(double window_m, double st
   const double per_u = surface_->u_length_m() / stride_m + 2.0;
   const double per_v = surface_->v_length_m() / stride_m + 2.0;
   if (per_u * per_v > kMaxWindows) {
-    ThrowInvalid("CoverageMap::LeastCovered: stride_m = " + Num(stride_m) +
+    ThrowInvalidArgument("CoverageMap::LeastCovered: stride_m = " + FormatNumber(stride_m) +
                  " gives more than 1e7 windows; expected a larger stride");
   }
   // Window origins along one axis; `wraps`: windows may run across the seam.
@@ -811,7 +799,7 @@ std::vector<RegionCoverage> CoverageMap::LeastCovered(double window_m, double st
   const std::vector<double> us = origins(surface_->u_length_m(), surface_->wraps_u(), width_u);
   const std::vector<double> vs = origins(surface_->v_length_m(), false, width_v);
   if (us.size() * vs.size() > 10'000'000) {
-    ThrowInvalid("CoverageMap::LeastCovered: stride_m = " + Num(stride_m) +
+    ThrowInvalidArgument("CoverageMap::LeastCovered: stride_m = " + FormatNumber(stride_m) +
                  " gives more than 1e7 windows; expected a larger stride");
   }
   std::vector<RegionCoverage> windows;
@@ -838,14 +826,14 @@ std::vector<RegionCoverage> CoverageMap::LeastCovered(double window_m, double st
 
 CoverageMap::Raster CoverageMap::Unrolled(double pixel_m) const {
   if (!std::isfinite(pixel_m) || pixel_m <= 0.0) {
-    ThrowInvalid("CoverageMap::Unrolled: pixel_m = " + Num(pixel_m) +
+    ThrowInvalidArgument("CoverageMap::Unrolled: pixel_m = " + FormatNumber(pixel_m) +
                  " is not valid; expected a finite value > 0");
   }
   const double nu_real = std::ceil(surface_->u_length_m() / pixel_m - 1e-9);
   const double nv_real = std::ceil(surface_->v_length_m() / pixel_m - 1e-9);
   if (nu_real * nv_real > static_cast<double>(kMaxRasterPixels)) {
-    ThrowInvalid("CoverageMap::Unrolled: pixel_m = " + Num(pixel_m) + " gives " +
-                 Num(nu_real * nv_real) + " pixels; expected at most " +
+    ThrowInvalidArgument("CoverageMap::Unrolled: pixel_m = " + FormatNumber(pixel_m) + " gives " +
+                 FormatNumber(nu_real * nv_real) + " pixels; expected at most " +
                  std::to_string(kMaxRasterPixels));
   }
   Raster raster;
@@ -894,12 +882,12 @@ void CoverageMap::RaiseFromOt(std::istream& in) {
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const OtHeader header = ValidateOtBytes(bytes, where);
   if (header.id != "OcTree") {
-    ThrowInvalid(where + "the stream holds an octomap " + header.id + "; expected an OcTree");
+    ThrowInvalidArgument(where + "the stream holds an octomap " + header.id + "; expected an OcTree");
   }
   // The .ot header prints the resolution with 6 significant digits.
   if (std::abs(header.resolution_m - params_.resolution_m) > 1e-5 * params_.resolution_m) {
-    ThrowInvalid(where + "the stream's resolution " + Num(header.resolution_m) +
-                 " m differs from this map's " + Num(params_.resolution_m) + " m");
+    ThrowInvalidArgument(where + "the stream's resolution " + FormatNumber(header.resolution_m) +
+                 " m differs from this map's " + FormatNumber(params_.resolution_m) + " m");
   }
   // The node data read straight into an OcTree: octomap's AbstractOcTree::read would parse the
   // header again and print "Reading octree type ..." on stderr for every read.
@@ -907,7 +895,7 @@ void CoverageMap::RaiseFromOt(std::istream& in) {
   if (header.size > 0) {
     std::istringstream stream(bytes.substr(header.data_pos));
     tree->readData(stream);
-    if (!stream) ThrowInvalid(where + "octomap could not read the node data");
+    if (!stream) ThrowInvalidArgument(where + "octomap could not read the node data");
   }
   // Every leaf must be one of this map's cells, at full depth, and every cell must be there.
   std::vector<double> values(impl_->cells.size(), -1.0);
@@ -917,20 +905,20 @@ void CoverageMap::RaiseFromOt(std::istream& in) {
     const auto found = impl_->index_of_key.find(Pack(it.getKey()));
     if (it.getDepth() != tree->getTreeDepth() || found == impl_->index_of_key.end()) {
       const octomap::point3d c = it.getCoordinate();
-      ThrowInvalid(where + "the stream has a voxel at (" + Num(c.x()) + ", " + Num(c.y()) + ", " +
-                   Num(c.z()) + ") of size " + Num(it.getSize()) +
+      ThrowInvalidArgument(where + "the stream has a voxel at (" + FormatNumber(c.x()) + ", " + FormatNumber(c.y()) + ", " +
+                   FormatNumber(c.z()) + ") of size " + FormatNumber(it.getSize()) +
                    " m that is not a cell of this map; expected a file written by WriteOt for "
                    "the same surface and params");
     }
     const double p = it->getOccupancy();
     if (!std::isfinite(p)) {
-      ThrowInvalid(where + "the voxel of cell " + std::to_string(found->second) +
+      ThrowInvalidArgument(where + "the voxel of cell " + std::to_string(found->second) +
                    " has a non-finite occupancy");
     }
     values[found->second] = DecodeProbability(p);
   }
   if (leaves != impl_->cells.size()) {
-    ThrowInvalid(where + "the stream has " + std::to_string(leaves) + " voxels, this map " +
+    ThrowInvalidArgument(where + "the stream has " + std::to_string(leaves) + " voxels, this map " +
                  std::to_string(impl_->cells.size()) +
                  " cells; expected a file written by WriteOt for the same surface and params");
   }

@@ -1,10 +1,10 @@
 #include "services/geometry/surface.hpp"
 
 #include "services/common/error.hpp"
+#include "services/common/format.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 
 namespace swarmtwin {
@@ -13,18 +13,12 @@ namespace {
 // Equality tolerance for "arc length equals the full circumference" (header contract: 1e-9).
 constexpr double kWrapTolerance_m = 1e-9;
 
-std::string Num(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.10g", x);
-  return buffer;
-}
-
 bool IsFinite(const Uv& uv_S) { return std::isfinite(uv_S.x()) && std::isfinite(uv_S.y()); }
 
 void RequirePositive(const char* function, const char* name, double value) {
   if (!std::isfinite(value) || value <= 0.0) {
     throw Error(ErrorCode::kInvalidArgument, std::string(function) + ": " + name + " = " +
-                                                 Num(value) + " is not valid; expected a finite "
+                                                 FormatNumber(value) + " is not valid; expected a finite "
                                                  "value > 0");
   }
 }
@@ -32,7 +26,7 @@ void RequirePositive(const char* function, const char* name, double value) {
 void RequireTolerance(const char* function, double tolerance_m) {
   if (!std::isfinite(tolerance_m) || tolerance_m < 0.0) {
     throw Error(ErrorCode::kInvalidArgument, std::string(function) + ": tolerance_m = " +
-                                                 Num(tolerance_m) +
+                                                 FormatNumber(tolerance_m) +
                                                  " is not valid; expected a finite value >= 0");
   }
 }
@@ -121,8 +115,8 @@ double Surface::WallDistance(const Uv& uv_S) const {
 void Surface::AddObstacle(const RectUv& obstacle) {
   const bool finite = std::isfinite(obstacle.u_min_m) && std::isfinite(obstacle.u_max_m) &&
                       std::isfinite(obstacle.v_min_m) && std::isfinite(obstacle.v_max_m);
-  const std::string text = "[" + Num(obstacle.u_min_m) + ", " + Num(obstacle.u_max_m) + "] x [" +
-                           Num(obstacle.v_min_m) + ", " + Num(obstacle.v_max_m) + "]";
+  const std::string text = "[" + FormatNumber(obstacle.u_min_m) + ", " + FormatNumber(obstacle.u_max_m) + "] x [" +
+                           FormatNumber(obstacle.v_min_m) + ", " + FormatNumber(obstacle.v_max_m) + "]";
   if (!finite || obstacle.u_min_m >= obstacle.u_max_m || obstacle.v_min_m >= obstacle.v_max_m) {
     throw Error(ErrorCode::kInvalidArgument,
                 "Surface::AddObstacle: obstacle " + text +
@@ -132,7 +126,7 @@ void Surface::AddObstacle(const RectUv& obstacle) {
       obstacle.v_max_m > v_length_m()) {
     throw Error(ErrorCode::kInvalidArgument,
                 "Surface::AddObstacle: obstacle " + text + " lies outside the patch [0, " +
-                    Num(u_length_m()) + "] x [0, " + Num(v_length_m()) +
+                    FormatNumber(u_length_m()) + "] x [0, " + FormatNumber(v_length_m()) +
                     "] (an obstacle across a cylinder's seam is given as two rectangles)");
   }
   obstacles_.push_back(obstacle);
@@ -156,8 +150,8 @@ CylinderSurface::CylinderSurface(double radius_m, double arc_length_m, double ax
   const double circumference_m = 2.0 * std::numbers::pi * radius_m;
   if (arc_length_m > circumference_m + kWrapTolerance_m) {
     throw Error(ErrorCode::kInvalidArgument,
-                "CylinderSurface: arc_length_m = " + Num(arc_length_m) +
-                    " exceeds the circumference 2*pi*radius_m = " + Num(circumference_m) +
+                "CylinderSurface: arc_length_m = " + FormatNumber(arc_length_m) +
+                    " exceeds the circumference 2*pi*radius_m = " + FormatNumber(circumference_m) +
                     "; expected arc_length_m <= 2*pi*radius_m");
   }
   if (arc_length_m >= circumference_m - kWrapTolerance_m) {

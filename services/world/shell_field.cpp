@@ -7,45 +7,32 @@
 #include <numbers>
 
 #include "services/common/error.hpp"
+#include "services/common/format.hpp"
 
 namespace swarmtwin {
-namespace {
-
-std::string Num(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.10g", x);
-  return buffer;
-}
-
-[[noreturn]] void ThrowInvalid(const std::string& message) {
-  throw Error(ErrorCode::kInvalidArgument, message);
-}
-
-}  // namespace
-
 ShellPatchField SolveShellField(const Surface& surface, const std::vector<Uv>& sources_uv_S,
                                 const ShellFieldParams& params) {
   const std::string where = "SolveShellField: ";
   const auto* cylinder = dynamic_cast<const CylinderSurface*>(&surface);
   if (cylinder == nullptr) {
-    ThrowInvalid(where + "the surface is a " + surface.kind() + "; expected a cylinder");
+    ThrowInvalidArgument(where + "the surface is a " + surface.kind() + "; expected a cylinder");
   }
-  if (sources_uv_S.empty()) ThrowInvalid(where + "no sources; expected at least one");
+  if (sources_uv_S.empty()) ThrowInvalidArgument(where + "no sources; expected at least one");
   if (!(std::isfinite(params.load_n) && params.load_n > 0.0)) {
-    ThrowInvalid(where + "load_n = " + Num(params.load_n) +
+    ThrowInvalidArgument(where + "load_n = " + FormatNumber(params.load_n) +
                  " is not valid; expected a finite value > 0");
   }
   if (!(std::isfinite(params.resolution_m) && params.resolution_m > 0.0)) {
-    ThrowInvalid(where + "resolution_m = " + Num(params.resolution_m) +
+    ThrowInvalidArgument(where + "resolution_m = " + FormatNumber(params.resolution_m) +
                  " is not valid; expected a finite value > 0");
   }
   if (!(std::isfinite(params.background_mps2) && params.background_mps2 >= 0.0)) {
-    ThrowInvalid(where + "background_mps2 = " + Num(params.background_mps2) +
+    ThrowInvalidArgument(where + "background_mps2 = " + FormatNumber(params.background_mps2) +
                  " is not valid; expected a finite value >= 0");
   }
   if (!std::isfinite(params.axial_offset_m) || !std::isfinite(params.arc_offset_m)) {
-    ThrowInvalid(where + "offsets (" + Num(params.arc_offset_m) + ", " +
-                 Num(params.axial_offset_m) + ") are not finite");
+    ThrowInvalidArgument(where + "offsets (" + FormatNumber(params.arc_offset_m) + ", " +
+                 FormatNumber(params.axial_offset_m) + ") are not finite");
   }
 
   ShellParams shell = params.shell;
@@ -57,24 +44,24 @@ ShellPatchField SolveShellField(const Surface& surface, const std::vector<Uv>& s
   const double offset =
       params.axial_offset_m < 0.0 ? 0.5 * (length - v_length) : params.axial_offset_m;
   if (offset < 0.0 || offset + v_length > length * (1.0 + 1e-12)) {
-    ThrowInvalid(where + "the patch's axial span [" + Num(offset) + ", " + Num(offset + v_length) +
-                 "] m does not fit on the shell [0, " + Num(length) +
-                 "] m; expected axial_offset_m in [0, " + Num(length - v_length) +
-                 "] and a shell length_m >= the patch's axial length " + Num(v_length));
+    ThrowInvalidArgument(where + "the patch's axial span [" + FormatNumber(offset) + ", " + FormatNumber(offset + v_length) +
+                 "] m does not fit on the shell [0, " + FormatNumber(length) +
+                 "] m; expected axial_offset_m in [0, " + FormatNumber(length - v_length) +
+                 "] and a shell length_m >= the patch's axial length " + FormatNumber(v_length));
   }
 
   std::vector<ShellLoad> loads;
   for (std::size_t i = 0; i < sources_uv_S.size(); ++i) {
     const Uv& uv = sources_uv_S[i];
     if (!surface.Contains(uv)) {
-      ThrowInvalid(where + "sources[" + std::to_string(i) + "] = (" + Num(uv.x()) + ", " +
-                   Num(uv.y()) + ") is not on the patch [0, " + Num(surface.u_length_m()) +
-                   "] x [0, " + Num(v_length) + "]");
+      ThrowInvalidArgument(where + "sources[" + std::to_string(i) + "] = (" + FormatNumber(uv.x()) + ", " +
+                   FormatNumber(uv.y()) + ") is not on the patch [0, " + FormatNumber(surface.u_length_m()) +
+                   "] x [0, " + FormatNumber(v_length) + "]");
     }
     const double x = offset + uv.y();
     if (!(x > 0.0 && x < length)) {
-      ThrowInvalid(where + "sources[" + std::to_string(i) + "] sits on an end of the shell (x = " +
-                   Num(x) + " m); expected x in (0, " + Num(length) + ")");
+      ThrowInvalidArgument(where + "sources[" + std::to_string(i) + "] sits on an end of the shell (x = " +
+                   FormatNumber(x) + " m); expected x in (0, " + FormatNumber(length) + ")");
     }
     loads.push_back({.kind = ShellLoad::Kind::kPoint,
                      .x_m = x,
@@ -129,13 +116,13 @@ ShellPatchField SolveShellField(const Surface& surface, const std::vector<Uv>& s
       "ends, Navier series; services/world/shell_solver.hpp)");
   h.push_back(
       "amplitude = background_mps2 + (2 pi frequency_hz)^2 |w|, m/s^2; all sources in phase");
-  h.push_back("radius_m = " + Num(shell.radius_m) + ", length_m = " + Num(length) +
-              ", thickness_m = " + Num(shell.thickness_m));
-  h.push_back("youngs_modulus_pa = " + Num(shell.youngs_modulus_pa) + ", poisson_ratio = " +
-              Num(shell.poisson_ratio) + ", density_kgpm3 = " + Num(shell.density_kgpm3));
-  h.push_back("foundation_npm3 = " + Num(shell.foundation_npm3) +
-              ", frequency_hz = " + Num(shell.frequency_hz) + ", load_n = " + Num(params.load_n) +
-              ", background_mps2 = " + Num(params.background_mps2));
+  h.push_back("radius_m = " + FormatNumber(shell.radius_m) + ", length_m = " + FormatNumber(length) +
+              ", thickness_m = " + FormatNumber(shell.thickness_m));
+  h.push_back("youngs_modulus_pa = " + FormatNumber(shell.youngs_modulus_pa) + ", poisson_ratio = " +
+              FormatNumber(shell.poisson_ratio) + ", density_kgpm3 = " + FormatNumber(shell.density_kgpm3));
+  h.push_back("foundation_npm3 = " + FormatNumber(shell.foundation_npm3) +
+              ", frequency_hz = " + FormatNumber(shell.frequency_hz) + ", load_n = " + FormatNumber(params.load_n) +
+              ", background_mps2 = " + FormatNumber(params.background_mps2));
   std::string obstacles = "obstacles = ";
   if (surface.obstacles().empty()) {
     obstacles += "none on the surface";
@@ -144,25 +131,25 @@ ShellPatchField SolveShellField(const Surface& surface, const std::vector<Uv>& s
                  " on the surface)";
   } else {
     obstacles +=
-        "rigid add-ons, collocation_spacing_m = " + Num(params.collocation_spacing_m) + ":";
+        "rigid add-ons, collocation_spacing_m = " + FormatNumber(params.collocation_spacing_m) + ":";
     for (const RectUv& o : surface.obstacles()) {
-      obstacles += " u [" + Num(o.u_min_m) + ", " + Num(o.u_max_m) + "] v [" + Num(o.v_min_m) +
-                   ", " + Num(o.v_max_m) + "]";
+      obstacles += " u [" + FormatNumber(o.u_min_m) + ", " + FormatNumber(o.u_max_m) + "] v [" + FormatNumber(o.v_min_m) +
+                   ", " + FormatNumber(o.v_max_m) + "]";
     }
   }
   h.push_back(obstacles);
   std::string sources = "sources_uv_m =";
-  for (const Uv& uv : sources_uv_S) sources += " (" + Num(uv.x()) + ", " + Num(uv.y()) + ")";
+  for (const Uv& uv : sources_uv_S) sources += " (" + FormatNumber(uv.x()) + ", " + FormatNumber(uv.y()) + ")";
   h.push_back(sources);
-  h.push_back("patch: s = " + Num(params.arc_offset_m) + " + u, x = " + Num(offset) +
-              " + v; grid du = " + Num(field.du_m) + " m, dv = " + Num(field.dv_m) + " m, " +
+  h.push_back("patch: s = " + FormatNumber(params.arc_offset_m) + " + u, x = " + FormatNumber(offset) +
+              " + v; grid du = " + FormatNumber(field.du_m) + " m, dv = " + FormatNumber(field.dv_m) + " m, " +
               std::to_string(field.nu) + " x " + std::to_string(field.nv) + " nodes");
   h.push_back("series: axial_modes = " + std::to_string(field.solver.axial_modes) +
               ", circumferential_modes = " + std::to_string(field.solver.circumferential_modes) +
-              ", bending_length_m = " + Num(field.solver.bending_length_m));
-  h.push_back("lowest_natural_frequency_hz = " + Num(field.solver.lowest_natural_frequency_hz) +
-              ", peak_displacement_m = " + Num(field.peak_displacement_m) +
-              ", peak_amplitude_mps2 = " + Num(field.peak_amplitude_mps2));
+              ", bending_length_m = " + FormatNumber(field.solver.bending_length_m));
+  h.push_back("lowest_natural_frequency_hz = " + FormatNumber(field.solver.lowest_natural_frequency_hz) +
+              ", peak_displacement_m = " + FormatNumber(field.peak_displacement_m) +
+              ", peak_amplitude_mps2 = " + FormatNumber(field.peak_amplitude_mps2));
   return field;
 }
 

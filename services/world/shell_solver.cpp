@@ -6,13 +6,13 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <string>
 #include <unsupported/Eigen/FFT>
 
 #include "services/common/error.hpp"
+#include "services/common/format.hpp"
 
 // The mechanics, derived here once (SI units throughout).
 //
@@ -77,24 +77,14 @@ namespace {
 
 using Complex = std::complex<double>;
 
-std::string Num(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.10g", x);
-  return buffer;
-}
-
-[[noreturn]] void ThrowInvalid(const std::string& message) {
-  throw Error(ErrorCode::kInvalidArgument, message);
-}
-
 void RequireRange(const char* name, double value, double min, bool min_open, double max,
                   bool max_open) {
   const bool ok = std::isfinite(value) && (min_open ? value > min : value >= min) &&
                   (max_open ? value < max : value <= max);
   if (!ok) {
-    ThrowInvalid(std::string("ShellSolver: ") + name + " = " + Num(value) +
-                 " is not valid; expected a value in " + (min_open ? "(" : "[") + Num(min) + ", " +
-                 Num(max) + (max_open ? ")" : "]"));
+    ThrowInvalidArgument(std::string("ShellSolver: ") + name + " = " + FormatNumber(value) +
+                 " is not valid; expected a value in " + (min_open ? "(" : "[") + FormatNumber(min) + ", " +
+                 FormatNumber(max) + (max_open ? ")" : "]"));
   }
 }
 
@@ -171,7 +161,7 @@ ModeTerms TermsOf(const ShellParams& p) {
 ShellSolver::ShellSolver(const ShellParams& params, const SeriesParams& series) : params_(params) {
   const double inf = std::numeric_limits<double>::infinity();
   if (!(params.radius_m > 0.0) || std::isnan(params.radius_m)) {
-    ThrowInvalid("ShellSolver: radius_m = " + Num(params.radius_m) +
+    ThrowInvalidArgument("ShellSolver: radius_m = " + FormatNumber(params.radius_m) +
                  " is not valid; expected a value > 0 (+infinity for a flat plate)");
   }
   RequireRange("length_m", params.length_m, 0.0, true, 1e6, false);
@@ -185,23 +175,23 @@ ShellSolver::ShellSolver(const ShellParams& params, const SeriesParams& series) 
   RequireRange("series.cutoff_factor", series.cutoff_factor, 1.0, false, 1000.0, false);
   if (series.axial_modes < 0 || series.axial_modes > 100000 || series.circumferential_modes < 0 ||
       series.circumferential_modes > 100000) {
-    ThrowInvalid("ShellSolver: series mode counts (" + std::to_string(series.axial_modes) + ", " +
+    ThrowInvalidArgument("ShellSolver: series mode counts (" + std::to_string(series.axial_modes) + ", " +
                  std::to_string(series.circumferential_modes) +
                  ") are not valid; expected integers in [0, 100000] (0 = automatic)");
   }
   if (params.circumference_m == 0.0) {
     if (std::isinf(params.radius_m)) {
-      ThrowInvalid(
+      ThrowInvalidArgument(
           "ShellSolver: a flat plate (radius_m = inf) needs a circumference_m > 0 "
           "(its period in s)");
     }
     circumference_m_ = 2.0 * std::numbers::pi * params.radius_m;
   } else {
     if (params.circumference_m > 2.0 * std::numbers::pi * params.radius_m * (1.0 + 1e-12)) {
-      ThrowInvalid("ShellSolver: circumference_m = " + Num(params.circumference_m) +
+      ThrowInvalidArgument("ShellSolver: circumference_m = " + FormatNumber(params.circumference_m) +
                    " exceeds the closed cylinder's 2 pi R = " +
-                   Num(2.0 * std::numbers::pi * params.radius_m) + "; expected a value in (0, " +
-                   Num(2.0 * std::numbers::pi * params.radius_m) + "]");
+                   FormatNumber(2.0 * std::numbers::pi * params.radius_m) + "; expected a value in (0, " +
+                   FormatNumber(2.0 * std::numbers::pi * params.radius_m) + "]");
     }
     circumference_m_ = params.circumference_m;
   }
@@ -211,7 +201,7 @@ ShellSolver::ShellSolver(const ShellParams& params, const SeriesParams& series) 
   const double hoop = t.c_membrane * (1.0 - t.nu * t.nu) * t.curvature * t.curvature;  // E h / R^2
   info_.bending_length_m = std::pow(t.d_bending / (t.k + hoop), 0.25);
   if (!std::isfinite(info_.bending_length_m)) {
-    ThrowInvalid(
+    ThrowInvalidArgument(
         "ShellSolver: a flat plate with foundation_npm3 = 0 has no bending length; "
         "give the series mode counts explicitly or a foundation_npm3 > 0");
   }
@@ -261,9 +251,9 @@ ShellSolver::ShellSolver(const ShellParams& params, const SeriesParams& series) 
   info_.lowest_natural_frequency_hz =
       std::sqrt(std::max(lowest, 0.0) / rho_h) / (2.0 * std::numbers::pi);
   if (params_.frequency_hz >= info_.lowest_natural_frequency_hz) {
-    ThrowInvalid("ShellSolver: frequency_hz = " + Num(params_.frequency_hz) +
+    ThrowInvalidArgument("ShellSolver: frequency_hz = " + FormatNumber(params_.frequency_hz) +
                  " is at or above the lowest natural frequency " +
-                 Num(info_.lowest_natural_frequency_hz) +
+                 FormatNumber(info_.lowest_natural_frequency_hz) +
                  " Hz of this undamped shell; expected a frequency below it");
   }
 }
@@ -282,28 +272,28 @@ double ShellSolver::DonnellCompliance(double alpha_per_m, double beta_per_m) con
 
 ShellGrid ShellSolver::Solve(const std::vector<ShellLoad>& loads, double spacing_m,
                              double s0_m) const {
-  if (loads.empty()) ThrowInvalid("ShellSolver::Solve: no loads; expected at least one");
+  if (loads.empty()) ThrowInvalidArgument("ShellSolver::Solve: no loads; expected at least one");
   const double length = params_.length_m;
   const double circumference = circumference_m_;
   for (std::size_t l = 0; l < loads.size(); ++l) {
     const ShellLoad& load = loads[l];
     const std::string name = "ShellSolver::Solve: loads[" + std::to_string(l) + "].";
     if (!(load.x_m > 0.0 && load.x_m < length)) {
-      ThrowInvalid(name + "x_m = " + Num(load.x_m) +
-                   " is not on the shell; expected a value in (0, " + Num(length) + ")");
+      ThrowInvalidArgument(name + "x_m = " + FormatNumber(load.x_m) +
+                   " is not on the shell; expected a value in (0, " + FormatNumber(length) + ")");
     }
-    if (!std::isfinite(load.s_m)) ThrowInvalid(name + "s_m = " + Num(load.s_m) + " is not finite");
+    if (!std::isfinite(load.s_m)) ThrowInvalidArgument(name + "s_m = " + FormatNumber(load.s_m) + " is not finite");
     if (!std::isfinite(load.amplitude)) {
-      ThrowInvalid(name + "amplitude = " + Num(load.amplitude) + " is not finite");
+      ThrowInvalidArgument(name + "amplitude = " + FormatNumber(load.amplitude) + " is not finite");
     }
   }
   if (!std::isfinite(s0_m))
-    ThrowInvalid("ShellSolver::Solve: s0_m = " + Num(s0_m) + " is not finite");
+    ThrowInvalidArgument("ShellSolver::Solve: s0_m = " + FormatNumber(s0_m) + " is not finite");
   if (!(std::isfinite(spacing_m) && spacing_m > 0.0) ||
       (length / spacing_m) * (circumference / spacing_m) > 2e7) {
-    ThrowInvalid("ShellSolver::Solve: spacing_m = " + Num(spacing_m) +
+    ThrowInvalidArgument("ShellSolver::Solve: spacing_m = " + FormatNumber(spacing_m) +
                  " is not valid; expected a finite value > 0 giving at most 2e7 nodes (>= " +
-                 Num(std::sqrt(length * circumference / 2e7)) + " m here)");
+                 FormatNumber(std::sqrt(length * circumference / 2e7)) + " m here)");
   }
 
   const int mg = SmoothAtLeast(static_cast<int>(std::ceil(length / spacing_m - 1e-9)));
@@ -407,8 +397,8 @@ ShellSolver::RigidSolution ShellSolver::SolveWithRigidPatches(
   ShellGrid& grid = solution.grid;
   if (!(std::isfinite(collocation_spacing_m) && collocation_spacing_m > 0.0 &&
         collocation_spacing_m <= 1.0)) {
-    ThrowInvalid("ShellSolver::SolveWithRigidPatches: collocation_spacing_m = " +
-                 Num(collocation_spacing_m) + " is not valid; expected a value in (0, 1]");
+    ThrowInvalidArgument("ShellSolver::SolveWithRigidPatches: collocation_spacing_m = " +
+                 FormatNumber(collocation_spacing_m) + " is not valid; expected a value in (0, 1]");
   }
   const int step_i =
       std::max(1, static_cast<int>(std::floor(collocation_spacing_m / grid.dx_m + 1e-9)));
@@ -434,18 +424,18 @@ ShellSolver::RigidSolution ShellSolver::SolveWithRigidPatches(
           std::isfinite(r.s_max_m) && r.x_min_m < r.x_max_m && r.s_min_m < r.s_max_m &&
           r.x_min_m > 0.0 && r.x_max_m < params_.length_m &&
           r.s_max_m - r.s_min_m < circumference_m_)) {
-      ThrowInvalid(name + "[" + Num(r.x_min_m) + ", " + Num(r.x_max_m) + "] x [" + Num(r.s_min_m) +
-                   ", " + Num(r.s_max_m) + "] is not valid; expected x_min < x_max inside (0, " +
-                   Num(params_.length_m) + ") and s_min < s_max spanning less than " +
-                   Num(circumference_m_));
+      ThrowInvalidArgument(name + "[" + FormatNumber(r.x_min_m) + ", " + FormatNumber(r.x_max_m) + "] x [" + FormatNumber(r.s_min_m) +
+                   ", " + FormatNumber(r.s_max_m) + "] is not valid; expected x_min < x_max inside (0, " +
+                   FormatNumber(params_.length_m) + ") and s_min < s_max spanning less than " +
+                   FormatNumber(circumference_m_));
     }
     const int i_low = static_cast<int>(std::ceil(r.x_min_m / grid.dx_m - 1e-9));
     const int i_high = static_cast<int>(std::floor(r.x_max_m / grid.dx_m + 1e-9));
     const int k_low = static_cast<int>(std::ceil((r.s_min_m - s0_m) / grid.ds_m - 1e-9));
     const int k_high = static_cast<int>(std::floor((r.s_max_m - s0_m) / grid.ds_m + 1e-9));
     if (i_low > i_high || k_low > k_high) {
-      ThrowInvalid(name + "covers no grid node; expected a footprint larger than the grid step (" +
-                   Num(grid.dx_m) + " x " + Num(grid.ds_m) + " m)");
+      ThrowInvalidArgument(name + "covers no grid node; expected a footprint larger than the grid step (" +
+                   FormatNumber(grid.dx_m) + " x " + FormatNumber(grid.ds_m) + " m)");
     }
     const std::size_t begin = nodes.size();
     for (const int i : indices(i_low, i_high, step_i)) {
@@ -543,10 +533,10 @@ ShellSolver::RigidSolution ShellSolver::SolveWithRigidPatches(
 
 DecayLengths MeasureDecayLengths(const ShellGrid& grid, double fraction) {
   if (grid.nx < 1 || grid.ns < 1 || grid.w_m.empty()) {
-    ThrowInvalid("MeasureDecayLengths: the grid is empty");
+    ThrowInvalidArgument("MeasureDecayLengths: the grid is empty");
   }
   if (!(fraction > 0.0 && fraction < 1.0)) {
-    ThrowInvalid("MeasureDecayLengths: fraction = " + Num(fraction) + " is not in (0, 1)");
+    ThrowInvalidArgument("MeasureDecayLengths: fraction = " + FormatNumber(fraction) + " is not in (0, 1)");
   }
   DecayLengths result;
   for (int i = 0; i < grid.nx; ++i) {

@@ -1,10 +1,10 @@
 #include "services/world/vibration_field.hpp"
 
 #include "services/common/error.hpp"
+#include "services/common/format.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -12,18 +12,6 @@
 
 namespace swarmtwin {
 namespace {
-
-std::string Num(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.10g", x);
-  return buffer;
-}
-
-std::string UvText(const Uv& uv_S) { return "(" + Num(uv_S.x()) + ", " + Num(uv_S.y()) + ")"; }
-
-[[noreturn]] void ThrowInvalid(const std::string& message) {
-  throw Error(ErrorCode::kInvalidArgument, message);
-}
 
 // Liang-Barsky clipping of the segment a + t (b - a), t in [0, 1], against a closed rectangle.
 // Touching the boundary counts as crossing.
@@ -63,36 +51,36 @@ GaussianVibrationField::GaussianVibrationField(const Surface& surface, GaussianF
     const std::string name = where + "sources[" + std::to_string(i) + "].";
     if (!std::isfinite(source.uv_S.x()) || !std::isfinite(source.uv_S.y()) ||
         !surface_.Contains(source.uv_S)) {
-      ThrowInvalid(name + "uv_S = " + UvText(source.uv_S) + " is not a point of the patch [0, " +
-                   Num(surface_.u_length_m()) + "] x [0, " + Num(surface_.v_length_m()) + "]");
+      ThrowInvalidArgument(name + "uv_S = " + FormatVector(source.uv_S) + " is not a point of the patch [0, " +
+                   FormatNumber(surface_.u_length_m()) + "] x [0, " + FormatNumber(surface_.v_length_m()) + "]");
     }
     source.uv_S = surface_.Normalize(source.uv_S);
     if (!std::isfinite(source.peak_mps2) || source.peak_mps2 < 0.0) {
-      ThrowInvalid(name + "peak_mps2 = " + Num(source.peak_mps2) +
+      ThrowInvalidArgument(name + "peak_mps2 = " + FormatNumber(source.peak_mps2) +
                    " is not valid; expected a finite value >= 0");
     }
     if (!std::isfinite(source.sigma_u_m) || source.sigma_u_m <= 0.0) {
-      ThrowInvalid(name + "sigma_u_m = " + Num(source.sigma_u_m) +
+      ThrowInvalidArgument(name + "sigma_u_m = " + FormatNumber(source.sigma_u_m) +
                    " is not valid; expected a finite value > 0");
     }
     if (!std::isfinite(source.sigma_v_m) || source.sigma_v_m <= 0.0) {
-      ThrowInvalid(name + "sigma_v_m = " + Num(source.sigma_v_m) +
+      ThrowInvalidArgument(name + "sigma_v_m = " + FormatNumber(source.sigma_v_m) +
                    " is not valid; expected a finite value > 0");
     }
   }
   if (!std::isfinite(params_.background_mps2) || params_.background_mps2 < 0.0) {
-    ThrowInvalid(where + "background_mps2 = " + Num(params_.background_mps2) +
+    ThrowInvalidArgument(where + "background_mps2 = " + FormatNumber(params_.background_mps2) +
                  " is not valid; expected a finite value >= 0");
   }
   if (!(params_.obstacle_transmission >= 0.0 && params_.obstacle_transmission <= 1.0)) {
-    ThrowInvalid(where + "obstacle_transmission = " + Num(params_.obstacle_transmission) +
+    ThrowInvalidArgument(where + "obstacle_transmission = " + FormatNumber(params_.obstacle_transmission) +
                  " is not valid; expected a value in [0, 1]");
   }
 }
 
 double GaussianVibrationField::AmplitudeAt(const Uv& uv_S) const {
   if (!std::isfinite(uv_S.x()) || !std::isfinite(uv_S.y())) {
-    ThrowInvalid("GaussianVibrationField::AmplitudeAt: uv_S = " + UvText(uv_S) +
+    ThrowInvalidArgument("GaussianVibrationField::AmplitudeAt: uv_S = " + FormatVector(uv_S) +
                  " is not finite");
   }
   const double u_length = surface_.u_length_m();
@@ -135,25 +123,25 @@ GriddedVibrationField::GriddedVibrationField(double u0_m, double v0_m, double du
       values_(std::move(values)) {
   const std::string where = "GriddedVibrationField: ";
   if (!std::isfinite(u0_m) || !std::isfinite(v0_m)) {
-    ThrowInvalid(where + "origin (" + Num(u0_m) + ", " + Num(v0_m) + ") is not finite");
+    ThrowInvalidArgument(where + "origin (" + FormatNumber(u0_m) + ", " + FormatNumber(v0_m) + ") is not finite");
   }
   if (!std::isfinite(du_m) || du_m <= 0.0 || !std::isfinite(dv_m) || dv_m <= 0.0) {
-    ThrowInvalid(where + "spacing (" + Num(du_m) + ", " + Num(dv_m) +
+    ThrowInvalidArgument(where + "spacing (" + FormatNumber(du_m) + ", " + FormatNumber(dv_m) +
                  ") is not valid; expected finite values > 0");
   }
   if (nu < 1 || nv < 1) {
-    ThrowInvalid(where + "grid size " + std::to_string(nu) + " x " + std::to_string(nv) +
+    ThrowInvalidArgument(where + "grid size " + std::to_string(nu) + " x " + std::to_string(nv) +
                  " is not valid; expected at least 1 x 1");
   }
   const std::size_t expected = static_cast<std::size_t>(nu) * static_cast<std::size_t>(nv);
   if (values_.size() != expected) {
-    ThrowInvalid(where + "got " + std::to_string(values_.size()) + " values for a " +
+    ThrowInvalidArgument(where + "got " + std::to_string(values_.size()) + " values for a " +
                  std::to_string(nu) + " x " + std::to_string(nv) + " grid; expected " +
                  std::to_string(expected));
   }
   for (std::size_t i = 0; i < values_.size(); ++i) {
     if (!std::isfinite(values_[i]) || values_[i] < 0.0) {
-      ThrowInvalid(where + "values[" + std::to_string(i) + "] = " + Num(values_[i]) +
+      ThrowInvalidArgument(where + "values[" + std::to_string(i) + "] = " + FormatNumber(values_[i]) +
                    " is not valid; expected a finite amplitude >= 0");
     }
   }
@@ -161,7 +149,7 @@ GriddedVibrationField::GriddedVibrationField(double u0_m, double v0_m, double du
 
 double GriddedVibrationField::AmplitudeAt(const Uv& uv_S) const {
   if (!std::isfinite(uv_S.x()) || !std::isfinite(uv_S.y())) {
-    ThrowInvalid("GriddedVibrationField::AmplitudeAt: uv_S = " + UvText(uv_S) +
+    ThrowInvalidArgument("GriddedVibrationField::AmplitudeAt: uv_S = " + FormatVector(uv_S) +
                  " is not finite");
   }
   // Cell index and fraction along one axis, clamped to the grid.
@@ -211,14 +199,14 @@ GriddedVibrationField GriddedVibrationField::FromFile(const std::string& path) {
       ok = used == words[i].size() && std::isfinite(value[i]);
     }
     if (!ok) {
-      ThrowInvalid(line + "expected three finite numbers \"u v amplitude\", got \"" + text + "\"");
+      ThrowInvalidArgument(line + "expected three finite numbers \"u v amplitude\", got \"" + text + "\"");
     }
     if (value[2] < 0.0) {
-      ThrowInvalid(line + "amplitude " + words[2] + " is negative; expected a value >= 0 m/s^2");
+      ThrowInvalidArgument(line + "amplitude " + words[2] + " is negative; expected a value >= 0 m/s^2");
     }
     points.push_back({value[0], value[1], value[2], line_number});
   }
-  if (points.empty()) ThrowInvalid(where + "no data lines; expected \"u v amplitude\" lines");
+  if (points.empty()) ThrowInvalidArgument(where + "no data lines; expected \"u v amplitude\" lines");
 
   // The grid: distinct coordinates per axis, a uniform spacing, every node exactly once.
   auto axis = [&](auto coordinate, const char* name, double& x0, double& dx, int& n) {
@@ -232,7 +220,7 @@ GriddedVibrationField GriddedVibrationField::FromFile(const std::string& path) {
       if (distinct.empty() || x - distinct.back() > merge) distinct.push_back(x);
     }
     if (distinct.size() < 2) {
-      ThrowInvalid(where + "all points share " + name + " = " + Num(distinct.front()) +
+      ThrowInvalidArgument(where + "all points share " + name + " = " + FormatNumber(distinct.front()) +
                    "; expected a grid with at least 2 distinct " + name + " values");
     }
     x0 = distinct.front();
@@ -243,10 +231,10 @@ GriddedVibrationField GriddedVibrationField::FromFile(const std::string& path) {
       if (std::abs(gap - dx) > 1e-6 * dx) {
         for (const Point& p : points) {
           if (std::abs(coordinate(p) - distinct[i]) <= merge) {
-            ThrowInvalid(where + "line " + std::to_string(p.line) + ": " + name + " = " +
-                         Num(distinct[i]) + " breaks the uniform spacing (gap " + Num(gap) +
-                         ", expected " + Num(dx) + " from " + Num(x0) + " to " +
-                         Num(xs.back()) + " in " + std::to_string(n - 1) + " steps)");
+            ThrowInvalidArgument(where + "line " + std::to_string(p.line) + ": " + name + " = " +
+                         FormatNumber(distinct[i]) + " breaks the uniform spacing (gap " + FormatNumber(gap) +
+                         ", expected " + FormatNumber(dx) + " from " + FormatNumber(x0) + " to " +
+                         FormatNumber(xs.back()) + " in " + std::to_string(n - 1) + " steps)");
           }
         }
       }
@@ -264,8 +252,8 @@ GriddedVibrationField GriddedVibrationField::FromFile(const std::string& path) {
     const int iv = static_cast<int>(std::lround((p.v - v0) / dv));
     const std::size_t index = static_cast<std::size_t>(iv) * nu + iu;
     if (line_of[index] != 0) {
-      ThrowInvalid(where + "line " + std::to_string(p.line) + ": point (" + Num(p.u) + ", " +
-                   Num(p.v) + ") repeats line " + std::to_string(line_of[index]));
+      ThrowInvalidArgument(where + "line " + std::to_string(p.line) + ": point (" + FormatNumber(p.u) + ", " +
+                   FormatNumber(p.v) + ") repeats line " + std::to_string(line_of[index]));
     }
     line_of[index] = p.line;
     values[index] = p.amplitude;
@@ -274,9 +262,9 @@ GriddedVibrationField GriddedVibrationField::FromFile(const std::string& path) {
     if (line_of[index] == 0) {
       const double u = u0 + du * static_cast<double>(index % nu);
       const double v = v0 + dv * static_cast<double>(index / nu);
-      ThrowInvalid(where + "the points do not form a full " + std::to_string(nu) + " x " +
-                   std::to_string(nv) + " grid: no line gives the point (" + Num(u) + ", " +
-                   Num(v) + ")");
+      ThrowInvalidArgument(where + "the points do not form a full " + std::to_string(nu) + " x " +
+                   std::to_string(nv) + " grid: no line gives the point (" + FormatNumber(u) + ", " +
+                   FormatNumber(v) + ")");
     }
   }
   return GriddedVibrationField(u0, v0, du, dv, nu, nv, std::move(values));
@@ -291,7 +279,7 @@ VibrationSensor::VibrationSensor(const VibrationField& field, SensorParams param
       // std::normal_distribution needs sigma > 0; a noise-free sensor never draws from it.
       noise_(0.0, params.noise_sigma_mps2 > 0.0 ? params.noise_sigma_mps2 : 1.0) {
   if (!std::isfinite(params_.noise_sigma_mps2) || params_.noise_sigma_mps2 < 0.0) {
-    ThrowInvalid("VibrationSensor: noise_sigma_mps2 = " + Num(params_.noise_sigma_mps2) +
+    ThrowInvalidArgument("VibrationSensor: noise_sigma_mps2 = " + FormatNumber(params_.noise_sigma_mps2) +
                  " is not valid; expected a finite value >= 0");
   }
 }

@@ -9,20 +9,16 @@
 namespace swarmtwin {
 namespace {
 
-[[noreturn]] void Invalid(const std::string& message) {
-  throw Error(ErrorCode::kInvalidArgument, message);
-}
-
 TwinModelParams Validated(const Surface& surface, TwinModelParams params) {
   if (!std::isfinite(params.completion_coverage) || params.completion_coverage <= 0.0 ||
       params.completion_coverage > 1.0) {
-    Invalid("TwinModel: TwinModelParams.completion_coverage = " +
+    ThrowInvalidArgument("TwinModel: TwinModelParams.completion_coverage = " +
             FormatNumber(params.completion_coverage) + " is not valid; expected a fraction in (0, 1]");
   }
   for (std::size_t i = 0; i < params.ground_truth_uv_S.size(); ++i) {
     const Uv& uv = params.ground_truth_uv_S[i];
     if (!surface.Contains(uv)) {
-      Invalid("TwinModel: TwinModelParams.ground_truth_uv_S[" + std::to_string(i) + "] = " +
+      ThrowInvalidArgument("TwinModel: TwinModelParams.ground_truth_uv_S[" + std::to_string(i) + "] = " +
               FormatVector(uv) + " is not valid; expected a finite point of the patch [0, " +
               FormatNumber(surface.u_length_m()) + "] x [0, " +
               FormatNumber(surface.v_length_m()) + "]");
@@ -202,14 +198,14 @@ TruthEvaluation TwinModel::Evaluate() const { return sources_.Evaluate(params_.g
 
 std::optional<double> TwinModel::CertaintyAt(const Eigen::Vector3d& p_W) const {
   if (!p_W.allFinite()) {
-    Invalid("TwinModel::CertaintyAt: p_W = " + FormatVector(p_W) + " is not finite");
+    ThrowInvalidArgument("TwinModel::CertaintyAt: p_W = " + FormatVector(p_W) + " is not finite");
   }
   return map_.CertaintyAt(p_W);
 }
 
 std::optional<double> TwinModel::CertaintyAtUv(const Uv& uv_S) const {
   if (!uv_S.allFinite()) {
-    Invalid("TwinModel::CertaintyAtUv: uv_S = " + FormatVector(uv_S) + " is not finite");
+    ThrowInvalidArgument("TwinModel::CertaintyAtUv: uv_S = " + FormatVector(uv_S) + " is not finite");
   }
   return map_.CertaintyAtUv(surface_.Normalize(uv_S));
 }
@@ -218,7 +214,7 @@ RegionCoverage TwinModel::CoverageOf(const RectUv& region) const {
   const bool finite = std::isfinite(region.u_min_m) && std::isfinite(region.u_max_m) &&
                       std::isfinite(region.v_min_m) && std::isfinite(region.v_max_m);
   if (!finite || region.u_min_m >= region.u_max_m || region.v_min_m >= region.v_max_m) {
-    Invalid("TwinModel::CoverageOf: region [" + FormatNumber(region.u_min_m) + ", " +
+    ThrowInvalidArgument("TwinModel::CoverageOf: region [" + FormatNumber(region.u_min_m) + ", " +
             FormatNumber(region.u_max_m) + "] x [" + FormatNumber(region.v_min_m) + ", " +
             FormatNumber(region.v_max_m) +
             "] is not valid; expected finite bounds with u_min < u_max and v_min < v_max");
@@ -229,14 +225,14 @@ RegionCoverage TwinModel::CoverageOf(const RectUv& region) const {
 std::vector<RegionCoverage> TwinModel::LeastCovered(double window_m, double stride_m,
                                                     std::size_t k) const {
   if (!std::isfinite(window_m) || window_m <= 0.0) {
-    Invalid("TwinModel::LeastCovered: window_m = " + FormatNumber(window_m) +
+    ThrowInvalidArgument("TwinModel::LeastCovered: window_m = " + FormatNumber(window_m) +
             " is not valid; expected a finite value > 0");
   }
   if (!std::isfinite(stride_m) || stride_m <= 0.0) {
-    Invalid("TwinModel::LeastCovered: stride_m = " + FormatNumber(stride_m) +
+    ThrowInvalidArgument("TwinModel::LeastCovered: stride_m = " + FormatNumber(stride_m) +
             " is not valid; expected a finite value > 0");
   }
-  if (k == 0) Invalid("TwinModel::LeastCovered: k = 0 is not valid; expected k >= 1");
+  if (k == 0) ThrowInvalidArgument("TwinModel::LeastCovered: k = 0 is not valid; expected k >= 1");
   return map_.LeastCovered(window_m, stride_m, k);
 }
 
@@ -275,13 +271,13 @@ TwinModelSnapshot TwinModel::Snapshot() const {
 void TwinModel::Restore(const TwinModelSnapshot& s) {
   const std::string where = "TwinModel::Restore: ";
   if (s.mission_id != params_.mission_id) {
-    Invalid(where + "the snapshot is for mission " + std::to_string(s.mission_id.value()) +
+    ThrowInvalidArgument(where + "the snapshot is for mission " + std::to_string(s.mission_id.value()) +
             "; this twin runs mission " + std::to_string(params_.mission_id.value()));
   }
   if (s.surface_kind != surface_.kind() || s.u_length_m != surface_.u_length_m() ||
       s.v_length_m != surface_.v_length_m() || s.resolution_m != params_.coverage.resolution_m ||
       s.cell_count != map_.cell_count()) {
-    Invalid(where + "the snapshot is for a " + s.surface_kind + " of " +
+    ThrowInvalidArgument(where + "the snapshot is for a " + s.surface_kind + " of " +
             FormatNumber(s.u_length_m) + " x " + FormatNumber(s.v_length_m) + " m at " +
             FormatNumber(s.resolution_m) + " m (" + std::to_string(s.cell_count) +
             " cells); this twin has a " + surface_.kind() + " of " +
@@ -290,18 +286,18 @@ void TwinModel::Restore(const TwinModelSnapshot& s) {
             std::to_string(map_.cell_count()) + " cells)");
   }
   if (static_cast<std::size_t>(s.phase) >= kMissionPhaseCount) {
-    Invalid(where + "phase = " + std::to_string(static_cast<int>(s.phase)) + " is not a phase");
+    ThrowInvalidArgument(where + "phase = " + std::to_string(static_cast<int>(s.phase)) + " is not a phase");
   }
   // Mission times are maxima from 0: a negative one is as corrupt as a non-finite one.
   auto time_ok = [](double t) { return std::isfinite(t) && t >= 0.0; };
   if (!time_ok(s.elapsed_s) || !time_ok(s.latest_sample_time_s) ||
       (s.time_complete_s && !time_ok(*s.time_complete_s))) {
-    Invalid(where + "a mission time is negative or not finite (elapsed_s " + FormatNumber(s.elapsed_s) +
+    ThrowInvalidArgument(where + "a mission time is negative or not finite (elapsed_s " + FormatNumber(s.elapsed_s) +
             ", latest_sample_time_s " + FormatNumber(s.latest_sample_time_s) + "); expected finite values >= 0");
   }
   for (const auto& robot : s.robots) {
     if (!ControlStateFromIndex(static_cast<int>(robot.state.control_state))) {
-      Invalid(where + "robot " + std::to_string(robot.state.robot_id.value()) +
+      ThrowInvalidArgument(where + "robot " + std::to_string(robot.state.robot_id.value()) +
               " has control_state " + std::to_string(static_cast<int>(robot.state.control_state)) +
               "; expected 0.." + std::to_string(kControlStateCount - 1));
     }
@@ -311,7 +307,7 @@ void TwinModel::Restore(const TwinModelSnapshot& s) {
   for (const auto& [cell, certainty] : s.certainties) {
     if (cell >= map.cell_count() || !std::isfinite(certainty) || certainty < 0.0 ||
         certainty > 1.0) {
-      Invalid(where + "cell " + std::to_string(cell) + " certainty " + FormatNumber(certainty) +
+      ThrowInvalidArgument(where + "cell " + std::to_string(cell) + " certainty " + FormatNumber(certainty) +
               " is not valid; expected a cell below " + std::to_string(map.cell_count()) +
               " and a certainty in [0, 1]");
     }
