@@ -191,7 +191,7 @@ json BuildReport(const ReportInputs& in) {
   }
   SecondsPerState sim_total{};
   for (const SimRobot& robot : sim.robots) {
-    for (std::size_t i = 0; i < kControlStateCount; ++i) sim_total[i] += robot.seconds_per_state[i];
+    for (std::size_t i = 0; i < kControlStateCount; ++i) sim_total[i] += robot.seconds_in_state[i];
   }
   report["control_states"] = {
       {"total_s", SecondsJson(total)},

@@ -104,7 +104,7 @@ SimResult ParseSimResult(const json& doc) {
     for (std::size_t k = 0; k < kControlStateCount; ++k) {
       const std::string name(ToString(static_cast<ControlState>(k)));
       const auto it = seconds.find(name);
-      if (it != seconds.end()) robot.seconds_per_state[k] = Number(*it, path + "/seconds_per_state/" + name);
+      if (it != seconds.end()) robot.seconds_in_state[k] = Number(*it, path + "/seconds_per_state/" + name);
     }
     if (const auto track = r.find("track"); track != r.end()) {
       Array(*track, path + "/track");

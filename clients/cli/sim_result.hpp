@@ -26,7 +26,7 @@ struct SimTrackPoint {
 
 struct SimRobot {
   std::uint32_t robot_id{0};
-  SecondsPerState seconds_per_state{};
+  SecondsPerState seconds_in_state{};
   std::vector<SimTrackPoint> track;
 };
 

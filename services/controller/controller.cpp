@@ -179,12 +179,12 @@ ControllerOutput Controller::Step(const RobotObservation& observation, const Swa
   PeerState state;
   state.robot_id = id_;
   state.seq = state_seq_++;
-  state.time_s = time_s_;
+  state.mission_time_s = time_s_;
   state.uv_S = uv_S_;
   state.heading_rad = heading_rad_;
-  state.state = reported_;
+  state.control_state = reported_;
   state.niche_partner = partner_;
-  state.seconds_per_state = seconds_;
+  state.seconds_in_state = seconds_;
   out.outbox.state = state;
 
   last_mode_ = mode_;
@@ -402,7 +402,7 @@ bool Controller::OnDeclaredFlank(const Uv& uv_S) const {
 bool Controller::NearActiveNiche(const Uv& uv_S) const {
   for (const auto& [peer_id, peer] : peers_) {
     if (partner_ && peer_id == *partner_) continue;
-    const bool localising = peer.state == ControlState::kPso || peer.niche_partner.has_value();
+    const bool localising = peer.control_state == ControlState::kPso || peer.niche_partner.has_value();
     if (localising && peer.niche_partner != id_ &&
         surface_.Distance(uv_S, peer.uv_S) <= params_.exclusion_radius_m) {
       return true;
@@ -427,8 +427,8 @@ bool Controller::YieldsToOtherNiche() const {
   for (const auto& [peer_id, peer] : peers_) {
     if (partner_ && peer_id == *partner_) continue;
     if (peer.niche_partner == id_) continue;
-    const bool in_niche = peer.state == ControlState::kPso ||
-                          (peer.niche_partner && peer.state == ControlState::kCollisionAvoidance);
+    const bool in_niche = peer.control_state == ControlState::kPso ||
+                          (peer.niche_partner && peer.control_state == ControlState::kCollisionAvoidance);
     if (!in_niche) continue;
     if (surface_.Distance(peer.uv_S, pbest_.uv_S) > params_.exclusion_radius_m) continue;
     const std::uint32_t other_lowest = peer.niche_partner
@@ -614,7 +614,7 @@ std::vector<NearbyRobot> Controller::NearbyForRightOfWay() const {
   std::vector<NearbyRobot> robots;
   for (const auto& [peer_id, peer] : peers_) {
     if (surface_.Distance(uv_S_, peer.uv_S) >= params_.sweep.right_of_way.distance_m) continue;
-    const bool theirs = localising(peer.state, peer.niche_partner.has_value());
+    const bool theirs = localising(peer.control_state, peer.niche_partner.has_value());
     robots.push_back(NearbyRobot{peer.uv_S, (theirs && !own) || (theirs == own && peer_id < id_)});
   }
   return robots;
@@ -677,7 +677,7 @@ void Controller::Recruit(ControllerOutput& out) {
   std::optional<RobotId> nearest;
   double best_distance = std::numeric_limits<double>::infinity();
   for (const auto& [peer_id, peer] : peers_) {
-    if (!IsWalkingState(peer.state) || peer.niche_partner || declined_.count(peer_id) > 0) {
+    if (!IsWalkingState(peer.control_state) || peer.niche_partner || declined_.count(peer_id) > 0) {
       continue;
     }
     const double distance = surface_.Distance(uv_S_, peer.uv_S);
@@ -695,7 +695,7 @@ void Controller::Declare(const CoverageMap& replica, ControllerOutput& out) {
   SourceDeclaration declaration;
   declaration.robot_id = id_;
   declaration.seq = declaration_seq_++;
-  declaration.time_s = time_s_;
+  declaration.mission_time_s = time_s_;
   declaration.uv_S = *niche_bracket_.best_uv_S();
   if (sweeper_) declaration.uv_S = PeakCentroid();
   declaration.peak_mps2 = niche_bracket_.best_mps2();

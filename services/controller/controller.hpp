@@ -139,7 +139,7 @@ class Controller {
   /// The niche's confirmation evidence (meaningful while initiating a niche).
   const PeakBracket& niche_bracket() const { return niche_bracket_; }
   const std::vector<SourceDeclaration>& known_sources() const { return known_sources_; }
-  const SecondsPerState& seconds_per_state() const { return seconds_; }
+  const SecondsPerState& seconds_in_state() const { return seconds_; }
   const ControllerParams& params() const { return params_; }
 
  private:

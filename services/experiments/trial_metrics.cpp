@@ -102,7 +102,7 @@ TrialMetrics MeasureTrial(const std::string& scenario, const MissionResult& resu
   for (const RobotOutcome& robot : result.robots) {
     std::array<double, kReportedStates.size()> row{};
     for (std::size_t i = 0; i < kReportedStates.size(); ++i) {
-      row[i] = robot.seconds_per_state[static_cast<std::size_t>(kReportedStates[i])];
+      row[i] = robot.seconds_in_state[static_cast<std::size_t>(kReportedStates[i])];
     }
     m.robot_seconds.push_back(row);
     const int still = LongestStillRun(robot.track, surface, stuck.still_distance_m);

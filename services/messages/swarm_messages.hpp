@@ -1,7 +1,9 @@
 #pragma once
-/// The domain messages robots of a swarm exchange, as plain structs (no DDS). The DDS layer
-/// converts them to and from the IDL types; the in-process transport moves them as they are.
-/// All positions are surface coordinates uv_S in metres, all times mission time in seconds.
+/// The domain messages robots of a swarm exchange, as plain structs (no DDS): the one vocabulary
+/// of the tree. The twin's input records (records.hpp) are these messages plus what the wire adds
+/// to them. services/wire converts both to and from the IDL types; the in-process transport moves
+/// these as they are. Positions are surface coordinates uv_S in metres, times mission time in
+/// seconds since mission start (the field names are the IDL's).
 
 #include <cstdint>
 #include <optional>
@@ -19,28 +21,31 @@ namespace swarmtwin {
 struct PeerState {
   RobotId robot_id;
   std::uint64_t seq{0};  ///< per-robot, +1 per published state
-  double time_s{0.0};
+  double mission_time_s{0.0};
   Uv uv_S{0.0, 0.0};
   double heading_rad{0.0};                        ///< in the (u, v) plane, from +u towards +v
-  ControlState state{ControlState::kRandomWalk};  ///< the state of the step just taken
-  std::optional<RobotId> niche_partner;           ///< set while in a two-robot niche
-  SecondsPerState seconds_per_state{};            ///< cumulative mission seconds per state
+  ControlState control_state{ControlState::kRandomWalk};  ///< the state of the step just taken
+  std::optional<RobotId> niche_partner;                   ///< set while in a two-robot niche
+  /// Cumulative seconds the robot has spent in each control state since mission start, indexed by
+  /// ControlState. Cumulative so that a lost state message loses nothing.
+  SecondsPerState seconds_in_state{};
 };
 
 /// One vibration reading: the peak acceleration amplitude a robot sensed at uv_S.
 struct Sample {
   RobotId robot_id;
   std::uint64_t seq{0};  ///< per-robot, +1 per sample
-  double time_s{0.0};
+  double mission_time_s{0.0};
   Uv uv_S{0.0, 0.0};
   double amplitude_mps2{0.0};
 };
 
-/// A confirmed failure source, declared by the niche that localised it.
+/// A failure source reported by the niche that localised it: on the robots' side always a
+/// confirmed declaration (a twin record may also be a candidate, SourceReportRecord::confirmed).
 struct SourceDeclaration {
   RobotId robot_id;      ///< the declaring robot
   std::uint64_t seq{0};  ///< per-robot, +1 per declaration
-  double time_s{0.0};
+  double mission_time_s{0.0};
   Uv uv_S{0.0, 0.0};      ///< best estimate of the source position
   double peak_mps2{0.0};  ///< highest amplitude the niche sensed
   std::vector<RobotId> niche_members;
@@ -62,14 +67,14 @@ struct NicheMessage {
   std::uint64_t niche_id{0};  ///< chosen by the requester: (requester id << 32) | counter
   std::uint64_t seq{0};       ///< per-sender, +1 per niche message (deterministic ordering)
   Uv target_uv_S{0.0, 0.0};   ///< request: where the requester picked up the cue
-  double time_s{0.0};
+  double mission_time_s{0.0};
 };
 
 /// An operator command to every robot.
 struct MissionCommand {
   MissionCommandKind kind{MissionCommandKind::kStart};
-  std::uint64_t seq{0};
-  double time_s{0.0};
+  std::uint64_t seq{0};  ///< the command's id (the IDL's command_id)
+  double mission_time_s{0.0};
 };
 
 /// Everything one robot publishes in one step.

@@ -6,7 +6,7 @@
 
 namespace swarmtwin::sim {
 
-using wire::FromSwarmMsg;
+using wire::ForRobot;
 using wire::ToMsg;
 
 DdsSwarmTransport::DdsSwarmTransport(dds::Participant& participant, const Surface& surface,
@@ -98,13 +98,13 @@ void DdsSwarmTransport::Drain() {
   };
   for (const auto& wire : sample_reader_.Take()) {
     if (foreign(wire.mission_id())) continue;
-    auto samples = FromSwarmMsg(wire);
+    auto samples = ForRobot(wire);
     auto& outbox = arrived(RobotId(wire.robot_id()));
     outbox.samples.insert(outbox.samples.end(), samples.begin(), samples.end());
   }
   for (const auto& wire : state_reader_.Take()) {
     if (foreign(wire.mission_id())) continue;
-    const auto state = FromSwarmMsg(wire);
+    const auto state = ForRobot(wire);
     if (!state) {
       ++dropped_;
       if (local_.count(RobotId(wire.robot_id()))) ++received_local_;
@@ -115,13 +115,13 @@ void DdsSwarmTransport::Drain() {
   }
   for (const auto& wire : report_reader_.Take()) {
     if (foreign(wire.mission_id())) continue;
-    const auto declaration = FromSwarmMsg(wire);
+    const auto declaration = ForRobot(wire);
     auto& outbox = arrived(RobotId(wire.robot_id()));
     if (declaration) outbox.declarations.push_back(*declaration);
   }
   for (const auto& wire : niche_reader_.Take()) {
     if (foreign(wire.mission_id())) continue;
-    const auto message = FromSwarmMsg(wire);
+    const auto message = ForRobot(wire);
     if (!message) {
       ++dropped_;
       if (local_.count(RobotId(wire.from_robot()))) ++received_local_;
@@ -131,7 +131,7 @@ void DdsSwarmTransport::Drain() {
   }
   for (const auto& wire : command_reader_.Take()) {
     if (foreign(wire.mission_id())) continue;
-    if (const auto command = FromSwarmMsg(wire)) {
+    if (const auto command = ForRobot(wire)) {
       commands_.push_back(*command);
     } else {
       ++dropped_;

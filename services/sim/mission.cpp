@@ -327,7 +327,7 @@ MissionResult Mission::Result() const {
     source.found = true;
     source.found_uv_S = declaration.uv_S;
     source.error_m = nearest_m;
-    source.time_found_s = declaration.time_s;
+    source.time_found_s = declaration.mission_time_s;
     source.declared_by = declaration.robot_id;
     source.niche_members = declaration.niche_members;
   }
@@ -335,7 +335,7 @@ MissionResult Mission::Result() const {
     RobotOutcome robot;
     robot.robot_id = controllers_[i].id();
     robot.start = starts_[i];
-    robot.seconds_per_state = controllers_[i].seconds_per_state();
+    robot.seconds_in_state = controllers_[i].seconds_in_state();
     robot.final_state = controllers_[i].state();
     robot.track = tracks_[i];
     result.robots.push_back(std::move(robot));

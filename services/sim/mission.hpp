@@ -87,7 +87,7 @@ struct TrackPoint {
 struct RobotOutcome {
   RobotId robot_id;
   StartPose start;
-  SecondsPerState seconds_per_state{};
+  SecondsPerState seconds_in_state{};
   ControlState final_state{ControlState::kRandomWalk};
   std::vector<TrackPoint> track;
 };

@@ -46,7 +46,7 @@ nlohmann::json ToJson(const MissionResult& result) {
     }
     j["robots"].push_back({{"robot_id", r.robot_id.value()},
                            {"start_uv", UvJson(r.start.uv_S)},
-                           {"seconds_per_state", SecondsJson(r.seconds_per_state)},
+                           {"seconds_per_state", SecondsJson(r.seconds_in_state)},
                            {"final_state", std::string(ToString(r.final_state))},
                            {"track", track}});
   }

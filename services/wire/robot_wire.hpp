@@ -1,7 +1,10 @@
 #pragma once
-/// The one place where the simulator's swarm messages (services/messages/swarm_messages.hpp)
-/// meet the wire types generated from idl/. A simulated robot publishes exactly what a real one
-/// would: its world position comes from the surface embedding of its (u, v).
+/// The robots' side of the wire: their messages (services/messages/swarm_messages.hpp) to and
+/// from the types generated from idl/. A simulated robot publishes exactly what a real one would:
+/// its world position comes from the surface embedding of its (u, v). Encoding and decoding go
+/// through the twin's record conversions (twin_wire.hpp), so each topic has one encoder and one
+/// decoder; what a robot adds is the stamping (mission, p_W) and, on receipt, refusing what it
+/// must not act on.
 
 #include "services/messages/swarm_messages.hpp"
 #include "services/dds/topic_traits.hpp"
@@ -22,12 +25,13 @@ msg::VibrationSampleBatch ToMsg(RobotId robot, std::uint64_t batch_seq,
 msg::SourceReport ToMsg(const SourceDeclaration& declaration, const WireContext& ctx);
 msg::NicheMessage ToMsg(const NicheMessage& message, const WireContext& ctx);
 
-/// nullopt for an enumerator outside the domain enum (a foreign writer's bug).
-std::optional<PeerState> FromSwarmMsg(const msg::RobotState& state);
-std::vector<Sample> FromSwarmMsg(const msg::VibrationSampleBatch& batch);
-/// Only confirmed reports are declarations; candidates give nullopt.
-std::optional<SourceDeclaration> FromSwarmMsg(const msg::SourceReport& report);
-std::optional<NicheMessage> FromSwarmMsg(const msg::NicheMessage& message);
-std::optional<MissionCommand> FromSwarmMsg(const msg::MissionCommand& command);
+/// A message as a robot acts on it: nullopt for an enumerator outside the domain enum or a
+/// niche partner outside 0..INT32_MAX (a foreign writer's bug), and for a report that is only a
+/// candidate (a robot acts on declarations).
+std::optional<PeerState> ForRobot(const msg::RobotState& state);
+std::vector<Sample> ForRobot(const msg::VibrationSampleBatch& batch);
+std::optional<SourceDeclaration> ForRobot(const msg::SourceReport& report);
+std::optional<NicheMessage> ForRobot(const msg::NicheMessage& message);
+std::optional<MissionCommand> ForRobot(const msg::MissionCommand& command);
 
 }  // namespace swarmtwin::wire

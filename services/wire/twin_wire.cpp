@@ -49,13 +49,14 @@ std::vector<SampleRecord> FromMsg(const msg::VibrationSampleBatch& batch) {
   std::vector<SampleRecord> out;
   out.reserve(batch.samples().size());
   for (const auto& s : batch.samples()) {
-    out.push_back({.robot_id = RobotId(batch.robot_id()),
-                   .mission_id = MissionId(batch.mission_id()),
-                   .seq = s.seq(),
-                   .mission_time_s = s.mission_time_s(),
-                   .p_W = FromMsg(s.p_W()),
-                   .uv_S = FromMsg(s.uv()),
-                   .amplitude_mps2 = s.amplitude_mps2()});
+    SampleRecord& record = out.emplace_back();
+    record.robot_id = RobotId(batch.robot_id());
+    record.mission_id = MissionId(batch.mission_id());
+    record.seq = s.seq();
+    record.mission_time_s = s.mission_time_s();
+    record.p_W = FromMsg(s.p_W());
+    record.uv_S = FromMsg(s.uv());
+    record.amplitude_mps2 = s.amplitude_mps2();
   }
   return out;
 }
@@ -75,9 +76,12 @@ SourceReportRecord FromMsg(const msg::SourceReport& report) {
 }
 
 MissionCommandRecord FromMsg(const msg::MissionCommand& command) {
+  MissionCommandRecord out;
+  out.mission_id = MissionId(command.mission_id());
   // An out-of-range kind passes through: TwinModel::Apply refuses it with a message.
-  return MissionCommandRecord{.mission_id = MissionId(command.mission_id()),
-                              .kind = static_cast<MissionCommandKind>(command.kind())};
+  out.kind = static_cast<MissionCommandKind>(command.kind());
+  out.seq = command.command_id();
+  return out;
 }
 
 }  // namespace swarmtwin::wire

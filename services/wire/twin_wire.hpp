@@ -1,6 +1,7 @@
 #pragma once
-/// Robot records (services/messages/records.hpp) <-> wire types: what the twin ingests. Conversions
-/// never validate: the twin model's ingest checks every record it receives.
+/// Robot records (services/messages/records.hpp) <-> wire types: what the twin ingests, and the
+/// one encoder and decoder per topic that robot_wire.hpp builds on. Conversions never validate:
+/// the twin model's ingest checks every record it receives.
 
 #include "services/dds/topic_traits.hpp"
 #include "services/wire/wire_geometry.hpp"

@@ -271,10 +271,10 @@ int Run(const Options& o) {
         PeerState state;
         state.robot_id = RobotId(o.robot_id_base + static_cast<std::uint32_t>(r));
         state.seq = state_seq[static_cast<std::size_t>(r)]++;
-        state.time_s = time_s;
+        state.mission_time_s = time_s;
         const auto& here = rings[static_cast<std::size_t>(r)][sample_seq[static_cast<std::size_t>(r)] % kRingSteps];
         state.uv_S = Uv(here.uv().u_m(), here.uv().v_m());
-        state.seconds_per_state[0] = time_s;
+        state.seconds_in_state[0] = time_s;
         state_writer.Write(wire::ToMsg(state, robot_sent[static_cast<std::size_t>(r)], ctx));
         ++states;
       }

@@ -775,8 +775,8 @@ TEST(SimResult, ParsesTheSimulatorsResult) {
   EXPECT_EQ(*r.sources[0].found_uv_S, Uv(2.1, 3.0));
   EXPECT_FALSE(r.sources[1].found_uv_S.has_value());
   ASSERT_EQ(r.robots.size(), 1u);
-  EXPECT_EQ(r.robots[0].seconds_per_state[0], 200.0);
-  EXPECT_EQ(r.robots[0].seconds_per_state[2], 0.0);
+  EXPECT_EQ(r.robots[0].seconds_in_state[0], 200.0);
+  EXPECT_EQ(r.robots[0].seconds_in_state[2], 0.0);
   ASSERT_EQ(r.robots[0].track.size(), 2u);
   EXPECT_EQ(r.robots[0].track[1].state, swarmtwin::ControlState::kPso);
   EXPECT_EQ(r.coverage.size(), 2u);

@@ -20,7 +20,7 @@ PeerState Peer(std::uint32_t id, const Uv& uv, ControlState state,
   peer.robot_id = RobotId(id);
   peer.seq = seq;
   peer.uv_S = uv;
-  peer.state = state;
+  peer.control_state = state;
   peer.niche_partner = partner;
   return peer;
 }
@@ -49,7 +49,7 @@ TEST_F(ControllerTest, StartsInRandomWalkAndPublishesStateAndSample) {
   EXPECT_EQ(controller.mode(), ControlState::kRandomWalk);
   ASSERT_TRUE(out.outbox.state.has_value());
   EXPECT_EQ(out.outbox.state->robot_id, RobotId(1));
-  EXPECT_EQ(out.outbox.state->state, ControlState::kRandomWalk);
+  EXPECT_EQ(out.outbox.state->control_state, ControlState::kRandomWalk);
   ASSERT_EQ(out.outbox.samples.size(), 1u);
   EXPECT_EQ(out.outbox.samples[0].amplitude_mps2, kQuiet);
   EXPECT_EQ(out.outbox.samples[0].uv_S, Uv(2.0, 2.0));
@@ -220,7 +220,7 @@ TEST_F(ControllerTest, PsoStepsRespectTheGaitLimits) {
 TEST_F(ControllerTest, CollisionAvoidanceOverridesNearAWall) {
   Controller controller(RobotId(1), surface_, ControllerParams{}, 1);
   const ControllerOutput out = controller.Step(At(0.0, Uv(2.0, 0.04), kQuiet), {}, replica_);
-  EXPECT_EQ(out.outbox.state->state, ControlState::kCollisionAvoidance);
+  EXPECT_EQ(out.outbox.state->control_state, ControlState::kCollisionAvoidance);
   EXPECT_EQ(controller.mode(), ControlState::kRandomWalk);
   EXPECT_EQ(controller.state(), ControlState::kCollisionAvoidance);
 }
@@ -235,7 +235,7 @@ TEST_F(ControllerTest, PauseResumeAndAbort) {
   EXPECT_EQ(controller.mode(), ControlState::kPaused);
   EXPECT_EQ(paused.command.step_m, 0.0);
   EXPECT_TRUE(paused.outbox.samples.empty());
-  EXPECT_EQ(paused.outbox.state->state, ControlState::kPaused);
+  EXPECT_EQ(paused.outbox.state->control_state, ControlState::kPaused);
   SwarmInbox resume;
   resume.commands = {MissionCommand{MissionCommandKind::kResume, 2, 6.0}};
   controller.Step(At(6.0, Uv(2.0, 2.0), kCue), resume, replica_);
@@ -285,9 +285,9 @@ TEST_F(ControllerTest, CountsSecondsPerState) {
   controller.Step(At(6.0, Uv(2.0, 2.0), kQuiet), pause, replica_);
   const ControllerOutput out = controller.Step(At(12.0, Uv(2.0, 2.0), kQuiet), {}, replica_);
   const auto index = [](ControlState s) { return static_cast<std::size_t>(s); };
-  EXPECT_DOUBLE_EQ(controller.seconds_per_state()[index(ControlState::kRandomWalk)], 6.0);
-  EXPECT_DOUBLE_EQ(controller.seconds_per_state()[index(ControlState::kPaused)], 6.0);
-  EXPECT_EQ(out.outbox.state->seconds_per_state, controller.seconds_per_state());
+  EXPECT_DOUBLE_EQ(controller.seconds_in_state()[index(ControlState::kRandomWalk)], 6.0);
+  EXPECT_DOUBLE_EQ(controller.seconds_in_state()[index(ControlState::kPaused)], 6.0);
+  EXPECT_EQ(out.outbox.state->seconds_in_state, controller.seconds_in_state());
 }
 
 TEST_F(ControllerTest, RejectsNonFiniteObservationAndDecreasingTime) {
@@ -329,7 +329,7 @@ TEST_F(ControllerTest, SweepStartsSweepingItsShareReportedAsDirectedWalk) {
   Controller controller(RobotId(1), surface_, SweepParamsForTest(), 1);
   EXPECT_EQ(controller.mode(), ControlState::kDirectedWalk);
   const ControllerOutput out = controller.Step(At(0.0, Uv(0.2, 0.3), kQuiet), {}, replica_);
-  EXPECT_EQ(out.outbox.state->state, ControlState::kDirectedWalk);
+  EXPECT_EQ(out.outbox.state->control_state, ControlState::kDirectedWalk);
   EXPECT_GT(out.command.step_m + std::abs(out.command.turn_rad), 0.0);
 }
 
@@ -344,7 +344,7 @@ TEST_F(ControllerTest, SweepYieldsToALowerIdAheadInsteadOfBeingRepelled) {
   inbox.states = {Peer(1, Uv(0.12, 0.92), ControlState::kDirectedWalk, std::nullopt, 1)};
   const ControllerOutput out = controller.Step(
       RobotObservation{3.0, Uv(0.12, 0.97), -1.5707963267948966, kQuiet}, inbox, replica_);
-  EXPECT_EQ(out.outbox.state->state, ControlState::kCollisionAvoidance);
+  EXPECT_EQ(out.outbox.state->control_state, ControlState::kCollisionAvoidance);
   EXPECT_EQ(out.command.step_m, 0.0);  // waits: no repulsion pushes it backwards or sideways
 }
 

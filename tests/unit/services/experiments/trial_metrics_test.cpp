@@ -97,12 +97,12 @@ MissionResult TwoRobotResult(int still_ticks_of_robot_2) {
   result.sources = {found, missed};
   RobotOutcome a;
   a.robot_id = RobotId(1);
-  a.seconds_per_state[static_cast<std::size_t>(ControlState::kRandomWalk)] = 200.0;
-  a.seconds_per_state[static_cast<std::size_t>(ControlState::kCollisionAvoidance)] = 100.0;
+  a.seconds_in_state[static_cast<std::size_t>(ControlState::kRandomWalk)] = 200.0;
+  a.seconds_in_state[static_cast<std::size_t>(ControlState::kCollisionAvoidance)] = 100.0;
   a.track = Track(WalkThenStand(30, 0));
   RobotOutcome b;
   b.robot_id = RobotId(2);
-  b.seconds_per_state[static_cast<std::size_t>(ControlState::kPso)] = 300.0;
+  b.seconds_in_state[static_cast<std::size_t>(ControlState::kPso)] = 300.0;
   b.track = Track(WalkThenStand(5, still_ticks_of_robot_2));
   result.robots = {a, b};
   return result;

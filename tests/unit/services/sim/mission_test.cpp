@@ -38,7 +38,7 @@ TEST_F(MissionTest, SameSeedGivesTheSameMission) {
       ASSERT_EQ(a.robots[i].track[k].uv_S, b.robots[i].track[k].uv_S) << i << " " << k;
       ASSERT_EQ(a.robots[i].track[k].state, b.robots[i].track[k].state);
     }
-    EXPECT_EQ(a.robots[i].seconds_per_state, b.robots[i].seconds_per_state);
+    EXPECT_EQ(a.robots[i].seconds_in_state, b.robots[i].seconds_in_state);
   }
   ASSERT_EQ(a.declarations.size(), b.declarations.size());
   for (std::size_t i = 0; i < a.declarations.size(); ++i) {
@@ -69,7 +69,7 @@ TEST_F(MissionTest, RunsToTheThresholdAndFindsTheSource) {
   // Seconds per state add up to the mission time of every robot.
   for (const RobotOutcome& robot : result.robots) {
     double total = 0.0;
-    for (double s : robot.seconds_per_state) total += s;
+    for (double s : robot.seconds_in_state) total += s;
     EXPECT_NEAR(total, result.end_time_s - 3.0, 1e-9);
     EXPECT_EQ(robot.final_state, ControlState::kDone);
   }

@@ -114,7 +114,7 @@ class CheckpointTest : public ::testing::Test {
     report.uv_S = Uv(0.5, 3.5);
     report.p_W = surface_.PointAt(report.uv_S);
     model.IngestReport(report, kT0);  // pending
-    model.Apply(MissionCommandRecord{kMission, MissionCommandKind::kPause});
+    model.Apply(MissionCommandRecord{{MissionCommandKind::kPause}, kMission});
   }
 
   static void ExpectSameState(const TwinModel& a, const TwinModel& b) {

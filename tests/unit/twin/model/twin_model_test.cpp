@@ -142,7 +142,7 @@ TEST_F(TwinModelTest, RejectedRecordTouchesNeitherMapNorRegistriesNorPhase) {
 TEST_F(TwinModelTest, OperatorCommandsFollowThePhaseRules) {
   TwinModel model(surface_, Params());
   const auto apply = [&](MissionCommandKind kind) {
-    return model.Apply(MissionCommandRecord{kMission, kind});
+    return model.Apply(MissionCommandRecord{{kind}, kMission});
   };
   CommandResult r = apply(MissionCommandKind::kResume);
   EXPECT_FALSE(r.applied);
@@ -161,7 +161,7 @@ TEST_F(TwinModelTest, OperatorCommandsFollowThePhaseRules) {
   EXPECT_TRUE(apply(MissionCommandKind::kResume).applied);
   EXPECT_EQ(model.phase(), MissionPhase::kRunning);
 
-  const CommandResult other = model.Apply(MissionCommandRecord{MissionId(8), MissionCommandKind::kAbort});
+  const CommandResult other = model.Apply(MissionCommandRecord{{MissionCommandKind::kAbort}, MissionId(8)});
   EXPECT_FALSE(other.applied);
   EXPECT_THAT(other.message, HasSubstr("mission_id = 8 is not this twin's mission; expected 7"));
 
@@ -191,20 +191,20 @@ TEST_F(TwinModelTest, CompletesWhenCoverageReachesTheThresholdAndRecordsItsMissi
   EXPECT_DOUBLE_EQ(*status.time_complete_s, *crossing_time_s);
   EXPECT_GT(status.elapsed_s, *crossing_time_s);  // the sweep went on; the time stays
   EXPECT_GT(status.coverage_fraction, 0.95);
-  EXPECT_FALSE(model.Apply(MissionCommandRecord{kMission, MissionCommandKind::kAbort}).applied);
+  EXPECT_FALSE(model.Apply(MissionCommandRecord{{MissionCommandKind::kAbort}, kMission}).applied);
 }
 
 TEST_F(TwinModelTest, PausedMissionCompletesWhenLateSamplesCoverIt) {
   TwinModel model(surface_, Params());
-  model.Apply(MissionCommandRecord{kMission, MissionCommandKind::kStart});
-  model.Apply(MissionCommandRecord{kMission, MissionCommandKind::kPause});
+  model.Apply(MissionCommandRecord{{MissionCommandKind::kStart}, kMission});
+  model.Apply(MissionCommandRecord{{MissionCommandKind::kPause}, kMission});
   for (const SampleRecord& sample : Sweep(1)) model.IngestSample(sample, kT0);
   EXPECT_EQ(model.phase(), MissionPhase::kComplete);
 }
 
 TEST_F(TwinModelTest, AbortedMissionNeverCompletes) {
   TwinModel model(surface_, Params());
-  model.Apply(MissionCommandRecord{kMission, MissionCommandKind::kAbort});
+  model.Apply(MissionCommandRecord{{MissionCommandKind::kAbort}, kMission});
   for (const SampleRecord& sample : Sweep(1)) model.IngestSample(sample, kT0);
   EXPECT_EQ(model.phase(), MissionPhase::kAborted);
   EXPECT_FALSE(model.status().time_complete_s.has_value());
