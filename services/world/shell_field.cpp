@@ -20,19 +20,19 @@ ShellPatchField SolveShellField(const Surface& surface, const std::vector<Uv>& s
   if (sources_uv_S.empty()) ThrowInvalidArgument(where + "no sources; expected at least one");
   if (!(std::isfinite(params.load_n) && params.load_n > 0.0)) {
     ThrowInvalidArgument(where + "load_n = " + FormatNumber(params.load_n) +
-                 " is not valid; expected a finite value > 0");
+                         " is not valid; expected a finite value > 0");
   }
   if (!(std::isfinite(params.resolution_m) && params.resolution_m > 0.0)) {
     ThrowInvalidArgument(where + "resolution_m = " + FormatNumber(params.resolution_m) +
-                 " is not valid; expected a finite value > 0");
+                         " is not valid; expected a finite value > 0");
   }
   if (!(std::isfinite(params.background_mps2) && params.background_mps2 >= 0.0)) {
     ThrowInvalidArgument(where + "background_mps2 = " + FormatNumber(params.background_mps2) +
-                 " is not valid; expected a finite value >= 0");
+                         " is not valid; expected a finite value >= 0");
   }
   if (!std::isfinite(params.axial_offset_m) || !std::isfinite(params.arc_offset_m)) {
     ThrowInvalidArgument(where + "offsets (" + FormatNumber(params.arc_offset_m) + ", " +
-                 FormatNumber(params.axial_offset_m) + ") are not finite");
+                         FormatNumber(params.axial_offset_m) + ") are not finite");
   }
 
   ShellParams shell = params.shell;
@@ -45,9 +45,9 @@ ShellPatchField SolveShellField(const Surface& surface, const std::vector<Uv>& s
       params.axial_offset_m < 0.0 ? 0.5 * (length - v_length) : params.axial_offset_m;
   if (offset < 0.0 || offset + v_length > length * (1.0 + 1e-12)) {
     ThrowInvalidArgument(where + "the patch's axial span [" + FormatNumber(offset) + ", " + FormatNumber(offset + v_length) +
-                 "] m does not fit on the shell [0, " + FormatNumber(length) +
-                 "] m; expected axial_offset_m in [0, " + FormatNumber(length - v_length) +
-                 "] and a shell length_m >= the patch's axial length " + FormatNumber(v_length));
+                         "] m does not fit on the shell [0, " + FormatNumber(length) +
+                         "] m; expected axial_offset_m in [0, " + FormatNumber(length - v_length) +
+                         "] and a shell length_m >= the patch's axial length " + FormatNumber(v_length));
   }
 
   std::vector<ShellLoad> loads;
@@ -55,13 +55,13 @@ ShellPatchField SolveShellField(const Surface& surface, const std::vector<Uv>& s
     const Uv& uv = sources_uv_S[i];
     if (!surface.Contains(uv)) {
       ThrowInvalidArgument(where + "sources[" + std::to_string(i) + "] = (" + FormatNumber(uv.x()) + ", " +
-                   FormatNumber(uv.y()) + ") is not on the patch [0, " + FormatNumber(surface.u_length_m()) +
-                   "] x [0, " + FormatNumber(v_length) + "]");
+                           FormatNumber(uv.y()) + ") is not on the patch [0, " + FormatNumber(surface.u_length_m()) +
+                           "] x [0, " + FormatNumber(v_length) + "]");
     }
     const double x = offset + uv.y();
     if (!(x > 0.0 && x < length)) {
       ThrowInvalidArgument(where + "sources[" + std::to_string(i) + "] sits on an end of the shell (x = " +
-                   FormatNumber(x) + " m); expected x in (0, " + FormatNumber(length) + ")");
+                           FormatNumber(x) + " m); expected x in (0, " + FormatNumber(length) + ")");
     }
     loads.push_back({.kind = ShellLoad::Kind::kPoint,
                      .x_m = x,

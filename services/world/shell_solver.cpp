@@ -83,8 +83,8 @@ void RequireRange(const char* name, double value, double min, bool min_open, dou
                   (max_open ? value < max : value <= max);
   if (!ok) {
     ThrowInvalidArgument(std::string("ShellSolver: ") + name + " = " + FormatNumber(value) +
-                 " is not valid; expected a value in " + (min_open ? "(" : "[") + FormatNumber(min) + ", " +
-                 FormatNumber(max) + (max_open ? ")" : "]"));
+                         " is not valid; expected a value in " + (min_open ? "(" : "[") + FormatNumber(min) + ", " +
+                         FormatNumber(max) + (max_open ? ")" : "]"));
   }
 }
 
@@ -162,7 +162,7 @@ ShellSolver::ShellSolver(const ShellParams& params, const SeriesParams& series) 
   const double inf = std::numeric_limits<double>::infinity();
   if (!(params.radius_m > 0.0) || std::isnan(params.radius_m)) {
     ThrowInvalidArgument("ShellSolver: radius_m = " + FormatNumber(params.radius_m) +
-                 " is not valid; expected a value > 0 (+infinity for a flat plate)");
+                         " is not valid; expected a value > 0 (+infinity for a flat plate)");
   }
   RequireRange("length_m", params.length_m, 0.0, true, 1e6, false);
   RequireRange("circumference_m", params.circumference_m, 0.0, false, 1e6, false);
@@ -176,8 +176,8 @@ ShellSolver::ShellSolver(const ShellParams& params, const SeriesParams& series) 
   if (series.axial_modes < 0 || series.axial_modes > 100000 || series.circumferential_modes < 0 ||
       series.circumferential_modes > 100000) {
     ThrowInvalidArgument("ShellSolver: series mode counts (" + std::to_string(series.axial_modes) + ", " +
-                 std::to_string(series.circumferential_modes) +
-                 ") are not valid; expected integers in [0, 100000] (0 = automatic)");
+                         std::to_string(series.circumferential_modes) +
+                         ") are not valid; expected integers in [0, 100000] (0 = automatic)");
   }
   if (params.circumference_m == 0.0) {
     if (std::isinf(params.radius_m)) {
@@ -189,9 +189,9 @@ ShellSolver::ShellSolver(const ShellParams& params, const SeriesParams& series) 
   } else {
     if (params.circumference_m > 2.0 * std::numbers::pi * params.radius_m * (1.0 + 1e-12)) {
       ThrowInvalidArgument("ShellSolver: circumference_m = " + FormatNumber(params.circumference_m) +
-                   " exceeds the closed cylinder's 2 pi R = " +
-                   FormatNumber(2.0 * std::numbers::pi * params.radius_m) + "; expected a value in (0, " +
-                   FormatNumber(2.0 * std::numbers::pi * params.radius_m) + "]");
+                           " exceeds the closed cylinder's 2 pi R = " +
+                           FormatNumber(2.0 * std::numbers::pi * params.radius_m) + "; expected a value in (0, " +
+                           FormatNumber(2.0 * std::numbers::pi * params.radius_m) + "]");
     }
     circumference_m_ = params.circumference_m;
   }
@@ -252,9 +252,9 @@ ShellSolver::ShellSolver(const ShellParams& params, const SeriesParams& series) 
       std::sqrt(std::max(lowest, 0.0) / rho_h) / (2.0 * std::numbers::pi);
   if (params_.frequency_hz >= info_.lowest_natural_frequency_hz) {
     ThrowInvalidArgument("ShellSolver: frequency_hz = " + FormatNumber(params_.frequency_hz) +
-                 " is at or above the lowest natural frequency " +
-                 FormatNumber(info_.lowest_natural_frequency_hz) +
-                 " Hz of this undamped shell; expected a frequency below it");
+                         " is at or above the lowest natural frequency " +
+                         FormatNumber(info_.lowest_natural_frequency_hz) +
+                         " Hz of this undamped shell; expected a frequency below it");
   }
 }
 
@@ -280,7 +280,7 @@ ShellGrid ShellSolver::Solve(const std::vector<ShellLoad>& loads, double spacing
     const std::string name = "ShellSolver::Solve: loads[" + std::to_string(l) + "].";
     if (!(load.x_m > 0.0 && load.x_m < length)) {
       ThrowInvalidArgument(name + "x_m = " + FormatNumber(load.x_m) +
-                   " is not on the shell; expected a value in (0, " + FormatNumber(length) + ")");
+                           " is not on the shell; expected a value in (0, " + FormatNumber(length) + ")");
     }
     if (!std::isfinite(load.s_m)) ThrowInvalidArgument(name + "s_m = " + FormatNumber(load.s_m) + " is not finite");
     if (!std::isfinite(load.amplitude)) {
@@ -292,8 +292,8 @@ ShellGrid ShellSolver::Solve(const std::vector<ShellLoad>& loads, double spacing
   if (!(std::isfinite(spacing_m) && spacing_m > 0.0) ||
       (length / spacing_m) * (circumference / spacing_m) > 2e7) {
     ThrowInvalidArgument("ShellSolver::Solve: spacing_m = " + FormatNumber(spacing_m) +
-                 " is not valid; expected a finite value > 0 giving at most 2e7 nodes (>= " +
-                 FormatNumber(std::sqrt(length * circumference / 2e7)) + " m here)");
+                         " is not valid; expected a finite value > 0 giving at most 2e7 nodes (>= " +
+                         FormatNumber(std::sqrt(length * circumference / 2e7)) + " m here)");
   }
 
   const int mg = SmoothAtLeast(static_cast<int>(std::ceil(length / spacing_m - 1e-9)));
@@ -398,7 +398,7 @@ ShellSolver::RigidSolution ShellSolver::SolveWithRigidPatches(
   if (!(std::isfinite(collocation_spacing_m) && collocation_spacing_m > 0.0 &&
         collocation_spacing_m <= 1.0)) {
     ThrowInvalidArgument("ShellSolver::SolveWithRigidPatches: collocation_spacing_m = " +
-                 FormatNumber(collocation_spacing_m) + " is not valid; expected a value in (0, 1]");
+                         FormatNumber(collocation_spacing_m) + " is not valid; expected a value in (0, 1]");
   }
   const int step_i =
       std::max(1, static_cast<int>(std::floor(collocation_spacing_m / grid.dx_m + 1e-9)));
@@ -425,9 +425,9 @@ ShellSolver::RigidSolution ShellSolver::SolveWithRigidPatches(
           r.x_min_m > 0.0 && r.x_max_m < params_.length_m &&
           r.s_max_m - r.s_min_m < circumference_m_)) {
       ThrowInvalidArgument(name + "[" + FormatNumber(r.x_min_m) + ", " + FormatNumber(r.x_max_m) + "] x [" + FormatNumber(r.s_min_m) +
-                   ", " + FormatNumber(r.s_max_m) + "] is not valid; expected x_min < x_max inside (0, " +
-                   FormatNumber(params_.length_m) + ") and s_min < s_max spanning less than " +
-                   FormatNumber(circumference_m_));
+                           ", " + FormatNumber(r.s_max_m) + "] is not valid; expected x_min < x_max inside (0, " +
+                           FormatNumber(params_.length_m) + ") and s_min < s_max spanning less than " +
+                           FormatNumber(circumference_m_));
     }
     const int i_low = static_cast<int>(std::ceil(r.x_min_m / grid.dx_m - 1e-9));
     const int i_high = static_cast<int>(std::floor(r.x_max_m / grid.dx_m + 1e-9));
@@ -435,7 +435,7 @@ ShellSolver::RigidSolution ShellSolver::SolveWithRigidPatches(
     const int k_high = static_cast<int>(std::floor((r.s_max_m - s0_m) / grid.ds_m + 1e-9));
     if (i_low > i_high || k_low > k_high) {
       ThrowInvalidArgument(name + "covers no grid node; expected a footprint larger than the grid step (" +
-                   FormatNumber(grid.dx_m) + " x " + FormatNumber(grid.ds_m) + " m)");
+                           FormatNumber(grid.dx_m) + " x " + FormatNumber(grid.ds_m) + " m)");
     }
     const std::size_t begin = nodes.size();
     for (const int i : indices(i_low, i_high, step_i)) {

@@ -52,36 +52,36 @@ GaussianVibrationField::GaussianVibrationField(const Surface& surface, GaussianF
     if (!std::isfinite(source.uv_S.x()) || !std::isfinite(source.uv_S.y()) ||
         !surface_.Contains(source.uv_S)) {
       ThrowInvalidArgument(name + "uv_S = " + FormatVector(source.uv_S) + " is not a point of the patch [0, " +
-                   FormatNumber(surface_.u_length_m()) + "] x [0, " + FormatNumber(surface_.v_length_m()) + "]");
+                           FormatNumber(surface_.u_length_m()) + "] x [0, " + FormatNumber(surface_.v_length_m()) + "]");
     }
     source.uv_S = surface_.Normalize(source.uv_S);
     if (!std::isfinite(source.peak_mps2) || source.peak_mps2 < 0.0) {
       ThrowInvalidArgument(name + "peak_mps2 = " + FormatNumber(source.peak_mps2) +
-                   " is not valid; expected a finite value >= 0");
+                           " is not valid; expected a finite value >= 0");
     }
     if (!std::isfinite(source.sigma_u_m) || source.sigma_u_m <= 0.0) {
       ThrowInvalidArgument(name + "sigma_u_m = " + FormatNumber(source.sigma_u_m) +
-                   " is not valid; expected a finite value > 0");
+                           " is not valid; expected a finite value > 0");
     }
     if (!std::isfinite(source.sigma_v_m) || source.sigma_v_m <= 0.0) {
       ThrowInvalidArgument(name + "sigma_v_m = " + FormatNumber(source.sigma_v_m) +
-                   " is not valid; expected a finite value > 0");
+                           " is not valid; expected a finite value > 0");
     }
   }
   if (!std::isfinite(params_.background_mps2) || params_.background_mps2 < 0.0) {
     ThrowInvalidArgument(where + "background_mps2 = " + FormatNumber(params_.background_mps2) +
-                 " is not valid; expected a finite value >= 0");
+                         " is not valid; expected a finite value >= 0");
   }
   if (!(params_.obstacle_transmission >= 0.0 && params_.obstacle_transmission <= 1.0)) {
     ThrowInvalidArgument(where + "obstacle_transmission = " + FormatNumber(params_.obstacle_transmission) +
-                 " is not valid; expected a value in [0, 1]");
+                         " is not valid; expected a value in [0, 1]");
   }
 }
 
 double GaussianVibrationField::AmplitudeAt(const Uv& uv_S) const {
   if (!std::isfinite(uv_S.x()) || !std::isfinite(uv_S.y())) {
     ThrowInvalidArgument("GaussianVibrationField::AmplitudeAt: uv_S = " + FormatVector(uv_S) +
-                 " is not finite");
+                         " is not finite");
   }
   const double u_length = surface_.u_length_m();
   const bool wraps = surface_.wraps_u();
@@ -127,22 +127,22 @@ GriddedVibrationField::GriddedVibrationField(double u0_m, double v0_m, double du
   }
   if (!std::isfinite(du_m) || du_m <= 0.0 || !std::isfinite(dv_m) || dv_m <= 0.0) {
     ThrowInvalidArgument(where + "spacing (" + FormatNumber(du_m) + ", " + FormatNumber(dv_m) +
-                 ") is not valid; expected finite values > 0");
+                         ") is not valid; expected finite values > 0");
   }
   if (nu < 1 || nv < 1) {
     ThrowInvalidArgument(where + "grid size " + std::to_string(nu) + " x " + std::to_string(nv) +
-                 " is not valid; expected at least 1 x 1");
+                         " is not valid; expected at least 1 x 1");
   }
   const std::size_t expected = static_cast<std::size_t>(nu) * static_cast<std::size_t>(nv);
   if (values_.size() != expected) {
     ThrowInvalidArgument(where + "got " + std::to_string(values_.size()) + " values for a " +
-                 std::to_string(nu) + " x " + std::to_string(nv) + " grid; expected " +
-                 std::to_string(expected));
+                         std::to_string(nu) + " x " + std::to_string(nv) + " grid; expected " +
+                         std::to_string(expected));
   }
   for (std::size_t i = 0; i < values_.size(); ++i) {
     if (!std::isfinite(values_[i]) || values_[i] < 0.0) {
       ThrowInvalidArgument(where + "values[" + std::to_string(i) + "] = " + FormatNumber(values_[i]) +
-                   " is not valid; expected a finite amplitude >= 0");
+                           " is not valid; expected a finite amplitude >= 0");
     }
   }
 }
@@ -150,7 +150,7 @@ GriddedVibrationField::GriddedVibrationField(double u0_m, double v0_m, double du
 double GriddedVibrationField::AmplitudeAt(const Uv& uv_S) const {
   if (!std::isfinite(uv_S.x()) || !std::isfinite(uv_S.y())) {
     ThrowInvalidArgument("GriddedVibrationField::AmplitudeAt: uv_S = " + FormatVector(uv_S) +
-                 " is not finite");
+                         " is not finite");
   }
   // Cell index and fraction along one axis, clamped to the grid.
   auto locate = [](double x, double x0, double dx, int n, int& i0, int& i1, double& t) {
@@ -221,7 +221,7 @@ GriddedVibrationField GriddedVibrationField::FromFile(const std::string& path) {
     }
     if (distinct.size() < 2) {
       ThrowInvalidArgument(where + "all points share " + name + " = " + FormatNumber(distinct.front()) +
-                   "; expected a grid with at least 2 distinct " + name + " values");
+                           "; expected a grid with at least 2 distinct " + name + " values");
     }
     x0 = distinct.front();
     n = static_cast<int>(distinct.size());
@@ -232,9 +232,9 @@ GriddedVibrationField GriddedVibrationField::FromFile(const std::string& path) {
         for (const Point& p : points) {
           if (std::abs(coordinate(p) - distinct[i]) <= merge) {
             ThrowInvalidArgument(where + "line " + std::to_string(p.line) + ": " + name + " = " +
-                         FormatNumber(distinct[i]) + " breaks the uniform spacing (gap " + FormatNumber(gap) +
-                         ", expected " + FormatNumber(dx) + " from " + FormatNumber(x0) + " to " +
-                         FormatNumber(xs.back()) + " in " + std::to_string(n - 1) + " steps)");
+                                 FormatNumber(distinct[i]) + " breaks the uniform spacing (gap " + FormatNumber(gap) +
+                                 ", expected " + FormatNumber(dx) + " from " + FormatNumber(x0) + " to " +
+                                 FormatNumber(xs.back()) + " in " + std::to_string(n - 1) + " steps)");
           }
         }
       }
@@ -253,7 +253,7 @@ GriddedVibrationField GriddedVibrationField::FromFile(const std::string& path) {
     const std::size_t index = static_cast<std::size_t>(iv) * nu + iu;
     if (line_of[index] != 0) {
       ThrowInvalidArgument(where + "line " + std::to_string(p.line) + ": point (" + FormatNumber(p.u) + ", " +
-                   FormatNumber(p.v) + ") repeats line " + std::to_string(line_of[index]));
+                           FormatNumber(p.v) + ") repeats line " + std::to_string(line_of[index]));
     }
     line_of[index] = p.line;
     values[index] = p.amplitude;
@@ -263,8 +263,8 @@ GriddedVibrationField GriddedVibrationField::FromFile(const std::string& path) {
       const double u = u0 + du * static_cast<double>(index % nu);
       const double v = v0 + dv * static_cast<double>(index / nu);
       ThrowInvalidArgument(where + "the points do not form a full " + std::to_string(nu) + " x " +
-                   std::to_string(nv) + " grid: no line gives the point (" + FormatNumber(u) + ", " +
-                   FormatNumber(v) + ")");
+                           std::to_string(nv) + " grid: no line gives the point (" + FormatNumber(u) + ", " +
+                           FormatNumber(v) + ")");
     }
   }
   return GriddedVibrationField(u0, v0, du, dv, nu, nv, std::move(values));
@@ -280,7 +280,7 @@ VibrationSensor::VibrationSensor(const VibrationField& field, SensorParams param
       noise_(0.0, params.noise_sigma_mps2 > 0.0 ? params.noise_sigma_mps2 : 1.0) {
   if (!std::isfinite(params_.noise_sigma_mps2) || params_.noise_sigma_mps2 < 0.0) {
     ThrowInvalidArgument("VibrationSensor: noise_sigma_mps2 = " + FormatNumber(params_.noise_sigma_mps2) +
-                 " is not valid; expected a finite value >= 0");
+                         " is not valid; expected a finite value >= 0");
   }
 }
 

@@ -13,15 +13,15 @@ TwinModelParams Validated(const Surface& surface, TwinModelParams params) {
   if (!std::isfinite(params.completion_coverage) || params.completion_coverage <= 0.0 ||
       params.completion_coverage > 1.0) {
     ThrowInvalidArgument("TwinModel: TwinModelParams.completion_coverage = " +
-            FormatNumber(params.completion_coverage) + " is not valid; expected a fraction in (0, 1]");
+                         FormatNumber(params.completion_coverage) + " is not valid; expected a fraction in (0, 1]");
   }
   for (std::size_t i = 0; i < params.ground_truth_uv_S.size(); ++i) {
     const Uv& uv = params.ground_truth_uv_S[i];
     if (!surface.Contains(uv)) {
       ThrowInvalidArgument("TwinModel: TwinModelParams.ground_truth_uv_S[" + std::to_string(i) + "] = " +
-              FormatVector(uv) + " is not valid; expected a finite point of the patch [0, " +
-              FormatNumber(surface.u_length_m()) + "] x [0, " +
-              FormatNumber(surface.v_length_m()) + "]");
+                           FormatVector(uv) + " is not valid; expected a finite point of the patch [0, " +
+                           FormatNumber(surface.u_length_m()) + "] x [0, " +
+                           FormatNumber(surface.v_length_m()) + "]");
     }
   }
   return params;
@@ -215,9 +215,9 @@ RegionCoverage TwinModel::CoverageOf(const RectUv& region) const {
                       std::isfinite(region.v_min_m) && std::isfinite(region.v_max_m);
   if (!finite || region.u_min_m >= region.u_max_m || region.v_min_m >= region.v_max_m) {
     ThrowInvalidArgument("TwinModel::CoverageOf: region [" + FormatNumber(region.u_min_m) + ", " +
-            FormatNumber(region.u_max_m) + "] x [" + FormatNumber(region.v_min_m) + ", " +
-            FormatNumber(region.v_max_m) +
-            "] is not valid; expected finite bounds with u_min < u_max and v_min < v_max");
+                         FormatNumber(region.u_max_m) + "] x [" + FormatNumber(region.v_min_m) + ", " +
+                         FormatNumber(region.v_max_m) +
+                         "] is not valid; expected finite bounds with u_min < u_max and v_min < v_max");
   }
   return map_.CoverageOf(region);
 }
@@ -226,11 +226,11 @@ std::vector<RegionCoverage> TwinModel::LeastCovered(double window_m, double stri
                                                     std::size_t k) const {
   if (!std::isfinite(window_m) || window_m <= 0.0) {
     ThrowInvalidArgument("TwinModel::LeastCovered: window_m = " + FormatNumber(window_m) +
-            " is not valid; expected a finite value > 0");
+                         " is not valid; expected a finite value > 0");
   }
   if (!std::isfinite(stride_m) || stride_m <= 0.0) {
     ThrowInvalidArgument("TwinModel::LeastCovered: stride_m = " + FormatNumber(stride_m) +
-            " is not valid; expected a finite value > 0");
+                         " is not valid; expected a finite value > 0");
   }
   if (k == 0) ThrowInvalidArgument("TwinModel::LeastCovered: k = 0 is not valid; expected k >= 1");
   return map_.LeastCovered(window_m, stride_m, k);
@@ -272,18 +272,18 @@ void TwinModel::Restore(const TwinModelSnapshot& s) {
   const std::string where = "TwinModel::Restore: ";
   if (s.mission_id != params_.mission_id) {
     ThrowInvalidArgument(where + "the snapshot is for mission " + std::to_string(s.mission_id.value()) +
-            "; this twin runs mission " + std::to_string(params_.mission_id.value()));
+                         "; this twin runs mission " + std::to_string(params_.mission_id.value()));
   }
   if (s.surface_kind != surface_.kind() || s.u_length_m != surface_.u_length_m() ||
       s.v_length_m != surface_.v_length_m() || s.resolution_m != params_.coverage.resolution_m ||
       s.cell_count != map_.cell_count()) {
     ThrowInvalidArgument(where + "the snapshot is for a " + s.surface_kind + " of " +
-            FormatNumber(s.u_length_m) + " x " + FormatNumber(s.v_length_m) + " m at " +
-            FormatNumber(s.resolution_m) + " m (" + std::to_string(s.cell_count) +
-            " cells); this twin has a " + surface_.kind() + " of " +
-            FormatNumber(surface_.u_length_m()) + " x " + FormatNumber(surface_.v_length_m()) +
-            " m at " + FormatNumber(params_.coverage.resolution_m) + " m (" +
-            std::to_string(map_.cell_count()) + " cells)");
+                         FormatNumber(s.u_length_m) + " x " + FormatNumber(s.v_length_m) + " m at " +
+                         FormatNumber(s.resolution_m) + " m (" + std::to_string(s.cell_count) +
+                         " cells); this twin has a " + surface_.kind() + " of " +
+                         FormatNumber(surface_.u_length_m()) + " x " + FormatNumber(surface_.v_length_m()) +
+                         " m at " + FormatNumber(params_.coverage.resolution_m) + " m (" +
+                         std::to_string(map_.cell_count()) + " cells)");
   }
   if (static_cast<std::size_t>(s.phase) >= kMissionPhaseCount) {
     ThrowInvalidArgument(where + "phase = " + std::to_string(static_cast<int>(s.phase)) + " is not a phase");
@@ -293,13 +293,13 @@ void TwinModel::Restore(const TwinModelSnapshot& s) {
   if (!time_ok(s.elapsed_s) || !time_ok(s.latest_sample_time_s) ||
       (s.time_complete_s && !time_ok(*s.time_complete_s))) {
     ThrowInvalidArgument(where + "a mission time is negative or not finite (elapsed_s " + FormatNumber(s.elapsed_s) +
-            ", latest_sample_time_s " + FormatNumber(s.latest_sample_time_s) + "); expected finite values >= 0");
+                         ", latest_sample_time_s " + FormatNumber(s.latest_sample_time_s) + "); expected finite values >= 0");
   }
   for (const auto& robot : s.robots) {
     if (!ControlStateFromIndex(static_cast<int>(robot.state.control_state))) {
       ThrowInvalidArgument(where + "robot " + std::to_string(robot.state.robot_id.value()) +
-              " has control_state " + std::to_string(static_cast<int>(robot.state.control_state)) +
-              "; expected 0.." + std::to_string(kControlStateCount - 1));
+                           " has control_state " + std::to_string(static_cast<int>(robot.state.control_state)) +
+                           "; expected 0.." + std::to_string(kControlStateCount - 1));
     }
   }
   // Build and check everything aside first, so that a bad snapshot changes nothing.
@@ -308,8 +308,8 @@ void TwinModel::Restore(const TwinModelSnapshot& s) {
     if (cell >= map.cell_count() || !std::isfinite(certainty) || certainty < 0.0 ||
         certainty > 1.0) {
       ThrowInvalidArgument(where + "cell " + std::to_string(cell) + " certainty " + FormatNumber(certainty) +
-              " is not valid; expected a cell below " + std::to_string(map.cell_count()) +
-              " and a certainty in [0, 1]");
+                           " is not valid; expected a cell below " + std::to_string(map.cell_count()) +
+                           " and a certainty in [0, 1]");
     }
     map.Raise(cell, certainty);
   }
