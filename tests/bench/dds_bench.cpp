@@ -23,6 +23,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -290,6 +291,28 @@ nlohmann::json Ingest(const Paths& p, const Options& o) {
   }
   const double sink_cost = Median(sink_cpu);
   const double twin_cost = Median(twin_cpu);
+  // Queries while ingesting: the loadgen's STATUS query every 20 ms during the runs above (one
+  // persistent QueryClient, as the gateway and a dashboard use), pooled over the repetitions.
+  // A failure is a query without a reply within 5 s.
+  nlohmann::json query_under_load = nlohmann::json::object();
+  for (const std::string kind : {"sink", "twin"}) {
+    std::vector<double> p50, p99, max;
+    std::uint64_t count = 0, failures = 0;
+    for (const auto& run : cost_runs) {
+      if (run["receiver"] != kind || run["result"].is_null()) continue;
+      const auto& q = run["result"]["query_rtt_ms"];
+      p50.push_back(q["p50"].get<double>());
+      p99.push_back(q["p99"].get<double>());
+      max.push_back(q["max"].get<double>());
+      count += q["count"].get<std::uint64_t>();
+      failures += q["failures"].get<std::uint64_t>();
+    }
+    std::printf("  STATUS query round trip while the %s ingests %.0f S/s: p50 %.2f ms, p99 %.2f ms, max %.1f ms "
+                "(medians over repetitions; %llu queries, %llu unanswered within 5 s)\n",
+                kind.c_str(), common, Median(p50), Median(p99), max.empty() ? 0.0 : *std::max_element(max.begin(), max.end()),
+                static_cast<unsigned long long>(count), static_cast<unsigned long long>(failures));
+    query_under_load[kind] = {{"p50_ms", Median(p50)}, {"p99_ms", Median(p99)}, {"queries", count}, {"failures", failures}};
+  }
   std::printf("  median ceiling: sink %.0f S/s, twin %.0f S/s; twin/sink %.2f (target >= 0.9); "
               "twin vs 100k S/s target: %.1fx\n",
               Median(sink_ceilings), Median(twin_ceilings), Median(ratios), Median(twin_ceilings) / 1e5);
@@ -304,7 +327,8 @@ nlohmann::json Ingest(const Paths& p, const Options& o) {
           {"median_ratio", Median(ratios)},
           {"cost_rate", common},
           {"sink_cpu_us_per_sample", sink_cost},
-          {"twin_cpu_us_per_sample", twin_cost}};
+          {"twin_cpu_us_per_sample", twin_cost},
+          {"query_under_load", query_under_load}};
 }
 
 // ---------------------------------------------------------------------------------------------

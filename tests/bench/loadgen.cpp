@@ -19,6 +19,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <cstdio>
@@ -196,6 +197,7 @@ int Run(const Options& o) {
   std::condition_variable monitor_cv;
   std::vector<MonitorPoint> points;
   std::vector<double> rtt_ms;
+  std::uint64_t query_failures = 0;  // no reply within 5 s, or an error reply: not in rtt_ms
   std::uint64_t last_accepted = 0;
   std::fprintf(stderr, "swarmtwin-loadgen: publishing\n");
   std::fflush(stderr);
@@ -216,6 +218,8 @@ int Run(const Options& o) {
         total = status(std::chrono::seconds(5));
       } catch (const Error& e) {
         std::fprintf(stderr, "swarmtwin-loadgen: %s\n", e.what());
+        std::lock_guard lock(monitor_mutex);
+        ++query_failures;
         continue;
       }
       const auto reply_at = Clock::now();
@@ -371,7 +375,9 @@ int Run(const Options& o) {
       {"backlog_first_half_mean", first_n > 0 ? nlohmann::json(first_half / first_n) : nlohmann::json(nullptr)},
       {"backlog_second_half_mean", second_n > 0 ? nlohmann::json(second_half / second_n) : nlohmann::json(nullptr)},
       {"monitor_points", points.size()},
-      {"query_rtt_ms", {{"p50", Percentile(rtt_ms, 0.5)}, {"p99", Percentile(rtt_ms, 0.99)}}},
+      {"query_rtt_ms", {{"p50", Percentile(rtt_ms, 0.5)}, {"p99", Percentile(rtt_ms, 0.99)},
+                        {"max", rtt_ms.empty() ? 0.0 : *std::max_element(rtt_ms.begin(), rtt_ms.end())},
+                        {"count", rtt_ms.size()}, {"failures", query_failures}}},
       {"latency_query_ms", query_probes.Json()},
       {"latency_status_topic_ms", status_probes.Json()}};
   std::printf("%s\n", out.dump().c_str());
