@@ -111,6 +111,8 @@ int RunRobot(Args* args) {
       partition = FlagValue(args, flag);
     } else if (strcmp(flag, "--quiet") == 0) {
       quiet = true;
+    } else if (strcmp(flag, "--xcdr2") == 0) {
+      SetWriterDataRepresentation(DDS_DATA_REPRESENTATION_XCDR2);
     } else if (strcmp(flag, "--uv") == 0) {
       do {
         if (path.n == kMaxWaypoints) {

@@ -133,6 +133,12 @@ dds_entity_t CreateParticipant(void) {
   return CheckEntity(dds_create_participant(domain, NULL, NULL), what);
 }
 
+static dds_data_representation_id_t g_writer_representation = DDS_DATA_REPRESENTATION_XCDR1;
+
+void SetWriterDataRepresentation(dds_data_representation_id_t representation) {
+  g_writer_representation = representation;
+}
+
 dds_qos_t* CreateTopicQos(const TopicSpec* spec, bool reader) {
   dds_qos_t* qos = dds_create_qos();
   if (qos == NULL) Fail(kExitInternal, "dds_create_qos: out of memory");
@@ -153,8 +159,9 @@ dds_qos_t* CreateTopicQos(const TopicSpec* spec, bool reader) {
     dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(t->liveliness_lease_s));
   }
   // The wire contract is XCDR1 (what Fast DDS 2.9 reads and writes for @final types).
-  const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
-  dds_qset_data_representation(qos, 1, &xcdr1);
+  const dds_data_representation_id_t representation =
+      reader ? DDS_DATA_REPRESENTATION_XCDR1 : g_writer_representation;
+  dds_qset_data_representation(qos, 1, &representation);
   return qos;
 }
 

@@ -51,9 +51,14 @@ dds_domainid_t DomainId(void);
 /// A participant on DomainId().
 dds_entity_t CreateParticipant(void);
 
-/// The QoS of spec's writers (reader == false) or readers, with data representation XCDR1.
-/// Caller deletes it with dds_delete_qos.
+/// The QoS of spec's writers (reader == false) or readers, with data representation XCDR1 (the
+/// writers': see SetWriterDataRepresentation). Caller deletes it with dds_delete_qos.
 dds_qos_t* CreateTopicQos(const TopicSpec* spec, bool reader);
+
+/// The data representation the writers created from now on offer; default XCDR1, the wire
+/// contract. Only to reproduce an integrator's mistake (robot --xcdr2): Fast DDS 2.9 reads XCDR1
+/// only, so such a writer never matches the twin, which counts it (dds_incompatible_writers).
+void SetWriterDataRepresentation(dds_data_representation_id_t representation);
 
 dds_entity_t CreateTopic(dds_entity_t participant, const TopicSpec* spec);
 dds_entity_t CreateWriter(dds_entity_t participant, const TopicSpec* spec);

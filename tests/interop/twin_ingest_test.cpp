@@ -259,5 +259,28 @@ TEST(TwinIngestTest, CycloneClientAndFastDdsCliReportTheSameStatus) {
   EXPECT_EQ(cli_view.value("phase", json()), kPhases[phase]);
 }
 
+TEST(TwinIngestTest, AWriterOfferingOnlyXcdr2NeverMatchesAndTheTwinCountsIt) {
+  RequireExecutable(SWARMTWIN_TWIN_EXECUTABLE);
+  if (HasFatalFailure()) return;
+  dds::Participant participant;
+  Twin twin;
+  ChildProcess robot({CycloneClient(), "robot", "--id", std::to_string(kRobotId), "--mission",
+                      std::to_string(kMissionId), "--samples", "4", "--xcdr2", "--quiet", "--timeout", "5"});
+  EXPECT_EQ(robot.WaitForExit(Clock::now() + kStepTimeout), 3)
+      << robot.command_line() << ": a writer offering only XCDR2 must not match the twin";
+  // Both writers (samples, state) are counted, and nothing they could have sent is.
+  dds::Reader<msg::MissionStatus> reader(participant);
+  const auto deadline = Clock::now() + kStepTimeout;
+  msg::MissionStatus last;
+  while (Clock::now() < deadline && last.dds_incompatible_writers() < 2) {
+    for (const auto& status : reader.Take()) {
+      if (status.mission_id() == kMissionId) last = status;
+    }
+    reader.WaitForData(200ms);
+  }
+  EXPECT_EQ(last.dds_incompatible_writers(), 2u) << ToJson(last).dump();
+  EXPECT_EQ(last.samples_accepted(), 0u);
+}
+
 }  // namespace
 }  // namespace swarmtwin::interop
