@@ -45,12 +45,8 @@ if(SWARMTWIN_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "SWARMTWIN_FUZZ needs clang (CXX=clang++-14), not ${CMAKE_CXX_COMPILER_ID}")
   endif()
-  # No coverage feedback from libstdc++ and OctoMap templates (still ASan/UBSan-checked): it
-  # guides nothing of ours, and octomap's tree constructor value-initialises 10^5 ray keys
-  # through them, which made every map-building harness 2-3x slower.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer
-                      -fsanitize-coverage-ignorelist=${PROJECT_SOURCE_DIR}/tests/fuzz/coverage-ignore.txt)
+                      -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 # A sanitizer build of everything (scripts/test-sanitized): "address,undefined" or "thread".
