@@ -27,14 +27,20 @@
 namespace swarmtwin::dds {
 
 namespace detail {
-/// Counts matches and wakes waiters; used by both endpoint kinds.
+/// Counts matches and wakes waiters; used by both endpoint kinds. Set runs on Fast DDS's threads
+/// and notifies under the lock, and the destructor takes the lock once: a middleware thread still
+/// inside Set when its endpoint is deleted finishes before the condition variable goes
+/// (ThreadSanitizer saw the notify after the unlock race with the destructor, twin_sim_test).
 class MatchWaiter {
  public:
+  MatchWaiter() = default;
+  MatchWaiter(const MatchWaiter&) = delete;
+  MatchWaiter& operator=(const MatchWaiter&) = delete;
+  ~MatchWaiter() { std::lock_guard lock(mutex_); }
+
   void Set(int count) {
-    {
-      std::lock_guard lock(mutex_);
-      count_ = count;
-    }
+    std::lock_guard lock(mutex_);
+    count_ = count;
     cv_.notify_all();
   }
   bool WaitFor(int at_least, std::chrono::milliseconds timeout) {
@@ -70,19 +76,22 @@ inline std::uint64_t IncarnationOf(const eprosima::fastdds::dds::SampleInfo& inf
 /// thread only bumps a counter, it never runs our code or waits on our locks. Thread-safe.
 class DataSignal {
  public:
+  DataSignal() = default;
+  DataSignal(const DataSignal&) = delete;
+  DataSignal& operator=(const DataSignal&) = delete;
+  /// Notify runs on Fast DDS's threads: it notifies under the lock, and the destructor takes the
+  /// lock once, so that a listener still inside Notify finishes first (as MatchWaiter).
+  ~DataSignal() { std::lock_guard lock(mutex_); }
+
   void Notify() {
-    {
-      std::lock_guard lock(mutex_);
-      ++count_;
-    }
+    std::lock_guard lock(mutex_);
+    ++count_;
     cv_.notify_all();
   }
   /// Also wakes Wait, for shutdown.
   void Stop() {
-    {
-      std::lock_guard lock(mutex_);
-      stopped_ = true;
-    }
+    std::lock_guard lock(mutex_);
+    stopped_ = true;
     cv_.notify_all();
   }
   /// Waits until Notify() was called since the previous Wait returned, Stop() was called, or the
@@ -229,6 +238,8 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
         eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       std::fprintf(stderr, "swarmtwin: delete_datareader failed\n");
     }
+    // A listener still inside on_data_available's locked part finishes before data_mutex_ goes.
+    std::lock_guard lock(data_mutex_);
   }
   /// A reader whose data wakes `signal` (which must outlive it); take with TakeEach.
   Reader(Participant& participant, const eprosima::fastdds::dds::DataReaderQos& qos,
@@ -317,10 +328,9 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
       return;
     }
     if (!callback_) {
-      {
-        std::lock_guard lock(data_mutex_);
-        ++notifications_;
-      }
+      // Under the lock, as MatchWaiter::Set: the waiter may delete this reader right after.
+      std::lock_guard lock(data_mutex_);
+      ++notifications_;
       data_cv_.notify_all();
       return;
     }

@@ -56,8 +56,8 @@ void QueryClient::OnReply(const msg::QueryReply& reply) {
       return;
     }
     it->second[reply.chunk_index()] = reply;
+    cv_.notify_all();  // under the lock: see dds::detail::MatchWaiter
   }
-  cv_.notify_all();
 }
 
 std::vector<msg::QueryReply> QueryClient::Request(msg::QueryRequest request,
