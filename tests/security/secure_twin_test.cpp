@@ -54,6 +54,10 @@ class SecureTwinTest : public ::testing::Test {
         dir_ + "/twin.log");
   }
   void TearDown() override {
+    // A SIGTERM before the twin's main() installed its handler kills it outright: under ASan its
+    // start-up took longer than a short test's body (31 ms). So wait until it is up.
+    test::WaitUntil([&] { return twin_->Output().find("waiting for robots") != std::string::npos || !twin_->running(); },
+                    20s);
     twin_->Signal(SIGTERM);
     EXPECT_EQ(twin_->WaitExit(20s), 0) << twin_->Output();
   }
