@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(swarmtwin VERSION 0.1.0 LANGUAGES C CXX)
 
 # Dependency order. A folder may include only itself and the folders above it; `twin/` and
-# `clients/` never include each other. tests/unit/layering.sh reads this table and checks every
+# `clients/` never include each other. tests/unit/layering.py reads this table and checks every
 # #include "..." of every source file against it; the folders marked (no DDS, no JSON) must also
 # include neither (the DDS host files of services/sim are named in the test).
 #   folder               targets                     what                                    kind
