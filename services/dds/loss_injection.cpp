@@ -17,6 +17,33 @@ constexpr const char* kValidForm =
     "expected a percentage 0..100 for every kind, or kind=percentage[,...] with kinds data, frag, "
     "heartbeat, acknack, gap, and optionally seed=N or periodic=1";
 
+// As config/dds/fastdds-loopback.xml's maxInitialPeersRange.
+constexpr std::uint32_t kInitialPeerSlots = 32;
+
+// Fast DDS 2.9.1's test transport probes only 4 participant slots per initial peer, whatever its
+// descriptor's maxInitialPeersRange says: test_UDPv4Transport constructs its UDPv4Transport base
+// with a default configuration, and that is what fills in the ports of an initial peer. Two
+// participants in slots 4 and up then never met: a twin started after four robot processes (slot
+// 4) and a fifth process (slot 5) found no twin (tests/faults/discovery_slots_test.cpp). So every
+// UDPv4 initial peer without a port becomes the metatraffic ports of the first 32 slots, as the
+// RTPS port mapping gives them for the domain.
+void ExpandInitialPeers(int domain_id, eprosima::fastdds::dds::DomainParticipantQos& qos) {
+  using eprosima::fastrtps::rtps::Locator_t;
+  eprosima::fastrtps::rtps::LocatorList_t expanded;
+  for (const Locator_t& peer : qos.wire_protocol().builtin.initialPeersList) {
+    if (peer.kind != LOCATOR_KIND_UDPv4 || peer.port != 0) {
+      expanded.push_back(peer);
+      continue;
+    }
+    for (std::uint32_t slot = 0; slot < kInitialPeerSlots; ++slot) {
+      Locator_t locator = peer;
+      locator.port = qos.wire_protocol().port.getUnicastPort(static_cast<std::uint32_t>(domain_id), slot);
+      expanded.push_back(locator);
+    }
+  }
+  qos.wire_protocol().builtin.initialPeersList = expanded;
+}
+
 // One seeded random stream for every drop decision of a participant (the transport sends from
 // several threads).
 class DropDice {
@@ -89,12 +116,12 @@ std::optional<LossPercentages> LossFromEnvironment() {
   return ParseLossPercentages(env);
 }
 
-void ApplyLossInjection(const LossPercentages& loss, eprosima::fastdds::dds::DomainParticipantQos& qos) {
+void ApplyLossInjection(const LossPercentages& loss, int domain_id, eprosima::fastdds::dds::DomainParticipantQos& qos) {
   auto udp = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
   udp->interfaceWhiteList = {"127.0.0.1"};
   udp->sendBufferSize = 4 * 1024 * 1024;
   udp->receiveBufferSize = 4 * 1024 * 1024;
-  udp->maxInitialPeersRange = 32;
+  udp->maxInitialPeersRange = kInitialPeerSlots;  // ignored by the transport: ExpandInitialPeers
   if (loss.periodic) {
     // Fast DDS's own counters: every k-th message of a kind (GAP has no percentage in 2.9).
     udp->dropDataMessagesPercentage = loss.data;
@@ -116,6 +143,7 @@ void ApplyLossInjection(const LossPercentages& loss, eprosima::fastdds::dds::Dom
   qos.transport().user_transports.clear();
   qos.transport().user_transports.push_back(udp);
   qos.transport().use_builtin_transports = false;
+  ExpandInitialPeers(domain_id, qos);
 }
 
 }  // namespace swarmtwin::dds

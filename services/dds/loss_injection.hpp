@@ -46,7 +46,9 @@ LossPercentages ParseLossPercentages(const std::string& text);
 /// @throws swarmtwin::Error (kInvalidArgument) as ParseLossPercentages.
 std::optional<LossPercentages> LossFromEnvironment();
 
-/// Replaces the user transports of `qos` by the loss-injecting UDPv4 transport on 127.0.0.1.
-void ApplyLossInjection(const LossPercentages& loss, eprosima::fastdds::dds::DomainParticipantQos& qos);
+/// Replaces the user transports of `qos` by the loss-injecting UDPv4 transport on 127.0.0.1, and
+/// every UDPv4 initial peer without a port by explicit ports of the 32 participant slots of
+/// `domain_id` (that transport would probe only 4).
+void ApplyLossInjection(const LossPercentages& loss, int domain_id, eprosima::fastdds::dds::DomainParticipantQos& qos);
 
 }  // namespace swarmtwin::dds

@@ -86,7 +86,7 @@ Participant::Participant(const ParticipantOptions& options) {
            "get_participant_qos_from_profile(" + profile + " in " + file + ")");
   qos.name(options.name.empty() ? "swarmtwin" : options.name);
   if (security_files) ApplySecurity(*security_files, qos);
-  if (const auto loss = LossFromEnvironment()) ApplyLossInjection(*loss, qos);
+  if (const auto loss = LossFromEnvironment()) ApplyLossInjection(*loss, domain_id_, qos);
   participant_ = CheckCreated(factory->create_participant(domain_id_, qos, &writers_,
                                                           fdds::StatusMask::none()),
                               "create_participant(domain " + std::to_string(domain_id_) + ")");

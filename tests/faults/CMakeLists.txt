@@ -52,3 +52,8 @@ if(TARGET swarmtwin_cyclone_client)
   target_compile_definitions(fault_cyclone_loss_test PRIVATE
     SWARMTWIN_CYCLONE_CLIENT="$<TARGET_FILE:swarmtwin_cyclone_client>")
 endif()
+
+swarmtwin_add_isolated_test(fault_discovery_slots_test LABEL faults TIMEOUT 120
+  SOURCES discovery_slots_test.cpp
+  LIBS swarmtwin_test_faults)
+add_dependencies(fault_discovery_slots_test swarmtwin-twin)

@@ -1,7 +1,8 @@
 // Robots of another vendor under packet loss: Cyclone DDS robots (swarmtwin-cyclone robot) write
 // to the Fast DDS twin while nftables drops 10 % of every datagram on lo at random (Cyclone has no
-// loss-injecting transport). A program of its own: after the many participants of
-// fault_loss_test, the twin was not found by the test's participant in one run (not diagnosed).
+// loss-injecting transport). A program of its own since the test's participant once found no
+// twin after the many participants of fault_loss_test (the test transport's 4 discovery slots,
+// RELIABILITY.md finding 4; fixed).
 #include "services/scenario/site.hpp"
 #include "tests/faults/fault_support.hpp"
 #include "tests/support/twin_client.hpp"

@@ -4,6 +4,7 @@
 #include "tests/support/error_message.hpp"
 
 #include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 
 #include <gtest/gtest.h>
 
@@ -45,7 +46,7 @@ TEST(LossInjection, RejectsAnUnknownKindNamingTheValidOnes) {
 TEST(LossInjection, ReplacesTheTransportsWithTheTestTransportAndNoSharedMemory) {
   eprosima::fastdds::dds::DomainParticipantQos qos;
   qos.transport().use_builtin_transports = true;
-  sdds::ApplyLossInjection(sdds::ParseLossPercentages("10"), qos);
+  sdds::ApplyLossInjection(sdds::ParseLossPercentages("10"), 0, qos);
   EXPECT_FALSE(qos.transport().use_builtin_transports);
   ASSERT_EQ(qos.transport().user_transports.size(), 1u);
   const auto* udp = dynamic_cast<const eprosima::fastdds::rtps::test_UDPv4TransportDescriptor*>(
@@ -54,4 +55,23 @@ TEST(LossInjection, ReplacesTheTransportsWithTheTestTransportAndNoSharedMemory) 
   EXPECT_EQ(udp->interfaceWhiteList, std::vector<std::string>{"127.0.0.1"});
   // Random drops go through the filters; the periodic counters stay at 0.
   EXPECT_EQ(udp->dropDataMessagesPercentage, 0);
+}
+
+TEST(LossInjection, GivesEveryInitialPeerWithoutAPortThe32ParticipantSlotsOfTheDomain) {
+  // The test transport itself probes only 4 slots (loss_injection.cpp), so the ports are explicit.
+  eprosima::fastdds::dds::DomainParticipantQos qos;
+  eprosima::fastrtps::rtps::Locator_t peer;
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, 127, 0, 0, 1);
+  qos.wire_protocol().builtin.initialPeersList.push_back(peer);
+  eprosima::fastrtps::rtps::Locator_t explicit_port = peer;
+  explicit_port.port = 9000;
+  qos.wire_protocol().builtin.initialPeersList.push_back(explicit_port);
+  sdds::ApplyLossInjection(sdds::ParseLossPercentages("0"), 3, qos);
+  std::vector<std::uint32_t> ports;
+  for (const auto& locator : qos.wire_protocol().builtin.initialPeersList) ports.push_back(locator.port);
+  ASSERT_EQ(ports.size(), 33u);
+  // Domain 3: 7400 + 250 * 3 + 10 + 2 * slot.
+  EXPECT_EQ(ports.front(), 8160u);
+  EXPECT_EQ(ports[31], 8160u + 2u * 31u);
+  EXPECT_EQ(ports.back(), 9000u) << "a peer with a port of its own is kept as it is";
 }
