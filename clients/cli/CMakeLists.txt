@@ -14,7 +14,8 @@ add_library(swarmtwin_cli_core STATIC
   wire_json.cpp wire_json.hpp)
 add_library(swarmtwin::cli_core ALIAS swarmtwin_cli_core)
 target_link_libraries(swarmtwin_cli_core
-  PUBLIC swarmtwin::common swarmtwin::dds swarmtwin::scenario swarmtwin::coverage nlohmann_json::nlohmann_json
+  PUBLIC swarmtwin::common swarmtwin::dds swarmtwin::wire swarmtwin::scenario swarmtwin::coverage
+    nlohmann_json::nlohmann_json
   PRIVATE swarmtwin::warnings)
 
 add_executable(swarmtwin_cli main.cpp)

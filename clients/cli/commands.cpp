@@ -99,6 +99,9 @@ int RunStatus(const GlobalOptions& options) {
                                    Percent(s.coverage_fraction()).c_str(), s.covered_area_m2(),
                                    s.total_area_m2(), s.covered_cells(), s.total_cells(),
                                    Percent(s.coverage_threshold()).c_str(), s.mean_certainty())});
+  if (s.shard_count() > 1) {
+    table.AddRow({"shards", Format("%u, by region (coverage summed over their cells)", s.shard_count())});
+  }
   table.AddRow({"mission time", Format("%s s (%s)", FormatSeconds(s.elapsed_s()).c_str(), FormatDuration(s.elapsed_s()).c_str())});
   table.AddRow({"threshold reached", s.time_complete_s() >= 0.0
                                          ? "at " + FormatSeconds(s.time_complete_s()) + " s"
@@ -331,6 +334,7 @@ int RunMapShow(const GlobalOptions& options, const MapShowOptions& show) {
   constexpr auto kQuiet = std::chrono::milliseconds(250);
   Inbox<msg::CoverageTile> inbox(twin.participant());
   std::map<std::uint32_t, msg::CoverageTile> tiles;
+  wire::ShardTileBoard shard_tiles;
   std::optional<msg::CoverageTile> first;
   std::size_t ignored = 0;
   std::string first_error;
@@ -343,7 +347,8 @@ int RunMapShow(const GlobalOptions& options, const MapShowOptions& show) {
         continue;
       }
       if (!first) first = tile;
-      tiles[tile.tile_id()] = std::move(tile);
+      // A sharded twin's shards each write their cells of a tile: merged pixel by pixel.
+      if (auto merged = shard_tiles.Update(tile)) tiles[tile.tile_id()] = std::move(*merged);
       last_new = Clock::now();
     }
     if (TilesComplete(tiles) && Clock::now() - last_new >= kQuiet) break;

@@ -1,7 +1,10 @@
 #include "clients/cli/twin_client.hpp"
 
 #include "services/common/error.hpp"
+#include "services/coverage/coverage_map.hpp"
+#include "services/wire/shard_status.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace swarmtwin::cli {
@@ -34,11 +37,11 @@ TwinClient::~TwinClient() {
   participant_.reset();
 }
 
-std::vector<msg::QueryReply> TwinClient::Ask(msg::QueryRequest request) {
+std::vector<std::vector<msg::QueryReply>> TwinClient::Ask(msg::QueryRequest request) {
   const std::string what = swarmtwin::dds::QueryKindName(request.kind());
-  std::vector<msg::QueryReply> replies;
+  std::vector<std::vector<msg::QueryReply>> shards;
   try {
-    replies = client_->Request(request, options_.timeout);
+    shards = client_->RequestAllShards(request, options_.timeout);
   } catch (const Error& e) {
     if (e.code() != ErrorCode::kTimeout) throw;
     const double seconds = static_cast<double>(options_.timeout.count()) / 1000.0;
@@ -46,38 +49,51 @@ std::vector<msg::QueryReply> TwinClient::Ask(msg::QueryRequest request) {
     std::snprintf(budget, sizeof budget, "%g s", seconds);
     // QueryClient names the environment's domain; this names the one actually used.
     const bool matched = client_->TwinMatched();
+    const std::string message = e.what();
+    const auto shards_at = message.find("; shards not complete");
     throw Error(ErrorCode::kTimeout,
                 matched ? "a twin on " + DescribeConnection(options_) + " did not complete its reply to the " +
-                              what + " query within " + budget
+                              what + " query within " + budget +
+                              (shards_at == std::string::npos ? "" : message.substr(shards_at))
                         : "no twin answered the " + what + " query on " + DescribeConnection(options_) +
                               " within " + budget +
                               " (is swarmtwin-twin running, on that domain and with that profile?)");
   }
-  if (replies.empty()) {
-    throw Error(ErrorCode::kInternal, "the twin sent no reply chunk to the " + what + " query");
+  for (const auto& replies : shards) {
+    const msg::QueryReply& first = replies.front();
+    if (first.error_code() != 0) {
+      const int code = first.error_code();
+      const ErrorCode error = code >= 1 && code <= 5 ? static_cast<ErrorCode>(code) : ErrorCode::kInternal;
+      const std::string shard =
+          first.shard_count() > 1 ? " (shard " + std::to_string(first.shard_index()) + ")" : "";
+      throw TwinRefused(error, "the twin" + shard + " refused the " + what + " query (" + ToString(error) +
+                                   "): " + first.error_msg().to_string());
+    }
   }
-  const msg::QueryReply& first = replies.front();
-  if (first.error_code() != 0) {
-    const int code = first.error_code();
-    const ErrorCode error =
-        code >= 1 && code <= 5 ? static_cast<ErrorCode>(code) : ErrorCode::kInternal;
-    throw TwinRefused(error, "the twin refused the " + what + " query (" + ToString(error) +
-                           "): " + first.error_msg().to_string());
-  }
-  return replies;
+  return shards;
 }
 
 msg::MissionStatus TwinClient::Status() {
   msg::QueryRequest request;
   request.kind(msg::QUERY_KIND_STATUS);
-  return Ask(request).front().status();
+  return MergedStatusOf(Ask(request));
 }
 
+msg::MissionStatus TwinClient::MergedStatusOf(const std::vector<std::vector<msg::QueryReply>>& shards) {
+  std::vector<msg::MissionStatus> statuses;
+  for (const auto& replies : shards) statuses.push_back(replies.front().status());
+  // RequestAllShards returned every shard's reply, so none is missing.
+  return wire::MergeShardStatuses(statuses).status;
+}
+
+// Every shard holds every robot and fuses every report (shard_status.hpp): the first shard's
+// answer is the mission's.
 TwinClient::Robots TwinClient::RobotList() {
   msg::QueryRequest request;
   request.kind(msg::QUERY_KIND_ROBOTS);
   Robots out;
-  for (const auto& chunk : Ask(request)) {
+  const auto shards = Ask(request);
+  for (const auto& chunk : shards.front()) {
     for (std::size_t i = 0; i < chunk.robots().size(); ++i) {
       out.robots.push_back(chunk.robots()[i]);
       out.lost.push_back(i < chunk.robots_lost().size() && chunk.robots_lost()[i]);
@@ -89,7 +105,7 @@ TwinClient::Robots TwinClient::RobotList() {
 std::vector<msg::ConfirmedSource> TwinClient::Sources() {
   msg::QueryRequest request;
   request.kind(msg::QUERY_KIND_SOURCES);
-  return Ask(request).front().sources();
+  return Ask(request).front().front().sources();
 }
 
 TwinClient::Certainty TwinClient::CertaintyAt(double u_m, double v_m) {
@@ -97,8 +113,11 @@ TwinClient::Certainty TwinClient::CertaintyAt(double u_m, double v_m) {
   request.kind(msg::QUERY_KIND_CERTAINTY_AT);
   request.point().u_m(u_m);
   request.point().v_m(v_m);
-  const msg::QueryReply reply = Ask(request).front();
-  return {.known = reply.certainty_known(), .certainty = reply.certainty()};
+  // The point's cell is held by one shard at most: the one that knows it.
+  for (const auto& replies : Ask(request)) {
+    if (replies.front().certainty_known()) return {.known = true, .certainty = replies.front().certainty()};
+  }
+  return {};
 }
 
 msg::RegionCoverage TwinClient::RegionCoverage(double u_min_m, double u_max_m, double v_min_m,
@@ -109,11 +128,14 @@ msg::RegionCoverage TwinClient::RegionCoverage(double u_min_m, double u_max_m, d
   request.region().u_max_m(u_max_m);
   request.region().v_min_m(v_min_m);
   request.region().v_max_m(v_max_m);
-  const msg::QueryReply reply = Ask(request).front();
-  if (reply.regions().empty()) {
-    throw Error(ErrorCode::kInternal, "the twin's REGION_COVERAGE reply holds no region");
+  std::vector<msg::RegionCoverage> parts;
+  for (const auto& replies : Ask(request)) {
+    if (replies.front().regions().empty()) {
+      throw Error(ErrorCode::kInternal, "the twin's REGION_COVERAGE reply holds no region");
+    }
+    parts.push_back(replies.front().regions().front());
   }
-  return reply.regions().front();
+  return wire::MergeRegionCoverage(parts);
 }
 
 std::vector<msg::RegionCoverage> TwinClient::LeastCovered(std::uint32_t k, double window_m) {
@@ -121,24 +143,41 @@ std::vector<msg::RegionCoverage> TwinClient::LeastCovered(std::uint32_t k, doubl
   request.kind(msg::QUERY_KIND_LEAST_COVERED);
   request.k(k);
   request.window_m(window_m);
-  return Ask(request).front().regions();
+  const auto shards = Ask(request);
+  if (shards.size() == 1) return shards.front().front().regions();
+  // Each shard ranks the windows by its own cells; a window across a strip boundary is ranked
+  // by each shard's part of it (SCALE.md §6).
+  std::vector<msg::RegionCoverage> all;
+  for (const auto& replies : shards) {
+    for (const auto& region : replies.front().regions()) {
+      if (region.cells() > 0) all.push_back(region);
+    }
+  }
+  std::stable_sort(all.begin(), all.end(), [](const auto& a, const auto& b) {
+    return a.covered_fraction() < b.covered_fraction();
+  });
+  if (all.size() > k) all.resize(k);
+  return all;
 }
 
 std::string TwinClient::MapExport() {
   msg::QueryRequest request;
   request.kind(msg::QUERY_KIND_MAP_EXPORT);
-  std::string bytes;
-  for (const auto& chunk : Ask(request)) {
-    bytes.append(reinterpret_cast<const char*>(chunk.map_bytes().data()), chunk.map_bytes().size());
+  std::vector<std::string> files;
+  for (const auto& replies : Ask(request)) {
+    std::string& bytes = files.emplace_back();
+    for (const auto& chunk : replies) {
+      bytes.append(reinterpret_cast<const char*>(chunk.map_bytes().data()), chunk.map_bytes().size());
+    }
   }
-  return bytes;
+  return files.size() == 1 ? files.front() : MergeShardOt(files);
 }
 
 msg::MissionStatus TwinClient::Command(msg::CommandKind kind) {
   msg::QueryRequest request;
   request.kind(msg::QUERY_KIND_COMMAND);
   request.command(kind);
-  return Ask(request).front().status();
+  return MergedStatusOf(Ask(request));
 }
 
 }  // namespace swarmtwin::cli

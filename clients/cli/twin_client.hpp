@@ -37,6 +37,13 @@ std::string ResolvedProfile(const ConnectOptions& options);
 /// "DDS domain 0 (profile /path/fastdds-loopback.xml)": names where the CLI looked.
 std::string DescribeConnection(const ConnectOptions& options);
 
+/// A twin sharded by region (swarmtwin-twin --shard K/M) is one twin to every call: each asks
+/// every shard and merges the answers (the status by services/wire/shard_status.hpp, the map
+/// export by MergeShardOt, a point's certainty from the shard that holds its cell, a region's
+/// coverage by MergeRegionCoverage); robots and sources, which every shard holds alike, come
+/// from the first. The least-covered windows of a sharded twin are each shard's own ranking of
+/// the windows over its cells, merged: a window across a strip boundary is ranked by the part of
+/// it each shard holds.
 /// Not thread-safe (one command uses it from one thread).
 class TwinClient {
  public:
@@ -71,10 +78,13 @@ class TwinClient {
   const ConnectOptions& options() const { return options_; }
 
  private:
-  /// Sends the request and returns every chunk.
-  /// @throws swarmtwin::Error (kTimeout) naming the query and where the CLI looked, when no twin
-  /// answered in time; TwinRefused (the reply's code) with the twin's message for an error reply.
-  std::vector<msg::QueryReply> Ask(msg::QueryRequest request);
+  /// Sends the request and returns every chunk of every shard's reply (one shard for a twin that
+  /// is not sharded), by shard.
+  /// @throws swarmtwin::Error (kTimeout) naming the query, where the CLI looked and the shards
+  /// missing, when the twin did not answer in time; TwinRefused (the reply's code) with the
+  /// twin's message for an error reply of any shard.
+  std::vector<std::vector<msg::QueryReply>> Ask(msg::QueryRequest request);
+  static msg::MissionStatus MergedStatusOf(const std::vector<std::vector<msg::QueryReply>>& shards);
 
   ConnectOptions options_;
   std::unique_ptr<swarmtwin::dds::Participant> participant_;

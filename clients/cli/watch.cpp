@@ -105,6 +105,8 @@ int RunWatch(const GlobalOptions& options, const WatchOptions& watch) {
   Inbox<msg::MissionStatus> status_inbox(participant);
   Inbox<msg::ConfirmedSource> source_inbox(participant);
 
+  wire::ShardStatusBoard board;  // a sharded twin: one status per shard, merged
+  std::optional<wire::MergedStatus> merged;
   std::optional<msg::MissionStatus> status;
   std::map<std::uint32_t, msg::ConfirmedSource> sources;
   std::optional<msg::MissionPhase> shown_phase;
@@ -117,7 +119,7 @@ int RunWatch(const GlobalOptions& options, const WatchOptions& watch) {
   auto print = [&] {
     if (!status) return;
     if (options.json) {
-      json line = ToJson(*status);
+      json line = ToJson(*merged);
       json list = json::array();
       for (const auto& [id, s] : sources) list.push_back(ToJson(s));
       line["sources"] = list;
@@ -143,7 +145,13 @@ int RunWatch(const GlobalOptions& options, const WatchOptions& watch) {
   while (true) {
     for (auto& s : status_inbox.WaitAndTake(std::chrono::milliseconds(100))) {
       if (!status) first_status_at = Clock::now();
-      status = std::move(s);
+      try {
+        merged = board.Update(s);
+      } catch (const Error& e) {
+        std::cerr << "swarmtwin: watch: status ignored: " << e.what() << "\n";
+        continue;
+      }
+      status = merged->status;
       changed = true;
     }
     for (auto& s : source_inbox.Take()) {

@@ -41,6 +41,7 @@ nlohmann::json ToJson(const msg::MissionStatus& s) {
   }
   return {
       {"mission_id", s.mission_id()},
+      {"shard_count", s.shard_count() == 0 ? 1 : s.shard_count()},
       {"phase", PhaseName(s.phase())},
       {"coverage_fraction", s.coverage_fraction()},
       {"mean_certainty", s.mean_certainty()},
@@ -73,6 +74,12 @@ nlohmann::json ToJson(const msg::MissionStatus& s) {
       {"dds_incompatible_writers", s.dds_incompatible_writers()},
       {"rejected_by_reason", by_reason},
   };
+}
+
+nlohmann::json ToJson(const wire::MergedStatus& merged) {
+  nlohmann::json out = ToJson(merged.status);
+  out["shards_missing"] = merged.missing_shards;
+  return out;
 }
 
 nlohmann::json ToJson(const msg::RobotState& r, bool lost) {
@@ -116,6 +123,7 @@ nlohmann::json ToJson(const msg::RegionCoverage& r) {
       {"covered_fraction", r.covered_fraction()},
       {"mean_certainty", r.mean_certainty()},
       {"cells", r.cells()},
+      {"area_m2", r.area_m2()},
   };
 }
 

@@ -3,6 +3,7 @@
 /// field names follow the IDL's, with enums as their short names ("RUNNING", "PSO").
 
 #include "services/dds/topic_traits.hpp"
+#include "services/wire/shard_status.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -17,7 +18,12 @@ std::string StateName(msg::ControlState state);
 /// The short name of control state index i in [0, 7).
 std::string StateNameAt(std::size_t i);
 
+/// A whole mission's status (merged over its shard_count shards, services/wire/shard_status.hpp):
+/// shard_index is not shown.
 nlohmann::json ToJson(const msg::MissionStatus& status);
+/// As the status, plus "shards_missing": the shards of 0..shard_count-1 not heard from (their
+/// cells are missing from the totals).
+nlohmann::json ToJson(const wire::MergedStatus& merged);
 nlohmann::json ToJson(const msg::RobotState& robot, bool lost);
 nlohmann::json ToJson(const msg::ConfirmedSource& source);
 nlohmann::json ToJson(const msg::RegionCoverage& region);

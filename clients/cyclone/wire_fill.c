@@ -110,6 +110,8 @@ static void FillConfirmedSourceValue(Rng* rng, uint32_t index, swarmtwin_msg_Con
 static void FillMissionStatusValue(Rng* rng, uint32_t index, swarmtwin_msg_MissionStatus* s,
                                    uint32_t mission_id) {
   s->mission_id = mission_id;
+  s->shard_index = (uint16_t)RngNext(rng);
+  s->shard_count = (uint16_t)RngNext(rng);
   s->phase = (swarmtwin_msg_MissionPhase)RngBelow(rng, 5);
   s->coverage_fraction = Value(rng);
   s->mean_certainty = Value(rng);
@@ -200,6 +202,7 @@ void FillMissionStatus(void* sample, Rng* rng, uint32_t index) {
 void FillCoverageTile(void* sample, Rng* rng, uint32_t index) {
   swarmtwin_msg_CoverageTile* t = sample;
   t->tile_id = index + 1;
+  t->shard_index = (uint16_t)RngNext(rng);
   t->mission_id = U32(rng);
   t->tile_u = (uint16_t)RngNext(rng);
   t->tile_v = (uint16_t)RngNext(rng);
@@ -236,6 +239,8 @@ void FillQueryReply(void* sample, Rng* rng, uint32_t index) {
   r->client_id = U32(rng);
   r->chunk_index = U32(rng);
   r->chunk_count = U32(rng);
+  r->shard_index = (uint16_t)RngNext(rng);
+  r->shard_count = (uint16_t)RngNext(rng);
   r->kind = (swarmtwin_msg_QueryKind)RngBelow(rng, 8);
   r->error_code = (int32_t)U32(rng);
   FillString(rng, index, r->error_msg, (uint32_t)sizeof r->error_msg - 1);
@@ -267,6 +272,7 @@ void FillQueryReply(void* sample, Rng* rng, uint32_t index) {
     c->covered_fraction = Value(rng);
     c->mean_certainty = Value(rng);
     c->cells = U32(rng);
+    c->area_m2 = Value(rng);
   }
   FillOctetSequence(rng, index, &r->map_bytes, swarmtwin_msg_MAX_MAP_BYTES_PER_REPLY);
 }

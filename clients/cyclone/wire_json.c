@@ -124,6 +124,8 @@ void ConfirmedSourceToJson(Json* json, const char* key, const swarmtwin_msg_Conf
 void MissionStatusToJson(Json* json, const char* key, const swarmtwin_msg_MissionStatus* s) {
   JsonBeginObject(json, key);
   JsonUint(json, "mission_id", s->mission_id);
+  JsonUint(json, "shard_index", s->shard_index);
+  JsonUint(json, "shard_count", s->shard_count);
   JsonInt(json, "phase", (int64_t)s->phase);
   JsonDouble(json, "coverage_fraction", s->coverage_fraction);
   JsonDouble(json, "mean_certainty", s->mean_certainty);
@@ -162,6 +164,7 @@ void MissionStatusToJson(Json* json, const char* key, const swarmtwin_msg_Missio
 void CoverageTileToJson(Json* json, const char* key, const swarmtwin_msg_CoverageTile* t) {
   JsonBeginObject(json, key);
   JsonUint(json, "tile_id", t->tile_id);
+  JsonUint(json, "shard_index", t->shard_index);
   JsonUint(json, "mission_id", t->mission_id);
   JsonUint(json, "tile_u", t->tile_u);
   JsonUint(json, "tile_v", t->tile_v);
@@ -201,6 +204,7 @@ void RegionCoverageToJson(Json* json, const char* key, const swarmtwin_msg_Regio
   JsonDouble(json, "covered_fraction", r->covered_fraction);
   JsonDouble(json, "mean_certainty", r->mean_certainty);
   JsonUint(json, "cells", r->cells);
+  JsonDouble(json, "area_m2", r->area_m2);
   JsonEndObject(json);
 }
 
@@ -210,6 +214,8 @@ void QueryReplyToJson(Json* json, const char* key, const swarmtwin_msg_QueryRepl
   JsonUint(json, "client_id", r->client_id);
   JsonUint(json, "chunk_index", r->chunk_index);
   JsonUint(json, "chunk_count", r->chunk_count);
+  JsonUint(json, "shard_index", r->shard_index);
+  JsonUint(json, "shard_count", r->shard_count);
   JsonInt(json, "kind", (int64_t)r->kind);
   JsonInt(json, "error_code", r->error_code);
   JsonString(json, "error_msg", r->error_msg);

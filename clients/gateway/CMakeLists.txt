@@ -17,6 +17,7 @@ target_link_libraries(swarmtwin_gateway_core
 add_library(swarmtwin_gateway STATIC
   dds_adapter.cpp dds_adapter.hpp
   scene.cpp scene.hpp
+  shard_view.cpp shard_view.hpp
   web_server.cpp web_server.hpp)
 add_library(swarmtwin::gateway ALIAS swarmtwin_gateway)
 target_link_libraries(swarmtwin_gateway

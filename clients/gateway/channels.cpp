@@ -49,6 +49,8 @@ json Strict(const std::string& title, json properties) {
 json StatusSchema() {
   return Strict("swarmtwin.MissionStatus",
                 {{"mission_id", Integer()},
+                 {"shard_count", Integer(1.0)},
+                 {"shards_missing", {{"type", "array"}, {"items", Integer()}}},
                  {"phase", {{"type", "string"}, {"enum", {"PENDING", "RUNNING", "PAUSED", "COMPLETE", "ABORTED"}}}},
                  {"coverage_fraction", Fraction()},
                  {"mean_certainty", Fraction()},

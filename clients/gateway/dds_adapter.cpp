@@ -38,7 +38,13 @@ void DdsTwinAdapter::Attach(GatewayCore& core) {
   core_ = &core;
   auto& participant = client_.participant();
   status_ = std::make_unique<dds::Reader<msg::MissionStatus>>(
-      participant, [&core](const msg::MissionStatus& s, const auto& info) { core.OnStatus(cli::ToJson(s), SourceNs(info)); });
+      participant, [this, &core](const msg::MissionStatus& s, const auto& info) {
+        try {
+          core.OnStatus(cli::ToJson(view_.OnStatus(s)), SourceNs(info));
+        } catch (const Error& e) {
+          std::fprintf(stderr, "swarmtwin-gateway: status ignored: %s\n", e.what());
+        }
+      });
   robots_ = std::make_unique<dds::Reader<msg::RobotState>>(
       participant, [&core](const msg::RobotState& r, const auto& info) {
         core.OnRobot(r.robot_id(), cli::ToJson(r, false), SourceNs(info));
@@ -48,7 +54,9 @@ void DdsTwinAdapter::Attach(GatewayCore& core) {
         core.OnSource(s.source_id(), cli::ToJson(s), SourceNs(info));
       });
   tiles_ = std::make_unique<dds::Reader<msg::CoverageTile>>(
-      participant, [&core](const msg::CoverageTile& t, const auto& info) { core.OnTile(ToTile(t), SourceNs(info)); });
+      participant, [this, &core](const msg::CoverageTile& t, const auto& info) {
+        if (const auto merged = view_.OnTile(t)) core.OnTile(ToTile(*merged), SourceNs(info));
+      });
   {
     std::lock_guard lock(poll_mutex_);
     stop_ = false;

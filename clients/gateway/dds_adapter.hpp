@@ -11,6 +11,7 @@
 
 #include "clients/cli/twin_client.hpp"
 #include "clients/gateway/gateway_core.hpp"
+#include "clients/gateway/shard_view.hpp"
 #include "services/dds/endpoint.hpp"
 
 #include <atomic>
@@ -45,6 +46,7 @@ class DdsTwinAdapter final : public TwinPort {
   void PollLost();
 
   cli::TwinClient client_;
+  ShardView view_;
   GatewayCore* core_{nullptr};
   std::unique_ptr<dds::Reader<msg::MissionStatus>> status_;
   std::unique_ptr<dds::Reader<msg::RobotState>> robots_;

@@ -165,11 +165,12 @@ CoverageMap::Impl::Impl(const Surface& surface_in, const CoverageMapParams& para
   });
 
   // 2. Cells: the representative point is the exact nearest surface point to the voxel centre
-  //    when that lies in the voxel and is inspectable, else the nearest sample.
-  const std::size_t count = candidates.size();
-  cells.reserve(count);
-  keys.reserve(count);
-  index_of_key.reserve(count);
+  //    when that lies in the voxel and is inspectable, else the nearest sample. A shard keeps the
+  //    cells whose representative point its strip holds.
+  cells.reserve(candidates.size());
+  keys.reserve(candidates.size());
+  index_of_key.reserve(candidates.size());
+  const RegionShards shards(s, params.shard.count, 0.0);
   for (const Candidate& candidate : candidates) {
     const octomap::point3d c = tree.keyToCoord(candidate.key);
     const Eigen::Vector3d center_W(c.x(), c.y(), c.z());
@@ -182,11 +183,13 @@ CoverageMap::Impl::Impl(const Surface& surface_in, const CoverageMapParams& para
         uv_S = s.Normalize(*projected);
       }
     }
+    if (shards.OwnerOf(uv_S) != params.shard.index) continue;
     index_of_key.emplace(Pack(candidate.key), static_cast<std::uint32_t>(cells.size()));
     cells.push_back({uv_S, center_W, candidate.area_m2});
     area_m2 += candidate.area_m2;
     keys.push_back(candidate.key);
   }
+  const std::size_t count = cells.size();
   certainty.assign(count, 0.0);
 
   // 3. The OcTree: every cell a leaf at full depth, created once, never pruned (lazy_eval skips

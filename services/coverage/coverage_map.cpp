@@ -35,12 +35,10 @@ void ValidateParams(const CoverageMapParams& params) {
     ThrowInvalidArgument(where + "sensor.cutoff_sigmas = " + FormatNumber(params.sensor.cutoff_sigmas) +
                          " is not valid; expected a finite value > 0");
   }
+  ValidateShard(params.shard, where + "shard");
 }
 
 }  // namespace
-
-// ----------------------------------------------------------------------------------------------
-// SensorModelParams
 
 // ----------------------------------------------------------------------------------------------
 // SensorModelParams

@@ -12,6 +12,7 @@
 /// when the map is built), so a voxel the curved surface only clips counts for the sliver it holds.
 /// Thread-compatible, not thread-safe.
 
+#include "services/coverage/region_shards.hpp"
 #include "services/geometry/surface.hpp"
 
 #include <cstddef>
@@ -40,6 +41,11 @@ struct CoverageMapParams {
   double resolution_m{0.1};        ///< OctoMap leaf size
   double covered_threshold{0.5};   ///< certainty at which a cell counts as covered
   SensorModelParams sensor;
+  /// A twin sharded by region (region_shards.hpp) holds only the cells its shard owns: those
+  /// whose representative point lies in strip `shard.index` of `shard.count`. Every total, query
+  /// and .ot file is then of those cells; a sample anywhere on the surface may be observed (it
+  /// raises the owned cells within its cutoff, if any). {0, 1}: every cell.
+  ShardId shard;
 };
 
 /// One cell of the map: its representative surface point and its index in the map.
@@ -163,5 +169,13 @@ class CoverageMap {
   std::unique_ptr<Impl> impl_;
   Totals totals_;
 };
+
+/// The .ot file of a whole map from the .ot files of its region shards (WriteOt of maps of one
+/// surface and params, shards 0..M-1 of M): the union of their cells, a cell present in several
+/// files taking its largest certainty. It reads into the unsharded map (RaiseFromOt) when the
+/// files are of every shard.
+/// @throws swarmtwin::Error (kInvalidArgument) naming the file (by its index) that is not an .ot
+/// file of an OcTree at full depth, or whose resolution differs from the first file's.
+std::string MergeShardOt(const std::vector<std::string>& shard_ot);
 
 }  // namespace swarmtwin

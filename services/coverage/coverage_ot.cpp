@@ -3,11 +3,14 @@
 #include "services/common/error.hpp"
 #include "services/common/format.hpp"
 
+#include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -104,6 +107,26 @@ OtHeader ValidateOtBytes(const std::string& bytes, const std::string& where) {
   return header;
 }
 
+// The OcTree of validated .ot bytes. The node data is read straight into an OcTree: octomap's
+// AbstractOcTree::read would parse the header again and print "Reading octree type ..." on
+// stderr for every read.
+std::unique_ptr<octomap::OcTree> ReadOcTree(const std::string& bytes, const std::string& where) {
+  const OtHeader header = ValidateOtBytes(bytes, where);
+  if (header.id != "OcTree") {
+    ThrowInvalidArgument(where + "the stream holds an octomap " + header.id + "; expected an OcTree");
+  }
+  auto tree = std::make_unique<octomap::OcTree>(header.resolution_m);
+  if (header.size > 0) {
+    std::istringstream stream(bytes.substr(header.data_pos));
+    tree->readData(stream);
+    if (!stream) ThrowInvalidArgument(where + "octomap could not read the node data");
+  }
+  return tree;
+}
+
+// The .ot header prints the resolution with 6 significant digits.
+bool SameResolution(double a_m, double b_m) { return std::abs(a_m - b_m) <= 1e-5 * b_m; }
+
 }  // namespace
 
 void CoverageMap::WriteOt(std::ostream& out) const {
@@ -132,22 +155,10 @@ void CoverageMap::WriteOtFile(const std::string& path) const {
 void CoverageMap::RaiseFromOt(std::istream& in) {
   const std::string where = "CoverageMap::RaiseFromOt: ";
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const OtHeader header = ValidateOtBytes(bytes, where);
-  if (header.id != "OcTree") {
-    ThrowInvalidArgument(where + "the stream holds an octomap " + header.id + "; expected an OcTree");
-  }
-  // The .ot header prints the resolution with 6 significant digits.
-  if (std::abs(header.resolution_m - params_.resolution_m) > 1e-5 * params_.resolution_m) {
-    ThrowInvalidArgument(where + "the stream's resolution " + FormatNumber(header.resolution_m) +
+  const auto tree = ReadOcTree(bytes, where);
+  if (!SameResolution(tree->getResolution(), params_.resolution_m)) {
+    ThrowInvalidArgument(where + "the stream's resolution " + FormatNumber(tree->getResolution()) +
                  " m differs from this map's " + FormatNumber(params_.resolution_m) + " m");
-  }
-  // The node data read straight into an OcTree: octomap's AbstractOcTree::read would parse the
-  // header again and print "Reading octree type ..." on stderr for every read.
-  auto tree = std::make_unique<octomap::OcTree>(header.resolution_m);
-  if (header.size > 0) {
-    std::istringstream stream(bytes.substr(header.data_pos));
-    tree->readData(stream);
-    if (!stream) ThrowInvalidArgument(where + "octomap could not read the node data");
   }
   // Every leaf must be one of this map's cells, at full depth, and every cell must be there.
   std::vector<double> values(impl_->cells.size(), -1.0);
@@ -178,6 +189,37 @@ void CoverageMap::RaiseFromOt(std::istream& in) {
     impl_->Raise(i, values[i], params_.covered_threshold, totals_);
   }
   impl_->RefreshAllBucketMax();
+}
+
+std::string MergeShardOt(const std::vector<std::string>& shard_ot) {
+  const std::string where = "MergeShardOt: ";
+  if (shard_ot.empty()) ThrowInvalidArgument(where + "no .ot file given; expected one per shard");
+  std::unique_ptr<octomap::OcTree> merged;
+  for (std::size_t f = 0; f < shard_ot.size(); ++f) {
+    const std::string file = where + "file " + std::to_string(f) + ": ";
+    const auto tree = ReadOcTree(shard_ot[f], file);
+    if (!merged) {
+      merged = std::make_unique<octomap::OcTree>(tree->getResolution());
+      merged->setClampingThresMin(kMinStored);
+      merged->setClampingThresMax(1.0 - kMinStored);
+    } else if (!SameResolution(tree->getResolution(), merged->getResolution())) {
+      ThrowInvalidArgument(file + "its resolution " + FormatNumber(tree->getResolution()) + " m differs from file 0's " +
+                           FormatNumber(merged->getResolution()) + " m");
+    }
+    for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
+      if (it.getDepth() != tree->getTreeDepth()) {
+        ThrowInvalidArgument(file + "a voxel of size " + FormatNumber(it.getSize()) +
+                             " m is not a cell; expected a file written by CoverageMap::WriteOt");
+      }
+      const octomap::OcTreeNode* existing = merged->search(it.getKey());
+      const float value = existing ? std::max(existing->getLogOdds(), it->getLogOdds()) : it->getLogOdds();
+      merged->setNodeValue(it.getKey(), value, /*lazy_eval=*/true);
+    }
+  }
+  merged->updateInnerOccupancy();
+  std::ostringstream out;
+  merged->write(out);
+  return out.str();
 }
 
 }  // namespace swarmtwin

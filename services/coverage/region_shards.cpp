@@ -20,6 +20,13 @@ bool ParseInt(std::string_view s, int& out) {
 }
 }  // namespace
 
+void ValidateShard(const ShardId& shard, const std::string& where) {
+  if (shard.count < 1 || shard.count > kMaxShards || shard.index < 0 || shard.index >= shard.count) {
+    ThrowInvalidArgument(where + " = " + std::to_string(shard.index) + "/" + std::to_string(shard.count) +
+                         " is not valid; expected K/M with integers 0 <= K < M <= " + std::to_string(kMaxShards));
+  }
+}
+
 ShardId ParseShard(std::string_view text) {
   const auto slash = text.find('/');
   ShardId id;

@@ -11,6 +11,7 @@
 #include "services/geometry/surface.hpp"
 
 #include <cstddef>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -21,6 +22,10 @@ struct ShardId {
   int index{0};
   int count{1};
 };
+
+/// @throws swarmtwin::Error (kInvalidArgument) unless 0 <= index < count <= 256, naming `where`
+/// and the values: `CoverageMap: params.shard = 4/4 is not valid; expected K/M with ...`.
+void ValidateShard(const ShardId& shard, const std::string& where);
 
 /// Parses "K/M" (e.g. "0/4").
 /// @throws swarmtwin::Error (kInvalidArgument) naming the text and the valid form:

@@ -1,5 +1,6 @@
 #include "services/dds/request_reply.hpp"
 
+#include <algorithm>
 #include <random>
 
 namespace swarmtwin::dds {
@@ -47,21 +48,36 @@ void QueryClient::OnReply(const msg::QueryReply& reply) {
       return;
     }
     // Replies come from the bus, where anyone may write: a chunk must fit the request's one
-    // chunk_count (set by its first chunk), or it is ignored.
+    // shard_count (set by its first reply) and its shard's one chunk_count (set by the shard's
+    // first chunk), or it is ignored.
+    Pending& pending = it->second;
+    const std::uint32_t shards = reply.shard_count() == 0 ? 1 : reply.shard_count();
     const std::uint32_t count = reply.chunk_count();
-    const bool fits = count >= 1 && count <= kMaxReplyChunks && reply.chunk_index() < count &&
-                      (it->second.empty() || it->second.begin()->second.chunk_count() == count);
+    const auto shard = pending.shards.find(reply.shard_index());
+    const bool fits = reply.shard_index() < shards && (pending.shard_count == 0 || pending.shard_count == shards) &&
+                      count >= 1 && count <= kMaxReplyChunks && reply.chunk_index() < count &&
+                      (shard == pending.shards.end() || shard->second.begin()->second.chunk_count() == count);
     if (!fits) {
       ++ignored_;
       return;
     }
-    it->second[reply.chunk_index()] = reply;
+    pending.shard_count = shards;
+    pending.shards[reply.shard_index()][reply.chunk_index()] = reply;
     cv_.notify_all();  // under the lock: see dds::detail::MatchWaiter
   }
 }
 
-std::vector<msg::QueryReply> QueryClient::Request(msg::QueryRequest request,
-                                                  std::chrono::milliseconds timeout) {
+std::vector<msg::QueryReply> QueryClient::Request(msg::QueryRequest request, std::chrono::milliseconds timeout) {
+  return std::move(Collect(std::move(request), timeout, /*all_shards=*/false).front());
+}
+
+std::vector<std::vector<msg::QueryReply>> QueryClient::RequestAllShards(msg::QueryRequest request,
+                                                                        std::chrono::milliseconds timeout) {
+  return Collect(std::move(request), timeout, /*all_shards=*/true);
+}
+
+std::vector<std::vector<msg::QueryReply>> QueryClient::Collect(msg::QueryRequest request,
+                                                               std::chrono::milliseconds timeout, bool all_shards) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   const std::string what = QueryKindName(request.kind()) + " query";
   auto remaining = [&] {
@@ -95,13 +111,27 @@ std::vector<msg::QueryReply> QueryClient::Request(msg::QueryRequest request,
   // A volatile request written right after discovery can reach the twin before the twin's reply
   // writer has matched this reader, and the reply is then lost. So a request with no reply yet is
   // written again (same request_id) after a growing interval; the twin answers a repeated request
-  // from its cache, never twice.
+  // from its cache, never twice. Once every shard waited for has begun to answer, the rest of the
+  // chunks are on their way and the request is not written again.
   auto resend_after = std::chrono::milliseconds(100);
   std::unique_lock lock(mutex_);
-  auto complete_now = [&] {
-    const auto& chunks = pending_[id];
+  const auto shard_complete = [](const std::map<std::uint32_t, msg::QueryReply>& chunks) {
     // Indices are < chunk_count and unique (map keys): n of them are exactly 0..n-1.
-    return !chunks.empty() && chunks.size() == chunks.begin()->second.chunk_count();
+    return chunks.size() == chunks.begin()->second.chunk_count();
+  };
+  const auto complete_now = [&] {
+    const Pending& pending = pending_[id];
+    if (!all_shards) return std::any_of(pending.shards.begin(), pending.shards.end(), [&](const auto& shard) {
+      return shard_complete(shard.second);
+    });
+    return pending.shard_count > 0 && pending.shards.size() == pending.shard_count &&
+           std::all_of(pending.shards.begin(), pending.shards.end(),
+                       [&](const auto& shard) { return shard_complete(shard.second); });
+  };
+  const auto all_answering = [&] {
+    const Pending& pending = pending_[id];
+    return all_shards ? pending.shard_count > 0 && pending.shards.size() == pending.shard_count
+                      : !pending.shards.empty();
   };
   bool complete = false;
   while (!complete && std::chrono::steady_clock::now() < deadline) {
@@ -110,22 +140,30 @@ std::vector<msg::QueryReply> QueryClient::Request(msg::QueryRequest request,
     lock.lock();
     const auto wake = std::min(deadline, std::chrono::steady_clock::now() + resend_after);
     complete = cv_.wait_until(lock, wake, complete_now);
-    if (!pending_[id].empty()) {
-      // The twin answered; the rest of the chunks are on their way.
-      complete = cv_.wait_until(lock, deadline, complete_now);
-    }
+    if (!complete && all_answering()) complete = cv_.wait_until(lock, deadline, complete_now);
     resend_after *= 2;
   }
-  auto chunks = std::move(pending_[id]);
+  Pending pending = std::move(pending_[id]);
   lock.unlock();
   if (!complete) {
-    throw Error(ErrorCode::kTimeout, "the twin did not complete its reply to the " + what +
-                                         " (request " + std::to_string(id) + ") within " +
-                                         std::to_string(timeout.count()) + " ms");
+    std::string missing;
+    for (std::uint32_t k = 0; all_shards && k < pending.shard_count; ++k) {
+      const auto shard = pending.shards.find(k);
+      if (shard == pending.shards.end() || !shard_complete(shard->second)) {
+        missing += (missing.empty() ? "" : ", ") + std::to_string(k);
+      }
+    }
+    throw Error(ErrorCode::kTimeout, "the twin did not complete its reply to the " + what + " (request " +
+                                         std::to_string(id) + ") within " + std::to_string(timeout.count()) + " ms" +
+                                         (missing.empty() ? "" : "; shards not complete: " + missing + " of " +
+                                                                     std::to_string(pending.shard_count)));
   }
-  std::vector<msg::QueryReply> out;
-  out.reserve(chunks.size());
-  for (auto& [index, reply] : chunks) out.push_back(std::move(reply));
+  std::vector<std::vector<msg::QueryReply>> out;
+  for (auto& [shard, chunks] : pending.shards) {
+    if (!shard_complete(chunks)) continue;
+    auto& replies = out.emplace_back();
+    for (auto& [index, reply] : chunks) replies.push_back(std::move(reply));
+  }
   return out;
 }
 

@@ -24,15 +24,23 @@ class QueryClient {
   /// Sends request (its client_id and request_id are filled in) and returns every chunk of the
   /// reply in chunk_index order. An error reply is returned as it is (check error_code).
   /// @throws swarmtwin::Error (kTimeout) naming the query if no twin matched or the reply did not
-  /// complete within timeout.
+  /// complete within timeout. Of a twin sharded by region (every shard answers), the first
+  /// shard's reply to complete.
   std::vector<msg::QueryReply> Request(msg::QueryRequest request, std::chrono::milliseconds timeout);
+  /// Every shard's reply (shard_count of them, by the replies), in shard_index order, each
+  /// complete; one for a twin that is not sharded.
+  /// @throws swarmtwin::Error (kTimeout) as Request, naming the shards whose reply did not
+  /// complete.
+  std::vector<std::vector<msg::QueryReply>> RequestAllShards(msg::QueryRequest request,
+                                                             std::chrono::milliseconds timeout);
 
   std::uint32_t client_id() const { return client_id_; }
   /// True while a twin's request reader and reply writer are both matched.
   bool TwinMatched() const { return writer_.matched() > 0 && reader_.matched() > 0; }
   /// Replies ignored: for another client or no request in flight, or a chunk that does not fit
   /// its request (chunk_count 0 or over kMaxReplyChunks, an index >= chunk_count, a chunk_count
-  /// other than the request's first chunk's).
+  /// other than its shard's first chunk's, a shard_index >= shard_count, a shard_count other
+  /// than the request's first reply's).
   std::uint64_t ignored_replies() const;
 
   /// The most chunks a reply may have (a map export of 60000 bytes per chunk: 3.9 GB).
@@ -40,14 +48,21 @@ class QueryClient {
 
  private:
   void OnReply(const msg::QueryReply& reply);
+  std::vector<std::vector<msg::QueryReply>> Collect(msg::QueryRequest request, std::chrono::milliseconds timeout,
+                                                    bool all_shards);
+
+  // The replies to one request in flight: shard_index -> chunk_index -> reply.
+  struct Pending {
+    std::uint32_t shard_count{0};  // 0 until the first reply
+    std::map<std::uint32_t, std::map<std::uint32_t, msg::QueryReply>> shards;
+  };
 
   std::uint32_t client_id_;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::uint64_t next_request_id_{1};
   std::uint64_t ignored_{0};
-  // request_id -> chunk_index -> reply, for requests in flight.
-  std::map<std::uint64_t, std::map<std::uint32_t, msg::QueryReply>> pending_;
+  std::map<std::uint64_t, Pending> pending_;  // by request_id
   Writer<msg::QueryRequest> writer_;
   Reader<msg::QueryReply> reader_;
 };

@@ -4,7 +4,8 @@
 add_library(swarmtwin_wire
   wire_geometry.cpp wire_geometry.hpp
   robot_wire.cpp robot_wire.hpp
-  twin_wire.cpp twin_wire.hpp)
+  twin_wire.cpp twin_wire.hpp
+  shard_status.cpp shard_status.hpp)
 add_library(swarmtwin::wire ALIAS swarmtwin_wire)
 target_link_libraries(swarmtwin_wire
   PUBLIC swarmtwin::dds swarmtwin::messages swarmtwin::geometry

@@ -178,14 +178,19 @@ int Run(const Options& o) {
     throw Error(ErrorCode::kTimeout, "no reader of swarmtwin/robot/samples matched within " +
                                          std::to_string(o.wait_s) + " s");
   }
+  // Samples taken by the twin; of a twin sharded by region, by every shard (each takes every
+  // sample), so by the slowest.
   const auto status = [&](std::chrono::milliseconds timeout) {
     msg::QueryRequest request;
     request.kind(msg::QUERY_KIND_STATUS);
-    const auto replies = client.Request(request, timeout);
-    if (replies.front().error_code() != 0) {
-      throw Error(ErrorCode::kInternal, "STATUS query failed: " + replies.front().error_msg().to_string());
+    std::uint64_t taken = std::numeric_limits<std::uint64_t>::max();
+    for (const auto& replies : client.RequestAllShards(request, timeout)) {
+      if (replies.front().error_code() != 0) {
+        throw Error(ErrorCode::kInternal, "STATUS query failed: " + replies.front().error_msg().to_string());
+      }
+      taken = std::min(taken, replies.front().status().samples_accepted());
     }
-    return replies.front().status().samples_accepted();
+    return taken;
   };
   accepted0 = status(wait);
   started = true;

@@ -1,7 +1,7 @@
 // QueryClient against an impostor twin on a real Fast DDS bus: replies for another client, and
 // chunks that do not fit their request (chunk_count 0 or too large, an index past the count, a
 // count that changes mid-reply), are ignored and counted; the one well-formed reply is returned
-// whole and in order.
+// whole and in order. Of a twin sharded by region, every shard's reply is collected.
 #include "services/dds/request_reply.hpp"
 #include "tests/support/process.hpp"
 
@@ -63,6 +63,50 @@ TEST(QueryClientTest, IgnoresAndCountsChunksThatDoNotFitTheRequest) {
     EXPECT_EQ(reply[i].client_id(), 77u);
   }
   EXPECT_EQ(client.ignored_replies(), 5u);
+}
+
+msg::QueryReply ShardChunk(const msg::QueryRequest& request, std::uint16_t shard, std::uint16_t shards,
+                           std::uint32_t index, std::uint32_t count) {
+  msg::QueryReply reply = Chunk(request, 77, index, count);
+  reply.shard_index(shard);
+  reply.shard_count(shards);
+  return reply;
+}
+
+TEST(QueryClientTest, CollectsTheReplyOfEveryShardOfAShardedTwin) {
+  sdds::Participant twin_side;
+  sdds::Reader<msg::QueryRequest> requests(twin_side);
+  sdds::Writer<msg::QueryReply> replies(twin_side);
+  sdds::Participant client_side;
+  sdds::QueryClient client(client_side, 77);
+  ASSERT_TRUE(swarmtwin::test::WaitUntil([&] { return client.TwinMatched(); }, 30s));
+
+  // Two shards answer one request, shard 1 in two chunks; chunks that claim another shard count
+  // or a shard past the count are ignored.
+  std::thread shards([&] {
+    std::vector<msg::QueryRequest> seen;
+    ASSERT_TRUE(swarmtwin::test::WaitUntil([&] {
+      for (auto& r : requests.Take()) seen.push_back(r);
+      return !seen.empty();
+    }, 30s));
+    const msg::QueryRequest& request = seen.front();
+    replies.Write(ShardChunk(request, 1, 2, 0, 2));
+    replies.Write(ShardChunk(request, 0, 3, 0, 1));  // another shard count
+    replies.Write(ShardChunk(request, 2, 2, 0, 1));  // no shard 2 of 2
+    replies.Write(ShardChunk(request, 0, 2, 0, 1));
+    std::this_thread::sleep_for(200ms);              // the client waits for shard 1's last chunk
+    replies.Write(ShardChunk(request, 1, 2, 1, 2));
+  });
+  msg::QueryRequest request;
+  request.kind(msg::QUERY_KIND_STATUS);
+  const auto reply = client.RequestAllShards(request, 30s);
+  shards.join();
+  ASSERT_EQ(reply.size(), 2u);
+  ASSERT_EQ(reply[0].size(), 1u);
+  EXPECT_EQ(reply[0][0].shard_index(), 0);
+  ASSERT_EQ(reply[1].size(), 2u);
+  EXPECT_EQ(reply[1][1].chunk_index(), 1u);
+  EXPECT_EQ(client.ignored_replies(), 2u);
 }
 
 }  // namespace

@@ -102,6 +102,8 @@ json ToJson(const msg::ConfirmedSource& s) {
 
 json ToJson(const msg::MissionStatus& s) {
   return {{"mission_id", s.mission_id()},
+          {"shard_index", s.shard_index()},
+          {"shard_count", s.shard_count()},
           {"phase", Enum(s.phase())},
           {"coverage_fraction", s.coverage_fraction()},
           {"mean_certainty", s.mean_certainty()},
@@ -135,7 +137,8 @@ json ToJson(const msg::MissionStatus& s) {
 }
 
 json ToJson(const msg::CoverageTile& t) {
-  return {{"tile_id", t.tile_id()},     {"mission_id", t.mission_id()}, {"tile_u", t.tile_u()},
+  return {{"tile_id", t.tile_id()},     {"shard_index", t.shard_index()},
+          {"mission_id", t.mission_id()}, {"tile_u", t.tile_u()},
           {"tile_v", t.tile_v()},       {"cells_u", t.cells_u()},       {"cells_v", t.cells_v()},
           {"cell_m", t.cell_m()},       {"version", t.version()},
           {"certainty", Array(t.certainty())}};
@@ -159,7 +162,8 @@ json ToJson(const msg::RegionCoverage& r) {
   return {{"region", ToJson(r.region())},
           {"covered_fraction", r.covered_fraction()},
           {"mean_certainty", r.mean_certainty()},
-          {"cells", r.cells()}};
+          {"cells", r.cells()},
+          {"area_m2", r.area_m2()}};
 }
 
 json ToJson(const msg::QueryReply& r) {
@@ -167,6 +171,8 @@ json ToJson(const msg::QueryReply& r) {
           {"client_id", r.client_id()},
           {"chunk_index", r.chunk_index()},
           {"chunk_count", r.chunk_count()},
+          {"shard_index", r.shard_index()},
+          {"shard_count", r.shard_count()},
           {"kind", Enum(r.kind())},
           {"error_code", r.error_code()},
           {"error_msg", r.error_msg().to_string()},
@@ -267,6 +273,8 @@ class Gen {
   msg::MissionStatus Status(std::uint32_t mission_id) {
     msg::MissionStatus s;
     s.mission_id(mission_id);
+    s.shard_index(U16());
+    s.shard_count(U16());
     s.phase(static_cast<msg::MissionPhase>(Below(5)));
     s.coverage_fraction(Value());
     s.mean_certainty(Value());
@@ -375,6 +383,7 @@ msg::CoverageTile MakeSample<msg::CoverageTile>(std::mt19937_64& rng, std::uint3
   Gen g(rng, index);
   msg::CoverageTile t;
   t.tile_id(index + 1);
+  t.shard_index(g.U16());
   t.mission_id(g.U32());
   t.tile_u(g.U16());
   t.tile_v(g.U16());
@@ -420,6 +429,8 @@ msg::QueryReply MakeSample<msg::QueryReply>(std::mt19937_64& rng, std::uint32_t 
   r.client_id(g.U32());
   r.chunk_index(g.U32());
   r.chunk_count(g.U32());
+  r.shard_index(g.U16());
+  r.shard_count(g.U16());
   r.kind(static_cast<msg::QueryKind>(g.Below(8)));
   r.error_code(g.I32());
   r.error_msg(g.String(256));
@@ -436,6 +447,7 @@ msg::QueryReply MakeSample<msg::QueryReply>(std::mt19937_64& rng, std::uint32_t 
     c.covered_fraction(g.Value());
     c.mean_certainty(g.Value());
     c.cells(g.U32());
+    c.area_m2(g.Value());
   }
   r.map_bytes(g.Octets(msg::MAX_MAP_BYTES_PER_REPLY));
   return r;

@@ -24,3 +24,15 @@ set_tests_properties(multihost_mission PROPERTIES LABELS multihost TIMEOUT 180 S
 add_executable(swarmtwin_shard_inputs shard_inputs.cpp)
 set_target_properties(swarmtwin_shard_inputs PROPERTIES OUTPUT_NAME swarmtwin-shard-inputs)
 target_link_libraries(swarmtwin_shard_inputs PRIVATE swarmtwin::coverage swarmtwin::geometry swarmtwin::warnings)
+
+# A twin sharded by region on two hosts, the swarm (24 robots) and the CLI on a third; one shard
+# killed and restarted mid-mission.
+add_executable(multihost_shard_test shard_test.cpp)
+target_link_libraries(multihost_shard_test PRIVATE swarmtwin::test_twin_client swarmtwin::test_support
+  swarmtwin::scenario nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main swarmtwin::warnings)
+target_compile_definitions(multihost_shard_test PRIVATE
+  SWARMTWIN_BINARY_DIR="${PROJECT_BINARY_DIR}" SWARMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(multihost_shard_test swarmtwin-twin swarmtwin-sim swarmtwin_cli)
+add_test(NAME multihost_shards
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testbed.sh --hosts 3 -- $<TARGET_FILE:multihost_shard_test>)
+set_tests_properties(multihost_shards PROPERTIES LABELS multihost TIMEOUT 300 SKIP_RETURN_CODE 77)

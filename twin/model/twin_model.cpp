@@ -171,6 +171,7 @@ bool TwinModel::Tick(SteadyTime now) {
 MissionStatus TwinModel::status() const {
   MissionStatus s;
   s.mission_id = params_.mission_id;
+  s.shard = params_.coverage.shard;
   s.phase = phase_;
   s.coverage_fraction = map_.covered_fraction();
   s.mean_certainty = map_.mean_certainty();

@@ -62,6 +62,7 @@ struct TwinModelParams {
 /// A snapshot of the mission's progress.
 struct MissionStatus {
   MissionId mission_id;
+  ShardId shard;                   ///< the coverage fields are of this shard's cells
   MissionPhase phase{MissionPhase::kPending};
   double coverage_fraction{0.0};   ///< covered area / inspectable area
   double mean_certainty{0.0};      ///< area-weighted

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   double checkpoint_period_s = 10.0;
   double lease_s = 5.0;
   std::string security_dir;
+  std::string shard = "0/1";
   app.add_option("--scenario", scenario_path, "scenario JSON (surface, obstacles, coverage map, ground truth)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -39,6 +40,10 @@ int main(int argc, char** argv) {
   app.add_option("--security", security_dir,
                  "DDS Security: the mission PKI of scripts/make-pki (default: $SWARMTWIN_SECURITY_DIR; "
                  "none: security off); the twin uses its identity 'twin'");
+  app.add_option("--shard", shard,
+                 "K/M: be shard K of a twin sharded by region into M strips along u; hold, count and "
+                 "export only the cells of strip K (SCALE.md; operators' clients merge the shards)")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -49,6 +54,7 @@ int main(int argc, char** argv) {
     TwinModelParams params;
     params.mission_id = MissionId(mission_id);
     params.coverage = site.coverage;
+    params.coverage.shard = ParseShard(shard);
     params.completion_coverage = site.completion_coverage;
     params.ground_truth_uv_S = site.ground_truth_uv_S;
     params.robots.lease = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -64,9 +70,10 @@ int main(int argc, char** argv) {
     twin::TwinService service(participant, *surface, params, options);
     const MissionStatus status = service.status();
     std::fprintf(stderr,
-                 "swarmtwin-twin: mission %u, scenario '%s', %zu coverage cells, domain %d; "
+                 "swarmtwin-twin: mission %u, shard %d of %d, scenario '%s', %zu coverage cells, domain %d; "
                  "waiting for robots%s\n",
-                 mission_id, site.name.c_str(), status.total_cells, participant.domain_id(),
+                 mission_id, status.shard.index, status.shard.count, site.name.c_str(), status.total_cells,
+                 participant.domain_id(),
                  participant.secure() ? " (DDS Security on)" : "");
     service.RunUntilShutdown();
     std::fprintf(stderr, "swarmtwin-twin: stopped (signal %d), coverage %.1f %%\n",

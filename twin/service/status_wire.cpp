@@ -14,6 +14,8 @@ static_assert(msg::REJECT_REASON_COUNT == kRejectReasonCount);
 msg::MissionStatus StatusMsg(const MissionStatus& s, const ServiceStatus& service) {
   msg::MissionStatus out;
   out.mission_id(s.mission_id.value());
+  out.shard_index(static_cast<std::uint16_t>(s.shard.index));
+  out.shard_count(static_cast<std::uint16_t>(s.shard.count));
   out.phase(static_cast<msg::MissionPhase>(s.phase));
   out.coverage_fraction(s.coverage_fraction);
   out.mean_certainty(s.mean_certainty);
@@ -82,12 +84,14 @@ msg::RegionCoverage RegionMsg(const RegionCoverage& r) {
   out.covered_fraction(r.covered_fraction);
   out.mean_certainty(r.mean_certainty);
   out.cells(static_cast<std::uint32_t>(r.cells));
+  out.area_m2(r.area_m2);
   return out;
 }
 
-msg::CoverageTile TileMsg(const CoverageTile& tile, const TileLayout& layout, MissionId mission) {
+msg::CoverageTile TileMsg(const CoverageTile& tile, const TileLayout& layout, MissionId mission, ShardId shard) {
   msg::CoverageTile out;
   out.tile_id(tile.tile_id);
+  out.shard_index(static_cast<std::uint16_t>(shard.index));
   out.mission_id(mission.value());
   out.tile_u(static_cast<std::uint16_t>(tile.tile_u));
   out.tile_v(static_cast<std::uint16_t>(tile.tile_v));

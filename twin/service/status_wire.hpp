@@ -25,6 +25,6 @@ msg::MissionStatus StatusMsg(const MissionStatus& status, const ServiceStatus& s
 /// Every confirmed source of the model, with its error against the ground truth if given.
 std::vector<msg::ConfirmedSource> SourcesMsg(const TwinModel& model);
 msg::RegionCoverage RegionMsg(const RegionCoverage& region);
-msg::CoverageTile TileMsg(const CoverageTile& tile, const TileLayout& layout, MissionId mission);
+msg::CoverageTile TileMsg(const CoverageTile& tile, const TileLayout& layout, MissionId mission, ShardId shard);
 
 }  // namespace swarmtwin::twin

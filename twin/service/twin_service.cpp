@@ -131,7 +131,7 @@ class TwinService::Impl {
     std::vector<msg::CoverageTile> tiles;
     if (now - last_tiles_ >= options_.tile_period) {
       for (const CoverageTile& tile : model_.TilesChangedSince(tile_version_)) {
-        tiles.push_back(TileMsg(tile, model_.tile_layout(), model_.params().mission_id));
+        tiles.push_back(TileMsg(tile, model_.tile_layout(), model_.params().mission_id, model_.params().coverage.shard));
       }
       tile_version_ = version;
       last_tiles_ = now;
@@ -260,7 +260,7 @@ class TwinService::Impl {
             if (auto refusal = partitions_.CheckCommand(WriterOf(info))) {
               Admitted(refusal);
               ++counters_.query_errors;
-              reply_writer_.Write(ErrorReply(request, ErrorCode::kInvalidArgument, refusal->message));
+              reply_writer_.Write(OfThisShard(ErrorReply(request, ErrorCode::kInvalidArgument, refusal->message)));
               return;
             }
           }
@@ -353,8 +353,16 @@ class TwinService::Impl {
       replies = {ErrorReply(request, ErrorCode::kInternal, e.what())};
     }
     if (replies.front().error_code() != msg::ERROR_CODE_OK) ++counters_.query_errors;
-    for (const auto& reply : replies) reply_writer_.Write(reply);
+    for (auto& reply : replies) reply_writer_.Write(reply = OfThisShard(std::move(reply)));
     answered_.Store(request.client_id(), request.request_id(), std::move(replies));
+  }
+
+  // Every shard of a sharded twin answers every request; clients group the chunks by shard.
+  msg::QueryReply OfThisShard(msg::QueryReply reply) const {
+    const ShardId& shard = model_.params().coverage.shard;
+    reply.shard_index(static_cast<std::uint16_t>(shard.index));
+    reply.shard_count(static_cast<std::uint16_t>(shard.count));
+    return reply;
   }
 
   std::vector<msg::QueryReply> AnswerCommand(const msg::QueryRequest& request) {

@@ -45,3 +45,4 @@ swarmtwin_add_unit_test(sweep_test SOURCES controller/sweep_test.cpp LIBS swarmt
 swarmtwin_add_unit_test(wire_test SOURCES wire/wire_test.cpp LIBS swarmtwin::wire)
 swarmtwin_add_unit_test(region_shards_test SOURCES coverage/region_shards_test.cpp
   LIBS swarmtwin::coverage)
+swarmtwin_add_unit_test(shard_status_test SOURCES wire/shard_status_test.cpp LIBS swarmtwin::wire)

@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <random>
+#include <sstream>
+#include <string>
 #include <vector>
 
 namespace swarmtwin {
@@ -111,6 +113,87 @@ TEST(RegionShards, ApplyingSamplesOnlyAtTheirOwnerLosesBoundaryCells) {
   // The margin is what makes the merge exact: without it cells next to a boundary fall short.
   const PlaneSurface plane(6.0, 2.0);
   EXPECT_GT(OwnedCellsDiffering(plane, 4, /*owner_only=*/true), 0u);
+}
+
+CoverageMapParams ShardParams(int index, int count) {
+  CoverageMapParams params;
+  params.shard = ShardId{index, count};
+  return params;
+}
+
+TEST(ShardMap, HoldsExactlyTheCellsItsStripOwns) {
+  const CylinderSurface closed(1.0, 2.0 * 3.141592653589793, 2.0);
+  const CoverageMap single(closed, CoverageMapParams{});
+  const RegionShards shards(closed, 3, 0.0);
+  std::size_t cells = 0;
+  double area = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const CoverageMap shard(closed, ShardParams(k, 3));
+    for (std::size_t i = 0; i < shard.cell_count(); ++i) EXPECT_EQ(shards.OwnerOf(shard.cell(i).uv_S), k);
+    cells += shard.cell_count();
+    area += shard.area_m2();
+  }
+  EXPECT_EQ(cells, single.cell_count());
+  EXPECT_NEAR(area, single.area_m2(), 1e-9);
+}
+
+TEST(ShardMap, ShardsObservingEverySampleMergeToTheSingleMapCellByCell) {
+  // As a sharded twin: every shard sees every sample and raises the cells it holds.
+  const PlaneSurface plane(6.0, 2.0);
+  constexpr int kShards = 4;
+  CoverageMap single(plane, CoverageMapParams{});
+  std::vector<CoverageMap> shard_maps;
+  for (int k = 0; k < kShards; ++k) shard_maps.emplace_back(plane, ShardParams(k, kShards));
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, plane.u_length_m());
+  std::uniform_real_distribution<double> v(0.0, plane.v_length_m());
+  for (int i = 0; i < 600; ++i) {
+    const Uv uv(u(rng), v(rng));
+    single.Observe(uv);
+    for (auto& shard : shard_maps) shard.Observe(uv);
+  }
+  std::vector<std::string> files;
+  std::vector<ShardCoverage> coverage;
+  std::size_t covered = 0;
+  for (const auto& shard : shard_maps) {
+    std::ostringstream out;
+    shard.WriteOt(out);
+    files.push_back(out.str());
+    coverage.push_back({shard.covered_fraction() * shard.area_m2(), shard.area_m2()});
+    covered += shard.covered_cells();
+  }
+  EXPECT_EQ(covered, single.covered_cells());
+  EXPECT_NEAR(MergedCoveredFraction(coverage), single.covered_fraction(), 1e-12);
+  CoverageMap merged(plane, CoverageMapParams{});
+  std::istringstream in(MergeShardOt(files));
+  merged.RaiseFromOt(in);
+  for (std::size_t i = 0; i < single.cell_count(); ++i) {
+    ASSERT_NEAR(merged.certainty(i), single.certainty(i), 2e-6) << "cell " << i;
+  }
+}
+
+TEST(ShardMap, AShardOutsideItsCountIsRefusedNamingTheValidForm) {
+  const PlaneSurface plane(1.0, 1.0);
+  try {
+    CoverageMap(plane, ShardParams(2, 2));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "CoverageMap: params.shard = 2/2 is not valid; expected K/M with integers 0 <= K < M <= 256");
+  }
+}
+
+TEST(MergeShardOt, NamesTheFileThatIsNotAnOt) {
+  const PlaneSurface plane(1.0, 1.0);
+  std::ostringstream out;
+  CoverageMap(plane, CoverageMapParams{}).WriteOt(out);
+  try {
+    MergeShardOt({out.str(), "not an octree"});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
+    EXPECT_NE(std::string(e.what()).find("MergeShardOt: file 1: "), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -1,0 +1,194 @@
+#include "services/wire/shard_status.hpp"
+
+#include "services/common/error.hpp"
+
+#include <algorithm>
+#include <set>
+
+namespace swarmtwin::wire {
+namespace {
+
+int CountOf(const msg::MissionStatus& s) { return s.shard_count() == 0 ? 1 : s.shard_count(); }
+
+template <typename Get>
+auto Largest(const std::vector<msg::MissionStatus>& shards, Get get) {
+  auto best = get(shards.front());
+  for (const auto& s : shards) best = std::max(best, get(s));
+  return best;
+}
+
+template <typename Get>
+auto Sum(const std::vector<msg::MissionStatus>& shards, Get get) {
+  decltype(get(shards.front())) total{};
+  for (const auto& s : shards) total += get(s);
+  return total;
+}
+
+msg::MissionPhase MergedPhase(const std::vector<msg::MissionStatus>& shards, bool reached) {
+  const auto any = [&](msg::MissionPhase phase) {
+    return std::any_of(shards.begin(), shards.end(), [&](const auto& s) { return s.phase() == phase; });
+  };
+  if (any(msg::MissionPhase::MISSION_PHASE_ABORTED)) return msg::MissionPhase::MISSION_PHASE_ABORTED;
+  const bool started = std::any_of(shards.begin(), shards.end(), [](const auto& s) {
+    return s.phase() != msg::MissionPhase::MISSION_PHASE_PENDING;
+  });
+  if (reached && started) return msg::MissionPhase::MISSION_PHASE_COMPLETE;
+  if (any(msg::MissionPhase::MISSION_PHASE_PAUSED)) return msg::MissionPhase::MISSION_PHASE_PAUSED;
+  return started ? msg::MissionPhase::MISSION_PHASE_RUNNING : msg::MissionPhase::MISSION_PHASE_PENDING;
+}
+
+}  // namespace
+
+MergedStatus MergeShardStatuses(const std::vector<msg::MissionStatus>& shards) {
+  if (shards.empty()) ThrowInvalidArgument("MergeShardStatuses: no status to merge; expected one per shard");
+  const msg::MissionStatus& first = shards.front();
+  const int count = CountOf(first);
+  std::set<int> seen;
+  for (const auto& s : shards) {
+    if (s.mission_id() != first.mission_id() || CountOf(s) != count) {
+      ThrowInvalidArgument("MergeShardStatuses: a status of mission " + std::to_string(s.mission_id()) + ", shard " +
+                           std::to_string(s.shard_index()) + " of " + std::to_string(CountOf(s)) +
+                           " among those of mission " + std::to_string(first.mission_id()) + " with " +
+                           std::to_string(count) + " shards; expected the shards of one sharded twin");
+    }
+    if (s.shard_index() >= count) {
+      ThrowInvalidArgument("MergeShardStatuses: shard_index " + std::to_string(s.shard_index()) +
+                           " is not valid; expected 0.." + std::to_string(count - 1));
+    }
+    seen.insert(s.shard_index());
+  }
+
+  MergedStatus merged;
+  for (int k = 0; k < count; ++k) {
+    if (!seen.contains(k)) merged.missing_shards.push_back(k);
+  }
+  msg::MissionStatus& out = merged.status;
+  out.mission_id(first.mission_id());
+  out.shard_index(0);
+  out.shard_count(static_cast<std::uint16_t>(count));
+
+  // Coverage: disjoint cells.
+  out.covered_cells(Sum(shards, [](const auto& s) { return s.covered_cells(); }));
+  out.total_cells(Sum(shards, [](const auto& s) { return s.total_cells(); }));
+  out.covered_area_m2(Sum(shards, [](const auto& s) { return s.covered_area_m2(); }));
+  out.total_area_m2(Sum(shards, [](const auto& s) { return s.total_area_m2(); }));
+  const double area = out.total_area_m2();
+  out.coverage_fraction(area > 0.0 ? std::min(1.0, out.covered_area_m2() / area) : 0.0);
+  const double certainty_area = Sum(shards, [](const auto& s) { return s.mean_certainty() * s.total_area_m2(); });
+  out.mean_certainty(area > 0.0 ? std::min(1.0, certainty_area / area) : 0.0);
+  out.coverage_threshold(first.coverage_threshold());
+
+  // The same records in every shard: the most advanced one.
+  out.sources_confirmed(Largest(shards, [](const auto& s) { return s.sources_confirmed(); }));
+  const auto freshest = std::max_element(shards.begin(), shards.end(), [](const auto& a, const auto& b) {
+    return a.states_accepted() < b.states_accepted();
+  });
+  out.robots_alive(freshest->robots_alive());
+  out.robots_lost(freshest->robots_lost());
+  out.robots_by_state(freshest->robots_by_state());
+  out.elapsed_s(Largest(shards, [](const auto& s) { return s.elapsed_s(); }));
+  out.samples_accepted(Largest(shards, [](const auto& s) { return s.samples_accepted(); }));
+  out.samples_duplicate(Largest(shards, [](const auto& s) { return s.samples_duplicate(); }));
+  out.samples_rejected(Largest(shards, [](const auto& s) { return s.samples_rejected(); }));
+  out.sample_gaps(Largest(shards, [](const auto& s) { return s.sample_gaps(); }));
+  out.states_accepted(freshest->states_accepted());
+  out.states_rejected(Largest(shards, [](const auto& s) { return s.states_rejected(); }));
+  out.reports_accepted(Largest(shards, [](const auto& s) { return s.reports_accepted(); }));
+  out.reports_rejected(Largest(shards, [](const auto& s) { return s.reports_rejected(); }));
+  for (std::size_t i = 0; i < out.rejected_by_reason().size(); ++i) {
+    out.rejected_by_reason()[i] = Largest(shards, [i](const auto& s) { return s.rejected_by_reason()[i]; });
+  }
+  out.robot_restarts(Largest(shards, [](const auto& s) { return s.robot_restarts(); }));
+  out.records_old_incarnation(Largest(shards, [](const auto& s) { return s.records_old_incarnation(); }));
+
+  // Each shard's own.
+  out.checkpoint_failures(Sum(shards, [](const auto& s) { return s.checkpoint_failures(); }));
+  out.dds_samples_lost(Sum(shards, [](const auto& s) { return s.dds_samples_lost(); }));
+  out.dds_samples_rejected(Sum(shards, [](const auto& s) { return s.dds_samples_rejected(); }));
+  out.dds_incompatible_writers(Sum(shards, [](const auto& s) { return s.dds_incompatible_writers(); }));
+  for (const auto& s : shards) {
+    if (s.persistence_error().size() == 0) continue;
+    const std::string error = "shard " + std::to_string(s.shard_index()) + ": " + s.persistence_error().to_string();
+    out.persistence_error(error.substr(0, msg::MAX_PERSISTENCE_ERROR));
+    break;
+  }
+
+  const bool reached = merged.missing_shards.empty() && out.coverage_fraction() >= out.coverage_threshold();
+  out.phase(MergedPhase(shards, reached));
+  const bool all_complete = std::all_of(shards.begin(), shards.end(), [](const auto& s) {
+    return s.phase() == msg::MissionPhase::MISSION_PHASE_COMPLETE;
+  });
+  out.time_complete_s(!reached ? -1.0
+                      : all_complete ? Largest(shards, [](const auto& s) { return s.time_complete_s(); })
+                                     : out.elapsed_s());
+  return merged;
+}
+
+MergedStatus ShardStatusBoard::Update(const msg::MissionStatus& status) {
+  const MergedStatus alone = MergeShardStatuses({status});  // validates it
+  if (!shards_.empty() && (shards_.front().mission_id() != status.mission_id() ||
+                           CountOf(shards_.front()) != CountOf(status))) {
+    shards_.clear();
+  }
+  const auto same = std::find_if(shards_.begin(), shards_.end(),
+                                 [&](const auto& s) { return s.shard_index() == status.shard_index(); });
+  if (same != shards_.end()) {
+    *same = status;
+  } else {
+    shards_.push_back(status);
+  }
+  return shards_.size() == 1 ? alone : MergeShardStatuses(shards_);
+}
+
+std::optional<msg::CoverageTile> ShardTileBoard::Update(const msg::CoverageTile& tile) {
+  auto& shards = tiles_[{tile.mission_id(), tile.tile_id()}];
+  const auto held = shards.find(tile.shard_index());
+  if (held != shards.end() && held->second.version() > tile.version()) return std::nullopt;
+  shards[tile.shard_index()] = tile;
+  if (shards.size() == 1) return tile;
+  msg::CoverageTile merged = tile;
+  std::uint64_t version = 0;
+  std::vector<std::uint8_t> levels(tile.certainty().size(), msg::TILE_NO_CELL);
+  for (const auto& [index, part] : shards) {
+    version += part.version();
+    for (std::size_t i = 0; i < std::min(part.certainty().size(), levels.size()); ++i) {
+      const std::uint8_t level = part.certainty()[i];
+      if (level == msg::TILE_NO_CELL) continue;
+      levels[i] = levels[i] == msg::TILE_NO_CELL ? level : std::max(levels[i], level);
+    }
+  }
+  merged.version(version);
+  merged.certainty(levels);
+  return merged;
+}
+
+msg::RegionCoverage MergeRegionCoverage(const std::vector<msg::RegionCoverage>& parts) {
+  if (parts.empty()) ThrowInvalidArgument("MergeRegionCoverage: no part to merge; expected one per shard");
+  msg::RegionCoverage out = parts.front();
+  std::uint32_t cells = 0;
+  double area = 0.0;
+  double covered = 0.0;
+  double certainty = 0.0;
+  for (const auto& part : parts) {
+    cells += part.cells();
+    area += part.area_m2();
+    covered += part.covered_fraction() * part.area_m2();
+    certainty += part.mean_certainty() * part.area_m2();
+  }
+  out.cells(cells);
+  out.area_m2(area);
+  out.covered_fraction(area > 0.0 ? std::min(1.0, covered / area) : 0.0);
+  out.mean_certainty(area > 0.0 ? std::min(1.0, certainty / area) : 0.0);
+  return out;
+}
+
+std::string DescribeMissing(const MergedStatus& merged) {
+  if (merged.missing_shards.empty()) return "";
+  std::string list;
+  for (const int k : merged.missing_shards) list += (list.empty() ? "" : ", ") + std::to_string(k);
+  return std::string(merged.missing_shards.size() == 1 ? "shard " : "shards ") + list + " of " +
+         std::to_string(merged.status.shard_count()) + (merged.missing_shards.size() == 1 ? " has" : " have") +
+         " not answered";
+}
+
+}  // namespace swarmtwin::wire

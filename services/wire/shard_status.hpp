@@ -1,0 +1,81 @@
+#pragma once
+/// The one mission view of a twin sharded by region (swarmtwin-twin --shard K/M, SCALE.md §6):
+/// the statuses of its M shards merged into the status an unsharded twin would report. Used by
+/// every operator client (the CLI, the gateway) on the statuses of the status topic or of a
+/// STATUS query.
+///
+/// How each field merges, and why:
+/// - coverage: the shards own disjoint cells, so cells and areas add up; coverage_fraction =
+///   Σ covered area / Σ total area, mean_certainty weighted by area (exactly the single twin's);
+/// - every shard ingests every record (it keeps the samples that raise its cells), so the record
+///   counters, robots and sources are the same in each up to delivery timing: the largest value
+///   is taken (the most advanced shard), not the sum;
+/// - what is each shard's own (checkpoint failures, the middleware's losses and refusals) adds up;
+///   persistence_error is the first shard's that has one, prefixed "shard K: ";
+/// - phase: ABORTED if any shard is; else COMPLETE once the merged fraction reaches the
+///   threshold; else PAUSED if any shard is; else RUNNING if any shard is past PENDING.
+///   time_complete_s: the latest shard's time_complete_s when all shards are complete; while
+///   some are not, the latest elapsed_s (an upper bound: no shard knows the moment the union
+///   crossed the threshold); -1 below the threshold.
+/// The result has shard_index 0 and shard_count M. Pure function, thread-safe.
+
+#include "query.h"  // generated from idl/query.idl (and twin.idl)
+#include "twin.h"
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace swarmtwin::wire {
+
+struct MergedStatus {
+  msg::MissionStatus status;
+  /// Shards of 0..M-1 with no status among the inputs: their cells are missing from the totals.
+  std::vector<int> missing_shards;
+};
+
+/// shard_count 0 (a writer that predates sharding) counts as 1.
+/// @throws swarmtwin::Error (kInvalidArgument) for no status, statuses of different missions or
+/// shard counts, or a shard_index not below its shard_count, naming the values.
+MergedStatus MergeShardStatuses(const std::vector<msg::MissionStatus>& shards);
+
+/// The latest status of every shard of one mission as they arrive on the status topic, merged.
+/// A status of another mission, or with another shard_count than the ones held (a twin
+/// re-sharded), starts afresh. Thread-compatible.
+class ShardStatusBoard {
+ public:
+  /// @throws swarmtwin::Error (kInvalidArgument) as MergeShardStatuses for a shard_index not
+  /// below its shard_count (the status is not kept).
+  MergedStatus Update(const msg::MissionStatus& status);
+
+ private:
+  std::vector<msg::MissionStatus> shards_;  // by shard_index, one each
+};
+
+/// The latest version of every tile from every shard, merged pixel by pixel: a shard writes the
+/// pixels of its cells and TILE_NO_CELL elsewhere, so a pixel is the largest level any shard has
+/// for it (TILE_NO_CELL if none). The merged version is the sum of the shards' versions, so it
+/// grows whenever one does. A twin that is not sharded passes through. Thread-compatible.
+class ShardTileBoard {
+ public:
+  /// The tile merged over the shards; nullopt for a version of a shard's tile older than the one
+  /// held (a replay).
+  std::optional<msg::CoverageTile> Update(const msg::CoverageTile& tile);
+
+ private:
+  // (mission, tile) -> shard -> its latest version.
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::map<std::uint16_t, msg::CoverageTile>> tiles_;
+};
+
+/// A region's coverage from the parts of it each shard holds: cells and area add up, the
+/// fractions weigh by area. The region is the first part's.
+/// @throws swarmtwin::Error (kInvalidArgument) for no part.
+msg::RegionCoverage MergeRegionCoverage(const std::vector<msg::RegionCoverage>& parts);
+
+/// "shards 1, 3 of 4 have not answered" (for a client's error or warning), "" if none is missing.
+std::string DescribeMissing(const MergedStatus& merged);
+
+}  // namespace swarmtwin::wire

@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# The twin sharded by region (swarmtwin-twin --shard K/M) against one twin, in the same run, on a
+# patch of SIDE x SIDE metres (10 cm cells): for M = 1, 2, 4 shards on this host, in a private
+# network namespace (tests/isolated.sh), fed by swarmtwin-loadgen playing 1000 robots with a fixed
+# number of samples each (so every M gets the same samples):
+#   build s     wall time from start to "waiting for robots" (the map built), slowest shard
+#   MiB/shard   VmRSS of each shard after the load (mean; max in brackets)
+#   taken S/s   samples per second until every shard had counted every sample (unpaced, batches of 256)
+#   status ms   `swarmtwin status` (every shard asked and merged), median of 5 runs of the CLI
+#   export s    `swarmtwin map export` (every shard's .ot, merged), one run
+#   cells       covered cells of the merged view, which must equal the single twin's
+# Prints a table. The host has 2 cores: M shards and the load generator share them, so the taken
+# rate shows what sharding costs on one host, not what M hosts would give.
+#
+#   tests/multihost/shard_bench.sh BUILD_DIR [SIDE_M=100] [SAMPLES_PER_ROBOT=2048] [SHARDS=1 2 4]
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+repo=$(cd "$here/../.." && pwd)
+
+if [ "${1:-}" != --inside ]; then
+  build=$(cd "${1:?usage: shard_bench.sh BUILD_DIR [SIDE_M] [SAMPLES_PER_ROBOT] [SHARDS...]}" && pwd)
+  shift
+  work=$(mktemp -d /tmp/shard-bench.XXXXXX)
+  trap 'rm -rf "$work"' EXIT
+  "$repo/tests/isolated.sh" "$0" --inside "$build" "$work" "$@"
+  exit $?
+fi
+build=$2 work=$3 side=${4:-100} per_robot=${5:-2048}
+shift 5 || shift $#
+shards=("$@")
+[ ${#shards[@]} -eq 0 ] && shards=(1 2 4)
+cli="$build/clients/cli/swarmtwin"
+scenario="$work/patch.json"
+python3 - "$repo/config/scenarios/scenario-1.json" "$scenario" "$side" <<'EOF'
+import json, sys
+d = json.load(open(sys.argv[1]))
+side = float(sys.argv[3])
+d["name"] = f"patch-{side:g}m"
+d["surface"] = {"kind": "plane", "u_length_m": side, "v_length_m": side}
+d["sources"] = [{"uv_m": [side / 2, side / 2], "peak_mps2": 0.0005, "sigma_u_m": 0.35, "sigma_v_m": 0.7}]
+json.dump(d, open(sys.argv[2], "w"))
+EOF
+
+echo "== ${side} m x ${side} m patch, 1000 robots x $per_robot samples (batches of 256), this host"
+printf "%-7s %8s %16s %12s %10s %9s %10s\n" shards "build s" "MiB/shard" "taken S/s" "status ms" "export s" cells
+for m in "${shards[@]}"; do
+  pids=()
+  start=$(date +%s.%N)
+  for ((k = 0; k < m; k++)); do
+    "$build/twin/service/swarmtwin-twin" --scenario "$scenario" --shard "$k/$m" --lease 600 \
+      >"$work/m$m-shard$k.log" 2>&1 &
+    pids+=($!)
+  done
+  for ((k = 0; k < m; k++)); do
+    until grep -q "waiting for robots" "$work/m$m-shard$k.log"; do
+      kill -0 "${pids[$k]}" 2>/dev/null || { cat "$work/m$m-shard$k.log"; exit 1; }
+      sleep 0.1
+    done
+  done
+  build_s=$(python3 -c "import time; print(f'{time.time() - $start:.1f}')")
+  "$build/tests/bench/swarmtwin-loadgen" --scenario "$scenario" --robots 1000 --rate 0 --batch 256 \
+    --samples-per-robot "$per_robot" --wait 60 --drain-timeout 120 --state-hz 1 >"$work/m$m-load.log" 2>&1 || true
+  taken=$(python3 -c 'import json,sys
+lines=[l for l in open(sys.argv[1]) if l.startswith("{")]
+d=json.loads(lines[-1]) if lines else {}
+print(f"{d[\"delivered_rate\"]:.0f}" + ("" if d.get("complete") else " (incomplete)") if d else "-")' "$work/m$m-load.log")
+  rss=$(for p in "${pids[@]}"; do awk '/^VmRSS:/ { print $2 / 1024 }' "/proc/$p/status"; done |
+    awk '{ s += $1; if ($1 > m) m = $1 } END { printf "%.1f [%.1f]", s / NR, m }')
+  times=()
+  for _ in 1 2 3 4 5; do
+    t0=$(date +%s%N)
+    "$cli" status --json --timeout 20 >"$work/m$m-status.json"
+    times+=($((($(date +%s%N) - t0) / 1000000)))
+  done
+  status_ms=$(printf '%s\n' "${times[@]}" | sort -n | sed -n 3p)
+  t0=$(date +%s%N)
+  "$cli" map export "$work/m$m.ot" --timeout 120 >/dev/null
+  export_s=$(python3 -c "print(f'{($(date +%s%N) - $t0) / 1e9:.2f}')")
+  cells=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["covered_cells"])' "$work/m$m-status.json")
+  printf "%-7s %8s %16s %12s %10s %9s %10s\n" "$m" "$build_s" "$rss" "$taken" "$status_ms" "$export_s" "$cells"
+  kill -TERM "${pids[@]}" 2>/dev/null || true
+  wait "${pids[@]}" 2>/dev/null || true
+done

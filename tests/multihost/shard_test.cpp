@@ -1,0 +1,193 @@
+// A twin sharded by region across hosts of the multi-host test bed (tests/multihost/testbed.sh):
+// shard 0 of 2 on host 0, shard 1 of 2 on host 1, a swarm of 24 robots (one lockstep
+// swarmtwin-sim, Scenario II, seed 2: a mission of 513 s that finds all three sources; with 24
+// robots most seeds end at the coverage threshold before every source is found) and the
+// operator CLI on host 2. The CLI sees one mission: its merged status
+// covers exactly the cells of the robots' replica (which equals a single twin's map of the run:
+// tests/integration/twin_sim_test.cpp), its merged `map export` equals the replica cell by cell,
+// every robot is listed and the sources are the swarm's finds. Mid-mission shard 1 is SIGKILLed
+// and, two seconds later, restarted from its checkpoints: while it is down the CLI's status names
+// the missing shard instead of reporting a partial map; after the restart nothing is lost (the
+// robots' transient-local history refills what its last checkpoint lacked).
+#include "services/sim/scenario.hpp"
+#include "tests/support/paths.hpp"
+#include "tests/support/process.hpp"
+#include "tests/support/twin_client.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <optional>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace test = swarmtwin::test;
+using namespace std::chrono_literals;
+
+namespace {
+const std::string kScenario = test::ScenarioPath("scenario-2");
+const std::string kCli = test::kBinaryDir + "/clients/cli/swarmtwin";
+constexpr int kRobots = 24;
+
+std::string Env(const char* name) {
+  const char* v = std::getenv(name);
+  return v == nullptr ? std::string() : std::string(v);
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::string> On(int host, std::vector<std::string> argv) {
+  argv.insert(argv.begin(), {Env("MULTIHOST_ON"), std::to_string(host)});
+  return argv;
+}
+
+class ShardedTwin : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (Env("MULTIHOST_ON").empty()) GTEST_SKIP() << "runs only inside tests/multihost/testbed.sh";
+    ASSERT_GE(std::stoi(Env("MULTIHOST_HOSTS")), 3);
+    dir_ = test::MakeTempDir("multihost-shards");
+    scenario_ = swarmtwin::LoadScenarioFile(kScenario);
+    surface_ = swarmtwin::BuildSurface(scenario_.site);
+  }
+
+  // Shard k of 2 on host k, checkpointing every second into a folder of its own.
+  std::unique_ptr<test::ChildProcess> StartShard(int k, const std::string& log) {
+    return std::make_unique<test::ChildProcess>(
+        On(k, {test::kTwinExecutable, "--scenario", kScenario, "--shard", std::to_string(k) + "/2", "--state-dir",
+               dir_ + "/state-" + std::to_string(k), "--checkpoint-period", "1", "--lease", "600"}),
+        dir_ + "/" + log);
+  }
+  // The CLI on host 2: exit code and output.
+  std::pair<int, std::string> Cli(std::vector<std::string> args) {
+    args.insert(args.begin(), kCli);
+    const auto [code, output] = test::RunCommand(On(2, args), 30s);
+    return {code, output};
+  }
+  nlohmann::json CliJson(std::vector<std::string> args) {
+    args.push_back("--json");
+    const auto [code, output] = Cli(args);
+    last_cli_ = output;
+    if (code != 0) return nullptr;
+    return nlohmann::json::parse(output, nullptr, /*allow_exceptions=*/false);
+  }
+
+  std::string dir_;
+  std::string last_cli_;
+  swarmtwin::Scenario scenario_;
+  std::unique_ptr<swarmtwin::Surface> surface_;
+};
+}  // namespace
+
+TEST_F(ShardedTwin, TwoShardsOnTwoHostsAreOneMissionToTheCliAndAShardKilledMidMissionLosesNoCell) {
+  auto shard0 = StartShard(0, "shard-0.log");
+  auto shard1 = StartShard(1, "shard-1.log");
+  auto sim = std::make_unique<test::ChildProcess>(
+      On(2, {test::kSimExecutable, "--scenario", kScenario, "--robots", std::to_string(kRobots), "--wait-for-twin",
+             "30", "--seed", "2", "--real-time-factor", "20", "--linger", "60", "--replica-out", dir_ + "/replica.ot",
+             "--result",
+             dir_ + "/result.json"}),
+      dir_ + "/sim.log");
+
+  // Mid-mission: merged coverage past 30 % and shard 1 has checkpointed; then shard 1 dies.
+  nlohmann::json status;
+  const auto checkpointed = [&] {
+    if (!std::filesystem::exists(dir_ + "/state-1")) return false;
+    for (const auto& entry : std::filesystem::directory_iterator(dir_ + "/state-1")) {
+      if (entry.path().extension() == ".ckpt") return true;
+    }
+    return false;
+  };
+  ASSERT_TRUE(test::WaitUntil(
+      [&] {
+        status = CliJson({"status", "--timeout", "5"});
+        return status.is_object() && status.at("coverage_fraction").get<double>() > 0.3 && checkpointed();
+      },
+      90s))
+      << last_cli_ << "\n--- sim:\n" << sim->Output();
+  EXPECT_EQ(status.at("shard_count"), 2) << status.dump();
+  shard1->Signal(SIGKILL);
+  ASSERT_TRUE(shard1->WaitExit(10s).has_value());
+  const auto [down_code, down_output] = Cli({"status", "--timeout", "5"});
+  EXPECT_EQ(down_code, 3) << down_output;
+  EXPECT_NE(down_output.find("shards not complete: 1 of 2"), std::string::npos) << down_output;
+  std::this_thread::sleep_for(2s);
+  shard1 = StartShard(1, "shard-1-restarted.log");
+
+  // The swarm lingers after its mission (its writers' history serves late readers) until stopped.
+  ASSERT_TRUE(test::WaitUntil([&] { return sim->Output().find("finished at") != std::string::npos; }, 240s))
+      << sim->Output() << "\n--- shard 1:\n" << shard1->Output();
+  // The result, then the replica, are written after that line: wait until the replica reads whole.
+  std::optional<swarmtwin::CoverageMap> read;
+  ASSERT_TRUE(test::WaitUntil(
+      [&] {
+        try {
+          read = test::MapFromOt(*surface_, scenario_.config.coverage, ReadFile(dir_ + "/replica.ot"));
+          return true;
+        } catch (const std::exception&) {
+          return false;
+        }
+      },
+      10s));
+  const swarmtwin::CoverageMap& replica = *read;
+  EXPECT_GE(replica.covered_fraction(), 0.8);
+  EXPECT_TRUE(test::WaitUntil(
+      [&] {
+        status = CliJson({"status"});
+        return status.is_object() && status.at("covered_cells").get<std::size_t>() == replica.covered_cells() &&
+               status.at("phase") == "COMPLETE";
+      },
+      60s))
+      << "last CLI output: " << last_cli_ << "\nreplica covers " << replica.covered_cells() << " cells";
+  ASSERT_TRUE(status.is_object());
+  EXPECT_EQ(status.at("total_cells").get<std::size_t>(), replica.cell_count());
+  EXPECT_NEAR(status.at("coverage_fraction").get<double>(), replica.covered_fraction(), 1e-9);
+  EXPECT_EQ(status.at("samples_rejected"), 0) << status.dump();
+  EXPECT_NE(shard1->Output().find("resumed from"), std::string::npos) << "shard 1 did not restore a checkpoint:\n"
+                                                                << shard1->Output();
+
+  // The merged export: one .ot file of every cell, equal to the replica cell by cell.
+  const std::string ot = dir_ + "/merged.ot";
+  const auto [code, output] = Cli({"map", "export", ot});
+  ASSERT_EQ(code, 0) << output;
+  EXPECT_EQ(test::DifferingCells(test::MapFromOt(*surface_, scenario_.config.coverage, ReadFile(ot)), replica, 1e-6),
+            0u);
+
+  const nlohmann::json robots = CliJson({"robots"});
+  ASSERT_TRUE(robots.is_array()) << last_cli_;
+  EXPECT_EQ(robots.size(), static_cast<std::size_t>(kRobots));
+
+  // Every source the swarm found, once, where it declared it.
+  const nlohmann::json result = nlohmann::json::parse(ReadFile(dir_ + "/result.json"));
+  const nlohmann::json sources = CliJson({"sources"});
+  ASSERT_TRUE(sources.is_array()) << last_cli_;
+  std::size_t found = 0;
+  for (const auto& s : result.at("sources")) found += s.at("found").get<bool>() ? 1 : 0;
+  EXPECT_EQ(found, result.at("sources").size()) << "not every source was found: " << result.dump();
+  EXPECT_EQ(sources.size(), found) << sources.dump();
+  for (const auto& s : sources) {
+    double best = 1e9;
+    for (const auto& r : result.at("sources")) {
+      if (!r.at("found").get<bool>()) continue;
+      best = std::min(best, std::hypot(s.at("uv")[0].get<double>() - r.at("found_uv")[0].get<double>(),
+                                       s.at("uv")[1].get<double>() - r.at("found_uv")[1].get<double>()));
+    }
+    EXPECT_LT(best, 0.05) << s.dump();
+  }
+
+  sim->Signal(SIGTERM);
+  EXPECT_TRUE(sim->WaitExit(20s).has_value());
+  for (auto* shard : {shard0.get(), shard1.get()}) {
+    shard->Signal(SIGTERM);
+    EXPECT_EQ(shard->WaitExit(20s), 0) << shard->Output();
+  }
+}
