@@ -107,13 +107,29 @@ CoverageMap::Impl::Impl(const Surface& surface_in, const CoverageMapParams& para
                  " m surface at resolution_m = " + FormatNumber(resolution) +
                  " needs too many cells; expected a coarser resolution");
   }
-  const std::vector<double> us = SampleCoordinates(s, resolution, /*along_u=*/true);
+  std::vector<double> us = SampleCoordinates(s, resolution, /*along_u=*/true);
   const std::vector<double> vs = SampleCoordinates(s, resolution, /*along_u=*/false);
 
   // Each sample stands for the rectangle between the midpoints to its neighbours (the surfaces
   // are developable: (u, v) metres are surface metres), so a voxel's samples sum to its area.
-  const std::vector<double> us_width = SampleWidths(us, u_length);
+  std::vector<double> us_width = SampleWidths(us, u_length);
   const std::vector<double> vs_width = SampleWidths(vs, v_length);
+  // A shard samples only the band of u around its strip, so that building its map costs 1/M of
+  // the whole map's time and memory too. A voxel's surface spans at most √3 resolutions along u
+  // (a cube; a curved surface through it is longer by a hair), so every voxel whose
+  // representative point lies in the strip has all its samples within 3 resolutions of it.
+  const RegionShards shards(s, params.shard.count, 0.0);
+  if (params.shard.count > 1) {
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < us.size(); ++i) {
+      if (shards.DistanceToStrip(us[i], params.shard.index) > 3.0 * resolution) continue;
+      us[kept] = us[i];
+      us_width[kept] = us_width[i];
+      ++kept;
+    }
+    us.resize(kept);
+    us_width.resize(kept);
+  }
   struct Candidate {
     octomap::OcTreeKey key;
     Uv uv_S;
@@ -170,7 +186,6 @@ CoverageMap::Impl::Impl(const Surface& surface_in, const CoverageMapParams& para
   cells.reserve(candidates.size());
   keys.reserve(candidates.size());
   index_of_key.reserve(candidates.size());
-  const RegionShards shards(s, params.shard.count, 0.0);
   for (const Candidate& candidate : candidates) {
     const octomap::point3d c = tree.keyToCoord(candidate.key);
     const Eigen::Vector3d center_W(c.x(), c.y(), c.z());

@@ -194,23 +194,29 @@ void CoverageMap::RaiseFromOt(std::istream& in) {
 std::string MergeShardOt(const std::vector<std::string>& shard_ot) {
   const std::string where = "MergeShardOt: ";
   if (shard_ot.empty()) ThrowInvalidArgument(where + "no .ot file given; expected one per shard");
-  std::unique_ptr<octomap::OcTree> merged;
-  for (std::size_t f = 0; f < shard_ot.size(); ++f) {
-    const std::string file = where + "file " + std::to_string(f) + ": ";
-    const auto tree = ReadOcTree(shard_ot[f], file);
-    if (!merged) {
-      merged = std::make_unique<octomap::OcTree>(tree->getResolution());
-      merged->setClampingThresMin(kMinStored);
-      merged->setClampingThresMax(1.0 - kMinStored);
-    } else if (!SameResolution(tree->getResolution(), merged->getResolution())) {
-      ThrowInvalidArgument(file + "its resolution " + FormatNumber(tree->getResolution()) + " m differs from file 0's " +
-                           FormatNumber(merged->getResolution()) + " m");
-    }
-    for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
-      if (it.getDepth() != tree->getTreeDepth()) {
+  const auto check_cells = [](const octomap::OcTree& tree, const std::string& file) {
+    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+      if (it.getDepth() != tree.getTreeDepth()) {
         ThrowInvalidArgument(file + "a voxel of size " + FormatNumber(it.getSize()) +
                              " m is not a cell; expected a file written by CoverageMap::WriteOt");
       }
+    }
+  };
+  // The first file's tree is the base (its cells need no second insertion); the others' cells
+  // are inserted into it, the larger certainty winning where files share a cell.
+  std::unique_ptr<octomap::OcTree> merged = ReadOcTree(shard_ot.front(), where + "file 0: ");
+  check_cells(*merged, where + "file 0: ");
+  merged->setClampingThresMin(kMinStored);
+  merged->setClampingThresMax(1.0 - kMinStored);
+  for (std::size_t f = 1; f < shard_ot.size(); ++f) {
+    const std::string file = where + "file " + std::to_string(f) + ": ";
+    const auto tree = ReadOcTree(shard_ot[f], file);
+    if (!SameResolution(tree->getResolution(), merged->getResolution())) {
+      ThrowInvalidArgument(file + "its resolution " + FormatNumber(tree->getResolution()) + " m differs from file 0's " +
+                           FormatNumber(merged->getResolution()) + " m");
+    }
+    check_cells(*tree, file);
+    for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
       const octomap::OcTreeNode* existing = merged->search(it.getKey());
       const float value = existing ? std::max(existing->getLogOdds(), it->getLogOdds()) : it->getLogOdds();
       merged->setNodeValue(it.getKey(), value, /*lazy_eval=*/true);

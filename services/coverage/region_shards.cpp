@@ -71,21 +71,21 @@ int RegionShards::StripOf(double u_m) const {
 
 int RegionShards::OwnerOf(const Uv& uv_S) const { return StripOf(uv_S.x()); }
 
+double RegionShards::DistanceToStrip(double u_m, int shard) const {
+  const double lo = shard * width_m_;
+  const double hi = lo + width_m_;
+  const double shifts[] = {0.0, -length_m_, length_m_};
+  double best = INFINITY;
+  for (int i = 0; i < (wraps_ ? 3 : 1); ++i) {
+    const double u = u_m + shifts[i];
+    best = std::min(best, u < lo ? lo - u : (u > hi ? u - hi : 0.0));
+  }
+  return best;
+}
+
 std::vector<int> RegionShards::ShardsTouching(const Uv& uv_S) const {
   const int owner = OwnerOf(uv_S);
   std::vector<int> shards{owner};
-  // Distance in u from the sample to strip s (0 inside it; the short way round when u wraps).
-  auto distance = [&](int s) {
-    const double lo = s * width_m_;
-    const double hi = lo + width_m_;
-    const double shifts[] = {0.0, -length_m_, length_m_};
-    double best = INFINITY;
-    for (int i = 0; i < (wraps_ ? 3 : 1); ++i) {
-      const double u = uv_S.x() + shifts[i];
-      best = std::min(best, u < lo ? lo - u : (u > hi ? u - hi : 0.0));
-    }
-    return best;
-  };
   // Neighbours outwards on both sides while their strips are within the margin (strips may be
   // narrower than the margin, then a sample reaches several).
   for (const int dir : {-1, 1}) {
@@ -96,7 +96,7 @@ std::vector<int> RegionShards::ShardsTouching(const Uv& uv_S) const {
       } else if (s < 0 || s >= count_) {
         break;
       }
-      if (distance(s) > margin_m_) break;
+      if (DistanceToStrip(uv_S.x(), s) > margin_m_) break;
       if (std::find(shards.begin(), shards.end(), s) == shards.end()) shards.push_back(s);
     }
   }

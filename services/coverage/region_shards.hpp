@@ -46,6 +46,8 @@ class RegionShards {
   int OwnerOf(const Uv& uv_S) const;
   /// Every shard that must apply a sample at uv_S, the owner first, each once.
   std::vector<int> ShardsTouching(const Uv& uv_S) const;
+  /// Distance in u from u_m to strip `shard` (0 inside it; the short way round when u wraps), m.
+  double DistanceToStrip(double u_m, int shard) const;
   int count() const { return count_; }
   double strip_width_m() const { return width_m_; }
 

@@ -4,9 +4,11 @@
 # network namespace (tests/isolated.sh), fed by swarmtwin-loadgen playing 1000 robots with a fixed
 # number of samples each (so every M gets the same samples):
 #   build s     wall time from start to "waiting for robots" (the map built), slowest shard
+#   idle MiB    VmRSS of each shard with its map built, before any sample (mean; max in brackets)
 #   MiB/shard   VmRSS of each shard after the load (mean; max in brackets)
 #   taken S/s   samples per second until every shard had counted every sample (unpaced, batches of 256)
-#   status ms   `swarmtwin status` (every shard asked and merged), median of 5 runs of the CLI
+#   status ms   round trip of a STATUS query to every shard (QueryClient::RequestAllShards, the
+#               load generator's persistent client, every 20 ms during the load): p50 / p99
 #   export s    `swarmtwin map export` (every shard's .ot, merged), one run
 #   cells       covered cells of the merged view, which must equal the single twin's
 # Prints a table. The host has 2 cores: M shards and the load generator share them, so the taken
@@ -42,7 +44,12 @@ json.dump(d, open(sys.argv[2], "w"))
 EOF
 
 echo "== ${side} m x ${side} m patch, 1000 robots x $per_robot samples (batches of 256), this host"
-printf "%-7s %8s %16s %12s %10s %9s %10s\n" shards "build s" "MiB/shard" "taken S/s" "status ms" "export s" cells
+rss_of() {
+  for p in "$@"; do awk '/^VmRSS:/ { print $2 / 1024 }' "/proc/$p/status"; done |
+    awk '{ s += $1; if ($1 > m) m = $1 } END { printf "%.1f [%.1f]", s / NR, m }'
+}
+printf "%-7s %8s %16s %16s %12s %10s %9s %10s\n" shards "build s" "idle MiB" "MiB/shard" "taken S/s" "status ms" \
+  "export s" cells
 for m in "${shards[@]}"; do
   pids=()
   start=$(date +%s.%N)
@@ -52,32 +59,29 @@ for m in "${shards[@]}"; do
     pids+=($!)
   done
   for ((k = 0; k < m; k++)); do
-    until grep -q "waiting for robots" "$work/m$m-shard$k.log"; do
+    until grep -qs "waiting for robots" "$work/m$m-shard$k.log"; do
       kill -0 "${pids[$k]}" 2>/dev/null || { cat "$work/m$m-shard$k.log"; exit 1; }
       sleep 0.1
     done
   done
   build_s=$(python3 -c "import time; print(f'{time.time() - $start:.1f}')")
+  idle=$(rss_of "${pids[@]}")
   "$build/tests/bench/swarmtwin-loadgen" --scenario "$scenario" --robots 1000 --rate 0 --batch 256 \
     --samples-per-robot "$per_robot" --wait 60 --drain-timeout 120 --state-hz 1 >"$work/m$m-load.log" 2>&1 || true
-  taken=$(python3 -c 'import json,sys
+  read -r taken status_ms < <(python3 -c 'import json,sys
 lines=[l for l in open(sys.argv[1]) if l.startswith("{")]
 d=json.loads(lines[-1]) if lines else {}
-print(f"{d[\"delivered_rate\"]:.0f}" + ("" if d.get("complete") else " (incomplete)") if d else "-")' "$work/m$m-load.log")
-  rss=$(for p in "${pids[@]}"; do awk '/^VmRSS:/ { print $2 / 1024 }' "/proc/$p/status"; done |
-    awk '{ s += $1; if ($1 > m) m = $1 } END { printf "%.1f [%.1f]", s / NR, m }')
-  times=()
-  for _ in 1 2 3 4 5; do
-    t0=$(date +%s%N)
-    "$cli" status --json --timeout 20 >"$work/m$m-status.json"
-    times+=($((($(date +%s%N) - t0) / 1000000)))
-  done
-  status_ms=$(printf '%s\n' "${times[@]}" | sort -n | sed -n 3p)
+rate = ("%.0f" % d["delivered_rate"] + ("" if d["complete"] else "(incomplete)")) if d else "-"
+rtt = d.get("query_rtt_ms", {})
+print(rate, "%.1f/%.1f" % (rtt["p50"], rtt["p99"]) if rtt else "-")' "$work/m$m-load.log")
+  rss=$(rss_of "${pids[@]}")
+  "$cli" status --json --timeout 20 >"$work/m$m-status.json"
   t0=$(date +%s%N)
   "$cli" map export "$work/m$m.ot" --timeout 120 >/dev/null
   export_s=$(python3 -c "print(f'{($(date +%s%N) - $t0) / 1e9:.2f}')")
   cells=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["covered_cells"])' "$work/m$m-status.json")
-  printf "%-7s %8s %16s %12s %10s %9s %10s\n" "$m" "$build_s" "$rss" "$taken" "$status_ms" "$export_s" "$cells"
+  printf "%-7s %8s %16s %16s %12s %10s %9s %10s\n" "$m" "$build_s" "$idle" "$rss" "$taken" "$status_ms" "$export_s" \
+    "$cells"
   kill -TERM "${pids[@]}" 2>/dev/null || true
   wait "${pids[@]}" 2>/dev/null || true
 done

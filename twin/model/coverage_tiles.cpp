@@ -27,7 +27,18 @@ CoverageTiler::CoverageTiler(const CoverageMap& map, TileParams params, std::uin
                 "CoverageTiler: TileParams.pixel_m = " + FormatNumber(params.pixel_m) +
                     " is not valid; expected a finite value >= 0 (0 = the map's resolution)");
   }
-  const double pixel_m = params.pixel_m > 0.0 ? params.pixel_m : map.params().resolution_m;
+  if (params.max_tiles < 1) {
+    throw Error(ErrorCode::kInvalidArgument, "CoverageTiler: TileParams.max_tiles = " +
+                                                 std::to_string(params.max_tiles) + " is not valid; expected >= 1");
+  }
+  double pixel_m = params.pixel_m > 0.0 ? params.pixel_m : map.params().resolution_m;
+  const auto tiles_at = [&](double px) {
+    const auto tiles_along = [&](double length_m) {
+      return std::ceil(std::ceil(length_m / px - 1e-9) / params.tile_pixels);  // pixels as Unrolled
+    };
+    return tiles_along(map.surface().u_length_m()) * tiles_along(map.surface().v_length_m());
+  };
+  while (params.pixel_m == 0.0 && tiles_at(pixel_m) > params.max_tiles) pixel_m *= 1.05;
   const CoverageMap::Raster raster = map.Unrolled(pixel_m);
   layout_.pixel_m = pixel_m;
   layout_.pixels_u = raster.nu;

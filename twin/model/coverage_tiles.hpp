@@ -25,8 +25,13 @@ struct TileParams {
   /// Pixels per tile side. 16 × 16 = 256 bytes per tile (1.6 m × 1.6 m at 0.1 m pixels): a
   /// handful of samples touch one or two tiles, and a 4 m × 4 m patch is 3 × 3 tiles.
   int tile_pixels{16};
-  /// Pixel size in metres; 0 means the map's resolution (one pixel per 10 cm cell by default).
+  /// Pixel size in metres; 0 means the map's resolution (one pixel per 10 cm cell by default),
+  /// coarsened where the raster would need more than max_tiles tiles.
   double pixel_m{0.0};
+  /// The most tiles a layout of pixel_m 0 may have: the tile topic's instance limit (4096,
+  /// idl/README.md). A 100 m × 100 m patch fits at 0.1 m pixels (3 907 tiles of 1.6 m); a
+  /// 316 m × 316 m one gets 0.31 m pixels, a 1 km² one 0.98 m (a pixel shows the cell at its centre).
+  int max_tiles{4096};
 };
 
 struct TileLayout {
@@ -50,8 +55,8 @@ struct CoverageTile {
 class CoverageTiler {
  public:
   /// Lays out the raster of `map` and quantizes it; every tile gets `version`.
-  /// @throws swarmtwin::Error (kInvalidArgument) for tile_pixels outside [1, 256] or a pixel_m
-  /// that is negative or not finite.
+  /// @throws swarmtwin::Error (kInvalidArgument) for tile_pixels outside [1, 256], a pixel_m
+  /// that is negative or not finite, or max_tiles < 1.
   CoverageTiler(const CoverageMap& map, TileParams params, std::uint64_t version);
 
   /// Re-quantizes the pixels within radius_m (in u and in v) of uv_S; a tile whose bytes changed

@@ -140,16 +140,27 @@ class TwinService::Impl {
     if (checkpointer_ && checkpointer_->Due(now, version)) snapshot = model_.Snapshot();
     lock.unlock();
 
-    for (const auto& s : sources) source_writer_.Write(s);
+    for (const auto& s : sources) Send(source_writer_, s);
     for (const auto& t : tiles) {
-      tile_writer_.Write(t);
-      ++counters_.tiles_published;
+      if (Send(tile_writer_, t)) ++counters_.tiles_published;
     }
     if (status) {
-      status_writer_.Write(*status);
-      ++counters_.status_published;
+      if (Send(status_writer_, *status)) ++counters_.status_published;
     }
     if (snapshot) checkpointer_->Write(*snapshot, version, now);
+  }
+
+  // A sample the middleware refuses (a resource limit) is counted, and the first refusal logged;
+  // the twin goes on serving. Status, tiles and sources are state: the next write supersedes it.
+  template <typename T>
+  bool Send(dds::Writer<T>& writer, const T& sample) {
+    try {
+      writer.Write(sample);
+      return true;
+    } catch (const Error& e) {
+      if (counters_.writes_refused++ == 0) std::fprintf(stderr, "swarmtwin-twin: %s (counted from now on)\n", e.what());
+      return false;
+    }
   }
 
   /// Writes a checkpoint now, whatever the period (on shutdown).

@@ -49,6 +49,7 @@ struct TwinServiceCounters {
   std::atomic<std::uint64_t> commands_refused{0};  ///< not applicable, or not a command kind
   std::atomic<std::uint64_t> status_published{0};
   std::atomic<std::uint64_t> tiles_published{0};
+  std::atomic<std::uint64_t> writes_refused{0};  ///< status, tiles, sources the middleware refused
 };
 
 class TwinService {

@@ -121,20 +121,34 @@ CoverageMapParams ShardParams(int index, int count) {
   return params;
 }
 
-TEST(ShardMap, HoldsExactlyTheCellsItsStripOwns) {
-  const CylinderSurface closed(1.0, 2.0 * 3.141592653589793, 2.0);
-  const CoverageMap single(closed, CoverageMapParams{});
-  const RegionShards shards(closed, 3, 0.0);
+// Every cell of every shard is the single map's cell of the same voxel, with the same
+// representative point and area, and together the shards hold every cell once.
+void ExpectShardsPartitionTheCells(const Surface& surface, int count) {
+  const CoverageMap single(surface, CoverageMapParams{});
+  const RegionShards shards(surface, count, 0.0);
   std::size_t cells = 0;
-  double area = 0.0;
-  for (int k = 0; k < 3; ++k) {
-    const CoverageMap shard(closed, ShardParams(k, 3));
-    for (std::size_t i = 0; i < shard.cell_count(); ++i) EXPECT_EQ(shards.OwnerOf(shard.cell(i).uv_S), k);
+  for (int k = 0; k < count; ++k) {
+    const CoverageMap shard(surface, ShardParams(k, count));
+    for (std::size_t i = 0; i < shard.cell_count(); ++i) {
+      const CoverageCell& cell = shard.cell(i);
+      EXPECT_EQ(shards.OwnerOf(cell.uv_S), k);
+      const auto same = single.CellAtUv(cell.uv_S);
+      ASSERT_TRUE(same.has_value());
+      EXPECT_EQ(single.cell(*same).center_W, cell.center_W);
+      EXPECT_EQ(single.cell(*same).uv_S, cell.uv_S);
+      EXPECT_NEAR(single.cell(*same).area_m2, cell.area_m2, 1e-12);
+    }
     cells += shard.cell_count();
-    area += shard.area_m2();
   }
   EXPECT_EQ(cells, single.cell_count());
-  EXPECT_NEAR(area, single.area_m2(), 1e-9);
+}
+
+TEST(ShardMap, HoldsExactlyTheCellsItsStripOwns) {
+  // Strip boundaries inside voxels (not on the voxel grid): 72° around the cylinder, 6/7 m.
+  ExpectShardsPartitionTheCells(CylinderSurface(1.0, 2.0 * 3.141592653589793, 2.0), 5);
+  PlaneSurface plane(6.0, 2.0);
+  plane.AddObstacle(RectUv{0.43, 1.07, 0.5, 1.2});  // across the boundary at u = 6/7
+  ExpectShardsPartitionTheCells(plane, 7);
 }
 
 TEST(ShardMap, ShardsObservingEverySampleMergeToTheSingleMapCellByCell) {

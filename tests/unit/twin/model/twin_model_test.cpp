@@ -334,6 +334,21 @@ TEST_F(TwinModelTest, TickMarksSilentRobotsLost) {
   EXPECT_EQ(status.robots_alive, 2U);
 }
 
+TEST(CoverageTilerTest, CoarsensThePixelsOfALargeSurfaceToStayWithinTheTileLimit) {
+  // The tile topic allows a bounded number of instances: a large patch gets coarser pixels.
+  const PlaneSurface plane(10.0, 10.0);
+  const CoverageMap map(plane, CoverageMapParams{});
+  const CoverageTiler fine(map, TileParams{}, 0);
+  EXPECT_DOUBLE_EQ(fine.layout().pixel_m, 0.1);
+  EXPECT_EQ(fine.layout().tile_count(), 49);  // 100 pixels: 7 tiles of 16 each way
+  const CoverageTiler coarse(map, TileParams{.tile_pixels = 16, .pixel_m = 0.0, .max_tiles = 16}, 0);
+  EXPECT_LE(coarse.layout().tile_count(), 16);
+  EXPECT_GT(coarse.layout().pixel_m, 0.1);
+  EXPECT_LT(coarse.layout().pixel_m, 0.2);
+  const CoverageTiler asked(map, TileParams{.tile_pixels = 16, .pixel_m = 0.1, .max_tiles = 16}, 0);
+  EXPECT_DOUBLE_EQ(asked.layout().pixel_m, 0.1) << "a pixel size asked for is kept";
+}
+
 TEST_F(TwinModelTest, TilesChangedSinceHoldOnlyTilesNearNewSamples) {
   TwinModel model(surface_, Params());
   const TileLayout& layout = model.tile_layout();
