@@ -25,6 +25,7 @@
 #include <cstdio>
 #include <deque>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <numbers>
 #include <random>
@@ -167,9 +168,17 @@ int Run(const Options& o) {
   ProbeSet status_probes;
   std::atomic<std::uint64_t> accepted0{0};
   std::atomic<bool> started{false};
+  // Of a twin sharded by region, a sample is in the merged view once every shard counted it:
+  // the smallest count of the latest status of each shard.
+  std::mutex shard_mutex;
+  std::map<std::uint16_t, std::uint64_t> shard_accepted;
   sdds::Reader<msg::MissionStatus> status_reader(queries, [&](const msg::MissionStatus& s, const auto&) {
     if (!started || s.mission_id() != o.mission_id) return;
-    const std::uint64_t total = s.samples_accepted();
+    std::lock_guard lock(shard_mutex);
+    shard_accepted[s.shard_index()] = s.samples_accepted();
+    if (shard_accepted.size() < std::max<std::size_t>(1, s.shard_count())) return;
+    std::uint64_t total = std::numeric_limits<std::uint64_t>::max();
+    for (const auto& [shard, accepted] : shard_accepted) total = std::min(total, accepted);
     status_probes.Resolve(total >= accepted0 ? total - accepted0 : 0, Clock::now());
   });
 

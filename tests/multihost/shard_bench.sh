@@ -11,7 +11,9 @@
 #               load generator's persistent client, every 20 ms during the load): p50 / p99
 #   export s    `swarmtwin map export` (every shard's .ot, merged), one run
 #   cells       covered cells of the merged view, which must equal the single twin's
-# Prints a table. The host has 2 cores: M shards and the load generator share them, so the taken
+# Then, per M, the latency from a write to the merged view (every shard counted the sample), by
+# the status topic and by query, probes every 10 ms, at 10 Hz per robot (10 000 S/s, batches of
+# 1, 5 s). Prints two tables. The host has 2 cores: M shards and the load generator share them, so the taken
 # rate shows what sharding costs on one host, not what M hosts would give.
 #
 #   tests/multihost/shard_bench.sh BUILD_DIR [SIDE_M=100] [SAMPLES_PER_ROBOT=2048] [SHARDS=1 2 4]
@@ -31,6 +33,7 @@ build=$2 work=$3 side=${4:-100} per_robot=${5:-2048}
 shift 5 || shift $#
 shards=("$@")
 [ ${#shards[@]} -eq 0 ] && shards=(1 2 4)
+latency=()
 cli="$build/clients/cli/swarmtwin"
 scenario="$work/patch.json"
 python3 - "$repo/config/scenarios/scenario-1.json" "$scenario" "$side" <<'EOF'
@@ -82,6 +85,17 @@ print(rate, "%.1f/%.1f" % (rtt["p50"], rtt["p99"]) if rtt else "-")' "$work/m$m-
   cells=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["covered_cells"])' "$work/m$m-status.json")
   printf "%-7s %8s %16s %16s %12s %10s %9s %10s\n" "$m" "$build_s" "$idle" "$rss" "$taken" "$status_ms" "$export_s" \
     "$cells"
+  "$build/tests/bench/swarmtwin-loadgen" --scenario "$scenario" --robots 1000 --robot-id-base 2001 --rate 10000 \
+    --batch 1 --duration 5 --probe-ms 10 --state-hz 1 --wait 60 --drain-timeout 20 >"$work/m$m-latency.log" 2>&1 || true
+  latency+=("$(python3 -c 'import json,sys
+lines=[l for l in open(sys.argv[1]) if l.startswith("{")]
+d=json.loads(lines[-1]) if lines else {}
+f=lambda k,q: "%.2f" % d[k][q] if d and d.get(k) and d[k].get(q) is not None else "-"
+print("%-7s %12s %12s %12s %12s" % (sys.argv[2], f("latency_status_topic_ms","p50"), f("latency_status_topic_ms","p99"),
+      f("latency_query_ms","p50"), f("latency_query_ms","p99")))' "$work/m$m-latency.log" "$m")")
   kill -TERM "${pids[@]}" 2>/dev/null || true
   wait "${pids[@]}" 2>/dev/null || true
 done
+echo "== write -> every shard counted it, 10 Hz per robot (10 000 S/s), ms"
+printf "%-7s %12s %12s %12s %12s\n" shards "topic p50" "topic p99" "query p50" "query p99"
+printf '%s\n' "${latency[@]}"
