@@ -26,23 +26,32 @@ msg::QueryReply Chunk(const msg::QueryRequest& request, std::uint32_t client_id,
   return reply;
 }
 
-TEST(QueryClientTest, IgnoresAndCountsChunksThatDoNotFitTheRequest) {
-  sdds::Participant twin_side;
-  sdds::Reader<msg::QueryRequest> requests(twin_side);
-  sdds::Writer<msg::QueryReply> replies(twin_side);
-  sdds::Participant client_side;
-  sdds::QueryClient client(client_side, 77);
-  ASSERT_TRUE(swarmtwin::test::WaitUntil([&] { return client.TwinMatched(); }, 30s));
-
-  // The impostor answers the first request it sees with garbage, then with one good reply of
-  // three chunks, written out of order.
-  std::thread impostor([&] {
+// An impostor twin (a request reader and a reply writer) and client 77, matched.
+class QueryClientTest : public ::testing::Test {
+ protected:
+  void SetUp() override { ASSERT_TRUE(swarmtwin::test::WaitUntil([&] { return client.TwinMatched(); }, 30s)); }
+  // The first request the impostor sees.
+  msg::QueryRequest FirstRequest() {
     std::vector<msg::QueryRequest> seen;
-    ASSERT_TRUE(swarmtwin::test::WaitUntil([&] {
+    EXPECT_TRUE(swarmtwin::test::WaitUntil([&] {
       for (auto& r : requests.Take()) seen.push_back(r);
       return !seen.empty();
     }, 30s));
-    const msg::QueryRequest& request = seen.front();
+    return seen.empty() ? msg::QueryRequest{} : seen.front();
+  }
+
+  sdds::Participant twin_side;
+  sdds::Reader<msg::QueryRequest> requests{twin_side};
+  sdds::Writer<msg::QueryReply> replies{twin_side};
+  sdds::Participant client_side;
+  sdds::QueryClient client{client_side, 77};
+};
+
+TEST_F(QueryClientTest, IgnoresAndCountsChunksThatDoNotFitTheRequest) {
+  // The impostor answers the first request it sees with garbage, then with one good reply of
+  // three chunks, written out of order.
+  std::thread impostor([&] {
+    const msg::QueryRequest request = FirstRequest();
     replies.Write(Chunk(request, 78, 0, 1));                                   // another client
     replies.Write(Chunk(request, 77, 0, 0));                                   // no chunks
     replies.Write(Chunk(request, 77, 0, sdds::QueryClient::kMaxReplyChunks + 1));  // too many
@@ -73,23 +82,11 @@ msg::QueryReply ShardChunk(const msg::QueryRequest& request, std::uint16_t shard
   return reply;
 }
 
-TEST(QueryClientTest, CollectsTheReplyOfEveryShardOfAShardedTwin) {
-  sdds::Participant twin_side;
-  sdds::Reader<msg::QueryRequest> requests(twin_side);
-  sdds::Writer<msg::QueryReply> replies(twin_side);
-  sdds::Participant client_side;
-  sdds::QueryClient client(client_side, 77);
-  ASSERT_TRUE(swarmtwin::test::WaitUntil([&] { return client.TwinMatched(); }, 30s));
-
+TEST_F(QueryClientTest, CollectsTheReplyOfEveryShardOfAShardedTwin) {
   // Two shards answer one request, shard 1 in two chunks; chunks that claim another shard count
   // or a shard past the count are ignored.
   std::thread shards([&] {
-    std::vector<msg::QueryRequest> seen;
-    ASSERT_TRUE(swarmtwin::test::WaitUntil([&] {
-      for (auto& r : requests.Take()) seen.push_back(r);
-      return !seen.empty();
-    }, 30s));
-    const msg::QueryRequest& request = seen.front();
+    const msg::QueryRequest request = FirstRequest();
     replies.Write(ShardChunk(request, 1, 2, 0, 2));
     replies.Write(ShardChunk(request, 0, 3, 0, 1));  // another shard count
     replies.Write(ShardChunk(request, 2, 2, 0, 1));  // no shard 2 of 2

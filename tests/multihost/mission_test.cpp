@@ -6,6 +6,7 @@
 // host 2 is the mission: the twin's exported map equals the robots' replica cell by cell, the
 // mission is complete, every robot is listed, and the confirmed sources are the ones the swarm found.
 #include "services/sim/scenario.hpp"
+#include "tests/multihost/bed.hpp"
 #include "tests/support/paths.hpp"
 #include "tests/support/process.hpp"
 #include "tests/support/twin_client.hpp"
@@ -25,36 +26,16 @@ using namespace std::chrono_literals;
 
 namespace {
 const std::string kScenario = test::ScenarioPath("scenario-1-short");
-const std::string kCli = test::kBinaryDir + "/clients/cli/swarmtwin";
+using test::bed::Env;
+using test::bed::kCli;
+using test::bed::On;
+using test::bed::ReadFile;
 
-std::string Env(const char* name) {
-  const char* v = std::getenv(name);
-  return v == nullptr ? std::string() : std::string(v);
-}
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-class MultiHostMission : public ::testing::Test {
+class MultiHostMission : public test::bed::BedTest {
  protected:
-  void SetUp() override {
-    if (Env("MULTIHOST_ON").empty()) GTEST_SKIP() << "runs only inside tests/multihost/testbed.sh";
-    ASSERT_GE(std::stoi(Env("MULTIHOST_HOSTS")), 3);
-    dir_ = test::MakeTempDir("multihost-mission");
-    scenario_ = swarmtwin::LoadScenarioFile(kScenario);
-    surface_ = swarmtwin::BuildSurface(scenario_.site);
-  }
+  void SetUp() override { SetUpMission(kScenario, "multihost-mission"); }
   void TearDown() override { ::unsetenv("SWARMTWIN_DISCOVERY"); }
 
-  // argv run on host k of the bed.
-  static std::vector<std::string> On(int k, std::vector<std::string> argv) {
-    argv.insert(argv.begin(), {Env("MULTIHOST_ON"), std::to_string(k)});
-    return argv;
-  }
   // A Discovery Server of the bed (`fastdds discovery` runs this same executable), working in its
   // own directory (a BACKUP server keeps its database there).
   std::unique_ptr<test::ChildProcess> StartServer(int host, const std::string& profile) {
@@ -65,16 +46,6 @@ class MultiHostMission : public ::testing::Test {
         On(host, {"sh", "-c", "cd \"$0\" && exec fast-discovery-server -x \"$1\"", work, profile + "@" + xml}),
         work + ".log");
   }
-  // The CLI on host 2; returns its parsed --json output, or null if it failed.
-  nlohmann::json Cli(std::vector<std::string> args) {
-    args.insert(args.begin(), kCli);
-    args.push_back("--json");
-    const auto [code, output] = test::RunCommand(On(2, args), 30s);
-    last_cli_ = output;
-    if (code != 0) return nullptr;
-    return nlohmann::json::parse(output, nullptr, /*allow_exceptions=*/false);
-  }
-
   // Runs the mission, checks the view from host 2, and returns the twin, still running.
   std::unique_ptr<test::ChildProcess> RunMission() {
     auto twin = std::make_unique<test::ChildProcess>(
@@ -92,7 +63,7 @@ class MultiHostMission : public ::testing::Test {
     nlohmann::json status;
     EXPECT_TRUE(test::WaitUntil(
         [&] {
-          status = Cli({"status"});
+          status = CliJson({"status"});
           return status.is_object() && status.at("covered_cells").get<std::size_t>() == replica.covered_cells() &&
                  status.at("phase") == "COMPLETE";
         },
@@ -108,27 +79,12 @@ class MultiHostMission : public ::testing::Test {
     EXPECT_EQ(test::DifferingCells(test::MapFromOt(*surface_, scenario_.config.coverage, ReadFile(ot)), replica, 1e-6),
               0u);
 
-    const nlohmann::json robots = Cli({"robots"});
+    const nlohmann::json robots = CliJson({"robots"});
     EXPECT_TRUE(robots.is_array()) << last_cli_;
     EXPECT_EQ(robots.size(), static_cast<std::size_t>(scenario_.config.mission.robot_count)) << robots.dump();
 
     // The confirmed sources are the swarm's finds: as many, each at a position the swarm declared.
-    const nlohmann::json result = nlohmann::json::parse(ReadFile(dir_ + "/result.json"));
-    const nlohmann::json sources = Cli({"sources"});
-    EXPECT_TRUE(sources.is_array()) << last_cli_;
-    std::size_t found = 0;
-    for (const auto& s : result.at("sources")) found += s.at("found").get<bool>() ? 1 : 0;
-    EXPECT_GE(found, 1u);
-    EXPECT_EQ(sources.size(), found) << sources.dump() << "\n" << result.at("sources").dump();
-    for (const auto& s : sources) {
-      double best = 1e9;
-      for (const auto& r : result.at("sources")) {
-        if (!r.at("found").get<bool>()) continue;
-        best = std::min(best, std::hypot(s.at("uv")[0].get<double>() - r.at("found_uv")[0].get<double>(),
-                                         s.at("uv")[1].get<double>() - r.at("found_uv")[1].get<double>()));
-      }
-      EXPECT_LT(best, 0.05) << s.dump();
-    }
+    EXPECT_GE(ExpectSourcesAreTheSwarmsFinds(dir_ + "/result.json"), 1u);
     return twin;
   }
   static void Stop(test::ChildProcess& twin) {
@@ -136,10 +92,6 @@ class MultiHostMission : public ::testing::Test {
     EXPECT_EQ(twin.WaitExit(20s), 0) << twin.Output();
   }
 
-  std::string dir_;
-  std::string last_cli_;
-  swarmtwin::Scenario scenario_;
-  std::unique_ptr<swarmtwin::Surface> surface_;
 };
 }  // namespace
 

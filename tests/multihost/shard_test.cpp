@@ -10,6 +10,7 @@
 // the missing shard instead of reporting a partial map; after the restart nothing is lost (the
 // robots' transient-local history refills what its last checkpoint lacked).
 #include "services/sim/scenario.hpp"
+#include "tests/multihost/bed.hpp"
 #include "tests/support/paths.hpp"
 #include "tests/support/process.hpp"
 #include "tests/support/twin_client.hpp"
@@ -30,35 +31,14 @@ using namespace std::chrono_literals;
 
 namespace {
 const std::string kScenario = test::ScenarioPath("scenario-2");
-const std::string kCli = test::kBinaryDir + "/clients/cli/swarmtwin";
 constexpr int kRobots = 24;
 
-std::string Env(const char* name) {
-  const char* v = std::getenv(name);
-  return v == nullptr ? std::string() : std::string(v);
-}
+using test::bed::On;
+using test::bed::ReadFile;
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::vector<std::string> On(int host, std::vector<std::string> argv) {
-  argv.insert(argv.begin(), {Env("MULTIHOST_ON"), std::to_string(host)});
-  return argv;
-}
-
-class ShardedTwin : public ::testing::Test {
+class ShardedTwin : public test::bed::BedTest {
  protected:
-  void SetUp() override {
-    if (Env("MULTIHOST_ON").empty()) GTEST_SKIP() << "runs only inside tests/multihost/testbed.sh";
-    ASSERT_GE(std::stoi(Env("MULTIHOST_HOSTS")), 3);
-    dir_ = test::MakeTempDir("multihost-shards");
-    scenario_ = swarmtwin::LoadScenarioFile(kScenario);
-    surface_ = swarmtwin::BuildSurface(scenario_.site);
-  }
+  void SetUp() override { SetUpMission(kScenario, "multihost-shards"); }
 
   // Shard k of 2 on host k, checkpointing every second into a folder of its own.
   std::unique_ptr<test::ChildProcess> StartShard(int k, const std::string& log) {
@@ -67,24 +47,6 @@ class ShardedTwin : public ::testing::Test {
                dir_ + "/state-" + std::to_string(k), "--checkpoint-period", "1", "--lease", "600"}),
         dir_ + "/" + log);
   }
-  // The CLI on host 2: exit code and output.
-  std::pair<int, std::string> Cli(std::vector<std::string> args) {
-    args.insert(args.begin(), kCli);
-    const auto [code, output] = test::RunCommand(On(2, args), 30s);
-    return {code, output};
-  }
-  nlohmann::json CliJson(std::vector<std::string> args) {
-    args.push_back("--json");
-    const auto [code, output] = Cli(args);
-    last_cli_ = output;
-    if (code != 0) return nullptr;
-    return nlohmann::json::parse(output, nullptr, /*allow_exceptions=*/false);
-  }
-
-  std::string dir_;
-  std::string last_cli_;
-  swarmtwin::Scenario scenario_;
-  std::unique_ptr<swarmtwin::Surface> surface_;
 };
 }  // namespace
 
@@ -166,23 +128,9 @@ TEST_F(ShardedTwin, TwoShardsOnTwoHostsAreOneMissionToTheCliAndAShardKilledMidMi
   ASSERT_TRUE(robots.is_array()) << last_cli_;
   EXPECT_EQ(robots.size(), static_cast<std::size_t>(kRobots));
 
-  // Every source the swarm found, once, where it declared it.
+  // Every source the swarm found, once, where it declared it; and it found all of them.
   const nlohmann::json result = nlohmann::json::parse(ReadFile(dir_ + "/result.json"));
-  const nlohmann::json sources = CliJson({"sources"});
-  ASSERT_TRUE(sources.is_array()) << last_cli_;
-  std::size_t found = 0;
-  for (const auto& s : result.at("sources")) found += s.at("found").get<bool>() ? 1 : 0;
-  EXPECT_EQ(found, result.at("sources").size()) << "not every source was found: " << result.dump();
-  EXPECT_EQ(sources.size(), found) << sources.dump();
-  for (const auto& s : sources) {
-    double best = 1e9;
-    for (const auto& r : result.at("sources")) {
-      if (!r.at("found").get<bool>()) continue;
-      best = std::min(best, std::hypot(s.at("uv")[0].get<double>() - r.at("found_uv")[0].get<double>(),
-                                       s.at("uv")[1].get<double>() - r.at("found_uv")[1].get<double>()));
-    }
-    EXPECT_LT(best, 0.05) << s.dump();
-  }
+  EXPECT_EQ(ExpectSourcesAreTheSwarmsFinds(dir_ + "/result.json"), result.at("sources").size()) << result.dump();
 
   sim->Signal(SIGTERM);
   EXPECT_TRUE(sim->WaitExit(20s).has_value());
