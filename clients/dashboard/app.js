@@ -142,6 +142,13 @@ function render(heatmap) {
     $("phase").textContent = s.phase;
     $("phase").dataset.phase = s.phase;
     $("elapsed").textContent = `${fmtDuration(s.elapsed_s)} (${s.elapsed_s.toFixed(0)} s)`;
+    // A twin sharded by region: the gateway merges its shards; one not heard leaves its cells out.
+    const shards = $("shards");
+    shards.hidden = !(s.shard_count > 1);
+    const missing = s.shards_missing ?? [];
+    shards.dataset.missing = String(missing.length);
+    shards.textContent = missing.length === 0 ? `${s.shard_count} shards`
+      : `${s.shard_count} shards, ${missing.join(", ")} not heard: their cells are not counted`;
     $("coverage").textContent = pct(s.coverage_fraction);
     $("coverage").dataset.value = String(s.coverage_fraction);
     $("threshold").textContent = pct(s.coverage_threshold);

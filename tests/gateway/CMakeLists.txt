@@ -28,3 +28,8 @@ add_test(NAME gateway_page_browser_scenario2_test
   COMMAND ${SWARMTWIN_ISOLATED} ${SWARMTWIN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/page_browser_test.mjs)
 set_tests_properties(gateway_page_browser_scenario2_test PROPERTIES LABELS gateway TIMEOUT 300 RUN_SERIAL TRUE
   ENVIRONMENT "SWARMTWIN_SOURCE_DIR=${PROJECT_SOURCE_DIR};SWARMTWIN_BINARY_DIR=${PROJECT_BINARY_DIR};GATEWAY_ARTIFACT_DIR=${CMAKE_CURRENT_BINARY_DIR};GATEWAY_SCENARIO=config/scenarios/scenario-2.json;GATEWAY_RTF=100")
+# The page with a twin sharded by region into 2 processes: one mission, merged by the gateway.
+add_test(NAME gateway_page_browser_shards_test
+  COMMAND ${SWARMTWIN_ISOLATED} ${SWARMTWIN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/page_browser_test.mjs)
+set_tests_properties(gateway_page_browser_shards_test PROPERTIES LABELS gateway TIMEOUT 300 RUN_SERIAL TRUE
+  ENVIRONMENT "SWARMTWIN_SOURCE_DIR=${PROJECT_SOURCE_DIR};SWARMTWIN_BINARY_DIR=${PROJECT_BINARY_DIR};GATEWAY_ARTIFACT_DIR=${CMAKE_CURRENT_BINARY_DIR};GATEWAY_SHARDS=2")

@@ -65,9 +65,10 @@ export async function cliJson(args) {
 }
 
 /// Starts twin + gateway + simulated swarm. Options: scenario (path relative to the source tree),
-/// realTimeFactor (0: as fast as possible), port. Returns {url, token, dir, stop()}.
+/// realTimeFactor (0: as fast as possible), port, shards (> 1: a twin sharded by region, one
+/// swarmtwin-twin --shard K/M per shard). Returns {url, token, dir, stop()}.
 export async function startMission({ scenario = "config/scenarios/scenario-1-short.json", realTimeFactor = 0,
-                                     port = 8080, startSim = true } = {}) {
+                                     port = 8080, startSim = true, shards = 1 } = {}) {
   const dir = mkdtempSync(path.join(tmpdir(), "gateway-test-"));
   const scenarioPath = path.join(sourceDir, scenario);
   const children = [];
@@ -88,7 +89,11 @@ export async function startMission({ scenario = "config/scenarios/scenario-1-sho
   };
   const logs = () => children.map((c) => `--- ${c.name}.log\n` + readFileSync(path.join(dir, `${c.name}.log`), "utf8").slice(-3000)).join("\n");
   try {
-    run("twin", bins.twin, ["--scenario", scenarioPath, "--mission-id", "1", "--state-dir", path.join(dir, "state"), "--lease", "60"]);
+    for (let k = 0; k < shards; ++k) {
+      const shard = shards > 1 ? ["--shard", `${k}/${shards}`] : [];
+      run(shards > 1 ? `twin-${k}` : "twin", bins.twin, ["--scenario", scenarioPath, "--mission-id", "1", "--state-dir",
+          path.join(dir, `state-${k}`), "--lease", "60", ...shard]);
+    }
     await waitFor(() => cli(["status", "--timeout", "2"]).then(() => true), 30000, "the twin to answer");
     const token = randomBytes(24).toString("hex");
     const tokenFile = path.join(dir, "token");

@@ -1,7 +1,10 @@
 // The dashboard page in a real headless Chromium while a short mission runs (twin + simulator +
 // gateway over real Fast DDS in this test's private network namespace): the page reaches phase
 // COMPLETE, shows coverage >= threshold and the CLI's numbers of sources and robots, its WebGL
-// canvas drew the surface, and a screenshot is saved as a test artefact.
+// canvas drew the surface, its 2D heat map is pixel for pixel the tiles of `swarmtwin map show`,
+// and a screenshot is saved as a test artefact. With GATEWAY_SHARDS=M the twin is sharded by
+// region into M processes: the page shows one mission (the gateway merges the shards' statuses
+// and tiles, the CLI its queries' answers and the tiles it reads) and says how many shards.
 import path from "node:path";
 import { withMission, cliJson, check, fail } from "./harness.mjs";
 import { openBrowser, webglCoverage } from "./browser.mjs";
@@ -9,8 +12,9 @@ import { openBrowser, webglCoverage } from "./browser.mjs";
 const artefacts = process.env.GATEWAY_ARTIFACT_DIR ?? ".";
 const scenario = process.env.GATEWAY_SCENARIO ?? "config/scenarios/scenario-1-short.json";
 const rtf = Number(process.env.GATEWAY_RTF ?? 40);
+const shards = Number(process.env.GATEWAY_SHARDS ?? 1);
 
-await withMission({ scenario, realTimeFactor: rtf }, 280000, async (mission) => {
+await withMission({ scenario, realTimeFactor: rtf, shards }, 280000, async (mission) => {
   const browser = await openBrowser();
   try {
     const { page, problems } = browser;
@@ -57,6 +61,29 @@ await withMission({ scenario, realTimeFactor: rtf }, 280000, async (mission) => 
       return painted / (d.length / 4);
     });
     check(heat > 0.5, `the 2D heat map is painted (${(100 * heat).toFixed(0)} % of its canvas)`);
+    // Pixel for pixel the tiles the CLI reads (the twin publishes changed tiles every 250 ms).
+    await page.waitForTimeout(1000);
+    const raster = await cliJson(["map", "show"]);
+    const differing = await page.evaluate((r) => {
+      // The CLI trims trailing rows and columns without a cell: there the page shows no cell.
+      const h = window.swarmtwinDashboard.ui.heatmap;
+      if (h.pixelsU < r.nu || h.pixelsV < r.nv) return `page raster ${h.pixelsU}x${h.pixelsV}, CLI ${r.nu}x${r.nv}`;
+      let n = 0;
+      for (let v = 0; v < h.pixelsV; ++v) for (let u = 0; u < h.pixelsU; ++u) {
+        const value = u < r.nu && v < r.nv ? r.values[v * r.nu + u] : null;
+        const rgb = value === null ? h.noCell : h.levels[Math.round(value * 250)];
+        const at = ((h.pixelsV - 1 - v) * h.pixelsU + u) * 4;
+        if (h.image.data[at] !== rgb[0] || h.image.data[at + 1] !== rgb[1] || h.image.data[at + 2] !== rgb[2]) ++n;
+      }
+      return n;
+    }, raster);
+    check(differing === 0, `the heat map equals swarmtwin map show pixel for pixel (${differing} differ)`);
+    if (shards > 1) {
+      const shown = await page.evaluate(() => ({ hidden: document.getElementById("shards").hidden,
+        text: document.getElementById("shards").textContent, missing: document.getElementById("shards").dataset.missing }));
+      check(!shown.hidden && shown.text === `${shards} shards` && shown.missing === "0" && status.shard_count === shards,
+            `the page shows "${shown.text}" and no shard missing`);
+    }
     const shot = path.join(artefacts, `dashboard-${path.basename(scenario, ".json")}.png`);
     await page.screenshot({ path: shot, fullPage: true });
     console.log(`screenshot: ${shot}`);
