@@ -2,7 +2,8 @@
 /// The gateway's one mission view of a twin sharded by region (swarmtwin-twin --shard K/M): the
 /// shards' statuses and tiles merged as an unsharded twin would publish them
 /// (services/wire/shard_status.hpp); shards not heard yet are listed as missing in the status. A
-/// twin that is not sharded passes through unchanged. Thread-safe: DDS callbacks of several
+/// shard that stops keeps its last status here: liveliness is not followed. A twin that is not
+/// sharded passes through unchanged. Thread-safe: DDS callbacks of several
 /// threads call it.
 
 #include "services/wire/shard_status.hpp"
