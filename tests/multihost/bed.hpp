@@ -2,6 +2,7 @@
 // What the multihost tests share: the test bed's environment (tests/multihost/testbed.sh sets
 // MULTIHOST_ON, MULTIHOST_HOSTS, MULTIHOST_DIR), the CLI on host 2, and the check that the
 // sources a twin confirmed are the ones the swarm found.
+#include "services/coverage/coverage_map.hpp"
 #include "services/sim/scenario.hpp"
 #include "tests/support/paths.hpp"
 #include "tests/support/process.hpp"
@@ -62,6 +63,19 @@ class BedTest : public ::testing::Test {
     last_cli_ = output;
     if (code != 0) return nullptr;
     return nlohmann::json::parse(output, nullptr, /*allow_exceptions=*/false);
+  }
+  /// The CLI's status once it covers the replica's cells and is COMPLETE (null after 60 s).
+  nlohmann::json WaitForStatusOf(const CoverageMap& replica) {
+    nlohmann::json status;
+    EXPECT_TRUE(WaitUntil(
+        [&] {
+          status = CliJson({"status"});
+          return status.is_object() && status.at("covered_cells").get<std::size_t>() == replica.covered_cells() &&
+                 status.at("phase") == "COMPLETE";
+        },
+        std::chrono::seconds(60)))
+        << "last CLI output: " << last_cli_ << "\nreplica covers " << replica.covered_cells() << " cells";
+    return status;
   }
   /// The CLI's `sources` are the swarm's finds in the sim's --result file: as many, each within
   /// 5 cm of a position the swarm declared. Returns how many the swarm found.

@@ -60,15 +60,7 @@ class MultiHostMission : public test::bed::BedTest {
     EXPECT_GE(replica.covered_fraction(), 0.8);
 
     // The CLI on the third host sees the twin catch up with the robots' replica.
-    nlohmann::json status;
-    EXPECT_TRUE(test::WaitUntil(
-        [&] {
-          status = CliJson({"status"});
-          return status.is_object() && status.at("covered_cells").get<std::size_t>() == replica.covered_cells() &&
-                 status.at("phase") == "COMPLETE";
-        },
-        60s))
-        << "last CLI output: " << last_cli_ << "\nreplica covers " << replica.covered_cells() << " cells";
+    const nlohmann::json status = WaitForStatusOf(replica);
     if (!status.is_object()) return twin;
     EXPECT_EQ(status.at("samples_rejected"), 0) << status.dump();
 

@@ -102,14 +102,7 @@ TEST_F(ShardedTwin, TwoShardsOnTwoHostsAreOneMissionToTheCliAndAShardKilledMidMi
       10s));
   const swarmtwin::CoverageMap& replica = *read;
   EXPECT_GE(replica.covered_fraction(), 0.8);
-  EXPECT_TRUE(test::WaitUntil(
-      [&] {
-        status = CliJson({"status"});
-        return status.is_object() && status.at("covered_cells").get<std::size_t>() == replica.covered_cells() &&
-               status.at("phase") == "COMPLETE";
-      },
-      60s))
-      << "last CLI output: " << last_cli_ << "\nreplica covers " << replica.covered_cells() << " cells";
+  status = WaitForStatusOf(replica);
   ASSERT_TRUE(status.is_object());
   EXPECT_EQ(status.at("total_cells").get<std::size_t>(), replica.cell_count());
   EXPECT_NEAR(status.at("coverage_fraction").get<double>(), replica.covered_fraction(), 1e-9);
