@@ -58,8 +58,17 @@ std::string StatesText(const msg::MissionStatus& s, bool spaced) {
   return out;
 }
 
+// What a sharded twin's merged view lacks: shards never heard, shards silent ("" if nothing).
+std::string Warning(const wire::MergedStatus& merged) {
+  std::string out = wire::DescribeMissing(merged);
+  const std::string silent = wire::DescribeSilent(merged);
+  if (!silent.empty()) out += (out.empty() ? "" : "; ") + silent;
+  return out;
+}
+
 std::vector<std::string> Block(const msg::MissionStatus& s,
-                               const std::map<std::uint32_t, msg::ConfirmedSource>& sources, bool utf8) {
+                               const std::map<std::uint32_t, msg::ConfirmedSource>& sources, bool utf8,
+                               const std::string& warning) {
   const double threshold = s.coverage_threshold();
   std::vector<std::string> lines;
   lines.push_back(Format("mission %u  %-8s  mission time %s (%s s)", s.mission_id(), PhaseName(s.phase()).c_str(),
@@ -74,14 +83,15 @@ std::vector<std::string> Block(const msg::MissionStatus& s,
     found += Format("  #%u (%.2f, %.2f) at %.0f s", id, src.uv().u_m(), src.uv().v_m(), src.time_found_s());
   }
   lines.push_back(found);
+  if (!warning.empty()) lines.push_back("warning  " + warning);
   return lines;
 }
 
-std::string Line(const msg::MissionStatus& s) {
+std::string Line(const msg::MissionStatus& s, const std::string& warning) {
   return Format("t=%ss phase=%s coverage=%.1f%%/%.0f%% sources=%u robots=%u lost=%u ", FormatSeconds(s.elapsed_s()).c_str(),
                 PhaseName(s.phase()).c_str(), 100.0 * s.coverage_fraction(), 100.0 * s.coverage_threshold(),
                 s.sources_confirmed(), s.robots_alive(), s.robots_lost()) +
-         StatesText(s, false);
+         StatesText(s, false) + (warning.empty() ? "" : " warning: " + warning);
 }
 }  // namespace
 
@@ -127,13 +137,13 @@ int RunWatch(const GlobalOptions& options, const WatchOptions& watch) {
       if (text != last_line) std::cout << text << std::endl;
       last_line = text;
     } else if (tty) {
-      const auto lines = Block(*status, sources, utf8);
+      const auto lines = Block(*status, sources, utf8, Warning(*merged));
       if (drawn_lines > 0) std::cout << "\x1b[" << drawn_lines << "F";  // back to the block's start
       for (const auto& l : lines) std::cout << "\x1b[2K" << l << '\n';
       std::cout.flush();
       drawn_lines = static_cast<int>(lines.size());
     } else {
-      const std::string text = Line(*status);
+      const std::string text = Line(*status, Warning(*merged));
       if (text != last_line) std::cout << text << std::endl;
       last_line = text;
     }
@@ -151,6 +161,12 @@ int RunWatch(const GlobalOptions& options, const WatchOptions& watch) {
         std::cerr << "swarmtwin: watch: status ignored: " << e.what() << "\n";
         continue;
       }
+      status = merged->status;
+      changed = true;
+    }
+    // A shard (or the twin) that stopped sends nothing: its silence shows on the clock.
+    if (const auto now_view = board.Current(); merged && now_view && now_view->silent_shards != merged->silent_shards) {
+      merged = now_view;
       status = merged->status;
       changed = true;
     }

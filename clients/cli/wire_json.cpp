@@ -79,6 +79,7 @@ nlohmann::json ToJson(const msg::MissionStatus& s) {
 nlohmann::json ToJson(const wire::MergedStatus& merged) {
   nlohmann::json out = ToJson(merged.status);
   out["shards_missing"] = merged.missing_shards;
+  out["shards_silent"] = merged.silent_shards;
   return out;
 }
 

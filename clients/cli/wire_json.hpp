@@ -22,7 +22,8 @@ std::string StateNameAt(std::size_t i);
 /// shard_index is not shown.
 nlohmann::json ToJson(const msg::MissionStatus& status);
 /// As the status, plus "shards_missing": the shards of 0..shard_count-1 not heard from (their
-/// cells are missing from the totals).
+/// cells are missing from the totals), and "shards_silent": the shards heard, but not lately
+/// (their cells are counted as they last reported them).
 nlohmann::json ToJson(const wire::MergedStatus& merged);
 nlohmann::json ToJson(const msg::RobotState& robot, bool lost);
 nlohmann::json ToJson(const msg::ConfirmedSource& source);

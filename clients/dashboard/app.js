@@ -142,13 +142,22 @@ function render(heatmap) {
     $("phase").textContent = s.phase;
     $("phase").dataset.phase = s.phase;
     $("elapsed").textContent = `${fmtDuration(s.elapsed_s)} (${s.elapsed_s.toFixed(0)} s)`;
-    // A twin sharded by region: the gateway merges its shards; one not heard leaves its cells out.
+    // A twin sharded by region: the gateway merges its shards; one not heard leaves its cells out,
+    // one silent (it stopped sending status) keeps the cells it last reported. An unsharded twin
+    // that falls silent is named the same way.
     const shards = $("shards");
-    shards.hidden = !(s.shard_count > 1);
     const missing = s.shards_missing ?? [];
+    const silent = s.shards_silent ?? [];
+    shards.hidden = !(s.shard_count > 1) && silent.length === 0;
     shards.dataset.missing = String(missing.length);
-    shards.textContent = missing.length === 0 ? `${s.shard_count} shards`
-      : `${s.shard_count} shards, ${missing.join(", ")} not heard: their cells are not counted`;
+    shards.dataset.silent = String(silent.length);
+    const parts = s.shard_count > 1 ? [`${s.shard_count} shards`] : [];
+    if (missing.length) parts.push(`${missing.join(", ")} not heard: their cells are not counted`);
+    if (silent.length) {
+      parts.push(s.shard_count > 1 ? `${silent.join(", ")} silent (no status for more than 5 s): cells as last reported`
+        : "the twin is silent (no status for more than 5 s): figures as last reported");
+    }
+    shards.textContent = parts.join(", ");
     $("coverage").textContent = pct(s.coverage_fraction);
     $("coverage").dataset.value = String(s.coverage_fraction);
     $("threshold").textContent = pct(s.coverage_threshold);

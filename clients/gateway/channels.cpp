@@ -51,6 +51,7 @@ json StatusSchema() {
                 {{"mission_id", Integer()},
                  {"shard_count", Integer(1.0)},
                  {"shards_missing", {{"type", "array"}, {"items", Integer()}}},
+                 {"shards_silent", {{"type", "array"}, {"items", Integer()}}},
                  {"phase", {{"type", "string"}, {"enum", {"PENDING", "RUNNING", "PAUSED", "COMPLETE", "ABORTED"}}}},
                  {"coverage_fraction", Fraction()},
                  {"mean_certainty", Fraction()},

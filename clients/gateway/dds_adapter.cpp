@@ -83,6 +83,8 @@ void DdsTwinAdapter::PollLost() {
   std::unique_lock lock(poll_mutex_);
   while (!poll_cv_.wait_for(lock, kLostPollPeriod, [&] { return stop_; })) {
     lock.unlock();
+    // A twin (or shard) that stopped sends no status: its silence is noticed here.
+    if (const auto merged = view_.OnClock()) core_->OnStatus(cli::ToJson(*merged), 0);
     try {
       const auto list = client_.RobotList();
       std::map<std::uint32_t, bool> lost;

@@ -7,7 +7,7 @@
 ///
 /// Threads: the readers' callbacks run on Fast DDS threads and only call GatewayCore::On*
 /// (which never wait); one thread of its own asks the twin for the robots' LOST flags once per
-/// second. TwinPort calls come from the web server's threads (QueryClient is thread-safe).
+/// second, and re-sends the status when a shard (or the twin) falls silent or is heard again. TwinPort calls come from the web server's threads (QueryClient is thread-safe).
 
 #include "clients/cli/twin_client.hpp"
 #include "clients/gateway/gateway_core.hpp"

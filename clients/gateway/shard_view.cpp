@@ -4,7 +4,17 @@ namespace swarmtwin::gateway {
 
 wire::MergedStatus ShardView::OnStatus(const msg::MissionStatus& status) {
   std::lock_guard lock(mutex_);
-  return statuses_.Update(status);
+  wire::MergedStatus merged = statuses_.Update(status);
+  silent_ = merged.silent_shards;
+  return merged;
+}
+
+std::optional<wire::MergedStatus> ShardView::OnClock() {
+  std::lock_guard lock(mutex_);
+  std::optional<wire::MergedStatus> merged = statuses_.Current();
+  if (!merged || merged->silent_shards == silent_) return std::nullopt;
+  silent_ = merged->silent_shards;
+  return merged;
 }
 
 std::optional<msg::CoverageTile> ShardView::OnTile(const msg::CoverageTile& tile) {

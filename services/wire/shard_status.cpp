@@ -1,6 +1,7 @@
 #include "services/wire/shard_status.hpp"
 
 #include "services/common/error.hpp"
+#include "services/common/format.hpp"
 
 #include <algorithm>
 #include <set>
@@ -124,20 +125,32 @@ MergedStatus MergeShardStatuses(const std::vector<msg::MissionStatus>& shards) {
   return merged;
 }
 
-MergedStatus ShardStatusBoard::Update(const msg::MissionStatus& status) {
-  const MergedStatus alone = MergeShardStatuses({status});  // validates it
-  if (!shards_.empty() && (shards_.front().mission_id() != status.mission_id() ||
-                           CountOf(shards_.front()) != CountOf(status))) {
+MergedStatus ShardStatusBoard::Update(const msg::MissionStatus& status, Clock::time_point now) {
+  MergeShardStatuses({status});  // validates it
+  if (!shards_.empty() && (shards_.front().status.mission_id() != status.mission_id() ||
+                           CountOf(shards_.front().status) != CountOf(status))) {
     shards_.clear();
   }
   const auto same = std::find_if(shards_.begin(), shards_.end(),
-                                 [&](const auto& s) { return s.shard_index() == status.shard_index(); });
+                                 [&](const Held& h) { return h.status.shard_index() == status.shard_index(); });
   if (same != shards_.end()) {
-    *same = status;
+    *same = Held{status, now};
   } else {
-    shards_.push_back(status);
+    shards_.push_back(Held{status, now});
   }
-  return shards_.size() == 1 ? alone : MergeShardStatuses(shards_);
+  return *Current(now);
+}
+
+std::optional<MergedStatus> ShardStatusBoard::Current(Clock::time_point now) const {
+  if (shards_.empty()) return std::nullopt;
+  std::vector<msg::MissionStatus> statuses;
+  for (const Held& h : shards_) statuses.push_back(h.status);
+  MergedStatus merged = MergeShardStatuses(statuses);
+  for (const Held& h : shards_) {
+    if (now - h.heard > silent_after_) merged.silent_shards.push_back(h.status.shard_index());
+  }
+  std::sort(merged.silent_shards.begin(), merged.silent_shards.end());
+  return merged;
 }
 
 std::optional<msg::CoverageTile> ShardTileBoard::Update(const msg::CoverageTile& tile) {
@@ -189,6 +202,19 @@ std::string DescribeMissing(const MergedStatus& merged) {
   return std::string(merged.missing_shards.size() == 1 ? "shard " : "shards ") + list + " of " +
          std::to_string(merged.status.shard_count()) + (merged.missing_shards.size() == 1 ? " has" : " have") +
          " not answered";
+}
+
+std::string DescribeSilent(const MergedStatus& merged, std::chrono::milliseconds silent_after) {
+  const auto& silent = merged.silent_shards;
+  if (silent.empty()) return "";
+  const std::string since =
+      " (no status for more than " + FormatNumber(static_cast<double>(silent_after.count()) / 1000.0) + " s)";
+  if (merged.status.shard_count() <= 1) return "the twin is silent" + since + ": its figures are as last reported";
+  std::string list;
+  for (const int k : silent) list += (list.empty() ? "" : ", ") + std::to_string(k);
+  return std::string(silent.size() == 1 ? "shard " : "shards ") + list + " of " +
+         std::to_string(merged.status.shard_count()) + (silent.size() == 1 ? " is" : " are") + " silent" + since +
+         ": " + (silent.size() == 1 ? "its" : "their") + " cells are counted as last reported";
 }
 
 }  // namespace swarmtwin::wire

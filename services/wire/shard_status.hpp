@@ -18,10 +18,18 @@
 ///   some are not, the latest elapsed_s (an upper bound: no shard knows the moment the union
 ///   crossed the threshold); -1 below the threshold.
 /// The result has shard_index 0 and shard_count M. Pure function, thread-safe.
+///
+/// A shard that stops (killed, its host gone) is told apart from one never heard: the board
+/// below keeps its last status, so its cells stay counted as last reported (coverage is
+/// grow-only, so that is a lower bound and the operators' view loses no cell), and names it
+/// silent once no status of it arrived for silent_after. Silence is judged by arrival time, not
+/// by the writer's DDS liveliness, so it works for any vendor's twin and takes seconds, not the
+/// participant lease.
 
 #include "query.h"  // generated from idl/query.idl (and twin.idl)
 #include "twin.h"
 
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -35,6 +43,9 @@ struct MergedStatus {
   msg::MissionStatus status;
   /// Shards of 0..M-1 with no status among the inputs: their cells are missing from the totals.
   std::vector<int> missing_shards;
+  /// Shards held whose last status is older than the board's silent_after (ShardStatusBoard only;
+  /// MergeShardStatuses leaves it empty): their cells are counted as they last reported them.
+  std::vector<int> silent_shards;
 };
 
 /// shard_count 0 (a writer that predates sharding) counts as 1.
@@ -47,12 +58,28 @@ MergedStatus MergeShardStatuses(const std::vector<msg::MissionStatus>& shards);
 /// re-sharded), starts afresh. Thread-compatible.
 class ShardStatusBoard {
  public:
+  using Clock = std::chrono::steady_clock;
+  /// 5 s: a twin re-sends its status at least once a second (TwinServiceOptions::
+  /// status_keepalive), so a shard is silent after five keepalives missed in a row.
+  static constexpr std::chrono::milliseconds kDefaultSilentAfter{5000};
+
+  explicit ShardStatusBoard(std::chrono::milliseconds silent_after = kDefaultSilentAfter)
+      : silent_after_(silent_after) {}
+
+  /// Keeps status as its shard's latest, heard at now, and returns the merged view as of now.
   /// @throws swarmtwin::Error (kInvalidArgument) as MergeShardStatuses for a shard_index not
   /// below its shard_count (the status is not kept).
-  MergedStatus Update(const msg::MissionStatus& status);
+  MergedStatus Update(const msg::MissionStatus& status, Clock::time_point now = Clock::now());
+  /// The merged view as of now (which shards are silent by then); nullopt before any status.
+  std::optional<MergedStatus> Current(Clock::time_point now = Clock::now()) const;
 
  private:
-  std::vector<msg::MissionStatus> shards_;  // by shard_index, one each
+  struct Held {
+    msg::MissionStatus status;
+    Clock::time_point heard;
+  };
+  std::chrono::milliseconds silent_after_;
+  std::vector<Held> shards_;  // one per shard_index heard
 };
 
 /// The latest version of every tile from every shard, merged pixel by pixel: a shard writes the
@@ -77,5 +104,9 @@ msg::RegionCoverage MergeRegionCoverage(const std::vector<msg::RegionCoverage>& 
 
 /// "shards 1, 3 of 4 have not answered" (for a client's error or warning), "" if none is missing.
 std::string DescribeMissing(const MergedStatus& merged);
+/// "shard 1 of 2 is silent (no status for more than 5 s): its cells are counted as last
+/// reported"; for an unsharded twin "the twin is silent (...)"; "" if none is silent.
+std::string DescribeSilent(const MergedStatus& merged, std::chrono::milliseconds silent_after =
+                                                           ShardStatusBoard::kDefaultSilentAfter);
 
 }  // namespace swarmtwin::wire

@@ -4,7 +4,8 @@
 // canvas drew the surface, its 2D heat map is pixel for pixel the tiles of `swarmtwin map show`,
 // and a screenshot is saved as a test artefact. With GATEWAY_SHARDS=M the twin is sharded by
 // region into M processes: the page shows one mission (the gateway merges the shards' statuses
-// and tiles, the CLI its queries' answers and the tiles it reads) and says how many shards.
+// and tiles, the CLI its queries' answers and the tiles it reads) and says how many shards. At the
+// end the twin (or a shard) is killed: the page names it silent and keeps its cells.
 import path from "node:path";
 import { withMission, cliJson, check, fail } from "./harness.mjs";
 import { openBrowser, webglCoverage } from "./browser.mjs";
@@ -88,6 +89,20 @@ await withMission({ scenario, realTimeFactor: rtf, shards }, 280000, async (miss
     await page.screenshot({ path: shot, fullPage: true });
     console.log(`screenshot: ${shot}`);
     check(problems.length === 0, `no page errors, console errors or failed requests${problems.length ? ": " + problems.join("; ") : ""}`);
+    // The twin (of a sharded twin, its last shard) stops: no status arrives from it any more.
+    // Within the 5 s silence window and the gateway's 1 s poll the page names it silent, and
+    // keeps its cells: the coverage stays as it was.
+    const before = await page.evaluate(() => Number(document.getElementById("coverage").dataset.value));
+    const victim = mission.children.find((c) => c.name === (shards > 1 ? `twin-${shards - 1}` : "twin"));
+    process.kill(-victim.pid, "SIGKILL");
+    await page.waitForFunction(() => document.getElementById("shards").dataset.silent === "1", null, { timeout: 20000 });
+    const silent = await page.evaluate(() => ({ hidden: document.getElementById("shards").hidden,
+      text: document.getElementById("shards").textContent,
+      coverage: Number(document.getElementById("coverage").dataset.value) }));
+    const expected = shards > 1 ? `${shards} shards, ${shards - 1} silent (no status for more than 5 s): cells as last reported`
+      : "the twin is silent (no status for more than 5 s): figures as last reported";
+    check(!silent.hidden && silent.text === expected, `a stopped twin: the page shows "${silent.text}"`);
+    check(silent.coverage === before, `its cells stay counted (coverage ${silent.coverage}, was ${before})`);
   } finally {
     await browser.close();
   }

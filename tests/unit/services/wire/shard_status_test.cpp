@@ -96,6 +96,42 @@ TEST(ShardStatusBoard, KeepsTheLatestOfEachShardAndStartsAfreshWhenResharded) {
   EXPECT_EQ(board.Update(Shard(0, 3, 1.0, 4.0)).missing_shards, (std::vector<int>{1, 2}));
 }
 
+TEST(ShardStatusBoard, NamesAShardThatStoppedSilentAndKeepsCountingItsLastCells) {
+  using namespace std::chrono_literals;
+  ShardStatusBoard board(5s);
+  const auto t0 = ShardStatusBoard::Clock::time_point{} + 100s;
+  board.Update(Shard(0, 2, 1.0, 4.0), t0);
+  board.Update(Shard(1, 2, 3.0, 4.0), t0);
+  // Shard 1 stops; shard 0 goes on reporting.
+  const MergedStatus at_5s = board.Update(Shard(0, 2, 2.0, 4.0), t0 + 5s);
+  EXPECT_TRUE(at_5s.silent_shards.empty());
+  const MergedStatus after = board.Update(Shard(0, 2, 2.0, 4.0), t0 + 6s);
+  EXPECT_EQ(after.silent_shards, (std::vector<int>{1}));
+  EXPECT_TRUE(after.missing_shards.empty());
+  EXPECT_DOUBLE_EQ(after.status.covered_area_m2(), 5.0);  // shard 1's 3 m² as last reported
+  EXPECT_EQ(DescribeSilent(after, 5s),
+            "shard 1 of 2 is silent (no status for more than 5 s): its cells are counted as last reported");
+  // Both silent, seen without a new status.
+  EXPECT_EQ(board.Current(t0 + 12s)->silent_shards, (std::vector<int>{0, 1}));
+  // Both heard again: neither is silent.
+  EXPECT_EQ(board.Update(Shard(0, 2, 2.0, 4.0), t0 + 13s).silent_shards, (std::vector<int>{1}));
+  EXPECT_TRUE(board.Update(Shard(1, 2, 3.5, 4.0), t0 + 13s).silent_shards.empty());
+  EXPECT_EQ(DescribeSilent(*board.Current(t0 + 13s), 5s), "");
+}
+
+TEST(ShardStatusBoard, SaysThatAnUnshardedTwinIsSilentAndHasNoViewBeforeAnyStatus) {
+  using namespace std::chrono_literals;
+  ShardStatusBoard board(2s);
+  EXPECT_FALSE(board.Current().has_value());
+  const auto t0 = ShardStatusBoard::Clock::time_point{} + 100s;
+  board.Update(Shard(0, 1, 1.0, 4.0), t0);
+  const auto later = board.Current(t0 + 3s);
+  ASSERT_TRUE(later);
+  EXPECT_EQ(later->silent_shards, (std::vector<int>{0}));
+  EXPECT_EQ(DescribeSilent(*later, 2s),
+            "the twin is silent (no status for more than 2 s): its figures are as last reported");
+}
+
 msg::CoverageTile Tile(std::uint16_t shard, std::uint64_t version, std::vector<std::uint8_t> levels) {
   msg::CoverageTile t;
   t.tile_id(4);
