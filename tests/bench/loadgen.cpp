@@ -6,7 +6,10 @@
 // receiver that answers the STATUS query with samples_accepted (swarmtwin-twin, swarmtwin-raw-sink)
 // is measured the same way: a monitor thread queries the status every --monitor-ms, and optional
 // latency probes time a write until the receiver's count includes it (by query, and by the
-// receiver's status topic where it publishes one). Prints one JSON object on stdout.
+// receiver's status topic where it publishes one). Several load generators may feed one twin
+// (one per host of the multi-host bed): each is then told the total they send together
+// (--expect-total), is done when the twin's count reaches it, and sends no probes (a count that
+// others raise too cannot time a write). Prints one JSON object on stdout.
 #include "bench_stats.hpp"
 #include "services/common/error.hpp"
 #include "services/dds/endpoint.hpp"
@@ -53,6 +56,8 @@ struct Options {
   double state_hz{1.0};
   std::uint64_t samples_per_robot{0};  // 0: publish for duration_s; else exactly this many each
   double ack_timeout_s{0.0};           // > 0: before exiting, wait this long for every reader's acks
+  int readers{1};                      // sample readers to match before the first write (every shard)
+  std::uint64_t expect_total{0};       // > 0: done when the receiver's own count reaches this
 };
 
 // Positions each robot cycles through: a 1024-step walk is 51 m of track, plenty to spread
@@ -152,6 +157,7 @@ int Run(const Options& o) {
     rings.push_back(Walk(*surface, *field, rng));
   }
 
+  const Clock::time_point created = Clock::now();
   sdds::Participant participant(sdds::ParticipantOptions{.name = "swarmtwin-loadgen"});
   sdds::Writer<msg::VibrationSampleBatch> sample_writer(participant);
   sdds::Writer<msg::RobotState> state_writer(participant);
@@ -183,10 +189,12 @@ int Run(const Options& o) {
   });
 
   const auto wait = std::chrono::milliseconds(static_cast<std::int64_t>(o.wait_s * 1000));
-  if (!sample_writer.WaitForMatch(1, wait)) {
-    throw Error(ErrorCode::kTimeout, "no reader of swarmtwin/robot/samples matched within " +
+  if (!sample_writer.WaitForMatch(static_cast<std::size_t>(o.readers), wait)) {
+    throw Error(ErrorCode::kTimeout, "fewer than " + std::to_string(o.readers) +
+                                         " readers of swarmtwin/robot/samples matched within " +
                                          std::to_string(o.wait_s) + " s");
   }
+  const double match_s = Seconds(Clock::now() - created);  // discovery: participant -> every reader
   // Samples taken by the twin; of a twin sharded by region, by every shard (each takes every
   // sample), so by the slowest.
   const auto status = [&](std::chrono::milliseconds timeout) {
@@ -201,7 +209,8 @@ int Run(const Options& o) {
     }
     return taken;
   };
-  accepted0 = status(wait);
+  // With --expect-total the count is absolute: the others' samples are in it too.
+  accepted0 = o.expect_total > 0 ? 0 : status(wait);
   started = true;
 
   std::atomic<std::uint64_t> sent{0};
@@ -322,6 +331,7 @@ int Run(const Options& o) {
   const auto publish_end = Clock::now();
   publishing = false;
 
+  const auto target = [&] { return o.expect_total > 0 ? o.expect_total : sent.load(); };
   // Drain: until the receiver counted every sample, or its count stalled for kStall (samples were
   // lost), or the drain timeout.
   constexpr auto kStall = std::chrono::seconds(3);
@@ -330,7 +340,7 @@ int Run(const Options& o) {
   {
     std::unique_lock lock(monitor_mutex);
     monitor_cv.wait_until(lock, drain_deadline, [&] {
-      return last_accepted >= sent.load() || Clock::now() - std::max(last_change, publish_end) > kStall;
+      return last_accepted >= target() || Clock::now() - std::max(last_change, publish_end) > kStall;
     });
   }
   stop_monitor = true;
@@ -380,7 +390,8 @@ int Run(const Options& o) {
       {"delivered", last_accepted},
       {"delivered_s", delivered_s},
       {"delivered_rate", delivered_s > 0.0 ? static_cast<double>(last_accepted) / delivered_s : 0.0},
-      {"complete", last_accepted >= total_sent},
+      {"complete", last_accepted >= (o.expect_total > 0 ? o.expect_total : total_sent)},
+      {"match_s", match_s},
       {"acknowledged", acknowledged},
       {"drain_s", std::max(0.0, delivered_s - publish_s)},
       {"max_backlog", max_backlog},
@@ -433,7 +444,17 @@ int main(int argc, char** argv) {
   app.add_option("--ack-timeout", o.ack_timeout_s,
                  "before exiting, wait up to this many seconds until every reader acknowledged every sample (0: no wait)")
       ->check(CLI::Range(0.0, 600.0))->capture_default_str();
+  app.add_option("--readers", o.readers,
+                 "sample readers to match before the first write (a twin of M shards: M)")
+      ->check(CLI::Range(1, 256))->capture_default_str();
+  app.add_option("--expect-total", o.expect_total,
+                 "done when the receiver's count reaches this (several load generators, one twin); no probes")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  if (o.expect_total > 0 && o.probe_ms > 0) {
+    std::fprintf(stderr, "swarmtwin-loadgen: --probe-ms cannot time writes with --expect-total (others raise the count)\n");
+    return 2;
+  }
   if (o.samples_per_robot % static_cast<std::uint64_t>(o.batch) != 0) {
     std::fprintf(stderr, "swarmtwin-loadgen: --samples-per-robot %llu is not a multiple of --batch %d\n",
                  static_cast<unsigned long long>(o.samples_per_robot), o.batch);
