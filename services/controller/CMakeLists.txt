@@ -10,6 +10,7 @@ add_library(swarmtwin_controller
   pso.cpp pso.hpp
   strategy.hpp
   sweep.cpp sweep.hpp
+  declared_field.cpp declared_field.hpp
   sweep_plan.cpp sweep_plan.hpp)
 add_library(swarmtwin::controller ALIAS swarmtwin_controller)
 target_link_libraries(swarmtwin_controller

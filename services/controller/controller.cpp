@@ -95,6 +95,10 @@ Controller::Controller(RobotId id, const Surface& surface, ControllerParams para
   if (params_.strategy == Strategy::kSweep) {
     params_.exclusion_radius_m = params_.sweep.exclusion_radius_m;
     sweeper_.emplace(id_, surface_, params_.sweep);
+    if (params_.sweep.explain_declared) {
+      declared_field_.emplace(surface_, params_.cue.background_mps2, params_.cue.noise_sigma_mps2,
+                              params_.sweep.declared_field);
+    }
     if (started_) {
       EnterSweep();
       reported_ = mode_;
@@ -125,6 +129,14 @@ ControllerOutput Controller::Step(const RobotObservation& observation, const Swa
   out.outbox.robot_id = id_;
   HandlePeerStates(inbox.states);
   HandleCommands(inbox.commands, out);
+  if (declared_field_) {
+    for (const Sample& sample : inbox.samples) declared_field_->Observe(sample);
+    declared_field_->Observe(Sample{id_, sample_seq_, time_s_, uv_S_, observation.amplitude_mps2});
+    if (++steps_since_refit_ >= params_.sweep.refit_period_steps) {
+      declared_field_->Refit();
+      steps_since_refit_ = 0;
+    }
+  }
   HandleDeclarations(inbox.declarations, replica, out);
   if (IsActive()) {
     HandleSamples(inbox.samples);
@@ -249,7 +261,7 @@ void Controller::HandleDeclarations(const std::vector<SourceDeclaration>& declar
                                     const CoverageMap& replica, ControllerOutput& out) {
   for (const SourceDeclaration& declaration : declarations) {
     if (!seen_declarations_.insert({declaration.robot_id, declaration.seq}).second) continue;
-    known_sources_.push_back(declaration);
+    AddKnownSource(declaration);
     if (!IsActive()) continue;
     const bool member =
         std::find(declaration.niche_members.begin(), declaration.niche_members.end(), id_) !=
@@ -283,14 +295,15 @@ void Controller::HandleSamples(const std::vector<Sample>& samples) {
   for (const Sample& sample : samples) {
     if (sample.robot_id != *partner_) continue;
     if (surface_.Distance(sample.uv_S, reference_S) > params_.exclusion_radius_m) continue;
+    const double amplitude = Effective(sample.uv_S, sample.amplitude_mps2);
     if (!partner_best_) {
-      partner_best_ = BestReading{sample.uv_S, sample.amplitude_mps2};
+      partner_best_ = BestReading{sample.uv_S, amplitude};
     } else {
-      TrackBest(*partner_best_, sample.uv_S, sample.amplitude_mps2);
+      TrackBest(*partner_best_, sample.uv_S, amplitude);
     }
     if (initiator_) {
-      niche_bracket_.Add(surface_, sample.uv_S, sample.amplitude_mps2);
-      if (sweeper_) niche_readings_.push_back(BestReading{sample.uv_S, sample.amplitude_mps2});
+      niche_bracket_.Add(surface_, sample.uv_S, amplitude);
+      if (sweeper_) niche_readings_.push_back(BestReading{sample.uv_S, amplitude});
     }
   }
 }
@@ -412,7 +425,8 @@ bool Controller::NearActiveNiche(const Uv& uv_S) const {
 }
 
 bool Controller::CueDetected(double amplitude_mps2) const {
-  return amplitude_mps2 > params_.cue.threshold_mps2() &&
+  const double margin_mps2 = declared_field_ ? declared_field_->Uncertainty(uv_S_) : 0.0;
+  return amplitude_mps2 > params_.cue.threshold_mps2() + margin_mps2 &&
          !NearDeclaredSource(uv_S_, amplitude_mps2) &&
          !NearActiveNiche(uv_S_);
 }
@@ -447,7 +461,7 @@ bool Controller::ConfirmationHolds() const {
 
 void Controller::UpdateMode(const RobotObservation& observation, const CoverageMap& replica,
                             ControllerOutput& out) {
-  const double amplitude = observation.amplitude_mps2;
+  const double amplitude = Effective(observation.uv_S, observation.amplitude_mps2);
   switch (mode_) {
     case ControlState::kRandomWalk:
     case ControlState::kDirectedWalk:
@@ -701,10 +715,22 @@ void Controller::Declare(const CoverageMap& replica, ControllerOutput& out) {
   declaration.peak_mps2 = niche_bracket_.best_mps2();
   declaration.niche_members = {id_, *partner_};
   seen_declarations_.insert({declaration.robot_id, declaration.seq});
-  known_sources_.push_back(declaration);
+  AddKnownSource(declaration);
   out.outbox.declarations.push_back(declaration);
   ClearNiche();
   EnterDirectedWalk(replica);
+}
+
+double Controller::Effective(const Uv& uv_S, double amplitude_mps2) const {
+  return declared_field_ ? declared_field_->Unexplained(uv_S, amplitude_mps2) : amplitude_mps2;
+}
+
+void Controller::AddKnownSource(const SourceDeclaration& declaration) {
+  known_sources_.push_back(declaration);
+  if (declared_field_) {
+    declared_field_->AddSource(declaration);
+    declared_field_->Refit();
+  }
 }
 
 Uv Controller::PeakCentroid() const {

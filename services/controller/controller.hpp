@@ -180,6 +180,10 @@ class Controller {
                  ControllerOutput& out);
   void StartWalkSegment();
   static void TrackBest(BestReading& best, const Uv& uv_S, double amplitude_mps2);
+  /// The reading the algorithm works with: the raw one, or (explain_declared) what the declared
+  /// sources' models leave of it.
+  double Effective(const Uv& uv_S, double amplitude_mps2) const;
+  void AddKnownSource(const SourceDeclaration& declaration);
 
   RobotId id_;
   const Surface& surface_;
@@ -239,6 +243,9 @@ class Controller {
   std::vector<BestReading> niche_readings_;  // the niche's readings, for PeakCentroid
   std::optional<BestReading> cue_track_;  // the lane's best reading while following a cue
   int cue_track_steps_{0};
+  // SweepParams::explain_declared: the declared sources' models, and steps since the last fit.
+  std::optional<DeclaredField> declared_field_;
+  int steps_since_refit_{0};
 };
 
 }  // namespace swarmtwin

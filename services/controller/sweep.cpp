@@ -57,6 +57,8 @@ void SweepParams::Validate() const {
                     FormatNumber(flank_band_m));
   }
   RequirePositive(peak_band_sigmas, "SweepParams::peak_band_sigmas");
+  declared_field.Validate();
+  RequireAtLeast(refit_period_steps, 1, "SweepParams::refit_period_steps");
 }
 
 RightOfWayOutcome ApplyRightOfWay(const Surface& surface, const Uv& uv_S, const Uv& velocity_S,

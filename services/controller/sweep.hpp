@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "services/common/id.hpp"
+#include "services/controller/declared_field.hpp"
 #include "services/controller/path_planner.hpp"
 #include "services/messages/swarm_messages.hpp"
 #include "services/controller/sweep_plan.hpp"
@@ -78,6 +79,14 @@ struct SweepParams {
   /// The declared position is the centroid of the niche's readings within this many noise σ of
   /// its best reading (and within the bracket's probe_max_m of it), not the best reading itself.
   double peak_band_sigmas{2.0};
+  /// true: the readings are taken minus what the declared sources' fitted models explain
+  /// (services/controller/declared_field.hpp) for cues, PSO and confirmation, so a second
+  /// source next to a declared one stands out of its flank. Use with a declared_exclusion_m
+  /// below the distance of close sources. false: the raw readings, as the paper.
+  bool explain_declared{false};
+  DeclaredFieldParams declared_field;
+  /// With explain_declared: the models are refitted at most once per this many steps.
+  int refit_period_steps{10};
   /// @throws swarmtwin::Error (kInvalidArgument) naming the field.
   void Validate() const;
 };

@@ -19,6 +19,7 @@ namespace {
 struct Options {
   std::vector<std::string> scenarios;
   std::vector<std::string> strategies;
+  std::vector<std::string> variants;  // NAME=JSON merge patch
   int generate{0};
   std::uint64_t generator_seed{1};
   CampaignOptions campaign;
@@ -55,7 +56,23 @@ int Run(const Options& options) {
   }
   std::vector<Strategy> strategies;
   for (const std::string& name : options.strategies) strategies.push_back(*StrategyFromString(name));
+  // A variant is every scenario file's document with a JSON merge patch, as scenario/NAME.
+  std::vector<CampaignScenario> variants;
+  for (const std::string& variant : options.variants) {
+    const std::size_t eq = variant.find('=');
+    const std::string name = variant.substr(0, eq);
+    const nlohmann::json patch = nlohmann::json::parse(variant.substr(eq + 1));
+    for (const CampaignScenario& base : scenarios) {
+      nlohmann::json doc = nlohmann::json::parse(std::ifstream(base.path));
+      doc.merge_patch(patch);
+      CampaignScenario copy{base.path, ParseScenarioText(
+                                           doc.dump(), std::filesystem::path(base.path).parent_path().string())};
+      copy.scenario.site.name += "/" + name;
+      variants.push_back(std::move(copy));
+    }
+  }
   scenarios = WithStrategies(scenarios, strategies);
+  scenarios.insert(scenarios.end(), variants.begin(), variants.end());
   std::fprintf(stderr, "swarmtwin-campaign: %zu scenario(s) x %d trials, seeds %llu..%llu\n",
                scenarios.size(), options.campaign.trials,
                static_cast<unsigned long long>(options.campaign.seed0),
@@ -132,6 +149,19 @@ int main(int argc, char** argv) {
         return swarmtwin::StrategyFromString(name)
                    ? std::string()
                    : "expected one of " + std::string(swarmtwin::kStrategyNames) + ", got \"" + name + "\"";
+      });
+  app.add_option("--variant", options.variants,
+                 "NAME=JSON: also run every scenario with this JSON merge patch (RFC 7386) applied to its "
+                 "file, as scenario/NAME (repeat for several), e.g. 'explain={\"controller\":{\"strategy\":"
+                 "\"sweep\",\"sweep\":{\"explain_declared\":true}}}'")
+      ->check([](const std::string& text) {
+        const std::size_t eq = text.find('=');
+        if (eq == std::string::npos || eq == 0) return std::string("expected NAME=JSON, got \"" + text + "\"");
+        const nlohmann::json patch = nlohmann::json::parse(text.substr(eq + 1), nullptr, false);
+        if (patch.is_discarded() || !patch.is_object()) {
+          return "the patch of " + text.substr(0, eq) + " is not a JSON object: \"" + text.substr(eq + 1) + "\"";
+        }
+        return std::string();
       });
   app.add_option("--trials", options.campaign.trials, "trials per scenario")
       ->check(CLI::Range(1, 100000))

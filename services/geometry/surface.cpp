@@ -31,6 +31,31 @@ void RequireTolerance(const char* function, double tolerance_m) {
   }
 }
 
+// Liang-Barsky clipping of the segment a + t (b - a), t in [0, 1], against a closed rectangle.
+// Touching the boundary counts as crossing.
+bool SegmentIntersectsRect(const Uv& a, const Uv& b, const RectUv& rect) {
+  const Uv d = b - a;
+  const double p[4] = {-d.x(), d.x(), -d.y(), d.y()};
+  const double q[4] = {a.x() - rect.u_min_m, rect.u_max_m - a.x(), a.y() - rect.v_min_m,
+                       rect.v_max_m - a.y()};
+  double t_enter = 0.0;
+  double t_leave = 1.0;
+  for (int i = 0; i < 4; ++i) {
+    if (p[i] == 0.0) {
+      if (q[i] < 0.0) return false;  // parallel to this side and outside it
+      continue;
+    }
+    const double t = q[i] / p[i];
+    if (p[i] < 0.0) {
+      t_enter = std::max(t_enter, t);
+    } else {
+      t_leave = std::min(t_leave, t);
+    }
+    if (t_enter > t_leave) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 // ----------------------------------------------------------------------------------------------
@@ -52,6 +77,25 @@ Uv Surface::Displacement(const Uv& a_S, const Uv& b_S) const {
   Uv d = b_S - a_S;
   if (wraps_u()) d.x() = std::remainder(d.x(), u_length_m());  // in [-L/2, L/2]
   return d;
+}
+
+int Surface::ObstaclesCrossed(const Uv& a_S, const Uv& b_S) const {
+  // The segment runs from a_S the short way round; on a wrapping cylinder it may leave [0, L),
+  // so obstacles are also tested shifted by one turn.
+  const Uv end = a_S + Displacement(a_S, b_S);
+  int crossed = 0;
+  for (const RectUv& obstacle : obstacles_) {
+    bool hit = SegmentIntersectsRect(a_S, end, obstacle);
+    if (!hit && wraps_u()) {
+      for (const double shift : {-u_length_m(), u_length_m()}) {
+        const RectUv shifted{obstacle.u_min_m + shift, obstacle.u_max_m + shift, obstacle.v_min_m,
+                             obstacle.v_max_m};
+        hit = hit || SegmentIntersectsRect(a_S, end, shifted);
+      }
+    }
+    if (hit) ++crossed;
+  }
+  return crossed;
 }
 
 double Surface::Distance(const Uv& a_S, const Uv& b_S) const {

@@ -36,6 +36,13 @@ nlohmann::json ToJson(const MissionResult& result) {
                             {"declared_by", s.declared_by.value()},
                             {"niche_members", members}});
   }
+  j["declarations"] = nlohmann::json::array();
+  for (const SourceDeclaration& d : result.declarations) {
+    j["declarations"].push_back({{"uv", UvJson(d.uv_S)},
+                                 {"peak_mps2", d.peak_mps2},
+                                 {"time_s", d.mission_time_s},
+                                 {"declared_by", d.robot_id.value()}});
+  }
   j["duplicate_declarations"] = result.duplicate_declarations;
   j["unmatched_declarations"] = result.unmatched_declarations;
   j["robots"] = nlohmann::json::array();

@@ -13,30 +13,6 @@
 namespace swarmtwin {
 namespace {
 
-// Liang-Barsky clipping of the segment a + t (b - a), t in [0, 1], against a closed rectangle.
-// Touching the boundary counts as crossing.
-bool SegmentIntersectsRect(const Uv& a, const Uv& b, const RectUv& rect) {
-  const Uv d = b - a;
-  const double p[4] = {-d.x(), d.x(), -d.y(), d.y()};
-  const double q[4] = {a.x() - rect.u_min_m, rect.u_max_m - a.x(), a.y() - rect.v_min_m,
-                       rect.v_max_m - a.y()};
-  double t_enter = 0.0;
-  double t_leave = 1.0;
-  for (int i = 0; i < 4; ++i) {
-    if (p[i] == 0.0) {
-      if (q[i] < 0.0) return false;  // parallel to this side and outside it
-      continue;
-    }
-    const double t = q[i] / p[i];
-    if (p[i] < 0.0) {
-      t_enter = std::max(t_enter, t);
-    } else {
-      t_leave = std::min(t_leave, t);
-    }
-    if (t_enter > t_leave) return false;
-  }
-  return true;
-}
 
 }  // namespace
 
@@ -83,8 +59,6 @@ double GaussianVibrationField::AmplitudeAt(const Uv& uv_S) const {
     ThrowInvalidArgument("GaussianVibrationField::AmplitudeAt: uv_S = " + FormatVector(uv_S) +
                          " is not finite");
   }
-  const double u_length = surface_.u_length_m();
-  const bool wraps = surface_.wraps_u();
   double amplitude = params_.background_mps2;
   for (const VibrationSource& source : params_.sources) {
     const Uv d = surface_.Displacement(source.uv_S, uv_S);
@@ -95,20 +69,8 @@ double GaussianVibrationField::AmplitudeAt(const Uv& uv_S) const {
       amplitude += contribution;
       continue;
     }
-    // The straight (u, v) segment runs from the source the short way round; on a wrapping
-    // cylinder it may leave [0, L), so obstacles are also tested shifted by one turn.
-    const Uv end = source.uv_S + d;
-    for (const RectUv& obstacle : surface_.obstacles()) {
-      bool crossed = SegmentIntersectsRect(source.uv_S, end, obstacle);
-      if (!crossed && wraps) {
-        for (const double shift : {-u_length, u_length}) {
-          const RectUv shifted{obstacle.u_min_m + shift, obstacle.u_max_m + shift,
-                               obstacle.v_min_m, obstacle.v_max_m};
-          crossed = crossed || SegmentIntersectsRect(source.uv_S, end, shifted);
-        }
-      }
-      if (crossed) contribution *= params_.obstacle_transmission;
-    }
+    const int crossed = surface_.ObstaclesCrossed(source.uv_S, uv_S);
+    for (int i = 0; i < crossed; ++i) contribution *= params_.obstacle_transmission;
     amplitude += contribution;
   }
   return amplitude;

@@ -41,6 +41,7 @@ target_compile_definitions(shell_field_test PRIVATE SWARMTWIN_SOURCE_DIR="${PROJ
 swarmtwin_add_unit_test(shell_obstacle_test SOURCES world/shell_obstacle_test.cpp
   LIBS swarmtwin::world)
 swarmtwin_add_unit_test(sweep_test SOURCES controller/sweep_test.cpp LIBS swarmtwin::controller)
+swarmtwin_add_unit_test(declared_field_test SOURCES controller/declared_field_test.cpp LIBS swarmtwin::controller)
 
 swarmtwin_add_unit_test(wire_test SOURCES wire/wire_test.cpp LIBS swarmtwin::wire)
 swarmtwin_add_unit_test(region_shards_test SOURCES coverage/region_shards_test.cpp

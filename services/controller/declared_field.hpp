@@ -1,0 +1,104 @@
+#pragma once
+/// A model of what the declared sources contribute to the readings, so that a robot can tell a
+/// second source close to a declared one from that one's flank (`sweep.explain_declared`): the
+/// reading minus the model is what no declared source explains. Each declared source is modelled
+/// as an axis-aligned Gaussian around its declared position, amplitude and widths (along u and
+/// v) fitted to the swarm's readings around it:
+///   ln(r - background - others) = ln A - du² / 2σu² - dv² / 2σv²
+/// is linear in (ln A, 1/2σu², 1/2σv²), so each fit is a 3 x 3 weighted least squares (weight
+/// (r - b)², the inverse variance of the log of a noisy reading), with readings above
+/// floor_sigmas noise σ only, none behind an obstacle as seen from the source (its shadow, which
+/// the model does not have: there it over-explains, which hides nothing new), a weak prior (prior_*) that keeps it defined when the readings lie
+/// along one lane, and trimming: readings the fit explains badly (another peak's slope) are
+/// dropped and the fit repeated. The sources are fitted in turn, each against the readings minus
+/// the others' models (backfitting), so that the readings of two close sources are shared out.
+///
+/// Readings are kept by (robot, seq), so the model depends only on which readings arrived, not on
+/// their order (the simulator and the same mission over DDS give bit-identical fits). Positions
+/// are surface (u, v) metres, amplitudes m/s². Thread-compatible, not thread-safe.
+
+#include <cstdint>
+#include <map>
+#include <utility>
+#include <vector>
+
+#include "services/common/id.hpp"
+#include "services/geometry/surface.hpp"
+#include "services/messages/swarm_messages.hpp"
+
+namespace swarmtwin {
+
+/// Defaults and why:
+/// - radius_m = 1.5: readings within this of a declared source are fitted (the paper field's cue
+///   reaches ~1.3 m along the cylinder).
+/// - floor_sigmas = 10: below 10 σ above the background the log of a reading is too noisy.
+/// - prior_sigma_u_m, prior_sigma_v_m = 0.35, 0.7: the paper's source; prior_weight = 4: worth
+///   about four readings at the peak, so a handful of readings around the peak outweighs it.
+/// - trim_sigmas = 5: a reading more than 5 noise σ above the model belongs to something else.
+/// The prior enters as virtual readings of a source of the prior's widths and the declared
+/// amplitude, at its peak and one σ out along u and v, together worth prior_weight readings.
+/// The centre stays at the declared position: fitted freely, it slid onto the ridge between two
+/// close peaks and explained both.
+struct DeclaredFieldParams {
+  double radius_m{1.5};
+  double floor_sigmas{10.0};
+  double prior_sigma_u_m{0.35};
+  double prior_sigma_v_m{0.7};
+  double prior_weight{4.0};
+  double trim_sigmas{5.0};
+  /// How far off a model may be, as a fraction of what it explains: a cue must stand this much
+  /// above the cue threshold where declared sources contribute (Uncertainty), so that a misfit
+  /// flank (a source partly in an obstacle's shadow during the fit) does not start a climb.
+  double model_uncertainty{0.25};
+  /// Readings kept at most (those above the floor: the cue regions'); later ones are dropped.
+  int max_readings{20000};
+  /// @throws swarmtwin::Error (kInvalidArgument) naming the field, its value and the valid range.
+  void Validate() const;
+};
+
+/// One declared source's fitted Gaussian.
+struct SourceModel {
+  Uv uv_S{0.0, 0.0};
+  double amplitude_mps2{0.0};  ///< above the background
+  double sigma_u_m{0.35};
+  double sigma_v_m{0.7};
+};
+
+class DeclaredField {
+ public:
+  /// surface must outlive it. @throws swarmtwin::Error if params.Validate() throws.
+  DeclaredField(const Surface& surface, double background_mps2, double noise_sigma_mps2,
+                DeclaredFieldParams params);
+
+  /// A source was declared: model it from the readings kept so far (and from later ones).
+  void AddSource(const SourceDeclaration& declaration);
+  /// A reading of the swarm (any robot's, own included); kept if it is above the floor (for the
+  /// sources declared now or later). Duplicates are ignored.
+  void Observe(const Sample& sample);
+  /// Refits every source if readings or sources were added since the last fit.
+  void Refit();
+
+  /// What the declared sources contribute at uv_S, m/s².
+  double Explained(const Uv& uv_S) const;
+  /// reading minus Explained(uv_S): what is left for an undeclared source (and the background).
+  double Unexplained(const Uv& uv_S, double reading_mps2) const { return reading_mps2 - Explained(uv_S); }
+  /// model_uncertainty x Explained(uv_S), m/s².
+  double Uncertainty(const Uv& uv_S) const { return params_.model_uncertainty * Explained(uv_S); }
+  const std::vector<SourceModel>& models() const { return models_; }
+
+ private:
+  double ModelAt(const SourceModel& model, const Uv& uv_S) const;
+  void Fit(std::size_t source);
+
+  const Surface& surface_;
+  double background_mps2_;
+  double noise_sigma_mps2_;
+  DeclaredFieldParams params_;
+  std::vector<SourceModel> models_;
+  std::vector<double> declared_amplitude_;  // each source's, above the background (the prior's)
+  // The readings above the floor, by (robot, seq): positions and amplitudes.
+  std::map<std::pair<std::uint32_t, std::uint64_t>, std::pair<Uv, double>> readings_;
+  bool dirty_{false};
+};
+
+}  // namespace swarmtwin

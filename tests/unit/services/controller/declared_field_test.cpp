@@ -1,0 +1,129 @@
+// The declared sources' fitted models: what a second source next to a declared one leaves in the
+// readings once the declared one's field is taken off.
+#include "services/controller/declared_field.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "services/common/error.hpp"
+
+namespace swarmtwin {
+namespace {
+
+constexpr double kBackground = 2e-5;
+constexpr double kNoise = 5e-6;
+
+struct TrueSource {
+  Uv uv_S;
+  double peak, sigma_u, sigma_v;
+};
+
+double FieldAt(const std::vector<TrueSource>& sources, const Uv& uv) {
+  double sum = kBackground;
+  for (const auto& s : sources) {
+    const Uv d = uv - s.uv_S;
+    sum += s.peak * std::exp(-d.x() * d.x() / (2 * s.sigma_u * s.sigma_u) - d.y() * d.y() / (2 * s.sigma_v * s.sigma_v));
+  }
+  return sum;
+}
+
+// Noisy readings on a 5 cm grid over the patch, as sweeping robots would take them, by robot 1.
+std::vector<Sample> Readings(const std::vector<TrueSource>& sources, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, kNoise);
+  std::vector<Sample> out;
+  std::uint64_t seq = 0;
+  for (double u = 0.05; u < 4.0; u += 0.05) {
+    for (double v = 0.05; v < 4.0; v += 0.05) {
+      out.push_back(Sample{RobotId(1), seq++, 0.0, Uv(u, v), FieldAt(sources, Uv(u, v)) + noise(rng)});
+    }
+  }
+  return out;
+}
+
+SourceDeclaration DeclaredAt(const Uv& uv_S, double peak) {
+  SourceDeclaration d;
+  d.robot_id = RobotId(2);
+  d.uv_S = uv_S;
+  d.peak_mps2 = peak;
+  return d;
+}
+
+TEST(DeclaredField, FitsTheWidthsOfADeclaredSourceFromTheSwarmsReadings) {
+  const PlaneSurface surface(4.0, 4.0);
+  const std::vector<TrueSource> truth{{Uv(2.0, 2.0), 5e-4, 0.3, 0.8}};
+  DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});
+  for (const Sample& s : Readings(truth, 1)) field.Observe(s);
+  field.AddSource(DeclaredAt(Uv(2.0, 2.0), 5e-4 + kBackground));
+  field.Refit();
+  ASSERT_EQ(field.models().size(), 1u);
+  EXPECT_NEAR(field.models()[0].sigma_u_m, 0.3, 0.03);
+  EXPECT_NEAR(field.models()[0].sigma_v_m, 0.8, 0.08);
+  EXPECT_NEAR(field.models()[0].amplitude_mps2, 5e-4, 2.5e-5);
+  // On its flank (where the prior's widths would be 1e-4 off) the model explains the field.
+  const Uv flank(2.0, 2.9);
+  EXPECT_NEAR(field.Unexplained(flank, FieldAt(truth, flank)), kBackground, 10 * kNoise);
+}
+
+TEST(DeclaredField, LeavesASecondSourceNextToADeclaredOneStandingOutOfItsFlank) {
+  const PlaneSurface surface(4.0, 4.0);
+  // 0.9 m apart along v, where their fields overlap: the sum has one broad ridge.
+  const std::vector<TrueSource> truth{{Uv(2.0, 1.6), 5e-4, 0.3, 0.6}, {Uv(2.0, 2.5), 4e-4, 0.3, 0.6}};
+  DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});
+  for (const Sample& s : Readings(truth, 2)) field.Observe(s);
+  field.AddSource(DeclaredAt(Uv(2.0, 1.6), FieldAt(truth, Uv(2.0, 1.6))));
+  field.Refit();
+  const double cue_threshold = kBackground + 20 * kNoise;
+  // At the second source most of its own amplitude is left: a cue, well above the threshold.
+  const Uv second(2.0, 2.5);
+  EXPECT_GT(field.Unexplained(second, FieldAt(truth, second)), kBackground + 0.8 * 4e-4);
+  // On the declared source's far flank nothing is left that could start a climb.
+  const Uv far_flank(2.0, 0.9);
+  EXPECT_LT(field.Unexplained(far_flank, FieldAt(truth, far_flank)), cue_threshold);
+  const Uv side(2.35, 1.6);
+  EXPECT_LT(field.Unexplained(side, FieldAt(truth, side)), cue_threshold);
+}
+
+TEST(DeclaredField, DependsOnWhichReadingsArrivedNotOnTheirOrder) {
+  const PlaneSurface surface(4.0, 4.0);
+  const std::vector<TrueSource> truth{{Uv(1.0, 1.0), 5e-4, 0.35, 0.7}};
+  std::vector<Sample> readings = Readings(truth, 3);
+  DeclaredField forward(surface, kBackground, kNoise, DeclaredFieldParams{});
+  DeclaredField backward(surface, kBackground, kNoise, DeclaredFieldParams{});
+  for (const Sample& s : readings) forward.Observe(s);
+  for (auto it = readings.rbegin(); it != readings.rend(); ++it) backward.Observe(*it);
+  backward.Observe(readings.front());  // a duplicate changes nothing
+  for (DeclaredField* f : {&forward, &backward}) {
+    f->AddSource(DeclaredAt(Uv(1.0, 1.0), 5.2e-4));
+    f->Refit();
+  }
+  EXPECT_EQ(forward.models()[0].sigma_u_m, backward.models()[0].sigma_u_m);
+  EXPECT_EQ(forward.models()[0].sigma_v_m, backward.models()[0].sigma_v_m);
+  EXPECT_EQ(forward.models()[0].amplitude_mps2, backward.models()[0].amplitude_mps2);
+}
+
+TEST(DeclaredField, WithoutReadingsAroundItASourceKeepsThePriorShape) {
+  const PlaneSurface surface(4.0, 4.0);
+  DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});
+  field.AddSource(DeclaredAt(Uv(2.0, 2.0), 5e-4 + kBackground));
+  field.Refit();
+  EXPECT_NEAR(field.models()[0].sigma_u_m, 0.35, 1e-9);
+  EXPECT_NEAR(field.models()[0].sigma_v_m, 0.7, 1e-9);
+  EXPECT_NEAR(field.Explained(Uv(2.0, 2.0)), 5e-4, 1e-12);
+}
+
+TEST(DeclaredField, RejectsANonPositiveRadiusNamingIt) {
+  DeclaredFieldParams params;
+  params.radius_m = 0.0;
+  try {
+    params.Validate();
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "DeclaredFieldParams::radius_m: expected a finite number > 0, got 0");
+  }
+}
+
+}  // namespace
+}  // namespace swarmtwin
