@@ -7,6 +7,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <limits>
@@ -139,14 +140,19 @@ void CoverageMap::WriteOt(std::ostream& out) const {
 }
 
 void CoverageMap::WriteOtFile(const std::string& path) const {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  // Written beside and renamed over: whoever waits for the file never reads half of it.
+  const std::string tmp = path + ".tmp";
+  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
   if (!out) {
     throw Error(ErrorCode::kMiddleware,
-                "CoverageMap::WriteOtFile(" + path + "): cannot open the file for writing");
+                "CoverageMap::WriteOtFile(" + path + "): cannot open " + tmp + " for writing");
   }
   WriteOt(out);
   out.close();
-  if (!out) {
+  std::error_code renamed;
+  if (out) std::filesystem::rename(tmp, path, renamed);
+  if (!out || renamed) {
+    std::filesystem::remove(tmp, renamed);
     throw Error(ErrorCode::kMiddleware,
                 "CoverageMap::WriteOtFile(" + path + "): writing the file failed");
   }

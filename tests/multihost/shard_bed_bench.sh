@@ -39,19 +39,9 @@ if [ "${1:-}" = --inside ]; then
   cli="$build/clients/cli/swarmtwin"
   last=$((hosts - 1))
   scenario="$work/patch.json"
-  python3 - "$repo/config/scenarios/scenario-1.json" "$scenario" "$side" <<'EOF'
-import json, sys
-d = json.load(open(sys.argv[1]))
-side = float(sys.argv[3])
-d["name"] = f"patch-{side:g}m"
-d["surface"] = {"kind": "plane", "u_length_m": side, "v_length_m": side}
-d["sources"] = [{"uv_m": [side / 2, side / 2], "peak_mps2": 0.0005, "sigma_u_m": 0.35, "sigma_v_m": 0.7}]
-json.dump(d, open(sys.argv[2], "w"))
-EOF
-  rss_of() {
-    for p in "$@"; do awk '/^VmRSS:/ { print $2 / 1024 }' "/proc/$p/status" 2>/dev/null; done |
-      awk '{ s += $1; if ($1 > m) m = $1 } END { if (NR) printf "%.0f [%.0f]", s / NR, m; else print "-" }'
-  }
+  # shellcheck source=tests/multihost/bench_common.sh
+  . "$here/bench_common.sh"
+  patch_scenario "$repo" "$side" "$scenario"
   # One load per host, all at once; prints "taken_rate complete slowest_match_s loadgen_MiB".
   load() {
     local tag=$1 m=$2 robots=$3 base=$4 total=$5

@@ -36,21 +36,11 @@ shards=("$@")
 latency=()
 cli="$build/clients/cli/swarmtwin"
 scenario="$work/patch.json"
-python3 - "$repo/config/scenarios/scenario-1.json" "$scenario" "$side" <<'EOF'
-import json, sys
-d = json.load(open(sys.argv[1]))
-side = float(sys.argv[3])
-d["name"] = f"patch-{side:g}m"
-d["surface"] = {"kind": "plane", "u_length_m": side, "v_length_m": side}
-d["sources"] = [{"uv_m": [side / 2, side / 2], "peak_mps2": 0.0005, "sigma_u_m": 0.35, "sigma_v_m": 0.7}]
-json.dump(d, open(sys.argv[2], "w"))
-EOF
+# shellcheck source=tests/multihost/bench_common.sh
+. "$here/bench_common.sh"
+patch_scenario "$repo" "$side" "$scenario"
 
 echo "== ${side} m x ${side} m patch, 1000 robots x $per_robot samples (batches of 256), this host"
-rss_of() {
-  for p in "$@"; do awk '/^VmRSS:/ { print $2 / 1024 }' "/proc/$p/status"; done |
-    awk '{ s += $1; if ($1 > m) m = $1 } END { printf "%.1f [%.1f]", s / NR, m }'
-}
 printf "%-7s %8s %16s %16s %12s %10s %9s %10s\n" shards "build s" "idle MiB" "MiB/shard" "taken S/s" "status ms" \
   "export s" cells
 for m in "${shards[@]}"; do

@@ -364,7 +364,7 @@ TEST(CoverageMapTest, CloneIsADeepCopyWithItsOwnTree) {
   EXPECT_EQ(copy.covered_cells(), from_copy.covered_cells());
 }
 
-TEST(CoverageMapTest, OtFileHoldsEveryCellWithItsCertainty) {
+TEST(CoverageMapTest, OtFileHoldsEveryCellWithItsCertaintyAndAppearsWhole) {
   const auto s = PaperCylinderWithObstacles();
   CoverageMap map(*s, CoverageMapParams{});
   for (const Uv& uv : RandomInspectable(*s, 200, 51)) map.Observe(uv);
@@ -374,6 +374,8 @@ TEST(CoverageMapTest, OtFileHoldsEveryCellWithItsCertainty) {
                             ("swarmtwin_coverage_" + std::to_string(::getpid()) + ".ot"))
                                .string();
   map.WriteOtFile(path);
+  // Written beside and renamed: nothing is left of the temporary file.
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
   std::unique_ptr<octomap::AbstractOcTree> read(octomap::AbstractOcTree::read(path));
   std::remove(path.c_str());
   ASSERT_NE(read, nullptr);
