@@ -19,3 +19,16 @@ rss_of() {
   for p in "$@"; do awk '/^VmRSS:/ { print $2 / 1024 }' "/proc/$p/status" 2>/dev/null; done |
     awk '{ s += $1; if ($1 > m) m = $1 } END { if (NR) printf "%.1f [%.1f]", s / NR, m; else print "-" }'
 }
+
+# latency_row LOG M WIDTH: "M  topic p50  topic p99  query p50  query p99" (ms) from a
+# swarmtwin-loadgen JSON result with latency probes ("-" where the run has none).
+latency_row() {
+  python3 - "$1" "$2" "$3" <<'EOF'
+import json, sys
+lines = [l for l in open(sys.argv[1]) if l.startswith("{")]
+d = json.loads(lines[-1]) if lines else {}
+f = lambda k, q: "%.2f" % d[k][q] if d and d.get(k) and d[k].get(q) is not None else "-"
+print(("%-" + sys.argv[3] + "s %12s %12s %12s %12s") % (sys.argv[2], f("latency_status_topic_ms", "p50"),
+      f("latency_status_topic_ms", "p99"), f("latency_query_ms", "p50"), f("latency_query_ms", "p99")))
+EOF
+}

@@ -77,12 +77,7 @@ print(rate, "%.1f/%.1f" % (rtt["p50"], rtt["p99"]) if rtt else "-")' "$work/m$m-
     "$cells"
   "$build/tests/bench/swarmtwin-loadgen" --scenario "$scenario" --robots 1000 --robot-id-base 2001 --rate 10000 \
     --batch 1 --duration 5 --probe-ms 10 --state-hz 1 --wait 60 --drain-timeout 20 >"$work/m$m-latency.log" 2>&1 || true
-  latency+=("$(python3 -c 'import json,sys
-lines=[l for l in open(sys.argv[1]) if l.startswith("{")]
-d=json.loads(lines[-1]) if lines else {}
-f=lambda k,q: "%.2f" % d[k][q] if d and d.get(k) and d[k].get(q) is not None else "-"
-print("%-7s %12s %12s %12s %12s" % (sys.argv[2], f("latency_status_topic_ms","p50"), f("latency_status_topic_ms","p99"),
-      f("latency_query_ms","p50"), f("latency_query_ms","p99")))' "$work/m$m-latency.log" "$m")")
+  latency+=("$(latency_row "$work/m$m-latency.log" "$m" 7)")
   kill -TERM "${pids[@]}" 2>/dev/null || true
   wait "${pids[@]}" 2>/dev/null || true
 done
