@@ -14,6 +14,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 
 #include <atomic>
 #include <chrono>
@@ -21,6 +22,7 @@
 #include <cstdio>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -208,6 +210,15 @@ struct ReaderDrops {
   }
 };
 
+/// A content filter for a reader: Reader's constructor puts it on a content-filtered topic of its
+/// topic (e.g. QueryClient's replies, services/dds/reply_filter.hpp).
+struct ContentFilter {
+  std::string topic_name;  ///< the filtered topic's own name, unique within its participant
+  std::string class_name;  ///< a filter class registered on the participant
+  std::string expression;
+  std::vector<std::string> parameters;
+};
+
 /// Reads samples of T from its topic. Either pass a callback (called from a middleware thread for
 /// each valid sample; exceptions are caught, logged and counted), or a DataSignal and call
 /// TakeEach() from a thread of your own when it fires (the reader's history is then the queue, and
@@ -221,22 +232,23 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
       : Reader(participant, ReaderQos(TopicTraits<T>::kTopic), std::move(callback)) {}
   Reader(Participant& participant, const eprosima::fastdds::dds::DataReaderQos& qos,
          Callback callback, DataSignal* signal = nullptr)
-      : participant_(participant),
-        type_(new CheckedType<T>()),
-        callback_(std::move(callback)),
-        signal_(signal) {
-    const std::string name(TopicName(TopicTraits<T>::kTopic));
-    auto* topic = participant.TopicFor(name, type_);
-    reader_ = CheckCreated(participant.SubscriberFor(TopicTraits<T>::kTopic)->create_datareader(
-                               topic, qos, this, eprosima::fastdds::dds::StatusMask::all()),
-                           "create_datareader(" + name + ")");
-  }
+      : Reader(participant, qos, std::nullopt, std::move(callback), signal) {}
+  /// A reader of the samples that pass `filter` (of every sample without one).
+  /// @throws swarmtwin::Error (kMiddleware) if the participant refuses the filter (e.g. its class
+  /// is not registered, or the filter refuses the expression or parameters).
+  Reader(Participant& participant, const eprosima::fastdds::dds::DataReaderQos& qos,
+         const std::optional<ContentFilter>& filter, Callback callback)
+      : Reader(participant, qos, filter, std::move(callback), nullptr) {}
   ~Reader() override {
     // Stop callbacks before the members they use go away.
     reader_->set_listener(nullptr);
     if (participant_.SubscriberFor(TopicTraits<T>::kTopic)->delete_datareader(reader_) !=
         eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       std::fprintf(stderr, "swarmtwin: delete_datareader failed\n");
+    }
+    if (filtered_topic_ != nullptr && participant_.get()->delete_contentfilteredtopic(filtered_topic_) !=
+                                          eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      std::fprintf(stderr, "swarmtwin: delete_contentfilteredtopic failed\n");
     }
     // A listener still inside on_data_available's locked part finishes before data_mutex_ goes.
     std::lock_guard lock(data_mutex_);
@@ -307,6 +319,29 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
   eprosima::fastdds::dds::DataReader* get() const { return reader_; }
 
  private:
+  Reader(Participant& participant, const eprosima::fastdds::dds::DataReaderQos& qos,
+         const std::optional<ContentFilter>& filter, Callback callback, DataSignal* signal)
+      : participant_(participant),
+        type_(new CheckedType<T>()),
+        callback_(std::move(callback)),
+        signal_(signal) {
+    const std::string name(TopicName(TopicTraits<T>::kTopic));
+    auto* related = participant.TopicFor(name, type_);
+    eprosima::fastdds::dds::TopicDescription* topic = related;
+    if (filter) {
+      filtered_topic_ = CheckCreated(
+          participant.get()->create_contentfilteredtopic(filter->topic_name, related, filter->expression,
+                                                         filter->parameters,
+                                                         filter->class_name.c_str()),
+          "create_contentfilteredtopic(" + filter->topic_name + ", class " + filter->class_name + ", \"" +
+              filter->expression + "\")");
+      topic = filtered_topic_;
+    }
+    reader_ = CheckCreated(participant.SubscriberFor(TopicTraits<T>::kTopic)->create_datareader(
+                               topic, qos, this, eprosima::fastdds::dds::StatusMask::all()),
+                           "create_datareader(" + name + ")");
+  }
+
   template <typename Body>
   void Deliver(Body&& body) {
     try {
@@ -391,6 +426,7 @@ class Reader final : private eprosima::fastdds::dds::DataReaderListener {
   eprosima::fastdds::dds::TypeSupport type_;
   Callback callback_;
   DataSignal* signal_{nullptr};
+  eprosima::fastdds::dds::ContentFilteredTopic* filtered_topic_{nullptr};  // deleted after reader_
   eprosima::fastdds::dds::DataReader* reader_{nullptr};
   detail::MatchWaiter matches_;
   std::mutex data_mutex_;

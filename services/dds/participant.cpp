@@ -1,4 +1,5 @@
 #include "services/dds/participant.hpp"
+#include "services/dds/reply_filter.hpp"
 
 #include "services/common/error.hpp"
 #include "services/dds/check.hpp"
@@ -90,6 +91,10 @@ Participant::Participant(const ParticipantOptions& options) {
   participant_ = CheckCreated(factory->create_participant(domain_id_, qos, &writers_,
                                                           fdds::StatusMask::none()),
                               "create_participant(domain " + std::to_string(domain_id_) + ")");
+  // Every participant can evaluate the reply filter, so a twin's reply writer filters for its
+  // readers (services/dds/reply_filter.hpp).
+  CheckDds(participant_->register_content_filter_factory(kReplyFilterClass, &ReplyFilterFactory()),
+           std::string("register_content_filter_factory(") + kReplyFilterClass + ")");
   publisher_ = CheckCreated(participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT),
                             "create_publisher");
   subscriber_ = CheckCreated(participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT),

@@ -97,6 +97,10 @@ fdds::DataWriterQos WriterQos(TopicId topic) {
   // Repair losses fast: the 3 s default heartbeat stalls reliable bursts.
   qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100'000'000);
   if (t.large_data) qos.publish_mode().kind = fdds::ASYNCHRONOUS_PUBLISH_MODE;
+  // Query clients filter the replies on arrival (reply_filter.hpp), not the twin's writer: with
+  // the writer filtering, 32 clients polling had a round-trip p99 of 123 ms instead of 8-13 ms
+  // (BENCHMARKS.md section f).
+  if (topic == TopicId::kQueryReply) qos.writer_resource_limits().reader_filters_allocation = {0, 0, 1};
   return qos;
 }
 

@@ -1,5 +1,7 @@
 #include "services/dds/request_reply.hpp"
 
+#include "services/dds/reply_filter.hpp"
+
 #include <algorithm>
 #include <random>
 
@@ -27,12 +29,21 @@ std::uint32_t RandomClientId() {
   while (id == 0) id = device();
   return id;
 }
+// The reply reader's filter: a content-filtered topic of its own per client.
+std::optional<ContentFilter> RepliesTo(std::uint32_t client_id, ReplyDelivery delivery) {
+  if (delivery == ReplyDelivery::kEveryReply) return std::nullopt;
+  return ContentFilter{.topic_name = std::string(TopicName(TopicId::kQueryReply)) + "/to-" + std::to_string(client_id),
+                       .class_name = kReplyFilterClass,
+                       .expression = kReplyFilterExpression,
+                       .parameters = {std::to_string(client_id)}};
+}
 }  // namespace
 
-QueryClient::QueryClient(Participant& participant, std::uint32_t client_id)
+QueryClient::QueryClient(Participant& participant, std::uint32_t client_id, ReplyDelivery delivery)
     : client_id_(client_id != 0 ? client_id : RandomClientId()),
       writer_(participant),
-      reader_(participant, [this](const msg::QueryReply& reply, const auto&) { OnReply(reply); }) {}
+      reader_(participant, ReaderQos(TopicId::kQueryReply), RepliesTo(client_id_, delivery),
+              [this](const msg::QueryReply& reply, const auto&) { OnReply(reply); }) {}
 
 std::uint64_t QueryClient::ignored_replies() const {
   std::lock_guard lock(mutex_);

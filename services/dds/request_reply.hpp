@@ -15,11 +15,19 @@ namespace swarmtwin::dds {
 
 std::string QueryKindName(msg::QueryKind kind);
 
+/// Which replies reach a QueryClient's reader.
+enum class ReplyDelivery {
+  kToAsker,    ///< its own only: the reply reader filters on its client id (reply_filter.hpp)
+  kEveryReply  ///< every reply on the bus, as before the filter (the baseline of benchmarks)
+};
+
 /// Thread-safe: several threads may issue requests through one client.
 class QueryClient {
  public:
   /// client_id 0 picks a random non-zero id.
-  explicit QueryClient(Participant& participant, std::uint32_t client_id = 0);
+  /// @throws swarmtwin::Error (kMiddleware) if the reply reader cannot be created.
+  explicit QueryClient(Participant& participant, std::uint32_t client_id = 0,
+                       ReplyDelivery delivery = ReplyDelivery::kToAsker);
 
   /// Sends request (its client_id and request_id are filled in) and returns every chunk of the
   /// reply in chunk_index order. An error reply is returned as it is (check error_code).
@@ -37,7 +45,8 @@ class QueryClient {
   std::uint32_t client_id() const { return client_id_; }
   /// True while a twin's request reader and reply writer are both matched.
   bool TwinMatched() const { return writer_.matched() > 0 && reader_.matched() > 0; }
-  /// Replies ignored: for another client or no request in flight, or a chunk that does not fit
+  /// Replies ignored: for another client (none reach it with kToAsker from a Fast DDS twin) or no
+  /// request in flight, or a chunk that does not fit
   /// its request (chunk_count 0 or over kMaxReplyChunks, an index >= chunk_count, a chunk_count
   /// other than its shard's first chunk's, a shard_index >= shard_count, a shard_count other
   /// than the request's first reply's).

@@ -23,7 +23,7 @@ if(SWARMTWIN_BUILD_BENCHMARKS)
   add_executable(swarmtwin_bench_dds dds_bench.cpp bench_stats.hpp)
   set_target_properties(swarmtwin_bench_dds PROPERTIES OUTPUT_NAME swarmtwin-bench-dds)
   target_link_libraries(swarmtwin_bench_dds PRIVATE swarmtwin::test_support swarmtwin::simcore
-    swarmtwin::scenario CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads swarmtwin::warnings)
+    swarmtwin::scenario swarmtwin::dds CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads swarmtwin::warnings)
   target_compile_definitions(swarmtwin_bench_dds PRIVATE
     SWARMTWIN_BINARY_DIR="${PROJECT_BINARY_DIR}" SWARMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(swarmtwin_bench_dds swarmtwin_bench_loadgen swarmtwin_bench_raw_sink swarmtwin-twin

@@ -6,11 +6,14 @@
 //   latency  write -> twin status reflects it, p50 / p99, at 1k and 10k samples/s
 //   scale    8, 100, 1000 robot ids: does the twin keep up, and its memory
 //   sim      simulator speed, Scenario I: in process, over DDS, over DDS with a twin
+//   queries  many operator clients polling a twin of 1 and 4 shards: replies filtered to their
+//            asker vs delivered to every client (the filter's baseline), same run
 // Runs every process inside the namespace it is started in; it refuses to run where a network
 // interface other than loopback is up (start it through tests/isolated.sh, as scripts/bench does).
 // A benchmark never fails on a number: the exit code is non-zero only if a process could not run.
 #include "bench_stats.hpp"
 #include "services/common/error.hpp"
+#include "services/dds/request_reply.hpp"
 #include "services/sim/scenario.hpp"
 #include "services/sim/mission.hpp"
 #include "tests/support/process.hpp"
@@ -37,6 +40,7 @@ namespace swarmtwin::bench {
 namespace {
 
 namespace stest = swarmtwin::test;
+namespace sdds = swarmtwin::dds;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
@@ -491,6 +495,111 @@ nlohmann::json SimSpeed(const Paths& p, const Options& o) {
   return {{"in_process", in_process}, {"dds", dds}, {"dds_with_twin", dds_twin}};
 }
 
+// ---------------------------------------------------------------------------------------------
+// Query clients of one process (each its own participant, as separate operator programs are)
+// polling STATUS of every shard of a twin.
+struct QueryRun {
+  std::vector<double> rtt_ms;
+  std::uint64_t failed{0};         // no complete reply within 5 s
+  std::uint64_t others_replies{0};  // replies that reached a client but were another's
+  double twin_cpu_s{0.0};          // all shards' CPU time during the polling
+};
+
+QueryRun RunQueries(const Paths& p, int shards, int clients, sdds::ReplyDelivery delivery, double duration_s,
+                    const std::string& tag) {
+  std::vector<std::unique_ptr<stest::ChildProcess>> twins;
+  for (int k = 0; k < shards; ++k) {
+    twins.push_back(std::make_unique<stest::ChildProcess>(
+        std::vector<std::string>{p.twin, "--scenario", p.scenario1, "--mission-id", "1", "--shard",
+                                 std::to_string(k) + "/" + std::to_string(shards)},
+        p.work + "/" + tag + "-shard" + std::to_string(k) + ".log"));
+  }
+  std::vector<std::unique_ptr<sdds::Participant>> participants;
+  std::vector<std::unique_ptr<sdds::QueryClient>> pollers;
+  for (int c = 0; c < clients; ++c) {
+    participants.push_back(std::make_unique<sdds::Participant>(sdds::ParticipantOptions{.name = "swarmtwin-bench query client"}));
+    pollers.push_back(std::make_unique<sdds::QueryClient>(*participants.back(), 0, delivery));
+  }
+  msg::QueryRequest status;
+  status.kind(msg::QUERY_KIND_STATUS);
+  // Ready: every client has every shard's reply.
+  for (auto& client : pollers) {
+    const bool ready = stest::WaitUntil([&] {
+      try {
+        return client->RequestAllShards(status, 2s).size() == static_cast<std::size_t>(shards);
+      } catch (const Error&) {
+        return false;
+      }
+    }, 60s);
+    if (!ready) throw Error(ErrorCode::kTimeout, tag + ": a query client got no reply of all " + std::to_string(shards) + " shards in 60 s");
+  }
+  const auto twin_cpu = [&] {
+    double sum = 0.0;
+    for (const auto& twin : twins) sum += ReadProcessCpuSeconds(twin->pid()).value_or(0.0);
+    return sum;
+  };
+  std::vector<std::uint64_t> ignored0;
+  for (const auto& client : pollers) ignored0.push_back(client->ignored_replies());
+  const double cpu0 = twin_cpu();
+  std::mutex mutex;
+  QueryRun run;
+  const auto end = Clock::now() + std::chrono::milliseconds(static_cast<std::int64_t>(duration_s * 1000));
+  std::vector<std::thread> threads;
+  for (auto& client : pollers) {
+    threads.emplace_back([&, poller = client.get()] {
+      for (auto next = Clock::now(); next < end; next += 20ms) {
+        std::this_thread::sleep_until(next);
+        const auto start = Clock::now();
+        try {
+          poller->RequestAllShards(status, 5s);
+          std::lock_guard lock(mutex);
+          run.rtt_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+        } catch (const Error&) {
+          std::lock_guard lock(mutex);
+          ++run.failed;
+        }
+        next = std::max(next, Clock::now() - 20ms);  // a slow reply delays the next query, never a burst
+      }
+    });
+  }
+  for (auto& thread : threads) thread.join();
+  run.twin_cpu_s = twin_cpu() - cpu0;
+  for (std::size_t c = 0; c < pollers.size(); ++c) run.others_replies += pollers[c]->ignored_replies() - ignored0[c];
+  for (auto& twin : twins) {
+    twin->Signal(SIGTERM);
+    twin->WaitExit(20s);
+  }
+  return run;
+}
+
+nlohmann::json Queries(const Paths& p, const Options& o) {
+  std::printf("\n== f. queries: N clients, each asking every shard for STATUS every 20 ms (one at a time), %.0f s;\n"
+              "     replies taken by their asker only (each client's reader filters them as they arrive) vs by every client, same run ==\n",
+              o.duration_s);
+  std::printf("  %-7s %-8s %-9s %9s %12s %12s %8s %16s %14s\n", "shards", "clients", "replies", "queries",
+              "RTT p50", "RTT p99", "failed", "others'/query", "twin CPU [s]");
+  nlohmann::json out = nlohmann::json::array();
+  for (const int shards : {1, 4}) {
+    for (const int clients : {4, 16, 32}) {
+      for (const auto delivery : {sdds::ReplyDelivery::kEveryReply, sdds::ReplyDelivery::kToAsker}) {
+        const std::string mode = delivery == sdds::ReplyDelivery::kToAsker ? "asker" : "every";
+        const std::string tag = "queries-" + std::to_string(shards) + "-" + std::to_string(clients) + "-" + mode;
+        const QueryRun r = RunQueries(p, shards, clients, delivery, o.duration_s, tag);
+        const double queries = static_cast<double>(r.rtt_ms.size());
+        std::printf("  %-7d %-8d %-9s %9zu %9.2f ms %9.2f ms %8llu %16.1f %14.2f\n", shards, clients, mode.c_str(),
+                    r.rtt_ms.size(), Percentile(r.rtt_ms, 0.5), Percentile(r.rtt_ms, 0.99),
+                    static_cast<unsigned long long>(r.failed), queries > 0 ? r.others_replies / queries : 0.0,
+                    r.twin_cpu_s);
+        std::fflush(stdout);
+        out.push_back({{"shards", shards}, {"clients", clients}, {"replies", mode}, {"queries", r.rtt_ms.size()},
+                       {"rtt_p50_ms", Percentile(r.rtt_ms, 0.5)}, {"rtt_p99_ms", Percentile(r.rtt_ms, 0.99)},
+                       {"failed", r.failed}, {"others_replies", r.others_replies}, {"twin_cpu_s", r.twin_cpu_s}});
+      }
+    }
+  }
+  return out;
+}
+
 int Run(const Options& o) {
   const auto interfaces = UpNonLoopbackInterfaces();
   if (!interfaces.empty() && !o.allow_host_network) {
@@ -522,6 +631,7 @@ int Run(const Options& o) {
   if (want("latency")) out["latency"] = Latency(p, o);
   if (want("scale")) out["scale"] = Scale(p, o);
   if (want("sim")) out["sim"] = SimSpeed(p, o);
+  if (want("queries")) out["queries"] = Queries(p, o);
   if (!o.out_json.empty()) std::ofstream(o.out_json) << out.dump(1) << "\n";
   return 0;
 }
@@ -531,10 +641,10 @@ int Run(const Options& o) {
 
 int main(int argc, char** argv) {
   swarmtwin::bench::Options o;
-  CLI::App app{"swarmtwin-bench-dds: DDS benchmarks (ingest, ddsperf, latency, scale, sim); prints tables"};
+  CLI::App app{"swarmtwin-bench-dds: DDS benchmarks (ingest, ddsperf, latency, scale, sim, queries); prints tables"};
   std::vector<std::string> only;
-  app.add_option("--only", only, "benchmarks to run: ingest ddsperf latency scale sim (default: all)")
-      ->check(CLI::IsMember({"ingest", "ddsperf", "latency", "scale", "sim"}));
+  app.add_option("--only", only, "benchmarks to run: ingest ddsperf latency scale sim queries (default: all)")
+      ->check(CLI::IsMember({"ingest", "ddsperf", "latency", "scale", "sim", "queries"}));
   app.add_option("--reps", o.reps, "repetitions of ingest and sim")->check(CLI::Range(1, 20))->capture_default_str();
   app.add_option("--duration", o.duration_s, "seconds of load per run")->check(CLI::Range(1.0, 60.0))->capture_default_str();
   app.add_option("--bin-dir", o.bin_dir, "build folder")->capture_default_str();

@@ -1,7 +1,8 @@
 // QueryClient against an impostor twin on a real Fast DDS bus: replies for another client, and
 // chunks that do not fit their request (chunk_count 0 or too large, an index past the count, a
 // count that changes mid-reply), are ignored and counted; the one well-formed reply is returned
-// whole and in order. Of a twin sharded by region, every shard's reply is collected.
+// whole and in order. Of a twin sharded by region, every shard's reply is collected. Replies for
+// another client never reach a client's filtered reader.
 #include "services/dds/request_reply.hpp"
 #include "tests/support/process.hpp"
 
@@ -26,10 +27,15 @@ msg::QueryReply Chunk(const msg::QueryRequest& request, std::uint32_t client_id,
   return reply;
 }
 
-// An impostor twin (a request reader and a reply writer) and client 77, matched.
+// An impostor twin (a request reader and a reply writer) and client 77, matched both ways: the
+// impostor answers once, so a reply written before its writer matched the client's reader would
+// be lost (a real twin answers the client's repeated request again).
 class QueryClientTest : public ::testing::Test {
  protected:
-  void SetUp() override { ASSERT_TRUE(swarmtwin::test::WaitUntil([&] { return client.TwinMatched(); }, 30s)); }
+  void SetUp() override {
+    ASSERT_TRUE(swarmtwin::test::WaitUntil(
+        [&] { return client.TwinMatched() && requests.matched() > 0 && replies.matched() > 0; }, 30s));
+  }
   // The first request the impostor sees.
   msg::QueryRequest FirstRequest() {
     std::vector<msg::QueryRequest> seen;
@@ -52,7 +58,7 @@ TEST_F(QueryClientTest, IgnoresAndCountsChunksThatDoNotFitTheRequest) {
   // three chunks, written out of order.
   std::thread impostor([&] {
     const msg::QueryRequest request = FirstRequest();
-    replies.Write(Chunk(request, 78, 0, 1));                                   // another client
+    replies.Write(Chunk(request, 78, 0, 1));  // another client: never arrives (reply_filter.hpp)
     replies.Write(Chunk(request, 77, 0, 0));                                   // no chunks
     replies.Write(Chunk(request, 77, 0, sdds::QueryClient::kMaxReplyChunks + 1));  // too many
     replies.Write(Chunk(request, 77, 5, 3));                                   // index past count
@@ -71,7 +77,26 @@ TEST_F(QueryClientTest, IgnoresAndCountsChunksThatDoNotFitTheRequest) {
     EXPECT_EQ(reply[i].chunk_count(), 3u);
     EXPECT_EQ(reply[i].client_id(), 77u);
   }
-  EXPECT_EQ(client.ignored_replies(), 5u);
+  EXPECT_EQ(client.ignored_replies(), 4u);
+}
+
+TEST_F(QueryClientTest, RepliesToAnotherClientReachOnlyAClientOfEveryReply) {
+  // Client 79 takes every reply on the bus (the behaviour without the filter); client 77's
+  // reply reaches it, and it counts it as another client's. Client 77 sees nothing of 79's.
+  sdds::QueryClient every{client_side, 79, sdds::ReplyDelivery::kEveryReply};
+  ASSERT_TRUE(swarmtwin::test::WaitUntil([&] { return every.TwinMatched() && replies.matched() > 1; }, 30s));
+  std::thread impostor([&] {
+    const msg::QueryRequest request = FirstRequest();
+    replies.Write(Chunk(request, 79, 0, 1));
+    replies.Write(Chunk(request, 77, 0, 1));
+  });
+  msg::QueryRequest request;
+  request.kind(msg::QUERY_KIND_STATUS);
+  ASSERT_EQ(client.Request(request, 30s).size(), 1u);
+  impostor.join();
+  EXPECT_TRUE(swarmtwin::test::WaitUntil([&] { return every.ignored_replies() == 2; }, 10s))
+      << every.ignored_replies();
+  EXPECT_EQ(client.ignored_replies(), 0u);
 }
 
 msg::QueryReply ShardChunk(const msg::QueryRequest& request, std::uint16_t shard, std::uint16_t shards,
