@@ -17,11 +17,12 @@
 #error "SWARMTWIN_CYCLONE_PROFILE must name config/dds/cyclonedds-loopback.xml"
 #endif
 
-// The numbers of idl/README.md: keyed topics allow 4096 instances (robots, tiles, requests), a
-// robot keeps 4096 sample batches for late joiners, KEEP_ALL topics are bounded at 1024 samples,
+// The numbers of idl/README.md: the robot-keyed topics allow 16384 instances (robots), the other
+// keyed topics 4096 (sources, shards, tiles), a robot keeps 4096 sample batches for late joiners, KEEP_ALL topics are bounded at 1024 samples,
 // mission commands keep the last 64 for late joiners. The highest domain id whose RTPS ports still fit in 16 bits is 232.
 enum {
   kKeyedInstances = 4096,
+  kRobotInstances = 16384,
   kSampleHistoryPerRobot = 4096,
   kKeepAllBound = 1024,
   kCommandHistory = 64,
@@ -56,9 +57,9 @@ JSON_ADAPTER(QueryReply)
 // Columns: transient_local, keep_all, depth, max_instances, liveliness_lease_s.
 const TopicSpec kTopics[kTopicCount] = {
     SPEC("swarmtwin/robot/state", RobotState, RobotStateJson, FillRobotState,
-         true, false, 1, kKeyedInstances, kRobotLeaseS),
+         true, false, 1, kRobotInstances, kRobotLeaseS),
     SPEC("swarmtwin/robot/samples", VibrationSampleBatch, VibrationSampleBatchJson,
-         FillVibrationSampleBatch, true, false, kSampleHistoryPerRobot, kKeyedInstances, 0),
+         FillVibrationSampleBatch, true, false, kSampleHistoryPerRobot, kRobotInstances, 0),
     SPEC("swarmtwin/robot/source_report", SourceReport, SourceReportJson, FillSourceReport,
          true, true, kKeepAllBound, 1, 0),
     SPEC("swarmtwin/swarm/niche", NicheMessage, NicheMessageJson, FillNicheMessage,

@@ -8,6 +8,9 @@ namespace fdds = eprosima::fastdds::dds;
 
 namespace {
 constexpr std::int32_t kKeyedInstances = 4096;
+// Robots a reader of the robot-keyed topics keeps apart (IngestParams::max_robots): 10 hosts of
+// 1000 robot ids each fit (SCALE.md section 7).
+constexpr std::int32_t kRobotInstances = 16384;
 constexpr std::int32_t kSampleHistoryPerRobot = 4096;  // batches a robot keeps for late joiners
 constexpr std::int32_t kKeepAllBound = 1024;
 // Commands a late-matched robot or twin replays, in order (pause, resume, ... end consistent).
@@ -55,10 +58,10 @@ TopicQos QosOf(TopicId topic) {
   switch (topic) {
     case TopicId::kRobotState:
       return {.transient_local = true, .keep_all = false, .depth = 1,
-              .max_instances = kKeyedInstances, .liveliness_lease_s = 10};
+              .max_instances = kRobotInstances, .liveliness_lease_s = 10};
     case TopicId::kSamples:
       return {.transient_local = true, .keep_all = false, .depth = kSampleHistoryPerRobot,
-              .max_instances = kKeyedInstances};
+              .max_instances = kRobotInstances};
     case TopicId::kSourceReport:
       return {.transient_local = true, .keep_all = true, .depth = kKeepAllBound, .max_instances = 1};
     case TopicId::kNiche:

@@ -36,7 +36,7 @@ struct TopicQos {
   bool transient_local{false};
   bool keep_all{false};
   std::int32_t depth{1};            ///< KEEP_LAST depth (per instance); for KEEP_ALL, max per instance
-  std::int32_t max_instances{1};    ///< keyed topics: 4096; keyless: 1
+  std::int32_t max_instances{1};    ///< robot-keyed topics: 16384; other keyed ones: 4096; keyless: 1
   std::int32_t liveliness_lease_s{0};  ///< 0 = infinite
   bool large_data{false};           ///< asynchronous publishing and dynamic payload memory
 };

@@ -425,7 +425,7 @@ int main(int argc, char** argv) {
   swarmtwin::bench::Options o;
   CLI::App app{"swarmtwin-loadgen: publishes vibration sample batches of many robots and measures the receiver"};
   app.add_option("--scenario", o.scenario_path, "scenario JSON (surface, obstacles, field)")->required()->check(CLI::ExistingFile);
-  app.add_option("--robots", o.robots, "robot ids to play")->check(CLI::Range(1, 4096))->capture_default_str();
+  app.add_option("--robots", o.robots, "robot ids to play")->check(CLI::Range(1, 16384))->capture_default_str();
   app.add_option("--robot-id-base", o.robot_id_base, "first robot id")->capture_default_str();
   app.add_option("--rate", o.rate, "samples/s over all robots (0: as fast as possible)")->check(CLI::Range(0.0, 1e9))->capture_default_str();
   app.add_option("--duration", o.duration_s, "seconds of publishing")->check(CLI::Range(0.1, 600.0))->capture_default_str();

@@ -12,8 +12,8 @@
 #                write until the slowest shard counted the last one; "all": every sample counted
 #   10Hz b10     the same in batches of 10 (a robot sends its last second's samples at once), to
 #                1000 more robot ids on the same shards
-#   ceiling      H x 400 robot ids (4000: a twin keeps at most 4096 robots and sample
-#                instances), 1024 samples each, unpaced batches of 256, on fresh shards
+#   ceiling      H x 1000 robot ids (10 000 of the twin's 16 384), 1024 samples each, unpaced
+#                batches of 256, on fresh shards
 #   shard MiB    VmRSS of each shard at the end (mean [max]); loadgen MiB the same for the
 #                load generators (the ceiling run's)
 #   export       `swarmtwin map export` of the merged map: seconds, and whether the .ot file is
@@ -118,10 +118,9 @@ EOF
       >"$work/m$m-latency.log" 2>&1 || true
     latency+=("$(latency_row "$work/m$m-latency.log" "$m" 6)")
     stop_shards
-    # The ceiling: fresh shards, H x 400 robot ids (4000: the twin keeps at most 4096 robots and
-    # sample instances), 256 samples each, unpaced.
+    # The ceiling: fresh shards, H x 1000 robot ids, 1024 samples each, unpaced.
     start_shards "$m" "m$m-ceiling"
-    read -r ceil_rate ceil_all match2_s lg_mib < <(load "m$m-ceiling" "$m" 400 1 $((hosts * 400 * 1024)) \
+    read -r ceil_rate ceil_all match2_s lg_mib < <(load "m$m-ceiling" "$m" 1000 1 $((hosts * 1000 * 1024)) \
       --rate 0 --batch 256 --samples-per-robot 1024)
     match_s=$(python3 -c "print(max($match_s, $match2_s))")
     shard_mib=$(rss_of "${pids[@]}")

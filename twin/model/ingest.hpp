@@ -67,7 +67,7 @@ struct IngestParams {
   std::uint64_t max_seq{std::uint64_t{1} << 48};
   /// Most robots the twin tracks; a record of one more is rejected (kTooManyRobots), so memory is
   /// bounded whatever ids arrive. Equal to the readers' DDS instance limit (services/dds/qos.cpp).
-  std::size_t max_robots{4096};
+  std::size_t max_robots{16384};
   /// Incarnations remembered per robot as retired (see IngestGate); records of an older one are
   /// ignored and counted, however late they arrive.
   std::size_t max_retired_incarnations{8};
