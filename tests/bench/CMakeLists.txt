@@ -29,8 +29,8 @@ if(SWARMTWIN_BUILD_BENCHMARKS)
   add_dependencies(swarmtwin_bench_dds swarmtwin_bench_loadgen swarmtwin_bench_raw_sink swarmtwin-twin
     swarmtwin-sim)
 
-  # Everything scripts/bench builds.
-  add_custom_target(swarmtwin_benchmarks DEPENDS swarmtwin_bench_dds swarmtwin_bench_coverage)
+  # Everything scripts/bench builds (the gateway and the CLI for gateway_bench.mjs).
+  add_custom_target(swarmtwin_benchmarks DEPENDS swarmtwin_bench_dds swarmtwin_bench_coverage swarmtwin-gateway swarmtwin_cli)
 endif()
 
 # The campaign's in-process trials are the missions a DDS run gives: swarmtwin-campaign reruns the

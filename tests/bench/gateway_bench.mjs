@@ -1,12 +1,14 @@
-// The dashboard gateway's benchmark (BENCHMARKS.md, section f). Runs inside one private network
+// The dashboard gateway's benchmark (BENCHMARKS.md, section g). Runs inside one private network
 // namespace (scripts/bench gateway wraps it in tests/isolated.sh); every run is bounded in time.
 //  1. Load: swarmtwin-loadgen plays 1000 robot ids (one RobotState per robot and second) and
 //     20 000 samples/s in batches of 10, so the twin publishes status on change and coverage tiles
 //     at its 4 Hz maximum. Gateway CPU with 0 and with N WebSocket clients (@foxglove/ws-protocol's
 //     FoxgloveClient, all channels), and the twin-status-to-client-frame latency: the frame's log
-//     time is the status sample's DDS source timestamp, taken on the same host's clock.
+//     time is the status sample's DDS source timestamp, taken on the same host's clock. For each
+//     client count of GATEWAY_BENCH_CLIENTS (default "20"; e.g. "20 100 200" finds where the
+//     gateway falls behind: frames dropped, latency growing).
 //  2. Ingest: an unpaced loadgen (8 robots, batches of 256) against the twin alone, and against the
-//     twin with the gateway and N clients attached: samples/s the twin accepted.
+//     twin with the gateway and the first count's clients attached: samples/s the twin accepted.
 // Prints tables; never fails on a number.
 import { spawn } from "node:child_process";
 import { mkdtempSync, readFileSync, openSync, rmSync } from "node:fs";
@@ -23,7 +25,12 @@ const WebSocket = requireNpm("ws");
 
 const duration = Number(process.env.SWARMTWIN_BENCH_DURATION ?? 10);
 const reps = Number(process.env.SWARMTWIN_BENCH_REPS ?? 1);
-const nClients = Number(process.env.GATEWAY_BENCH_CLIENTS ?? 20);
+const clientCounts = String(process.env.GATEWAY_BENCH_CLIENTS ?? "20").trim().split(/[\s,]+/).map(Number);
+if (clientCounts.some((n) => !Number.isInteger(n) || n < 1 || n > 1000)) {
+  console.error(`gateway_bench: GATEWAY_BENCH_CLIENTS must be client counts in 1..1000, got "${process.env.GATEWAY_BENCH_CLIENTS}"`);
+  process.exit(2);
+}
+const nClients = clientCounts[0];
 const scenario = path.join(sourceDir, "config/scenarios/scenario-1.json");
 const bin = {
   twin: path.join(binDir, "twin/service/swarmtwin-twin"),
@@ -108,14 +115,17 @@ async function loadRun(clientsWanted) {
   const twin = await startTwin(tag);
   const gw = await startGateway(tag);
   const clients = connectClients(clientsWanted);
-  await waitFor(() => clients.every((c) => c.open && c.statusSub !== null), 20000, "the clients to subscribe");
+  await waitFor(() => clients.every((c) => c.open && c.statusSub !== null), 20000 + 100 * clientsWanted, "the clients to subscribe");
   await sleep(1000);
   for (const c of clients) { c.measure = true; c.frames = 0; }
-  const cpu0 = cpuSeconds(gw.pid), twinCpu0 = cpuSeconds(twin.pid), t0 = performance.now();
+  const cpu0 = cpuSeconds(gw.pid), twinCpu0 = cpuSeconds(twin.pid), clientsCpu0 = process.cpuUsage(), t0 = performance.now();
   const result = await runLoadgen(["--robots", "1000", "--batch", "10", "--rate", "20000", "--duration", String(duration),
                                    "--monitor-ms", "200", "--drain-timeout", "20"], (duration + 60) * 1000);
   const wall = (performance.now() - t0) / 1000;
   const cpu = cpuSeconds(gw.pid) - cpu0, twinCpu = cpuSeconds(twin.pid) - twinCpu0;
+  // The clients all run on this process's one JavaScript thread: at 100 % they, not the gateway,
+  // are what falls behind.
+  const clientsCpu = process.cpuUsage(clientsCpu0), clientsCpuS = (clientsCpu.user + clientsCpu.system) / 1e6;
   const metrics = await (await fetch("http://127.0.0.1:8080/metrics")).text();
   const dropped = [...metrics.matchAll(/^swarmtwin_gateway_frames_dropped_total\{[^}]*\} (\S+)$/gm)].reduce((a, m) => a + Number(m[1]), 0);
   const tilesIn = Number((metrics.match(/^swarmtwin_gateway_twin_messages_total\{topic="swarmtwin\/twin\/coverage_tile"\} (\S+)$/m) ?? [0, 0])[1]);
@@ -124,6 +134,7 @@ async function loadRun(clientsWanted) {
   await stop(gw);
   await stop(twin);
   return { clients: clientsWanted, wall, gatewayCpuPct: (100 * cpu) / wall, twinCpuPct: (100 * twinCpu) / wall,
+           clientsCpuPct: (100 * clientsCpuS) / wall,
            statusFramesPerClient: clientsWanted ? latencies.length / clientsWanted : 0,
            framesPerClient: clientsWanted ? clients.reduce((a, c) => a + c.frames, 0) / clientsWanted : 0,
            p50: pct(latencies, 0.5), p99: pct(latencies, 0.99), max: pct(latencies, 1), dropped, tilesIn,
@@ -152,20 +163,20 @@ async function ingestRun(withGateway) {
   return out;
 }
 
-const timer = setTimeout(() => { console.error("gateway_bench: took longer than 20 min; stopping"); process.exit(1); }, 20 * 60 * 1000);
+const timer = setTimeout(() => { console.error("gateway_bench: took longer than 25 min; stopping"); process.exit(1); }, 25 * 60 * 1000);
 try {
-  console.log(`== f. dashboard gateway under load: 1000 robot ids at 1 Hz state, 20000 samples/s (batches of 10), ${duration} s per run, ${reps} repetition(s)`);
-  console.log("clients  gateway CPU %  per client %  twin CPU %  tiles in  frames/client  status frames/client  status latency p50 ms  p99 ms  max ms  dropped");
+  console.log(`== g. dashboard gateway under load: 1000 robot ids at 1 Hz state, 20000 samples/s (batches of 10), ${duration} s per run, ${reps} repetition(s)`);
+  console.log("clients  gateway CPU %  per client %  twin CPU %  clients CPU %  tiles in  frames/client  status frames/client  status latency p50 ms  p99 ms  max ms  dropped");
   const runs = [];
-  for (let r = 0; r < reps; ++r) for (const n of [0, nClients]) runs.push(await loadRun(n));
-  for (const n of [0, nClients]) {
+  for (let r = 0; r < reps; ++r) for (const n of [0, ...clientCounts]) runs.push(await loadRun(n));
+  for (const n of [0, ...clientCounts]) {
     for (const x of runs.filter((x) => x.clients === n)) {
       const base = runs.find((y) => y.clients === 0);
       const perClient = n ? (x.gatewayCpuPct - base.gatewayCpuPct) / n : NaN;
-      console.log(`${String(n).padStart(7)}  ${fmt(x.gatewayCpuPct).padStart(13)}  ${fmt(perClient, 2).padStart(12)}  ${fmt(x.twinCpuPct).padStart(10)}  ${String(x.tilesIn).padStart(8)}  ${fmt(x.framesPerClient, 0).padStart(13)}  ${fmt(x.statusFramesPerClient, 0).padStart(20)}  ${fmt(x.p50, 2).padStart(21)}  ${fmt(x.p99, 2).padStart(6)}  ${fmt(x.max, 1).padStart(6)}  ${String(x.dropped).padStart(7)}`);
+      console.log(`${String(n).padStart(7)}  ${fmt(x.gatewayCpuPct).padStart(13)}  ${fmt(perClient, 2).padStart(12)}  ${fmt(x.twinCpuPct).padStart(10)}  ${fmt(x.clientsCpuPct).padStart(13)}  ${String(x.tilesIn).padStart(8)}  ${fmt(x.framesPerClient, 0).padStart(13)}  ${fmt(x.statusFramesPerClient, 0).padStart(20)}  ${fmt(x.p50, 2).padStart(21)}  ${fmt(x.p99, 2).padStart(6)}  ${fmt(x.max, 1).padStart(6)}  ${String(x.dropped).padStart(7)}`);
     }
   }
-  console.log(`\n== f'. twin ingest with and without the gateway: unpaced loadgen (8 robots, batches of 256), ${duration} s per run`);
+  console.log(`\n== g'. twin ingest with and without the gateway: unpaced loadgen (8 robots, batches of 256), ${duration} s per run`);
   console.log("gateway              accepted samples/s  offered samples/s  complete  twin CPU %  gateway CPU %");
   const ingest = [];
   for (let r = 0; r < reps; ++r) for (const g of [false, true]) ingest.push(await ingestRun(g));
