@@ -1,11 +1,11 @@
 #include "services/dds/participant.hpp"
-#include "services/dds/reply_filter.hpp"
 
 #include "services/common/error.hpp"
 #include "services/dds/check.hpp"
 #include "services/dds/discovery.hpp"
 #include "services/dds/loss_injection.hpp"
 #include "services/dds/partitions.hpp"
+#include "services/dds/reply_filter.hpp"
 #include "services/dds/security.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -91,8 +91,7 @@ Participant::Participant(const ParticipantOptions& options) {
   participant_ = CheckCreated(factory->create_participant(domain_id_, qos, &writers_,
                                                           fdds::StatusMask::none()),
                               "create_participant(domain " + std::to_string(domain_id_) + ")");
-  // Every participant can evaluate the reply filter, so a twin's reply writer filters for its
-  // readers (services/dds/reply_filter.hpp).
+  // A query client's reply reader filters on its client id (services/dds/reply_filter.hpp).
   CheckDds(participant_->register_content_filter_factory(kReplyFilterClass, &ReplyFilterFactory()),
            std::string("register_content_filter_factory(") + kReplyFilterClass + ")");
   publisher_ = CheckCreated(participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT),

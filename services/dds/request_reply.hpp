@@ -25,7 +25,8 @@ enum class ReplyDelivery {
 class QueryClient {
  public:
   /// client_id 0 picks a random non-zero id.
-  /// @throws swarmtwin::Error (kMiddleware) if the reply reader cannot be created.
+  /// @throws swarmtwin::Error (kMiddleware) if the reply reader cannot be created (e.g. another
+  /// client of the same client_id on this participant).
   explicit QueryClient(Participant& participant, std::uint32_t client_id = 0,
                        ReplyDelivery delivery = ReplyDelivery::kToAsker);
 
