@@ -10,9 +10,12 @@
 namespace swarmtwin {
 
 /// Defaults and why:
-/// - sectors = 6: a lower reading in each 60° sector around the best rules out a slope in any
+/// - sectors = 8: a lower reading in each 45° sector around the best rules out a slope in any
 ///   direction (on a slope, the uphill sector keeps producing higher readings, which move the
-///   best).
+///   best). 60° sectors left room for a narrow uphill direction beside a lower reading in the same
+///   sector (a shadow edge, a flank along a source's long axis): with 6, the paper mode declared 3
+///   false sources and missed 3 in 400 missions of Scenarios I/II, with 8 none; 12 sectors were
+///   too many to fill and missed 4 (EXPERIMENTS.md section 2).
 /// - probe_min_m = 0.05 (one gait step), probe_max_m = 0.4: readings in this ring count; farther
 ///   ones say little about this point.
 /// - improvement_margin_mps2 = 5e-6 (one noise σ of the paper's sensor): a reading must beat the
@@ -29,7 +32,7 @@ namespace swarmtwin {
 ///   obstacle's corner is a real local maximum, which only a lower reading beside the obstacle
 ///   tells from a source (a source closer than ~0.1 m to an obstacle is therefore not confirmed).
 struct PeakBracketParams {
-  int sectors{6};
+  int sectors{8};
   double probe_min_m{0.05};
   double probe_max_m{0.4};
   double improvement_margin_mps2{5e-6};
