@@ -136,11 +136,15 @@ CampaignResult RunCampaign(const std::vector<CampaignScenario>& scenarios,
   // seconds to build.
   std::vector<std::unique_ptr<Surface>> surfaces;
   std::vector<std::unique_ptr<VibrationField>> fields;
+  std::vector<std::vector<bool>> own_peaks;  // SourcesWithOwnPeak, per scenario
   for (const CampaignScenario& s : scenarios) {
     // Validates the scenario's config and the bound's factors before any worker starts.
     surfaces.push_back(BuildSurface(s.scenario.site));
     const auto& surface = surfaces.back();
     fields.push_back(BuildField(s.scenario, *surface));
+    const MissionParams& mission = s.scenario.config.mission;
+    own_peaks.push_back(
+        SourcesWithOwnPeak(*fields.back(), *surface, mission.ground_truth_uv_S, mission.source_match_radius_m));
     TrialConfig(s.scenario, options.seed0).mission.Validate();
     bounds.push_back(CoverageLowerBound(s.scenario.config, *surface));
     ScenarioCampaign campaign;
@@ -175,6 +179,9 @@ CampaignResult RunCampaign(const std::vector<CampaignScenario>& scenarios,
         const MissionResult mission_result = mission.Run();
         TrialMetrics metrics = MeasureTrial(scenario.site.name, mission_result, *surface,
                                             bounds[task.scenario], options.stuck);
+        for (std::size_t k = 0; k < metrics.sources.size(); ++k) {
+          metrics.sources[k].own_peak = own_peaks[task.scenario].at(k);
+        }
         std::lock_guard lock(mutex);
         result.scenarios[task.scenario].trials[task.trial] = std::move(metrics);
         ++done;

@@ -106,7 +106,8 @@ void WriteTrialsCsv(std::ostream& out, const CampaignResult& result) {
          "threshold_reached,stuck_robots,longest_still_ticks,no_robot_stuck,duplicate_declarations,"
          "unmatched_declarations";
   for (std::size_t k = 1; k <= sources; ++k) {
-    out << ",source" << k << "_found,source" << k << "_error_m,source" << k << "_time_found_s";
+    out << ",source" << k << "_found,source" << k << "_error_m,source" << k << "_time_found_s,source" << k
+        << "_own_peak";
   }
   for (std::size_t k = 0; k < kReportedStates.size(); ++k) out << ",seconds_" << StateName(k);
   out << '\n';
@@ -121,12 +122,12 @@ void WriteTrialsCsv(std::ostream& out, const CampaignResult& result) {
           << t.duplicate_declarations << ',' << t.unmatched_declarations;
       for (std::size_t k = 0; k < sources; ++k) {
         if (k >= t.sources.size()) {
-          out << ",,,";
+          out << ",,,,";
           continue;
         }
         const SourceMetrics& s = t.sources[k];
         out << ',' << Bool(s.found) << ',' << (s.found ? Number(s.error_m) : "") << ','
-            << (s.found ? Number(s.time_found_s) : "");
+            << (s.found ? Number(s.time_found_s) : "") << ',' << Bool(s.own_peak);
       }
       for (std::size_t k = 0; k < kReportedStates.size(); ++k) out << ',' << Number(t.mean_seconds_in(k));
       out << '\n';
@@ -289,6 +290,11 @@ void PrintStrategySummary(std::FILE* out, const CampaignResult& result) {
     int all_found{0};
     int sources{0};
     int missed{0};
+    int merged{0};         // sources without a peak of their own
+    int merged_missed{0};
+    int separable{0};      // trials whose every source has a peak of its own
+    int separable_all_found{0};
+    int separable_false{0};
     int false_declarations{0};
     int reached{0};
     int stuck{0};
@@ -306,9 +312,20 @@ void PrintStrategySummary(std::FILE* out, const CampaignResult& result) {
     for (const TrialMetrics& trial : campaign.trials) {
       ++t.trials;
       if (trial.all_sources_found()) ++t.all_found;
+      bool separable = true;
       for (const SourceMetrics& source : trial.sources) {
         ++t.sources;
         if (!source.found) ++t.missed;
+        if (!source.own_peak) {
+          separable = false;
+          ++t.merged;
+          if (!source.found) ++t.merged_missed;
+        }
+      }
+      if (separable) {
+        ++t.separable;
+        if (trial.all_sources_found()) ++t.separable_all_found;
+        t.separable_false += trial.unmatched_declarations;
       }
       t.false_declarations += trial.unmatched_declarations;
       if (trial.threshold_reached()) ++t.reached;
@@ -317,17 +334,21 @@ void PrintStrategySummary(std::FILE* out, const CampaignResult& result) {
     }
   }
   std::fprintf(out, "\n| strategy | scenarios | trials | every source found | sources missed |"
+                    " missed of those without a peak of their own |"
+                    " trials where each has its own peak: every source found, false per mission |"
                     " false declarations per mission | coverage threshold reached |"
                     " trials with a stuck robot | median time to threshold / bound |\n");
-  std::fprintf(out, "|---|---|---|---|---|---|---|---|---|\n");
+  std::fprintf(out, "|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& [strategy, t] : rows) {
     const std::optional<Summary> ratio = Summarize(t.ratios);
     char ratio_text[32] = "-";
     if (ratio) std::snprintf(ratio_text, sizeof ratio_text, "%.2fx", ratio->median);
     const double trials = std::max(1, t.trials);
-    std::fprintf(out, "| %s | %d | %d | %.1f %% | %d of %d | %.3f | %.1f %% | %d | %s |\n",
+    std::fprintf(out, "| %s | %d | %d | %.1f %% | %d of %d | %d of %d | %d: %.1f %%, %.3f | %.3f | %.1f %% | %d | %s |\n",
                  strategy.c_str(), t.scenarios, t.trials, 100.0 * t.all_found / trials, t.missed,
-                 t.sources, t.false_declarations / trials, 100.0 * t.reached / trials, t.stuck,
+                 t.sources, t.merged_missed, t.merged, t.separable,
+                 100.0 * t.separable_all_found / std::max(1, t.separable),
+                 static_cast<double>(t.separable_false) / std::max(1, t.separable), t.false_declarations / trials, 100.0 * t.reached / trials, t.stuck,
                  ratio_text);
   }
 }

@@ -45,7 +45,9 @@ void PrintHeadline(std::FILE* out, const CampaignResult& result);
 
 /// For a campaign over many scenarios (the generator's): one Markdown row per strategy (the part
 /// of the scenario name after '/', or "-") over all its scenarios and trials: scenarios, trials,
-/// share of trials with every source found, sources missed of all, false declarations per
+/// share of trials with every source found, sources missed of all, of those without a peak of
+/// their own (SourceMetrics::own_peak), the same two shares over the trials where every source
+/// has its own peak (every source found, false declarations per mission), false declarations per
 /// mission, share of trials that reached the coverage threshold, trials with a stuck robot, and
 /// the median ratio of the time to the threshold to its lower bound.
 void PrintStrategySummary(std::FILE* out, const CampaignResult& result);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <numeric>
 
 namespace swarmtwin::experiments {
@@ -66,6 +67,43 @@ CoverageBound CoverageLowerBound(const MissionConfig& config, const Surface& sur
   RequirePositive(bound.sweep_width_m, "sweep width at the covered threshold");
   RequirePositive(bound.speed_mps, "speed (step_length_m / gait_cycle_s)");
   return bound;
+}
+
+Uv ClimbToPeak(const VibrationField& field, const Surface& surface, const Uv& start_uv_S) {
+  Uv at_S = surface.Normalize(start_uv_S);
+  double value = field.AmplitudeAt(at_S);
+  constexpr int kMaxSteps = 100000;  // 2 cm steps: far more than any patch needs
+  int steps = 0;
+  for (double step_m = 0.02; step_m >= 0.0025 && steps < kMaxSteps; step_m /= 2.0) {
+    bool moved = true;
+    while (moved && ++steps < kMaxSteps) {
+      moved = false;
+      Uv best_S = at_S;
+      for (int k = 0; k < 8; ++k) {
+        const double angle = k * std::numbers::pi / 4.0;
+        const Uv next_S = surface.Normalize(at_S + step_m * Uv(std::cos(angle), std::sin(angle)));
+        if (!surface.IsInspectable(next_S)) continue;
+        const double next = field.AmplitudeAt(next_S);
+        if (next > value) {
+          value = next;
+          best_S = next_S;
+          moved = true;
+        }
+      }
+      at_S = best_S;
+    }
+  }
+  return at_S;
+}
+
+std::vector<bool> SourcesWithOwnPeak(const VibrationField& field, const Surface& surface,
+                                     const std::vector<Uv>& sources_uv_S, double radius_m) {
+  std::vector<bool> own;
+  for (const Uv& source_S : sources_uv_S) {
+    own.push_back(surface.Distance(ClimbToPeak(field, surface, source_S), surface.Normalize(source_S)) <=
+                  radius_m);
+  }
+  return own;
 }
 
 bool TrialMetrics::all_sources_found() const {

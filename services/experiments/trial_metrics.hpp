@@ -8,6 +8,7 @@
 #include "services/common/control_state.hpp"
 #include "services/sim/mission.hpp"
 #include "services/geometry/surface.hpp"
+#include "services/world/vibration_field.hpp"
 
 #include <array>
 #include <cstdint>
@@ -63,11 +64,23 @@ struct CoverageBound {
 /// whose peak certainty is below the covered threshold: no cell could ever be covered).
 CoverageBound CoverageLowerBound(const MissionConfig& config, const Surface& surface);
 
+/// Where the noise-free field leads from start_uv_S: steepest ascent over the inspectable patch
+/// (8 directions, steps of 2 cm refined to 2.5 mm), the local maximum it ends on.
+Uv ClimbToPeak(const VibrationField& field, const Surface& surface, const Uv& start_uv_S);
+
+/// Whether each source has a peak of its own: the climb from its position ends within radius_m
+/// (the mission's source match radius) of it. Two sources closer than about two widths of their
+/// fields sum to a single maximum between them (two equal Gaussians merge below 2σ apart); a
+/// swarm that follows the field finds one peak there, and a declaration on it matches neither.
+std::vector<bool> SourcesWithOwnPeak(const VibrationField& field, const Surface& surface,
+                                     const std::vector<Uv>& sources_uv_S, double radius_m);
+
 struct SourceMetrics {
   Uv truth_uv_S{0.0, 0.0};
   bool found{false};
   double error_m{0.0};       ///< valid if found
   double time_found_s{0.0};  ///< valid if found
+  bool own_peak{true};       ///< SourcesWithOwnPeak (set by the campaign)
 };
 
 struct TrialMetrics {

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <sstream>
 
 namespace swarmtwin::experiments {
@@ -53,9 +54,29 @@ TEST(TrialsCsv, HasAHeaderAndOneRowPerTrialWithEmptyCellsForMissingValues) {
   const auto lines = Lines(out.str());
   ASSERT_EQ(lines.size(), 3u);
   EXPECT_EQ(lines[0].rfind("scenario,seed,robots,ticks,end_time_s,", 0), 0u);
-  EXPECT_NE(lines[0].find("source2_found,source2_error_m,source2_time_found_s,seconds_CA,"), std::string::npos);
-  EXPECT_EQ(lines[1], "unit,1,1,10,30,0,27,10,2.7,0,1,1,0,0,1,0,0,1,0.125,12,1,0.25,24,1,2,3,4,5");
-  EXPECT_EQ(lines[2], "unit,2,1,10,30,0,,10,,0,0,0,0,0,1,0,0,1,0.125,12,0,,,1,2,3,4,5");
+  EXPECT_NE(lines[0].find("source2_found,source2_error_m,source2_time_found_s,source2_own_peak,seconds_CA,"),
+            std::string::npos);
+  EXPECT_EQ(lines[1], "unit,1,1,10,30,0,27,10,2.7,0,1,1,0,0,1,0,0,1,0.125,12,1,1,0.25,24,1,1,2,3,4,5");
+  EXPECT_EQ(lines[2], "unit,2,1,10,30,0,,10,,0,0,0,0,0,1,0,0,1,0.125,12,1,0,,,1,1,2,3,4,5");
+}
+
+TEST(StrategySummary, CountsTheSourcesWithoutAPeakOfTheirOwnApart) {
+  CampaignResult result = Result();
+  result.scenarios[0].summary.scenario = "unit/sweep";
+  // Trial 2 missed its second source, which has no peak of its own; trial 1 found both.
+  result.scenarios[0].trials[1].sources[1].own_peak = false;
+  result.scenarios[0].trials[1].unmatched_declarations = 1;
+  char buffer[2048] = {};
+  std::FILE* out = fmemopen(buffer, sizeof buffer - 1, "w");
+  ASSERT_NE(out, nullptr);
+  PrintStrategySummary(out, result);
+  std::fclose(out);
+  const auto lines = Lines(buffer);
+  ASSERT_EQ(lines.size(), 4u) << buffer;
+  EXPECT_NE(lines[1].find("| missed of those without a peak of their own |"), std::string::npos);
+  // 2 trials, 1 with every source found, 1 of 4 sources missed, 1 of 1 merged source missed; the
+  // one trial whose sources all have their own peak found both and declared nothing false.
+  EXPECT_EQ(lines[3], "| sweep | 1 | 2 | 50.0 % | 1 of 4 | 1 of 1 | 1: 100.0 %, 0.000 | 0.500 | 50.0 % | 0 | 2.70x |");
 }
 
 TEST(SummaryCsv, WritesCountZeroForAMetricNoTrialProduced) {

@@ -108,6 +108,44 @@ MissionResult TwoRobotResult(int still_ticks_of_robot_2) {
   return result;
 }
 
+// Two sources of the paper's widths (0.35 m across, 0.7 m along v) at a given distance along v.
+GaussianFieldParams PairAlongV(double separation_m) {
+  GaussianFieldParams params;
+  params.sources = {VibrationSource{Uv(2.0, 2.0 - separation_m / 2.0)},
+                    VibrationSource{Uv(2.0, 2.0 + separation_m / 2.0)}};
+  return params;
+}
+
+TEST(ClimbToPeak, EndsOnTheSourceOfALoneGaussian) {
+  const PlaneSurface surface(4.0, 4.0);
+  GaussianFieldParams params;
+  params.sources = {VibrationSource{Uv(1.5, 2.5)}};
+  const GaussianVibrationField field(surface, params);
+  EXPECT_LT((ClimbToPeak(field, surface, Uv(1.0, 1.5)) - Uv(1.5, 2.5)).norm(), 0.005);
+}
+
+TEST(SourcesWithOwnPeak, TellsAPairThatSumsToOneMaximumFromAPairWithTwo) {
+  const PlaneSurface surface(4.0, 4.0);
+  // Two equal Gaussians merge into one maximum below 2σ apart (here 1.4 m along v).
+  const GaussianVibrationField merged(surface, PairAlongV(1.2));
+  const std::vector<Uv> merged_uv{Uv(2.0, 1.4), Uv(2.0, 2.6)};
+  for (const Uv& source_S : merged_uv) {
+    EXPECT_LT((ClimbToPeak(merged, surface, source_S) - Uv(2.0, 2.0)).norm(), 0.005);  // the one maximum
+  }
+  EXPECT_EQ(SourcesWithOwnPeak(merged, surface, merged_uv, 0.5), (std::vector<bool>{false, false}));
+  const GaussianVibrationField apart(surface, PairAlongV(2.0));
+  EXPECT_EQ(SourcesWithOwnPeak(apart, surface, {Uv(2.0, 1.0), Uv(2.0, 3.0)}, 0.5),
+            (std::vector<bool>{true, true}));
+}
+
+TEST(SourcesWithOwnPeak, CountsAPeakWithinTheMatchRadiusAsTheSourcesOwn) {
+  const PlaneSurface surface(4.0, 4.0);
+  // 1.2 m apart, the shared maximum lies 0.6 m from each source.
+  const GaussianVibrationField merged(surface, PairAlongV(1.2));
+  EXPECT_EQ(SourcesWithOwnPeak(merged, surface, {Uv(2.0, 1.4), Uv(2.0, 2.6)}, 0.65),
+            (std::vector<bool>{true, true}));
+}
+
 TEST(MeasureTrial, TakesErrorsTimesAndTheRatioToTheBoundFromTheResult) {
   const PlaneSurface surface(4.0, 4.0);
   const CoverageBound bound = CoverageLowerBound(PaperConfig(), surface);
