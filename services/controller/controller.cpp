@@ -85,6 +85,7 @@ Controller::Controller(RobotId id, const Surface& surface, ControllerParams para
       params_(std::move(params)),
       rng_(seed),
       niche_bracket_(params_.confirmation.bracket),
+      raw_bracket_(params_.confirmation.bracket),
       planner_(surface, params_.planner) {
   params_.Validate();
   if (params_.wait_for_start) {
@@ -301,10 +302,7 @@ void Controller::HandleSamples(const std::vector<Sample>& samples) {
     } else {
       TrackBest(*partner_best_, sample.uv_S, amplitude);
     }
-    if (initiator_) {
-      niche_bracket_.Add(surface_, sample.uv_S, amplitude);
-      if (sweeper_) niche_readings_.push_back(BestReading{sample.uv_S, amplitude});
-    }
+    if (initiator_) AddNicheReading(BestReading{sample.uv_S, amplitude});
   }
 }
 
@@ -453,10 +451,32 @@ bool Controller::YieldsToOtherNiche() const {
   return false;
 }
 
+void Controller::AddNicheReading(const BestReading& reading) {
+  niche_bracket_.Add(surface_, reading.uv_S, reading.amplitude_mps2);
+  if (sweeper_) niche_readings_.push_back(reading);
+  if (declared_field_) {
+    raw_bracket_.Add(surface_, reading.uv_S, reading.amplitude_mps2 + declared_field_->Explained(reading.uv_S));
+  }
+}
+
 bool Controller::ConfirmationHolds() const {
   if (!initiator_ || !partner_ || !partner_best_) return false;
   return surface_.Distance(pbest_.uv_S, partner_best_->uv_S) <= params_.confirmation.radius_m &&
-         niche_bracket_.Complete(surface_);
+         niche_bracket_.Complete(surface_) && NotADeclaredFlank();
+}
+
+bool Controller::NotADeclaredFlank() const {
+  if (!declared_field_ || !params_.sweep.flank_check) return true;
+  // Where the declared sources explain little, the unexplained peak is the field's own.
+  const double explained_mps2 = declared_field_->Explained(*niche_bracket_.best_uv_S());
+  if (explained_mps2 <= params_.sweep.declared_field.floor_sigmas * params_.cue.noise_sigma_mps2) return true;
+  // A second source with a peak of its own is a peak of the raw readings too; a flank that a
+  // misfit model leaves unexplained is not (its raw readings rise towards the declared source).
+  if (raw_bracket_.Complete(surface_)) return true;
+  // Two sources whose fields merge into one maximum: only a residual well above what the
+  // models' misfit could leave counts.
+  return niche_bracket_.best_mps2() >=
+         params_.cue.threshold_mps2() + params_.sweep.flank_margin * explained_mps2;
 }
 
 void Controller::UpdateMode(const RobotObservation& observation, const CoverageMap& replica,
@@ -513,10 +533,7 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
     }
     case ControlState::kPso: {
       TrackBest(pbest_, uv_S_, amplitude);
-      if (initiator_) {
-        niche_bracket_.Add(surface_, uv_S_, amplitude);
-        if (sweeper_) niche_readings_.push_back(BestReading{uv_S_, amplitude});
-      }
+      if (initiator_) AddNicheReading(BestReading{uv_S_, amplitude});
       ++pso_steps_;
       if (NearDeclaredSource(pbest_.uv_S, pbest_.amplitude_mps2)) {
         // Climbing a peak that is already declared: re-initialise as after a declaration.
@@ -668,9 +685,9 @@ void Controller::EnterPso(const BestReading& start, bool initiator, ControllerOu
   if (!initiator) return;  // a recruit keeps its niche
   initiator_ = true;
   niche_bracket_.Reset();
-  niche_bracket_.Add(surface_, start.uv_S, start.amplitude_mps2);
+  raw_bracket_.Reset();
   niche_readings_.clear();
-  if (sweeper_) niche_readings_.push_back(start);
+  AddNicheReading(start);
   niche_id_ = (static_cast<std::uint64_t>(id_.value()) << 32) | ++niche_counter_;
   partner_.reset();
   partner_best_.reset();

@@ -163,6 +163,10 @@ class Controller {
   bool NearActiveNiche(const Uv& uv_S) const;
   bool OnDeclaredFlank(const Uv& uv_S) const;
   bool ConfirmationHolds() const;
+  /// SweepParams::flank_check: the niche's peak is not a declared source's misfit flank.
+  bool NotADeclaredFlank() const;
+  /// A reading of the niche (own or partner's, minus the declared models) for the confirmation.
+  void AddNicheReading(const BestReading& reading);
   bool YieldsToOtherNiche() const;
 
   void EnterRandomWalk();
@@ -228,6 +232,8 @@ class Controller {
   std::optional<RobotId> partner_;
   std::optional<BestReading> partner_best_;
   PeakBracket niche_bracket_;
+  // SweepParams::flank_check: the niche's raw readings (not minus the declared models).
+  PeakBracket raw_bracket_;
   WavefrontPlanner planner_;
   std::uint64_t niche_id_{0};
   bool initiator_{false};

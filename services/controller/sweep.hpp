@@ -85,6 +85,13 @@ struct SweepParams {
   /// below the distance of close sources. false: the raw readings, as the paper.
   bool explain_declared{false};
   DeclaredFieldParams declared_field;
+  /// With explain_declared: a peak where the declared models explain more than the fit's floor is
+  /// declared only if the niche's raw readings bracket a peak too, or if its unexplained peak
+  /// stands flank_margin x the explained amplitude above the cue threshold. A model that
+  /// under-fits a declared source's far flank leaves an unexplained peak there, which the raw
+  /// readings show to be a slope towards that source.
+  bool flank_check{false};
+  double flank_margin{1.0};
   /// With explain_declared: the models are refitted at most once per this many steps.
   int refit_period_steps{10};
   /// @throws swarmtwin::Error (kInvalidArgument) naming the field.

@@ -227,7 +227,7 @@ void ParseController(const Object& root, Scenario& scenario) {
                        {"lane_spacing_m", "side_clearance_m", "end_clearance_m",
                         "right_of_way_distance_m", "max_wait_steps", "exclusion_radius_m",
                         "declared_exclusion_m", "recruit_delay_steps", "flank_band_m",
-                        "explain_declared", "model_uncertainty"});
+                        "explain_declared", "model_uncertainty", "flank_check", "flank_margin"});
     SweepParams& w = params.sweep;
     w.plan.lane_spacing_m = sweep.Number("lane_spacing_m", w.plan.lane_spacing_m, Positive(10.0));
     w.plan.side_clearance_m =
@@ -244,6 +244,8 @@ void ParseController(const Object& root, Scenario& scenario) {
         sweep.Integer("recruit_delay_steps", w.recruit_delay_steps, 0, 1000000));
     w.flank_band_m = sweep.Number("flank_band_m", w.flank_band_m, Closed(0.0, 100.0));
     w.explain_declared = sweep.Bool("explain_declared", w.explain_declared);
+    w.flank_check = sweep.Bool("flank_check", w.flank_check);
+    w.flank_margin = sweep.Number("flank_margin", w.flank_margin, Closed(0.0, 100.0));
     w.declared_field.model_uncertainty =
         sweep.Number("model_uncertainty", w.declared_field.model_uncertainty, Closed(0.0, 100.0));
   }

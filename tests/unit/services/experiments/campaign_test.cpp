@@ -1,5 +1,6 @@
 #include "services/experiments/campaign.hpp"
 #include "services/experiments/report.hpp"
+#include "services/experiments/scenario_generator.hpp"
 
 #include "tests/unit/services/experiments/test_helpers.hpp"
 
@@ -116,6 +117,35 @@ TEST(RunCampaign, GivesTheSameCsvForOneWorkerAndTwo) {
   // A header and one row per trial, in seed order.
   EXPECT_NE(one.find("\nscenario-1-short,5,"), std::string::npos);
   EXPECT_LT(one.find("\nscenario-1-short,5,"), one.find("\nscenario-1-short,6,"));
+}
+
+// Generated scenario gen-11-151 (EXPERIMENTS.md section 4), its one trial, with the declared sources
+// explained away as in the campaign's sweep-explain variant.
+TrialMetrics ExplainedTrial(bool flank_check) {
+  nlohmann::json document = GenerateScenarioJson(11, 151);
+  document.merge_patch({{"controller",
+                         {{"strategy", "sweep"},
+                          {"sweep",
+                           {{"explain_declared", true},
+                            {"declared_exclusion_m", 0.5},
+                            {"model_uncertainty", 0.5},
+                            {"flank_check", flank_check}}}}}});
+  CampaignOptions options;
+  options.trials = 1;
+  options.seed0 = 1;
+  options.jobs = 1;
+  return RunCampaign({{"gen-11-151", ParseScenarioText(document.dump(), "")}}, options).scenarios[0].trials[0];
+}
+
+TEST(FlankCheck, RefusesTheFlankOfADeclaredSourceThatItsModelUnderFits) {
+  // Without the check a peak of the unexplained readings on a declared source's far flank, 1.5 m
+  // from every source, is declared; its raw readings rise towards the declared source.
+  const TrialMetrics unchecked = ExplainedTrial(false);
+  EXPECT_EQ(unchecked.unmatched_declarations, 1);
+  EXPECT_TRUE(unchecked.all_sources_found());
+  const TrialMetrics checked = ExplainedTrial(true);
+  EXPECT_EQ(checked.unmatched_declarations, 0);
+  EXPECT_TRUE(checked.all_sources_found());
 }
 
 TEST(TrialConfig, UsesTheTrialSeedAndOneTrackPointPerTick) {

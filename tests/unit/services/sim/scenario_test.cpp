@@ -101,6 +101,12 @@ TEST(ScenarioTest, StrategyDefaultsToThePapersAndAcceptsTheSweep) {
 TEST(ScenarioTest, UnknownStrategyNamesThePathAndTheValidNames) {
   EXPECT_EQ(ErrorOf(R"({"name": "x", "controller": {"strategy": "spiral"}})"),
             "/controller/strategy: expected one of \"paper\", \"sweep\", got \"spiral\"");
+  const Scenario checked = ParseScenarioText(
+      R"({"name": "x", "controller": {"sweep": {"flank_check": true, "flank_margin": 0.5}}})", "");
+  EXPECT_TRUE(checked.config.controller.sweep.flank_check);
+  EXPECT_EQ(checked.config.controller.sweep.flank_margin, 0.5);
+  EXPECT_EQ(ErrorOf(R"({"name": "x", "controller": {"sweep": {"flank_margin": -1}}})"),
+            "/controller/sweep/flank_margin: expected a number in [0, 100], got -1");
   EXPECT_EQ(ErrorOf(R"({"name": "x", "controller": {"sweep": {"lane_spacing_m": 0}}})"),
             "/controller/sweep/lane_spacing_m: expected a number in (0, 10], got 0");
 }
