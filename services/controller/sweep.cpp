@@ -20,6 +20,13 @@ void RequirePositive(double value, const std::string& name) {
   }
 }
 
+void RequireNonNegative(double value, const std::string& name) {
+  if (!std::isfinite(value) || value < 0.0) {
+    throw Error(ErrorCode::kInvalidArgument,
+                name + ": expected a finite number >= 0, got " + FormatNumber(value));
+  }
+}
+
 void RequireAtLeast(int value, int minimum, const std::string& name) {
   if (value < minimum) {
     throw Error(ErrorCode::kInvalidArgument, name + ": expected an integer >= " +
@@ -51,13 +58,10 @@ void SweepParams::Validate() const {
   RequirePositive(exclusion_radius_m, "SweepParams::exclusion_radius_m");
   RequirePositive(declared_exclusion_m, "SweepParams::declared_exclusion_m");
   RequireAtLeast(recruit_delay_steps, 0, "SweepParams::recruit_delay_steps");
-  if (!std::isfinite(flank_band_m) || flank_band_m < 0.0) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "SweepParams::flank_band_m: expected a finite number >= 0, got " +
-                    FormatNumber(flank_band_m));
-  }
+  RequireNonNegative(flank_band_m, "SweepParams::flank_band_m");
   RequirePositive(peak_band_sigmas, "SweepParams::peak_band_sigmas");
   declared_field.Validate();
+  RequireNonNegative(flank_margin, "SweepParams::flank_margin");
   RequireAtLeast(refit_period_steps, 1, "SweepParams::refit_period_steps");
 }
 

@@ -344,12 +344,12 @@ void PrintStrategySummary(std::FILE* out, const CampaignResult& result) {
     char ratio_text[32] = "-";
     if (ratio) std::snprintf(ratio_text, sizeof ratio_text, "%.2fx", ratio->median);
     const double trials = std::max(1, t.trials);
+    const double separable = std::max(1, t.separable);
     std::fprintf(out, "| %s | %d | %d | %.1f %% | %d of %d | %d of %d | %d: %.1f %%, %.3f | %.3f | %.1f %% | %d | %s |\n",
                  strategy.c_str(), t.scenarios, t.trials, 100.0 * t.all_found / trials, t.missed,
-                 t.sources, t.merged_missed, t.merged, t.separable,
-                 100.0 * t.separable_all_found / std::max(1, t.separable),
-                 static_cast<double>(t.separable_false) / std::max(1, t.separable), t.false_declarations / trials, 100.0 * t.reached / trials, t.stuck,
-                 ratio_text);
+                 t.sources, t.merged_missed, t.merged, t.separable, 100.0 * t.separable_all_found / separable,
+                 t.separable_false / separable, t.false_declarations / trials, 100.0 * t.reached / trials,
+                 t.stuck, ratio_text);
   }
 }
 

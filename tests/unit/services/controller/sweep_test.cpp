@@ -130,5 +130,16 @@ TEST(SweepParamsTest, ValidateNamesTheField) {
   }
 }
 
+TEST(SweepParamsTest, RejectsANegativeFlankMargin) {
+  SweepParams params;
+  params.flank_margin = -0.5;
+  try {
+    params.Validate();
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "SweepParams::flank_margin: expected a finite number >= 0, got -0.5");
+  }
+}
+
 }  // namespace
 }  // namespace swarmtwin
