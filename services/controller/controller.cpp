@@ -454,7 +454,7 @@ bool Controller::YieldsToOtherNiche() const {
 void Controller::AddNicheReading(const BestReading& reading) {
   niche_bracket_.Add(surface_, reading.uv_S, reading.amplitude_mps2);
   if (sweeper_) niche_readings_.push_back(reading);
-  if (declared_field_) {
+  if (declared_field_ && params_.sweep.flank_check) {
     raw_bracket_.Add(surface_, reading.uv_S, reading.amplitude_mps2 + declared_field_->Explained(reading.uv_S));
   }
 }

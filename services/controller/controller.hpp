@@ -165,7 +165,8 @@ class Controller {
   bool ConfirmationHolds() const;
   /// SweepParams::flank_check: the niche's peak is not a declared source's misfit flank.
   bool NotADeclaredFlank() const;
-  /// A reading of the niche (own or partner's, minus the declared models) for the confirmation.
+  /// A reading of the niche (own or partner's, minus the declared models) for the confirmation
+  /// (and, under flank_check, with the models added back for raw_bracket_).
   void AddNicheReading(const BestReading& reading);
   bool YieldsToOtherNiche() const;
 
