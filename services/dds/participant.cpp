@@ -9,6 +9,11 @@
 #include "services/dds/security.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+
+#include <algorithm>
+#include <memory>
 
 #include <cstdlib>
 #include <filesystem>
@@ -33,6 +38,17 @@ std::string DefaultProfileFile() {
 }
 
 namespace {
+void DropSharedMemory(fdds::DomainParticipantQos& qos) {
+  auto& transports = qos.transport().user_transports;
+  std::erase_if(transports, [](const auto& descriptor) {
+    return std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(descriptor) != nullptr;
+  });
+  if (qos.transport().use_builtin_transports) {  // the built-ins are UDPv4 and shared memory
+    qos.transport().use_builtin_transports = false;
+    transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  }
+}
+
 std::string SecureProfileFile() {
   if (const char* env = std::getenv("SWARMTWIN_DDS_PROFILE"); env != nullptr && *env != '\0') {
     return env;
@@ -87,6 +103,7 @@ Participant::Participant(const ParticipantOptions& options) {
            "get_participant_qos_from_profile(" + profile + " in " + file + ")");
   qos.name(options.name.empty() ? "swarmtwin" : options.name);
   if (security_files) ApplySecurity(*security_files, qos);
+  if (!options.shared_memory) DropSharedMemory(qos);
   if (const auto loss = LossFromEnvironment()) ApplyLossInjection(*loss, domain_id_, qos);
   participant_ = CheckCreated(factory->create_participant(domain_id_, qos, &writers_,
                                                           fdds::StatusMask::none()),

@@ -39,6 +39,12 @@ struct ParticipantOptions {
   /// the identity-bound topics are written in (services/dds/partitions.hpp), with or without
   /// security.
   std::string identity;
+  /// false: the profile's shared-memory transport is dropped, and data to and from this
+  /// participant goes over its UDP transport (a profile of the built-in transports gets plain
+  /// UDPv4). For a process that must come back after a SIGKILL: Fast DDS 2.9's shared-memory
+  /// peers can go on writing into the dead process's port, and its successor, which takes the
+  /// same participant slot, then receives nothing (RELIABILITY.md, "What was found", 8).
+  bool shared_memory{true};
 };
 
 /// The profile file that ParticipantOptions{} resolves to.

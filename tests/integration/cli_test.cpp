@@ -481,17 +481,19 @@ TEST_F(CliAgainstTwin, MapShowDrawsAsciiShadesWhenPiped) {
 }
 
 TEST_F(CliAgainstTwin, WatchPrintsPlainLinesWhenPipedAndStopsAtTimeout) {
-  const auto [code, output] = Cli({"watch", "--timeout", "2"});
+  // --timeout bounds the whole watch, discovery included: 5 s spans two of the profile's 2 s
+  // participant announcements, for a loaded machine where the first burst goes unanswered.
+  const auto [code, output] = Cli({"watch", "--timeout", "5"});
   EXPECT_EQ(code, 0) << output;
   EXPECT_NE(output.find("phase=RUNNING coverage="), std::string::npos) << output;
   EXPECT_NE(output.find("sources=1 robots=3 lost=0 RW=1 PSO=2"), std::string::npos) << output;
   EXPECT_EQ(output.find("\x1b["), std::string::npos) << "no cursor movement when piped";
 
-  const auto [until_code, until_output] = Cli({"watch", "--until-complete", "--timeout", "2"});
+  const auto [until_code, until_output] = Cli({"watch", "--until-complete", "--timeout", "5"});
   EXPECT_EQ(until_code, 3) << until_output;
   EXPECT_NE(until_output.find("was not complete after the --timeout"), std::string::npos) << until_output;
 
-  const auto [json_code, json_output] = Cli({"watch", "--timeout", "2", "--json"});
+  const auto [json_code, json_output] = Cli({"watch", "--timeout", "5", "--json"});
   ASSERT_EQ(json_code, 0) << json_output;
   // One object per line; the first already lists the confirmed source with the status.
   const json first = json::parse(json_output.substr(0, json_output.find('\n')));

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   double lease_s = 5.0;
   std::string security_dir;
   std::string shard = "0/1";
+  bool shared_memory = false;
   app.add_option("--scenario", scenario_path, "scenario JSON (surface, obstacles, coverage map, ground truth)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -44,6 +45,12 @@ int main(int argc, char** argv) {
                  "K/M: be shard K of a twin sharded by region into M strips along u; hold, count and "
                  "export only the cells of strip K (SCALE.md; operators' clients merge the shards)")
       ->capture_default_str();
+  // Off by default: the twin is the process that restarts from its checkpoints after a crash, and
+  // a restarted Fast DDS 2.9 process can stay cut off from its shared-memory peers (RELIABILITY.md,
+  // "What was found", 8). UDP on loopback carries the twin's traffic (BENCHMARKS.md a).
+  app.add_flag("--shared-memory", shared_memory,
+               "also exchange data over shared memory (faster on one host; a twin restarted after "
+               "SIGKILL may then stay cut off, RELIABILITY.md)");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -66,7 +73,7 @@ int main(int argc, char** argv) {
     options.checkpoint_period = std::chrono::milliseconds(static_cast<int64_t>(checkpoint_period_s * 1000));
 
     swarmtwin::dds::Participant participant(swarmtwin::dds::ParticipantOptions{
-        .name = "swarmtwin-twin", .security_dir = security_dir, .identity = "twin"});
+        .name = "swarmtwin-twin", .security_dir = security_dir, .identity = "twin", .shared_memory = shared_memory});
     twin::TwinService service(participant, *surface, params, options);
     const MissionStatus status = service.status();
     std::fprintf(stderr,
