@@ -466,6 +466,7 @@ bool Controller::ConfirmationHolds() const {
 }
 
 bool Controller::NotADeclaredFlank() const {
+  if (declared_field_ && params_.sweep.joint_fit) return JointFitNeedsSource();
   if (!declared_field_ || !params_.sweep.flank_check) return true;
   // Where the declared sources explain little, the unexplained peak is the field's own.
   const double explained_mps2 = declared_field_->Explained(*niche_bracket_.best_uv_S());
@@ -477,6 +478,27 @@ bool Controller::NotADeclaredFlank() const {
   // models' misfit could leave counts.
   return niche_bracket_.best_mps2() >=
          params_.cue.threshold_mps2() + params_.sweep.flank_margin * explained_mps2;
+}
+
+bool Controller::JointFitNeedsSource() const {
+  const Uv& peak_S = *niche_bracket_.best_uv_S();
+  if (joint_verdict_ && joint_verdict_->niche_id == niche_id_ && joint_verdict_->peak_uv_S == peak_S) {
+    return joint_verdict_->needs_source;
+  }
+  const CandidateFit fit =
+      declared_field_->FitCandidate(peak_S, niche_bracket_.best_mps2(), params_.sweep.joint);
+  JointVerdict verdict{niche_id_, peak_S, true, std::nullopt};
+  if (fit.declared_nearby > 0) {
+    // A centre held at the limit of its shift is pulled elsewhere: the peak is not its own.
+    verdict.needs_source = fit.chi2_without - fit.chi2_with >= params_.sweep.joint_min_chi2_drop &&
+                           fit.shift_m < 0.95 * params_.sweep.joint.max_shift_m &&
+                           fit.nearest_other_m >= params_.sweep.declared_exclusion_m;
+    if (verdict.needs_source && surface_.Contains(fit.candidate.uv_S)) {
+      verdict.fitted_uv_S = fit.candidate.uv_S;
+    }
+  }
+  joint_verdict_ = verdict;
+  return verdict.needs_source;
 }
 
 void Controller::UpdateMode(const RobotObservation& observation, const CoverageMap& replica,
@@ -729,6 +751,11 @@ void Controller::Declare(const CoverageMap& replica, ControllerOutput& out) {
   declaration.mission_time_s = time_s_;
   declaration.uv_S = *niche_bracket_.best_uv_S();
   if (sweeper_) declaration.uv_S = PeakCentroid();
+  // SweepParams::joint_fit: where the joint fit needed a source, at its fitted centre.
+  if (params_.sweep.joint_fit && joint_verdict_ && joint_verdict_->niche_id == niche_id_ &&
+      joint_verdict_->fitted_uv_S) {
+    declaration.uv_S = *joint_verdict_->fitted_uv_S;
+  }
   declaration.peak_mps2 = niche_bracket_.best_mps2();
   declaration.niche_members = {id_, *partner_};
   seen_declarations_.insert({declaration.robot_id, declaration.seq});

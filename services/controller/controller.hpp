@@ -165,6 +165,8 @@ class Controller {
   bool ConfirmationHolds() const;
   /// SweepParams::flank_check: the niche's peak is not a declared source's misfit flank.
   bool NotADeclaredFlank() const;
+  /// SweepParams::joint_fit: the joint fit around the niche's peak needs a source there.
+  bool JointFitNeedsSource() const;
   /// A reading of the niche (own or partner's, minus the declared models) for the confirmation
   /// (and, under flank_check, with the models added back for raw_bracket_).
   void AddNicheReading(const BestReading& reading);
@@ -235,6 +237,15 @@ class Controller {
   PeakBracket niche_bracket_;
   // SweepParams::flank_check: the niche's raw readings (not minus the declared models).
   PeakBracket raw_bracket_;
+  // SweepParams::joint_fit: the verdict on the niche's current peak (ConfirmationHolds is asked
+  // every PSO step; the fit is redone only when the niche or its peak changes).
+  struct JointVerdict {
+    std::uint64_t niche_id{0};
+    Uv peak_uv_S{0.0, 0.0};
+    bool needs_source{true};
+    std::optional<Uv> fitted_uv_S;  // where the fit puts the source, if one is needed
+  };
+  mutable std::optional<JointVerdict> joint_verdict_;
   WavefrontPlanner planner_;
   std::uint64_t niche_id_{0};
   bool initiator_{false};

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "services/common/error.hpp"
@@ -16,6 +17,107 @@ constexpr int kBackfitPasses = 2;
 constexpr int kTrimRounds = 12;  // two close sources: the trimming peels the other one off in steps
 constexpr double kMinSigmaM = 0.05;
 constexpr double kMaxSigmaM = 5.0;
+constexpr int kJointIterations = 60;
+constexpr int kParamsPerSource = 5;  // u, v, ln A, ln σu, ln σv
+
+struct Reading {
+  Uv uv_S;
+  double y;  // above the background and the models kept fixed, m/s²
+};
+
+// Sum of squared residuals, in noise σ units, of the sum of the models.
+double Chi2(const Surface& surface, const std::vector<Reading>& readings,
+            const std::vector<SourceModel>& models, double sigma_mps2) {
+  double chi2 = 0.0;
+  for (const Reading& r : readings) {
+    double f = 0.0;
+    for (const SourceModel& m : models) {
+      const Uv d = surface.Displacement(m.uv_S, r.uv_S);
+      const double eu = d.x() / m.sigma_u_m;
+      const double ev = d.y() / m.sigma_v_m;
+      f += m.amplitude_mps2 * std::exp(-0.5 * (eu * eu + ev * ev));
+    }
+    const double e = (r.y - f) / sigma_mps2;
+    chi2 += e * e;
+  }
+  return chi2;
+}
+
+// Levenberg-Marquardt over every model's five parameters; widths stay within [kMinSigmaM,
+// kMaxSigmaM] and each centre within max_shift_m of its anchor. Returns the fitted models and
+// leaves their chi2 in *chi2.
+std::vector<SourceModel> FitJointly(const Surface& surface, const std::vector<Reading>& readings,
+                                    std::vector<SourceModel> models, const std::vector<Uv>& anchors,
+                                    double max_shift_m, double sigma_mps2, double* chi2) {
+  const auto n_params = static_cast<Eigen::Index>(kParamsPerSource * models.size());
+  const auto n = static_cast<Eigen::Index>(readings.size());
+  *chi2 = Chi2(surface, readings, models, sigma_mps2);
+  if (n == 0 || models.empty()) return models;
+  const auto step = [&](const std::vector<SourceModel>& from, const Eigen::VectorXd& delta) {
+    std::vector<SourceModel> to = from;
+    for (std::size_t k = 0; k < to.size(); ++k) {
+      const auto o = static_cast<Eigen::Index>(kParamsPerSource * k);
+      const Uv moved_S = surface.Displacement(anchors[k], to[k].uv_S) + Uv(delta(o), delta(o + 1));
+      const double shift_m = moved_S.norm();
+      to[k].uv_S = surface.Normalize(anchors[k] +
+                                     (shift_m > max_shift_m ? moved_S * (max_shift_m / shift_m) : moved_S));
+      to[k].amplitude_mps2 *= std::exp(std::clamp(delta(o + 2), -2.0, 2.0));
+      const auto scaled = [](double sigma_m, double log_step) {
+        return std::clamp(sigma_m * std::exp(std::clamp(log_step, -1.0, 1.0)), kMinSigmaM, kMaxSigmaM);
+      };
+      to[k].sigma_u_m = scaled(to[k].sigma_u_m, delta(o + 3));
+      to[k].sigma_v_m = scaled(to[k].sigma_v_m, delta(o + 4));
+    }
+    return to;
+  };
+  double lambda = 1e-3;
+  Eigen::MatrixXd jacobian(n, n_params);
+  Eigen::VectorXd residual(n);
+  for (int iteration = 0; iteration < kJointIterations; ++iteration) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Reading& r = readings[static_cast<std::size_t>(i)];
+      double f = 0.0;
+      for (std::size_t k = 0; k < models.size(); ++k) {
+        const SourceModel& m = models[k];
+        const Uv d = surface.Displacement(m.uv_S, r.uv_S);
+        const double eu = d.x() / m.sigma_u_m;
+        const double ev = d.y() / m.sigma_v_m;
+        const double g = m.amplitude_mps2 * std::exp(-0.5 * (eu * eu + ev * ev)) / sigma_mps2;
+        f += g;
+        const auto o = static_cast<Eigen::Index>(kParamsPerSource * k);
+        // d(model)/d(parameter), in noise σ: centre, ln A, ln σu, ln σv.
+        jacobian(i, o) = g * eu / m.sigma_u_m;
+        jacobian(i, o + 1) = g * ev / m.sigma_v_m;
+        jacobian(i, o + 2) = g;
+        jacobian(i, o + 3) = g * eu * eu;
+        jacobian(i, o + 4) = g * ev * ev;
+      }
+      residual(i) = r.y / sigma_mps2 - f;
+    }
+    const Eigen::MatrixXd normal = jacobian.transpose() * jacobian;
+    const Eigen::VectorXd gradient = jacobian.transpose() * residual;
+    bool improved = false;
+    for (int attempt = 0; attempt < 8 && !improved; ++attempt) {
+      Eigen::MatrixXd damped = normal;
+      damped.diagonal() += lambda * normal.diagonal() + Eigen::VectorXd::Constant(n_params, 1e-9);
+      const Eigen::VectorXd delta = damped.ldlt().solve(gradient);
+      if (!delta.allFinite()) break;
+      std::vector<SourceModel> trial = step(models, delta);
+      const double trial_chi2 = Chi2(surface, readings, trial, sigma_mps2);
+      if (trial_chi2 < *chi2) {
+        improved = (*chi2 - trial_chi2) > 1e-6 * *chi2;
+        models = std::move(trial);
+        *chi2 = trial_chi2;
+        lambda = std::max(1e-7, lambda * 0.3);
+        if (!improved) return models;  // converged
+      } else {
+        lambda *= 10.0;
+      }
+    }
+    if (!improved) break;
+  }
+  return models;
+}
 
 void RequirePositive(double value, const std::string& name) {
   if (!std::isfinite(value) || value <= 0.0) {
@@ -152,6 +254,100 @@ void DeclaredField::Fit(std::size_t source) {
     }
     if (!trimmed) break;
   }
+}
+
+CandidateFit DeclaredField::FitCandidate(const Uv& candidate_uv_S, double residual_mps2,
+                                         const JointFitParams& joint) const {
+  std::vector<std::size_t> nearby;
+  for (std::size_t k = 0; k < models_.size(); ++k) {
+    if (surface_.Distance(models_[k].uv_S, candidate_uv_S) <= 2.0 * params_.radius_m) nearby.push_back(k);
+  }
+  CandidateFit fit;
+  fit.declared_nearby = nearby.size();
+  if (nearby.empty()) return fit;
+  std::vector<Uv> centres{candidate_uv_S};
+  for (std::size_t k : nearby) centres.push_back(models_[k].uv_S);
+  std::vector<Reading> readings;
+  for (const auto& [key, reading] : readings_) {
+    const auto& [uv_S, amplitude] = reading;
+    bool near = false;
+    bool shadowed = false;
+    for (const Uv& c : centres) {
+      if (surface_.Distance(c, uv_S) > params_.radius_m) continue;
+      near = true;
+      shadowed = shadowed || surface_.ObstaclesCrossed(c, uv_S) > 0;
+    }
+    if (!near || shadowed) continue;
+    double y = amplitude - background_mps2_;
+    for (std::size_t k = 0; k < models_.size(); ++k) {
+      if (std::find(nearby.begin(), nearby.end(), k) == nearby.end()) y -= ModelAt(models_[k], uv_S);
+    }
+    readings.push_back({uv_S, y});
+  }
+  fit.readings = readings.size();
+  const auto seed = [&](const Uv& uv_S, double amplitude_mps2) {
+    return SourceModel{uv_S, std::max(amplitude_mps2, noise_sigma_mps2_), params_.prior_sigma_u_m,
+                       params_.prior_sigma_v_m};
+  };
+  const auto fitted = [&](std::vector<SourceModel> models, const std::vector<Uv>& anchors, double* chi2) {
+    return FitJointly(surface_, readings, std::move(models), anchors, joint.max_shift_m, noise_sigma_mps2_,
+                      chi2);
+  };
+  // With the candidate: the declared sources (anchored where they were declared), the candidate,
+  // and, while the fit leaves readings unexplained, up to max_extra_sources more sources seeded at
+  // the worst-explained reading beyond 2 max_shift_m of the candidate (an undeclared neighbour
+  // that the candidate alone would stretch to).
+  std::vector<SourceModel> with;
+  std::vector<Uv> anchors;
+  for (std::size_t k : nearby) {
+    with.push_back(models_[k]);
+    anchors.push_back(models_[k].uv_S);
+  }
+  with.push_back(seed(candidate_uv_S, residual_mps2));
+  anchors.push_back(candidate_uv_S);
+  const std::size_t candidate = with.size() - 1;
+  with = fitted(with, anchors, &fit.chi2_with);
+  while (fit.extra_sources < joint.max_extra_sources &&
+         fit.chi2_with > joint.adequate_chi2 * static_cast<double>(readings.size())) {
+    std::size_t worst = 0;
+    double worst_residual = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < readings.size(); ++i) {
+      // An extra source is for a neighbour, not a second model of the candidate's own peak.
+      if (surface_.Distance(readings[i].uv_S, candidate_uv_S) <= 2.0 * joint.max_shift_m) continue;
+      double f = 0.0;
+      for (const SourceModel& m : with) f += ModelAt(m, readings[i].uv_S);
+      if (readings[i].y - f > worst_residual) {
+        worst_residual = readings[i].y - f;
+        worst = i;
+      }
+    }
+    if (!std::isfinite(worst_residual)) break;
+    std::vector<SourceModel> grown = with;
+    std::vector<Uv> grown_anchors = anchors;
+    grown.push_back(seed(readings[worst].uv_S, worst_residual));
+    grown_anchors.push_back(readings[worst].uv_S);
+    double chi2 = 0.0;
+    grown = fitted(grown, grown_anchors, &chi2);
+    if (!(chi2 < fit.chi2_with)) break;
+    with = std::move(grown);
+    anchors = std::move(grown_anchors);
+    fit.chi2_with = chi2;
+    ++fit.extra_sources;
+  }
+  // Without it: the same sources but the candidate, from where the fit with it left them.
+  std::vector<SourceModel> without = with;
+  std::vector<Uv> without_anchors = anchors;
+  without.erase(without.begin() + static_cast<std::ptrdiff_t>(candidate));
+  without_anchors.erase(without_anchors.begin() + static_cast<std::ptrdiff_t>(candidate));
+  fitted(without, without_anchors, &fit.chi2_without);
+  fit.candidate = with[candidate];
+  fit.shift_m = surface_.Distance(candidate_uv_S, fit.candidate.uv_S);
+  fit.nearest_other_m = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < with.size(); ++k) {
+    if (k == candidate) continue;
+    fit.nearest_other_m = std::min(fit.nearest_other_m, surface_.Distance(with[k].uv_S, fit.candidate.uv_S));
+  }
+  return fit;
 }
 
 void DeclaredField::Refit() {

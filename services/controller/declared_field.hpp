@@ -64,6 +64,31 @@ struct SourceModel {
   double sigma_v_m{0.7};
 };
 
+/// How DeclaredField::FitCandidate fits. Defaults and why:
+/// - max_shift_m = 0.5: a declared position is off by less (the match radius); held there, a
+///   declared source cannot wander over to explain the candidate's readings.
+/// - adequate_chi2 = 3: chi2 per reading of a fit that explains the readings (1 is pure noise);
+///   above it, an undeclared neighbour is left over, and an extra source is added for it.
+/// - max_extra_sources = 2.
+struct JointFitParams {
+  double max_shift_m{0.5};
+  double adequate_chi2{3.0};
+  int max_extra_sources{2};
+};
+
+/// What a joint fit of the readings around a candidate second source says (DeclaredField::
+/// FitCandidate). chi2 values are sums of squared residuals in noise σ units.
+struct CandidateFit {
+  std::size_t declared_nearby{0};  ///< declared sources fitted with it (0: nothing was fitted)
+  std::size_t readings{0};         ///< readings fitted
+  int extra_sources{0};            ///< undeclared neighbours added to both fits
+  double chi2_without{0.0};        ///< every source but the candidate
+  double chi2_with{0.0};           ///< the same and the candidate
+  SourceModel candidate;           ///< the candidate's fitted Gaussian
+  double shift_m{0.0};             ///< how far its centre moved (at most max_shift_m)
+  double nearest_other_m{0.0};     ///< from its centre to the nearest other source's
+};
+
 class DeclaredField {
  public:
   /// surface must outlive it. @throws swarmtwin::Error if params.Validate() throws.
@@ -85,6 +110,18 @@ class DeclaredField {
   /// model_uncertainty x Explained(uv_S), m/s².
   double Uncertainty(const Uv& uv_S) const { return params_.model_uncertainty * Explained(uv_S); }
   const std::vector<SourceModel>& models() const { return models_; }
+  /// Tells a second source next to declared ones from a misfit of theirs. The readings within
+  /// radius_m of the candidate or of a declared source within 2 radius_m of it (none behind an
+  /// obstacle from one of those centres within radius_m) are fitted by Levenberg-Marquardt on the
+  /// amplitudes themselves, every amplitude and width free and every centre within
+  /// joint.max_shift_m of where it started: with the nearby declared sources and the candidate
+  /// (started at `residual_mps2` and the prior widths), adding extra sources while readings stay
+  /// unexplained; then without the candidate. A misfit of the log-linear fits (a centre declared
+  /// a little off, a flank the trimming cut) is gone from the fit without the candidate; a second
+  /// source is not. The other declared sources' models are taken off as they are.
+  /// Deterministic: the readings are visited in (robot, seq) order.
+  CandidateFit FitCandidate(const Uv& candidate_uv_S, double residual_mps2,
+                            const JointFitParams& joint) const;
 
  private:
   double ModelAt(const SourceModel& model, const Uv& uv_S) const;

@@ -62,6 +62,10 @@ void SweepParams::Validate() const {
   RequirePositive(peak_band_sigmas, "SweepParams::peak_band_sigmas");
   declared_field.Validate();
   RequireNonNegative(flank_margin, "SweepParams::flank_margin");
+  RequireNonNegative(joint_min_chi2_drop, "SweepParams::joint_min_chi2_drop");
+  RequirePositive(joint.max_shift_m, "JointFitParams::max_shift_m");
+  RequirePositive(joint.adequate_chi2, "JointFitParams::adequate_chi2");
+  RequireAtLeast(joint.max_extra_sources, 0, "JointFitParams::max_extra_sources");
   RequireAtLeast(refit_period_steps, 1, "SweepParams::refit_period_steps");
 }
 

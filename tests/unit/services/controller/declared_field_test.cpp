@@ -114,6 +114,71 @@ TEST(DeclaredField, WithoutReadingsAroundItASourceKeepsThePriorShape) {
   EXPECT_NEAR(field.Explained(Uv(2.0, 2.0)), 5e-4, 1e-12);
 }
 
+TEST(DeclaredFieldJointFit, FindsASecondSourceThatTheDeclaredOnesFitHadAbsorbed) {
+  const PlaneSurface surface(4.0, 4.0);
+  // 1.0 m apart along u (σu 0.4): the declared one's log-linear fit widens over the second.
+  const std::vector<TrueSource> truth{{Uv(2.4, 2.0), 3.9e-4, 0.4, 0.9}, {Uv(1.4, 2.1), 3.2e-4, 0.43, 0.9}};
+  DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});
+  for (const Sample& s : Readings(truth, 4)) field.Observe(s);
+  field.AddSource(DeclaredAt(Uv(2.3, 2.0), FieldAt(truth, Uv(2.3, 2.0))));
+  field.Refit();
+  // The niche's peak, 0.15 m off the second source, with what the models leave there.
+  const Uv peak(1.3, 2.2);
+  const CandidateFit fit = field.FitCandidate(peak, field.Unexplained(peak, FieldAt(truth, peak)), JointFitParams{});
+  EXPECT_EQ(fit.declared_nearby, 1u);
+  EXPECT_GT(fit.chi2_without - fit.chi2_with, 1e4);
+  // With both sources the readings are explained to the noise.
+  EXPECT_LT(fit.chi2_with, 1.5 * static_cast<double>(fit.readings));
+  EXPECT_NEAR(fit.candidate.uv_S.x(), 1.4, 0.02);
+  EXPECT_NEAR(fit.candidate.uv_S.y(), 2.1, 0.02);
+  EXPECT_NEAR(fit.candidate.amplitude_mps2, 3.2e-4, 1e-5);
+  EXPECT_NEAR(fit.nearest_other_m, 1.0, 0.05);
+}
+
+TEST(DeclaredFieldJointFit, ExplainsAMisfitFlankOfADeclaredSourceWithoutASecondOne) {
+  const PlaneSurface surface(4.0, 4.0);
+  const std::vector<TrueSource> truth{{Uv(2.0, 2.0), 7e-4, 0.44, 0.94}};
+  DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});
+  for (const Sample& s : Readings(truth, 5)) field.Observe(s);
+  // Declared 0.2 m off its centre and held there by the log-linear fit: its far flank is left
+  // partly unexplained.
+  field.AddSource(DeclaredAt(Uv(2.0, 2.2), FieldAt(truth, Uv(2.0, 2.2))));
+  field.Refit();
+  const Uv flank(2.0, 0.9);
+  const double residual = field.Unexplained(flank, FieldAt(truth, flank));
+  const CandidateFit fit = field.FitCandidate(flank, residual, JointFitParams{});
+  EXPECT_EQ(fit.declared_nearby, 1u);
+  // Freed, the declared source's own fit explains the flank: a second source adds little.
+  EXPECT_LT(fit.chi2_without, 1.5 * static_cast<double>(fit.readings));
+  EXPECT_LT(fit.chi2_without - fit.chi2_with, 100.0);
+}
+
+TEST(DeclaredFieldJointFit, AddsAnExtraSourceForAnUndeclaredNeighbour) {
+  const PlaneSurface surface(4.0, 4.0);
+  // Declared A; the candidate B beside it; C, undeclared, 1.6 m from B on the other side.
+  const std::vector<TrueSource> truth{
+      {Uv(1.0, 2.0), 4.8e-4, 0.44, 0.94}, {Uv(2.5, 2.05), 3.7e-4, 0.27, 0.63}, {Uv(2.4, 0.45), 4.4e-4, 0.44, 0.94}};
+  DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});
+  for (const Sample& s : Readings(truth, 6)) field.Observe(s);
+  field.AddSource(DeclaredAt(Uv(1.0, 2.0), FieldAt(truth, Uv(1.0, 2.0))));
+  field.Refit();
+  const Uv peak(2.5, 1.85);
+  const CandidateFit fit = field.FitCandidate(peak, field.Unexplained(peak, FieldAt(truth, peak)), JointFitParams{});
+  EXPECT_GE(fit.extra_sources, 1);
+  EXPECT_NEAR(fit.candidate.uv_S.x(), 2.5, 0.03);
+  EXPECT_NEAR(fit.candidate.uv_S.y(), 2.05, 0.03);
+  EXPECT_GT(fit.chi2_without - fit.chi2_with, 1e4);
+}
+
+TEST(DeclaredFieldJointFit, FitsNothingWithoutADeclaredSourceNearby) {
+  const PlaneSurface surface(8.0, 8.0);
+  DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});
+  field.AddSource(DeclaredAt(Uv(0.5, 0.5), 5e-4));
+  const CandidateFit fit = field.FitCandidate(Uv(7.0, 7.0), 4e-4, JointFitParams{});
+  EXPECT_EQ(fit.declared_nearby, 0u);
+  EXPECT_EQ(fit.readings, 0u);
+}
+
 TEST(DeclaredField, RejectsANonPositiveRadiusNamingIt) {
   DeclaredFieldParams params;
   params.radius_m = 0.0;

@@ -141,5 +141,16 @@ TEST(SweepParamsTest, RejectsANegativeFlankMargin) {
   }
 }
 
+TEST(SweepParamsTest, RejectsAJointFitWithNoRoomToShiftNamingTheField) {
+  SweepParams params;
+  params.joint.max_shift_m = 0.0;
+  try {
+    params.Validate();
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "JointFitParams::max_shift_m: expected a finite number > 0, got 0");
+  }
+}
+
 }  // namespace
 }  // namespace swarmtwin

@@ -119,33 +119,44 @@ TEST(RunCampaign, GivesTheSameCsvForOneWorkerAndTwo) {
   EXPECT_LT(one.find("\nscenario-1-short,5,"), one.find("\nscenario-1-short,6,"));
 }
 
-// Generated scenario gen-11-151 (EXPERIMENTS.md section 4), its one trial, with the declared sources
-// explained away as in the campaign's sweep-explain variant.
-TrialMetrics ExplainedTrial(bool flank_check) {
-  nlohmann::json document = GenerateScenarioJson(11, 151);
-  document.merge_patch({{"controller",
-                         {{"strategy", "sweep"},
-                          {"sweep",
-                           {{"explain_declared", true},
-                            {"declared_exclusion_m", 0.5},
-                            {"model_uncertainty", 0.5},
-                            {"flank_check", flank_check}}}}}});
+// A generated scenario (EXPERIMENTS.md section 4), its one trial, with the declared sources
+// explained away as in the campaign's sweep-explain variant and `check` ({"flank_check": true} or
+// {"joint_fit": true}) on top.
+TrialMetrics ExplainedTrial(std::uint64_t generator_seed, int index, const nlohmann::json& check) {
+  nlohmann::json document = GenerateScenarioJson(generator_seed, index);
+  nlohmann::json sweep = {{"explain_declared", true}, {"declared_exclusion_m", 0.5}, {"model_uncertainty", 0.5}};
+  sweep.merge_patch(check);
+  document.merge_patch({{"controller", {{"strategy", "sweep"}, {"sweep", sweep}}}});
   CampaignOptions options;
   options.trials = 1;
   options.seed0 = 1;
   options.jobs = 1;
-  return RunCampaign({{"gen-11-151", ParseScenarioText(document.dump(), "")}}, options).scenarios[0].trials[0];
+  const std::string name = "gen-" + std::to_string(generator_seed) + "-" + std::to_string(index);
+  return RunCampaign({{name, ParseScenarioText(document.dump(), "")}}, options).scenarios[0].trials[0];
 }
 
 TEST(FlankCheck, RefusesTheFlankOfADeclaredSourceThatItsModelUnderFits) {
   // Without the check a peak of the unexplained readings on a declared source's far flank, 1.5 m
   // from every source, is declared; its raw readings rise towards the declared source.
-  const TrialMetrics unchecked = ExplainedTrial(false);
+  const TrialMetrics unchecked = ExplainedTrial(11, 151, {{"flank_check", false}});
   EXPECT_EQ(unchecked.unmatched_declarations, 1);
   EXPECT_TRUE(unchecked.all_sources_found());
-  const TrialMetrics checked = ExplainedTrial(true);
+  const TrialMetrics checked = ExplainedTrial(11, 151, {{"flank_check", true}});
   EXPECT_EQ(checked.unmatched_declarations, 0);
   EXPECT_TRUE(checked.all_sources_found());
+}
+
+TEST(JointFit, FindsTheSourceBesideADeclaredOneThatTheFlankCheckRefuses) {
+  // gen-1-198: source 3 lies 0.88 m from source 1, and the first declaration of the two sits
+  // between them. The flank check takes the other's peak for that declaration's misfit flank;
+  // the joint fit needs a source there, and declares it at the fitted centre.
+  const TrialMetrics flank = ExplainedTrial(1, 198, {{"flank_check", true}});
+  EXPECT_FALSE(flank.all_sources_found());
+  const TrialMetrics joint = ExplainedTrial(1, 198, {{"joint_fit", true}});
+  EXPECT_TRUE(joint.all_sources_found());
+  EXPECT_EQ(joint.unmatched_declarations, 0);
+  ASSERT_EQ(joint.sources.size(), 3u);
+  EXPECT_LT(joint.sources[2].error_m, 0.05) << "source 3, declared at the fitted centre";
 }
 
 TEST(TrialConfig, UsesTheTrialSeedAndOneTrackPointPerTick) {

@@ -107,6 +107,14 @@ TEST(ScenarioTest, UnknownStrategyNamesThePathAndTheValidNames) {
   EXPECT_EQ(checked.config.controller.sweep.flank_margin, 0.5);
   EXPECT_EQ(ErrorOf(R"({"name": "x", "controller": {"sweep": {"flank_margin": -1}}})"),
             "/controller/sweep/flank_margin: expected a number in [0, 100], got -1");
+  const Scenario joint = ParseScenarioText(
+      R"({"name": "x", "controller": {"sweep": {"joint_fit": true, "joint_min_chi2_drop": 500, "joint_max_shift_m": 0.4}}})",
+      "");
+  EXPECT_TRUE(joint.config.controller.sweep.joint_fit);
+  EXPECT_EQ(joint.config.controller.sweep.joint_min_chi2_drop, 500.0);
+  EXPECT_EQ(joint.config.controller.sweep.joint.max_shift_m, 0.4);
+  EXPECT_EQ(ErrorOf(R"({"name": "x", "controller": {"sweep": {"joint_max_shift_m": 0}}})"),
+            "/controller/sweep/joint_max_shift_m: expected a number in (0, 100], got 0");
   EXPECT_EQ(ErrorOf(R"({"name": "x", "controller": {"sweep": {"lane_spacing_m": 0}}})"),
             "/controller/sweep/lane_spacing_m: expected a number in (0, 10], got 0");
 }
