@@ -31,6 +31,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -101,9 +102,7 @@ nlohmann::json LastJsonLine(const std::string& output) {
 class Receiver {
  public:
   Receiver(const Paths& p, const std::string& kind, const std::string& tag)
-      : process_(kind == "twin" ? std::vector<std::string>{p.twin, "--scenario", p.scenario1, "--mission-id", "1"}
-                                : std::vector<std::string>{p.sink, "--mission-id", "1"},
-                 p.work + "/" + tag + "-" + kind + ".log") {}
+      : process_(Argv(p, kind), p.work + "/" + tag + "-" + kind + ".log") {}
   ~Receiver() {
     if (process_.running()) {
       process_.Signal(SIGTERM);
@@ -113,6 +112,14 @@ class Receiver {
   int pid() const { return process_.pid(); }
 
  private:
+  // "twin": over shared memory, as the sink (like for like); "twin-udp": the twin as it starts by
+  // default, on UDP only (RELIABILITY.md, "What was found", 8).
+  static std::vector<std::string> Argv(const Paths& p, const std::string& kind) {
+    if (kind == "sink") return {p.sink, "--mission-id", "1"};
+    std::vector<std::string> argv{p.twin, "--scenario", p.scenario1, "--mission-id", "1"};
+    if (kind == "twin") argv.push_back("--shared-memory");
+    return argv;
+  }
   stest::ChildProcess process_;
 };
 
@@ -193,11 +200,11 @@ nlohmann::json RunJson(const std::string& kind, const IngestRun& run) {
 
 void PrintIngestRun(const char* step, const std::string& kind, const IngestRun& run) {
   if (run.result.is_null()) {
-    std::printf("  %-9s %-6s %12.0f %12s\n", step, kind.c_str(), run.rate, "(failed)");
+    std::printf("  %-9s %-8s %12.0f %12s\n", step, kind.c_str(), run.rate, "(failed)");
     return;
   }
   const nlohmann::json& r = run.result;
-  std::printf("  %-9s %-6s %12.0f %12.0f %12.0f %9.2f %10.2f %11s\n", step, kind.c_str(), run.rate,
+  std::printf("  %-9s %-8s %12.0f %12.0f %12.0f %9.2f %10.2f %11s\n", step, kind.c_str(), run.rate,
               r["offered_rate"].get<double>(), r["delivered_rate"].get<double>(), r["drain_s"].get<double>(),
               run.cpu_us_per_sample(),
               run.sustained() ? "yes" : (run.loadgen_limited() ? "no (gen)" : "no"));
@@ -259,47 +266,53 @@ nlohmann::json Ingest(const Paths& p, const Options& o) {
               "\"no (gen)\": the load generator itself fell short of the rate\n");
   std::printf("  CPU = the receiver's CPU time (all threads) per sample taken\n");
   std::printf("  load average before: %s\n", LoadAverage().c_str());
-  std::printf("  %-9s %-6s %12s %12s %12s %9s %10s %11s\n", "run", "recv", "rate [S/s]", "offered", "taken",
+  std::printf("  %-9s %-8s %12s %12s %12s %9s %10s %11s\n", "run", "recv", "rate [S/s]", "offered", "taken",
               "drain [s]", "CPU [us/S]", "sustained");
   nlohmann::json runs = nlohmann::json::array();
-  std::vector<double> sink_ceilings, twin_ceilings, ratios;
+  std::vector<double> sink_ceilings, twin_ceilings, udp_ceilings, ratios;
   std::vector<std::string> verdicts;
   for (int rep = 1; rep <= o.reps; ++rep) {
     const Ceiling sink = FindCeiling(p, "sink", rep, runs);
     const Ceiling twin = FindCeiling(p, "twin", rep, runs);
+    const Ceiling udp = FindCeiling(p, "twin-udp", rep, runs);
     sink_ceilings.push_back(sink.sustained);
     twin_ceilings.push_back(twin.sustained);
+    udp_ceilings.push_back(udp.sustained);
     if (sink.sustained > 0.0) ratios.push_back(twin.sustained / sink.sustained);
     std::printf("  rep %d: sink sustains %.0f S/s%s, twin %.0f S/s%s, twin/sink %.2f\n", rep, sink.sustained,
                 sink.loadgen_limited ? " (the load generator's limit: the sink's own is higher)" : "",
                 twin.sustained, twin.loadgen_limited ? " (the load generator's limit)" : "",
                 sink.sustained > 0.0 ? twin.sustained / sink.sustained : 0.0);
+    std::printf("  rep %d: twin on UDP only (its default) sustains %.0f S/s%s, %.2f of the twin over shared memory\n",
+                rep, udp.sustained, udp.loadgen_limited ? " (the load generator's limit)" : "",
+                twin.sustained > 0.0 ? udp.sustained / twin.sustained : 0.0);
     std::fflush(stdout);
   }
 
   // CPU per sample at one rate both sustain: the cost ratio does not depend on who else uses the
   // cores, which the ceilings above do.
   const double common = 0.5 * std::min(Median(sink_ceilings), Median(twin_ceilings));
-  std::vector<double> sink_cpu, twin_cpu;
+  std::map<std::string, std::vector<double>> cpu;
   nlohmann::json cost_runs = nlohmann::json::array();
   if (common > 0.0) {
     for (int rep = 1; rep <= o.reps; ++rep) {
-      for (const std::string kind : {"sink", "twin"}) {
+      for (const std::string kind : {"sink", "twin", "twin-udp"}) {
         const std::string label = "c" + std::to_string(rep);
         const IngestRun run = RunIngest(p, kind, common, o.duration_s, "ingest-" + label + "-" + kind);
         PrintIngestRun(label.c_str(), kind, run);
         cost_runs.push_back(RunJson(kind, run));
-        if (run.sustained()) (kind == "sink" ? sink_cpu : twin_cpu).push_back(run.cpu_us_per_sample());
+        if (run.sustained()) cpu[kind].push_back(run.cpu_us_per_sample());
       }
     }
   }
-  const double sink_cost = Median(sink_cpu);
-  const double twin_cost = Median(twin_cpu);
+  const double sink_cost = Median(cpu["sink"]);
+  const double twin_cost = Median(cpu["twin"]);
+  const double udp_cost = Median(cpu["twin-udp"]);
   // Queries while ingesting: the loadgen's STATUS query every 20 ms during the runs above (one
   // persistent QueryClient, as the gateway and a dashboard use), pooled over the repetitions.
   // A failure is a query without a reply within 5 s.
   nlohmann::json query_under_load = nlohmann::json::object();
-  for (const std::string kind : {"sink", "twin"}) {
+  for (const std::string kind : {"sink", "twin", "twin-udp"}) {
     std::vector<double> p50, p99, max;
     std::uint64_t count = 0, failures = 0;
     for (const auto& run : cost_runs) {
@@ -323,8 +336,14 @@ nlohmann::json Ingest(const Paths& p, const Options& o) {
   std::printf("  CPU per sample at %.0f S/s: sink %.3f us, twin %.3f us; sink/twin %.2f (the share of the sink's "
               "rate the twin would reach on cores of its own)\n",
               common, sink_cost, twin_cost, twin_cost > 0.0 ? sink_cost / twin_cost : 0.0);
+  std::printf("  twin on UDP only (its default): median ceiling %.0f S/s, %.2f of the twin over shared memory; "
+              "CPU per sample %.3f us (%.2fx the twin over shared memory)\n",
+              Median(udp_ceilings), Median(twin_ceilings) > 0.0 ? Median(udp_ceilings) / Median(twin_ceilings) : 0.0,
+              udp_cost, twin_cost > 0.0 ? udp_cost / twin_cost : 0.0);
   std::printf("  load average after: %s\n", LoadAverage().c_str());
   return {{"runs", runs},
+          {"twin_udp_ceilings", udp_ceilings},
+          {"twin_udp_cpu_us_per_sample", udp_cost},
           {"cost_runs", cost_runs},
           {"sink_ceilings", sink_ceilings},
           {"twin_ceilings", twin_ceilings},

@@ -51,6 +51,17 @@ SourceDeclaration DeclaredAt(const Uv& uv_S, double peak) {
   return d;
 }
 
+// A field that holds the grid readings of `truth` (noise seed `seed`) and one source declared at
+// `declared_uv_S` with the field's value there, refitted.
+DeclaredField FieldDeclaredAt(const Surface& surface, const std::vector<TrueSource>& truth, std::uint64_t seed,
+                              const Uv& declared_uv_S) {
+  DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});
+  for (const Sample& s : Readings(truth, seed)) field.Observe(s);
+  field.AddSource(DeclaredAt(declared_uv_S, FieldAt(truth, declared_uv_S)));
+  field.Refit();
+  return field;
+}
+
 TEST(DeclaredField, FitsTheWidthsOfADeclaredSourceFromTheSwarmsReadings) {
   const PlaneSurface surface(4.0, 4.0);
   const std::vector<TrueSource> truth{{Uv(2.0, 2.0), 5e-4, 0.3, 0.8}};
@@ -71,10 +82,7 @@ TEST(DeclaredField, LeavesASecondSourceNextToADeclaredOneStandingOutOfItsFlank) 
   const PlaneSurface surface(4.0, 4.0);
   // 0.9 m apart along v, where their fields overlap: the sum has one broad ridge.
   const std::vector<TrueSource> truth{{Uv(2.0, 1.6), 5e-4, 0.3, 0.6}, {Uv(2.0, 2.5), 4e-4, 0.3, 0.6}};
-  DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});
-  for (const Sample& s : Readings(truth, 2)) field.Observe(s);
-  field.AddSource(DeclaredAt(Uv(2.0, 1.6), FieldAt(truth, Uv(2.0, 1.6))));
-  field.Refit();
+  const DeclaredField field = FieldDeclaredAt(surface, truth, 2, Uv(2.0, 1.6));
   const double cue_threshold = kBackground + 20 * kNoise;
   // At the second source most of its own amplitude is left: a cue, well above the threshold.
   const Uv second(2.0, 2.5);
@@ -118,10 +126,7 @@ TEST(DeclaredFieldJointFit, FindsASecondSourceThatTheDeclaredOnesFitHadAbsorbed)
   const PlaneSurface surface(4.0, 4.0);
   // 1.0 m apart along u (σu 0.4): the declared one's log-linear fit widens over the second.
   const std::vector<TrueSource> truth{{Uv(2.4, 2.0), 3.9e-4, 0.4, 0.9}, {Uv(1.4, 2.1), 3.2e-4, 0.43, 0.9}};
-  DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});
-  for (const Sample& s : Readings(truth, 4)) field.Observe(s);
-  field.AddSource(DeclaredAt(Uv(2.3, 2.0), FieldAt(truth, Uv(2.3, 2.0))));
-  field.Refit();
+  const DeclaredField field = FieldDeclaredAt(surface, truth, 4, Uv(2.3, 2.0));
   // The niche's peak, 0.15 m off the second source, with what the models leave there.
   const Uv peak(1.3, 2.2);
   const CandidateFit fit = field.FitCandidate(peak, field.Unexplained(peak, FieldAt(truth, peak)), JointFitParams{});
@@ -138,12 +143,9 @@ TEST(DeclaredFieldJointFit, FindsASecondSourceThatTheDeclaredOnesFitHadAbsorbed)
 TEST(DeclaredFieldJointFit, ExplainsAMisfitFlankOfADeclaredSourceWithoutASecondOne) {
   const PlaneSurface surface(4.0, 4.0);
   const std::vector<TrueSource> truth{{Uv(2.0, 2.0), 7e-4, 0.44, 0.94}};
-  DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});
-  for (const Sample& s : Readings(truth, 5)) field.Observe(s);
   // Declared 0.2 m off its centre and held there by the log-linear fit: its far flank is left
   // partly unexplained.
-  field.AddSource(DeclaredAt(Uv(2.0, 2.2), FieldAt(truth, Uv(2.0, 2.2))));
-  field.Refit();
+  const DeclaredField field = FieldDeclaredAt(surface, truth, 5, Uv(2.0, 2.2));
   const Uv flank(2.0, 0.9);
   const double residual = field.Unexplained(flank, FieldAt(truth, flank));
   const CandidateFit fit = field.FitCandidate(flank, residual, JointFitParams{});
@@ -158,10 +160,7 @@ TEST(DeclaredFieldJointFit, AddsAnExtraSourceForAnUndeclaredNeighbour) {
   // Declared A; the candidate B beside it; C, undeclared, 1.6 m from B on the other side.
   const std::vector<TrueSource> truth{
       {Uv(1.0, 2.0), 4.8e-4, 0.44, 0.94}, {Uv(2.5, 2.05), 3.7e-4, 0.27, 0.63}, {Uv(2.4, 0.45), 4.4e-4, 0.44, 0.94}};
-  DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});
-  for (const Sample& s : Readings(truth, 6)) field.Observe(s);
-  field.AddSource(DeclaredAt(Uv(1.0, 2.0), FieldAt(truth, Uv(1.0, 2.0))));
-  field.Refit();
+  const DeclaredField field = FieldDeclaredAt(surface, truth, 6, Uv(1.0, 2.0));
   const Uv peak(2.5, 1.85);
   const CandidateFit fit = field.FitCandidate(peak, field.Unexplained(peak, FieldAt(truth, peak)), JointFitParams{});
   EXPECT_GE(fit.extra_sources, 1);
