@@ -95,7 +95,7 @@ struct SweepParams {
   /// With explain_declared (replacing flank_check's rules): a peak with a declared source within
   /// 2 x declared_field.radius_m is declared only if the joint fit of the readings around it
   /// (DeclaredField::FitCandidate) needs a source there: one that lowers chi2 by at least
-  /// joint_min_chi2_drop (1000: a second source's drop is 10^4-10^6, a misfit's 10-100), whose
+  /// joint_min_chi2_drop (1000: a second source's drop is 10^4-10^6, a misfit's 1-100), whose
   /// fitted centre did not stop at the limit of its shift (the readings pull it elsewhere) and
   /// lies at least declared_exclusion_m from every other source of the fit. The declaration
   /// is then made at the fitted centre.
