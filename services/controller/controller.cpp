@@ -42,6 +42,14 @@ bool IsWalkingState(ControlState state) {
   return state == ControlState::kRandomWalk || state == ControlState::kDirectedWalk;
 }
 
+// A recruit that is still farther than kRejoinDistanceM (twice the confirmation radius) from
+// the niche's best after kRejoinSteps of PSO (a minute; a free robot covers 1 m in 20 steps)
+// walks to it by the planner (Strategy::kSweep).
+constexpr int kRejoinSteps = 20;
+constexpr double kRejoinDistanceM = 0.5;
+// SweepParams::joint_fit: fits repeated from where a candidate's centre stopped at its limit.
+constexpr int kJointRefits = 2;
+
 int StepsFor(double distance_m, double step_m) {
   return static_cast<int>(std::ceil(distance_m / step_m));
 }
@@ -168,8 +176,11 @@ ControllerOutput Controller::Step(const RobotObservation& observation, const Swa
     const RepulsionSum repulsion = TotalRepulsion(surface_, uv_S_, peers_uv_S, params_.collision);
     ca_active = repulsion.active_terms > 0;
     Uv velocity_S = ModeVelocity(ca_active);
-    if (ca_active) velocity_S += repulsion.velocity_S;
     if (sweeper_) {
+      // Right of way acts on the behaviour's step and the walls' and obstacles' repulsion comes
+      // after it: turned the other way round, keeping to the right beside an obstacle turned the
+      // repulsion's step back into the obstacle, and the body stood pressed against it (199
+      // ticks in a generated scenario).
       const RightOfWayOutcome way =
           ApplyRightOfWay(surface_, uv_S_, velocity_S, NearbyForRightOfWay(), waited_steps_,
                           params_.sweep.right_of_way);
@@ -177,6 +188,7 @@ ControllerOutput Controller::Step(const RobotObservation& observation, const Swa
       waited_steps_ = way.waited ? waited_steps_ + 1 : 0;
       ca_active = ca_active || way.acted;
     }
+    if (repulsion.active_terms > 0) velocity_S += repulsion.velocity_S;
     if (ca_active) {
       reported_ = ControlState::kCollisionAvoidance;
     } else {
@@ -290,12 +302,15 @@ void Controller::HandleDeclarations(const std::vector<SourceDeclaration>& declar
 
 void Controller::HandleSamples(const std::vector<Sample>& samples) {
   if (!partner_) return;
-  // The niche is local: a partner's readings far from our peak (e.g. taken near another source
-  // on its way here) must not become the niche's best.
-  const Uv& reference_S = mode_ == ControlState::kPso ? pbest_.uv_S : goal_uv_S_;
+  // The niche is local: a recruit's readings far from the initiator's peak (e.g. taken near
+  // another source on its way here) must not become the niche's best. The initiator's readings
+  // are the niche's own, wherever its climb leads: a recruit that measured them against its own
+  // best lost them once the initiator had climbed more than the radius away from it, and then
+  // stayed on its own weaker best for the rest of the niche's life, so that the two bests never
+  // met and the source went unconfirmed (a source beside a wall in a generated scenario).
   for (const Sample& sample : samples) {
     if (sample.robot_id != *partner_) continue;
-    if (surface_.Distance(sample.uv_S, reference_S) > params_.exclusion_radius_m) continue;
+    if (initiator_ && surface_.Distance(sample.uv_S, pbest_.uv_S) > params_.exclusion_radius_m) continue;
     const double amplitude = Effective(sample.uv_S, sample.amplitude_mps2);
     if (!partner_best_) {
       partner_best_ = BestReading{sample.uv_S, amplitude};
@@ -485,13 +500,23 @@ bool Controller::JointFitNeedsSource() const {
   if (joint_verdict_ && joint_verdict_->niche_id == niche_id_ && joint_verdict_->peak_uv_S == peak_S) {
     return joint_verdict_->needs_source;
   }
-  const CandidateFit fit =
-      declared_field_->FitCandidate(peak_S, niche_bracket_.best_mps2(), params_.sweep.joint);
+  const JointFitParams& joint = params_.sweep.joint;
+  const auto at_limit = [&](const CandidateFit& f) { return f.shift_m >= 0.95 * joint.max_shift_m; };
+  CandidateFit fit = declared_field_->FitCandidate(peak_S, niche_bracket_.best_mps2(), joint);
+  // A centre held at the limit of its shift is pulled elsewhere: the niche's peak is not the
+  // source's own, but a misplaced neighbour's model may have pushed it off (a neighbour declared
+  // between two sources). The fit is repeated from where it stopped, up to kJointRefits times;
+  // a source found that way must also explain the readings (chi2 per reading adequate).
+  bool refitted = false;
+  for (int refit = 0; refit < kJointRefits && fit.declared_nearby > 0 && at_limit(fit); ++refit) {
+    fit = declared_field_->FitCandidate(fit.candidate.uv_S, fit.candidate.amplitude_mps2, joint);
+    refitted = true;
+  }
   JointVerdict verdict{niche_id_, peak_S, true, std::nullopt};
   if (fit.declared_nearby > 0) {
-    // A centre held at the limit of its shift is pulled elsewhere: the peak is not its own.
+    const bool adequate = !refitted || fit.chi2_with <= joint.adequate_chi2 * static_cast<double>(fit.readings);
     verdict.needs_source = fit.chi2_without - fit.chi2_with >= params_.sweep.joint_min_chi2_drop &&
-                           fit.shift_m < 0.95 * params_.sweep.joint.max_shift_m &&
+                           !at_limit(fit) && adequate &&
                            fit.nearest_other_m >= params_.sweep.declared_exclusion_m;
     if (verdict.needs_source && surface_.Contains(fit.candidate.uv_S)) {
       verdict.fitted_uv_S = fit.candidate.uv_S;
@@ -544,7 +569,11 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
       // Only the cue of the niche's own peak counts: on its way a recruit may cross another
       // source's cue, which it must not start climbing.
       const double to_target_m = surface_.Distance(uv_S_, goal_uv_S_);
-      if ((CueDetected(amplitude) && to_target_m <= params_.exclusion_radius_m) ||
+      // Under the sweep the exclusion radius (1.5 m) reaches a close neighbour's cue region: a
+      // recruit that began its climb there made a niche of two peaks, each member on its own,
+      // that never confirmed either. It begins within kRejoinDistanceM of the target instead.
+      const double cue_radius_m = sweeper_ ? kRejoinDistanceM : params_.exclusion_radius_m;
+      if ((CueDetected(amplitude) && to_target_m <= cue_radius_m) ||
           to_target_m <= params_.niche.approach_arrival_radius_m) {
         EnterPso(BestReading{uv_S_, amplitude}, /*initiator=*/false, out);
       } else if (goal_steps_left_ <= 0) {
@@ -570,6 +599,18 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
       }
       if (ConfirmationHolds()) {
         Declare(replica, out);
+        break;
+      }
+      if (sweeper_ && !initiator_ && partner_best_ && pso_steps_ >= kRejoinSteps &&
+          partner_best_->amplitude_mps2 > pbest_.amplitude_mps2 &&
+          surface_.Distance(uv_S_, partner_best_->uv_S) > kRejoinDistanceM) {
+        // A minute into its climb the recruit is still far from the niche's best: PSO's pull and
+        // an obstacle's repulsion balance (a recruit stood 1.3 m from the initiator's peak behind
+        // a box for 900 s, and the source was never confirmed). It walks there by the planner.
+        mode_ = ControlState::kNicheApproach;
+        goal_uv_S_ = partner_best_->uv_S;
+        goal_steps_left_ = params_.niche.approach_timeout_steps;
+        planner_.SetGoal(goal_uv_S_);
         break;
       }
       if (initiator_ && !partner_) {

@@ -14,7 +14,7 @@ namespace swarmtwin {
 namespace {
 
 constexpr int kBackfitPasses = 2;
-constexpr int kTrimRounds = 12;  // two close sources: the trimming peels the other one off in steps
+constexpr int kTrimRounds = 12;  // the kept readings settle in a few rounds; this bounds the rest
 constexpr double kMinSigmaM = 0.05;
 constexpr double kMaxSigmaM = 5.0;
 constexpr int kJointIterations = 60;
@@ -213,8 +213,28 @@ void DeclaredField::Fit(std::size_t source) {
 
   const double su0 = params_.prior_sigma_u_m;
   const double sv0 = params_.prior_sigma_v_m;
-  std::vector<bool> used(points.size(), true);
+  // Trimming judges every reading afresh against the last fit, starting from the prior's shape at
+  // the declared peak: readings well above it (another peak's slope, not this source's) are left
+  // out of the next fit, and readings the wider fit now explains come back. Starting from every
+  // reading instead let a neighbour that a niche was climbing (hundreds of readings on its peak,
+  // 0.8 m away) outweigh the source's own flanks: the fit widened until it explained the
+  // neighbour, and its niche lost the peak it was confirming.
+  SourceModel reference = model;
+  reference.amplitude_mps2 = a0;
+  reference.sigma_u_m = su0;
+  reference.sigma_v_m = sv0;
+  std::vector<bool> used(points.size(), false);
   for (int round = 0; round < kTrimRounds; ++round) {
+    bool changed = false;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const double e = points[i].du2 / (2.0 * reference.sigma_u_m * reference.sigma_u_m) +
+                       points[i].dv2 / (2.0 * reference.sigma_v_m * reference.sigma_v_m);
+      const bool keep = points[i].y - reference.amplitude_mps2 * std::exp(-e) <=
+                        params_.trim_sigmas * noise_sigma_mps2_;
+      changed = changed || keep != used[i];
+      used[i] = keep;
+    }
+    if (round > 0 && !changed) break;
     // ln y = p0 - p1 du² - p2 dv², weighted by (y/σ)².
     Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
     Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
@@ -241,18 +261,7 @@ void DeclaredField::Fit(std::size_t source) {
     fitted.sigma_v_m = p(2) > 0.0 ? std::clamp(std::sqrt(0.5 / p(2)), kMinSigmaM, kMaxSigmaM) : kMaxSigmaM;
     if (!std::isfinite(fitted.amplitude_mps2)) return;
     model = fitted;
-    // Drop the readings well above the fit: another peak's slope, not this source's.
-    bool trimmed = false;
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      if (!used[i]) continue;
-      const double e = points[i].du2 / (2.0 * model.sigma_u_m * model.sigma_u_m) +
-                       points[i].dv2 / (2.0 * model.sigma_v_m * model.sigma_v_m);
-      if (points[i].y - model.amplitude_mps2 * std::exp(-e) > params_.trim_sigmas * noise_sigma_mps2_) {
-        used[i] = false;
-        trimmed = true;
-      }
-    }
-    if (!trimmed) break;
+    reference = fitted;
   }
 }
 

@@ -8,9 +8,10 @@
 /// is linear in (ln A, 1/2σu², 1/2σv²), so each fit is a 3 x 3 weighted least squares (weight
 /// (r - b)², the inverse variance of the log of a noisy reading), with readings above
 /// floor_sigmas noise σ only, none behind an obstacle as seen from the source (its shadow, which
-/// the model does not have: there it over-explains, which hides nothing new), a weak prior (prior_*) that keeps it defined when the readings lie
-/// along one lane, and trimming: readings the fit explains badly (another peak's slope) are
-/// dropped and the fit repeated. The sources are fitted in turn, each against the readings minus
+/// the model does not have: there it over-explains, which hides nothing new), a weak prior
+/// (prior_*) that keeps it defined when the readings lie along one lane, and trimming: readings
+/// well above the model (another peak's slope) are left out and the fit repeated, each round
+/// judging every reading against the last fit, the first against the prior's shape. The sources are fitted in turn, each against the readings minus
 /// the others' models (backfitting), so that the readings of two close sources are shared out.
 ///
 /// Readings are kept by (robot, seq), so the model depends only on which readings arrived, not on

@@ -35,6 +35,19 @@ void RequireAtLeast(int value, int minimum, const std::string& name) {
   }
 }
 
+// Whether a step along d_S from uv_S heads towards a wall or obstacle nearer than range_m.
+bool TowardsBoundary(const Surface& surface, const Uv& uv_S, const Uv& d_S, double range_m) {
+  const auto towards = [&](const Uv& point_S) {
+    const Uv to_S = surface.Displacement(uv_S, point_S);
+    return to_S.norm() < range_m && d_S.dot(to_S) > 0.0;
+  };
+  if (towards(surface.NearestWallPoint(uv_S))) return true;
+  for (const RectUv& obstacle : surface.obstacles()) {
+    if (towards(obstacle.NearestPoint(uv_S))) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 void RightOfWayParams::Validate() const {
@@ -90,6 +103,9 @@ RightOfWayOutcome ApplyRightOfWay(const Surface& surface, const Uv& uv_S, const 
     Uv slide_S = v_S - along * e_S;
     // Head-on, nothing is left of the step: keep to the right (both robots do, so they pass).
     if (slide_S.norm() < 0.3 * speed) slide_S = speed * Uv(e_S.y(), -e_S.x());
+    // A wall or obstacle on that side: pass on the other. Sliding into it, the body stood still
+    // beside a robot parked at a wall until that one moved (39 ticks in Scenario I).
+    if (TowardsBoundary(surface, uv_S, slide_S, params.distance_m)) slide_S = -slide_S;
     outcome.velocity_S = slide_S;
     outcome.acted = true;
   }

@@ -94,6 +94,28 @@ TEST(DeclaredField, LeavesASecondSourceNextToADeclaredOneStandingOutOfItsFlank) 
   EXPECT_LT(field.Unexplained(side, FieldAt(truth, side)), cue_threshold);
 }
 
+TEST(DeclaredField, ANeighboursManyReadingsDoNotWidenTheDeclaredSourcesFit) {
+  // A niche climbing an undeclared neighbour 0.83 m away leaves hundreds of readings on its peak,
+  // more than the declared source has on its own flanks. The declared model must not widen to
+  // explain them, or the niche loses the peak it is confirming.
+  const PlaneSurface surface(4.0, 4.0);
+  const std::vector<TrueSource> truth{{Uv(2.0, 2.0), 7e-4, 0.25, 0.41}, {Uv(2.83, 2.0), 4.8e-4, 0.41, 0.77}};
+  DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});
+  for (const Sample& s : Readings(truth, 4)) field.Observe(s);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, kNoise);
+  std::uniform_real_distribution<double> around(-0.15, 0.15);
+  for (std::uint64_t seq = 0; seq < 1500; ++seq) {
+    const Uv uv(2.83 + around(rng), 2.0 + around(rng));
+    field.Observe(Sample{RobotId(3), seq, 0.0, uv, FieldAt(truth, uv) + noise(rng)});
+  }
+  field.AddSource(DeclaredAt(Uv(2.0, 2.0), FieldAt(truth, Uv(2.0, 2.0))));
+  field.Refit();
+  EXPECT_NEAR(field.models()[0].sigma_u_m, 0.25, 0.05);
+  const Uv neighbour(2.83, 2.0);
+  EXPECT_GT(field.Unexplained(neighbour, FieldAt(truth, neighbour)), kBackground + 0.8 * 4.8e-4);
+}
+
 TEST(DeclaredField, DependsOnWhichReadingsArrivedNotOnTheirOrder) {
   const PlaneSurface surface(4.0, 4.0);
   const std::vector<TrueSource> truth{{Uv(1.0, 1.0), 5e-4, 0.35, 0.7}};

@@ -82,6 +82,23 @@ TEST(RightOfWayTest, WaitsForARobotWithPriorityAheadButNotForever) {
   EXPECT_NEAR(go.velocity_S.norm(), 0.05, 1e-12);    // keeps right at full speed
 }
 
+TEST(RightOfWayTest, PassesOnTheSideAwayFromAWall) {
+  // Heading +v along the wall u = 4 with a robot ahead: keeping to the right would be +u, into
+  // the wall, where the body cannot step.
+  const PlaneSurface surface(4.0, 4.0);
+  const RightOfWayParams params;
+  const std::vector<NearbyRobot> ahead{{Uv(3.9, 2.1), true}};
+  const RightOfWayOutcome go =
+      ApplyRightOfWay(surface, Uv(3.9, 2.0), Uv(0.0, 0.05), ahead, params.max_wait_steps, params);
+  EXPECT_TRUE(go.acted);
+  EXPECT_LT(go.velocity_S.x(), 0.0) << "away from the wall";
+  EXPECT_NEAR(go.velocity_S.norm(), 0.05, 1e-12);
+  // Away from every wall it keeps to the right, as before.
+  const RightOfWayOutcome open = ApplyRightOfWay(surface, Uv(2.0, 2.0), Uv(0.0, 0.05),
+                                                 {{Uv(2.0, 2.1), true}}, params.max_wait_steps, params);
+  EXPECT_GT(open.velocity_S.x(), 0.0);
+}
+
 TEST(RightOfWayTest, IgnoresRobotsBehindAndFarAway) {
   const PlaneSurface surface(4.0, 4.0);
   const std::vector<NearbyRobot> others{{Uv(1.9, 2.0), true}, {Uv(2.5, 2.0), true}};

@@ -136,12 +136,13 @@ TrialMetrics ExplainedTrial(std::uint64_t generator_seed, int index, const nlohm
 }
 
 TEST(FlankCheck, RefusesTheFlankOfADeclaredSourceThatItsModelUnderFits) {
-  // Without the check a peak of the unexplained readings on a declared source's far flank, 1.5 m
-  // from every source, is declared; its raw readings rise towards the declared source.
-  const TrialMetrics unchecked = ExplainedTrial(11, 151, {{"flank_check", false}});
+  // gen-11-54: without the check a peak of the unexplained readings on source 2's far flank,
+  // 1.5 m from it along v and farther from the others, is declared (1.2e-4 m/s²); its raw
+  // readings rise towards the declared source.
+  const TrialMetrics unchecked = ExplainedTrial(11, 54, {{"flank_check", false}});
   EXPECT_EQ(unchecked.unmatched_declarations, 1);
   EXPECT_TRUE(unchecked.all_sources_found());
-  const TrialMetrics checked = ExplainedTrial(11, 151, {{"flank_check", true}});
+  const TrialMetrics checked = ExplainedTrial(11, 54, {{"flank_check", true}});
   EXPECT_EQ(checked.unmatched_declarations, 0);
   EXPECT_TRUE(checked.all_sources_found());
 }
@@ -157,6 +158,31 @@ TEST(JointFit, FindsTheSourceBesideADeclaredOneThatTheFlankCheckRefuses) {
   EXPECT_EQ(joint.unmatched_declarations, 0);
   ASSERT_EQ(joint.sources.size(), 3u);
   EXPECT_LT(joint.sources[2].error_m, 0.05) << "source 3, declared at the fitted centre";
+}
+
+TEST(JointFit, ConfirmsASourceBesideAWallWhoseRecruitStoodBehindABox) {
+  // gen-11-297: source 1 lies 0.26 m from a wall. Its recruit began climbing 1.3 m from the
+  // initiator's peak, where PSO's pull and a box's repulsion balanced; it now walks to the
+  // niche's best by the planner, and the two bests meet.
+  const TrialMetrics joint = ExplainedTrial(11, 297, {{"joint_fit", true}});
+  EXPECT_TRUE(joint.all_sources_found());
+  EXPECT_EQ(joint.unmatched_declarations, 0);
+}
+
+TEST(JointFit, KeepsTheNeighboursPeakWhileANicheClimbsIt) {
+  // gen-11-201: source 1 lies 0.84 m from the declared source 3. The niche's readings on source 1
+  // used to widen source 3's fitted model until it explained source 1, and the niche lost its
+  // peak; the fit now starts its trimming from the prior's shape.
+  const TrialMetrics joint = ExplainedTrial(11, 201, {{"joint_fit", true}});
+  EXPECT_TRUE(joint.all_sources_found());
+  EXPECT_EQ(joint.unmatched_declarations, 0);
+}
+
+TEST(JointFit, NoRobotStandsPressedAgainstABoxBesideAPeer) {
+  // gen-11-268: right of way used to act after the box's repulsion, and keeping to the right
+  // turned the step back into the box: a robot stood 199 ticks.
+  const TrialMetrics joint = ExplainedTrial(11, 268, {{"joint_fit", true}});
+  EXPECT_EQ(joint.stuck_robots, 0) << "longest still run " << joint.longest_still_ticks << " ticks";
 }
 
 TEST(TrialConfig, UsesTheTrialSeedAndOneTrackPointPerTick) {
