@@ -77,8 +77,9 @@ struct ControllerParams {
   /// Cues within this distance of a declared source, or of a robot already in a niche, are
   /// ignored (that peak is known or being localised) — unless the reading is clearly (3 noise
   /// sigmas) above the declared peak: then the declaration was a weaker neighbour peak (a shell's
-  /// side lobe, services/world) and the cue is followed. It is also the niche's radius: a partner's
-  /// readings farther than this from the robot's pbest belong to another peak and are not used,
+  /// side lobe, services/world) and the cue is followed. It is also the niche's radius: a recruit's
+  /// readings farther than this from the initiator's pbest belong to another peak and are not used
+  /// (a recruit uses all of its initiator's readings),
   /// and of two niches within this distance of each other the one whose lowest member id is
   /// higher dissolves (two niches formed on one peak in the same step). 1.0 m: about the cue
   /// region's half-length along the cylinder at k_sigma = 20, and less than half the distance

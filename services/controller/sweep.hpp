@@ -11,7 +11,9 @@
 /// Right of way replaces the potential-field dance between robots: a robot whose step heads
 /// towards a robot closer than distance_m waits if that robot has priority (it is localising a
 /// source and this one is not, or both are alike and it has the lower id), at most
-/// max_wait_steps steps, and otherwise slides past it (the step's component towards it removed).
+/// max_wait_steps steps, and otherwise slides past it (the step's component towards it removed;
+/// head-on, to the right, or to the left where a wall or obstacle nearer than distance_m lies on
+/// the right). The walls' and obstacles' repulsion is added after right of way.
 ///
 /// Sees only what a robot has: the map (surface), its own position, its peers' states and the
 /// coverage replica. Thread-compatible, not thread-safe.
