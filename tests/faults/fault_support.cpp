@@ -89,19 +89,28 @@ std::vector<unsigned> UdpPortsOf(pid_t pid) {
   return ports;
 }
 
-msg::MissionStatus WaitForStatus(dds::QueryClient& client,
-                                 const std::function<bool(const msg::MissionStatus&)>& condition,
-                                 std::chrono::milliseconds timeout, const std::string& what) {
+namespace {
+
+// Queries every 10 ms until condition holds; on_silence(silent_for) may replace the client and
+// returns a note for the timeout's message.
+msg::MissionStatus WaitForStatusWith(const std::function<dds::QueryClient&()>& client,
+                                     const std::function<bool(const msg::MissionStatus&)>& condition,
+                                     std::chrono::milliseconds timeout, const std::string& what,
+                                     const std::function<std::string(std::chrono::steady_clock::duration)>& on_silence) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
+  auto last_reply = std::chrono::steady_clock::now();
   msg::MissionStatus last;
   std::string error = "no reply yet";
+  std::string note;
   while (std::chrono::steady_clock::now() < deadline) {
     try {
-      last = QueryStatus(client, std::chrono::seconds(2));
+      last = QueryStatus(client(), std::chrono::seconds(2));
+      last_reply = std::chrono::steady_clock::now();
       error.clear();
       if (condition(last)) return last;
     } catch (const std::exception& e) {
       error = e.what();
+      note = on_silence(std::chrono::steady_clock::now() - last_reply);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -109,7 +118,37 @@ msg::MissionStatus WaitForStatus(dds::QueryClient& client,
                            std::to_string(last.samples_accepted()) + ", covered cells " +
                            std::to_string(last.covered_cells()) + ", robots alive " +
                            std::to_string(last.robots_alive()) + ", lost " +
-                           std::to_string(last.robots_lost()) + (error.empty() ? "" : "; " + error));
+                           std::to_string(last.robots_lost()) + (error.empty() ? "" : "; " + error) + note);
+}
+
+}  // namespace
+
+msg::MissionStatus WaitForStatus(dds::QueryClient& client,
+                                 const std::function<bool(const msg::MissionStatus&)>& condition,
+                                 std::chrono::milliseconds timeout, const std::string& what) {
+  return WaitForStatusWith([&]() -> dds::QueryClient& { return client; }, condition, timeout, what,
+                           [](auto) { return std::string(); });
+}
+
+msg::MissionStatus WaitForStatus(dds::Participant& participant, std::unique_ptr<dds::QueryClient>& client,
+                                 const std::function<bool(const msg::MissionStatus&)>& condition,
+                                 std::chrono::milliseconds timeout, std::chrono::milliseconds silence,
+                                 const std::string& what) {
+  int fresh = 0;
+  auto replaced_at = std::chrono::steady_clock::now();
+  return WaitForStatusWith(
+      [&]() -> dds::QueryClient& { return *client; }, condition, timeout, what,
+      [&](std::chrono::steady_clock::duration silent_for) {
+        const auto now = std::chrono::steady_clock::now();
+        if (silent_for >= silence && now - replaced_at >= silence) {
+          client = std::make_unique<dds::QueryClient>(participant);
+          replaced_at = now;
+          ++fresh;
+          std::fprintf(stderr, "no STATUS reply for %.0f s: query client replaced (%d so far)\n",
+                       std::chrono::duration<double>(silent_for).count(), fresh);
+        }
+        return fresh == 0 ? std::string() : "; " + std::to_string(fresh) + " fresh query client(s) tried";
+      });
 }
 
 std::string ReadFileBytes(const std::string& path) {

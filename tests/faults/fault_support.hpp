@@ -13,6 +13,7 @@
 #include <chrono>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,17 @@ std::vector<unsigned> UdpPortsOf(pid_t pid);
 msg::MissionStatus WaitForStatus(dds::QueryClient& client,
                                  const std::function<bool(const msg::MissionStatus&)>& condition,
                                  std::chrono::milliseconds timeout, const std::string& what);
+
+/// The same for a long wait under loss: after `silence` without a reply, `client` is replaced by
+/// a fresh client on `participant`. A long-lived client once went unanswered for 300 s while the
+/// twin ran on (RELIABILITY.md, "What was found" 3); the timeout's message counts the fresh
+/// clients that were tried, so it tells a stalled twin (every client silent) from one silent
+/// client, and each replacement is printed to stderr.
+/// @throws std::runtime_error as WaitForStatus.
+msg::MissionStatus WaitForStatus(dds::Participant& participant, std::unique_ptr<dds::QueryClient>& client,
+                                 const std::function<bool(const msg::MissionStatus&)>& condition,
+                                 std::chrono::milliseconds timeout, std::chrono::milliseconds silence,
+                                 const std::string& what);
 
 
 /// Whole file as bytes ("" if missing).

@@ -74,13 +74,13 @@ class LossTest : public ::testing::Test {
                             "--ack-timeout", "300"}),
         dir + "/loadgen.log");
     sdds::Participant participant;
-    sdds::QueryClient client(participant);
+    auto client = std::make_unique<sdds::QueryClient>(participant);
     EXPECT_TRUE(test::WaitUntil(
         [&] { return loadgen.Output().find("swarmtwin-loadgen: publishing") != std::string::npos; }, 60s))
         << loadgen.Output();
     const auto first_at = Clock::now();
     const auto status = test::WaitForStatus(
-        client, [&](const auto& s) { return s.samples_accepted() >= expected; }, 300s,
+        participant, client, [&](const auto& s) { return s.samples_accepted() >= expected; }, 300s, 20s,
         "the twin to accept all " + std::to_string(expected) + " samples (" + label + ")");
     const double delivered_s = std::chrono::duration<double>(Clock::now() - first_at).count();
     EXPECT_EQ(loadgen.WaitExit(60s), 0) << loadgen.Output();
@@ -94,7 +94,7 @@ class LossTest : public ::testing::Test {
                 status.samples_accepted(),
                 status.sample_gaps(),
                 delivered_s,
-                test::ExportMap(client, 30s)};
+                test::ExportMap(*client, 30s)};
     twin.Signal(SIGTERM);
     EXPECT_EQ(twin.WaitExit(20s), 0) << twin.Output();
     std::printf("| %-28s | %9llu | %9llu | %4llu | %11.2f | %10.0f |\n", label.c_str(),
