@@ -192,16 +192,16 @@ TEST_F(LossTest, MissionAtThirtyPercentLossEndsWithTheLossFreeTwin) {
     out.replica = test::ReadFileBytes(dir + "/replica.ot");
     const auto replica = test::MapFromOt(*surface, site.coverage, out.replica);
     sdds::Participant participant;
-    sdds::QueryClient client(participant);
+    auto client = std::make_unique<sdds::QueryClient>(participant);
     const auto status = test::WaitForStatus(
-        client, [&](const auto& st) { return st.covered_cells() == replica.covered_cells(); }, 120s,
-        "the twin to hold the replica's covered cells (" + loss + " % loss)");
+        participant, client, [&](const auto& st) { return st.covered_cells() == replica.covered_cells(); },
+        120s, 20s, "the twin to hold the replica's covered cells (" + loss + " % loss)");
     out.caught_up_s = std::chrono::duration<double>(Clock::now() - finished_at).count();
     std::this_thread::sleep_for(2s);  // the last states and reports
-    const auto end = test::QueryStatus(client, 10s);
+    const auto end = test::QueryStatus(*client, 10s);
     out.accepted = end.samples_accepted();
     out.sources = end.sources_confirmed();
-    out.map = test::ExportMap(client, 30s);
+    out.map = test::ExportMap(*client, 30s);
     EXPECT_EQ(test::DifferingCells(test::MapFromOt(*surface, site.coverage, out.map), replica, 1e-6), 0u);
     sim.Signal(SIGTERM);
     twin.Signal(SIGTERM);
