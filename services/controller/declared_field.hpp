@@ -50,7 +50,8 @@ struct DeclaredFieldParams {
   /// How far off a model may be, as a fraction of what it explains: a cue must stand this much
   /// above the cue threshold where declared sources contribute (Uncertainty), so that a misfit
   /// flank (a source partly in an obstacle's shadow during the fit) does not start a climb.
-  double model_uncertainty{0.25};
+  /// 0.5: half the false declarations of 0.25 at the same finds (EXPERIMENTS.md §4).
+  double model_uncertainty{0.5};
   /// Readings kept at most (those above the floor: the cue regions'); later ones are dropped.
   int max_readings{20000};
   /// @throws swarmtwin::Error (kInvalidArgument) naming the field, its value and the valid range.

@@ -69,8 +69,11 @@ struct SweepParams {
   /// (k_sigma = 20); at 1.0 m, sweepers kept starting PSO on the flanks of declared sources.
   /// Two sources closer than this are found as one.
   double exclusion_radius_m{1.5};
-  /// Replaces exclusion_radius_m for declared sources only (cues and PSO near them).
-  double declared_exclusion_m{1.5};
+  /// Replaces exclusion_radius_m for declared sources only (cues and PSO near them). 0.5 m, below
+  /// the 0.8 m of the closest generated pairs: with explain_declared a declared source's flank
+  /// is explained away, so a cue this close to it is a second source's. (1.5 m, the exclusion
+  /// radius, without explain_declared.)
+  double declared_exclusion_m{0.5};
   /// > 0: a lane's best reading within exclusion_radius_m of a declared source starts PSO unless
   /// it lies within this distance of the source along the lane (v): the lane best of a known
   /// source's flank is level with it, a second source's is not. Use with a declared_exclusion_m
@@ -84,8 +87,10 @@ struct SweepParams {
   /// true: the readings are taken minus what the declared sources' fitted models explain
   /// (services/controller/declared_field.hpp) for cues, PSO and confirmation, so a second
   /// source next to a declared one stands out of its flank. Use with a declared_exclusion_m
-  /// below the distance of close sources. false: the raw readings, as the paper.
-  bool explain_declared{false};
+  /// below the distance of close sources. false: the raw readings, as the paper. On by default
+  /// with joint_fit: over 700 generated scenarios they find every source in 90-92 % of them
+  /// against 55-60 % without, at the same false declarations (EXPERIMENTS.md §4).
+  bool explain_declared{true};
   DeclaredFieldParams declared_field;
   /// With explain_declared: a peak where the declared models explain more than the fit's floor is
   /// declared only if the niche's raw readings bracket a peak too, or if its unexplained peak
@@ -101,7 +106,7 @@ struct SweepParams {
   /// fitted centre did not stop at the limit of its shift (the readings pull it elsewhere) and
   /// lies at least declared_exclusion_m from every other source of the fit. The declaration
   /// is then made at the fitted centre.
-  bool joint_fit{false};
+  bool joint_fit{true};
   double joint_min_chi2_drop{1000.0};
   JointFitParams joint;
   /// With explain_declared: the models are refitted at most once per this many steps.

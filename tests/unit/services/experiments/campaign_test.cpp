@@ -120,11 +120,11 @@ TEST(RunCampaign, GivesTheSameCsvForOneWorkerAndTwo) {
 }
 
 // A generated scenario (EXPERIMENTS.md section 4), its one trial, with the declared sources
-// explained away as in the campaign's sweep-explain variant and `check` ({"flank_check": true} or
-// {"joint_fit": true}) on top.
+// explained away without the joint fit (the campaign's sweep-explain variant) and `check`
+// ({"flank_check": true} or {"joint_fit": true}, the sweep's defaults) on top.
 TrialMetrics ExplainedTrial(std::uint64_t generator_seed, int index, const nlohmann::json& check) {
   nlohmann::json document = GenerateScenarioJson(generator_seed, index);
-  nlohmann::json sweep = {{"explain_declared", true}, {"declared_exclusion_m", 0.5}, {"model_uncertainty", 0.5}};
+  nlohmann::json sweep = {{"explain_declared", true}, {"joint_fit", false}};
   sweep.merge_patch(check);
   document.merge_patch({{"controller", {{"strategy", "sweep"}, {"sweep", sweep}}}});
   CampaignOptions options;
