@@ -389,10 +389,7 @@ void Controller::HandleNicheMessages(const std::vector<NicheMessage>& messages,
   partner_best_.reset();
   niche_id_ = chosen->niche_id;
   initiator_ = false;
-  mode_ = ControlState::kNicheApproach;
-  goal_uv_S_ = chosen->target_uv_S;
-  goal_steps_left_ = params_.niche.approach_timeout_steps;
-  planner_.SetGoal(goal_uv_S_);
+  EnterNicheApproach(chosen->target_uv_S);
   SendNiche(NicheMessageKind::kAccept, chosen->from, chosen->niche_id, chosen->target_uv_S, out);
 }
 
@@ -607,10 +604,7 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
         // A minute into its climb the recruit is still far from the niche's best: PSO's pull and
         // an obstacle's repulsion balance (a recruit stood 1.3 m from the initiator's peak behind
         // a box for 900 s, and the source was never confirmed). It walks there by the planner.
-        mode_ = ControlState::kNicheApproach;
-        goal_uv_S_ = partner_best_->uv_S;
-        goal_steps_left_ = params_.niche.approach_timeout_steps;
-        planner_.SetGoal(goal_uv_S_);
+        EnterNicheApproach(partner_best_->uv_S);
         break;
       }
       if (initiator_ && !partner_) {
@@ -736,6 +730,13 @@ void Controller::EnterDirectedWalk(const CoverageMap& replica) {
   goal_steps_left_ = static_cast<int>(std::ceil(params_.directed_walk.timeout_factor *
                                                 StepsFor(length_m, params_.motion.max_step_m))) +
                      10;
+}
+
+void Controller::EnterNicheApproach(const Uv& target_uv_S) {
+  mode_ = ControlState::kNicheApproach;
+  goal_uv_S_ = target_uv_S;
+  goal_steps_left_ = params_.niche.approach_timeout_steps;
+  planner_.SetGoal(goal_uv_S_);
 }
 
 void Controller::EnterPso(const BestReading& start, bool initiator, ControllerOutput& out) {

@@ -179,6 +179,8 @@ class Controller {
   bool EnterSweep();
   std::vector<NearbyRobot> NearbyForRightOfWay() const;
   Uv PeakCentroid() const;
+  /// A recruit walks to target_uv_S by the planner (its niche's cue, or the niche's best).
+  void EnterNicheApproach(const Uv& target_uv_S);
   void EnterPso(const BestReading& start, bool initiator, ControllerOutput& out);
   void Recruit(ControllerOutput& out);
   void Declare(const CoverageMap& replica, ControllerOutput& out);
