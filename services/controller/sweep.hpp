@@ -89,7 +89,8 @@ struct SweepParams {
   /// source next to a declared one stands out of its flank. Use with a declared_exclusion_m
   /// below the distance of close sources. false: the raw readings, as the paper. On by default
   /// with joint_fit: over 700 generated scenarios they find every source in 90-92 % of them
-  /// against 55-60 % without, at the same false declarations (EXPERIMENTS.md §4).
+  /// against 55-60 % without, at 0.013-0.020 false declarations per mission against
+  /// 0.007-0.015 (EXPERIMENTS.md §4).
   bool explain_declared{true};
   DeclaredFieldParams declared_field;
   /// With explain_declared: a peak where the declared models explain more than the fit's floor is
