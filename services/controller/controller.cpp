@@ -156,10 +156,10 @@ ControllerOutput Controller::Step(const RobotObservation& observation, const Swa
       LeaveNiche(out);
       mode_ = ControlState::kDone;
     } else if (sweeper_->exhausted() && !partner_ && mode_ != ControlState::kPso &&
-               mode_ != ControlState::kNicheApproach) {
-      // The sweep finishes its plan and any localisation in progress before it stops: past the
-      // threshold, the rest of the lanes cost little and may hold a source.
-      mode_ = ControlState::kDone;
+               mode_ != ControlState::kNicheApproach && !revisiting_) {
+      // The sweep finishes its plan, any localisation in progress and its revisits before it
+      // stops: past the threshold, the rest of the lanes cost little and may hold a source.
+      if (!StartRevisit()) mode_ = ControlState::kDone;
     }
   }
 
@@ -511,7 +511,11 @@ bool Controller::JointFitNeedsSource() const {
   }
   JointVerdict verdict{niche_id_, peak_S, true, std::nullopt};
   if (fit.declared_nearby > 0) {
-    const bool adequate = !refitted || fit.chi2_with <= joint.adequate_chi2 * static_cast<double>(fit.readings);
+    // A revisit's climb starts on a declared source's flank by construction, as a refit's
+    // candidate ends up beside one: where the joint fit leaves much unexplained (an obstacle's
+    // shadow under a declared source's model), the chi2 drop alone declared false sources there.
+    const bool adequate = !(refitted || revisit_niche_) ||
+                          fit.chi2_with <= joint.adequate_chi2 * static_cast<double>(fit.readings);
     verdict.needs_source = fit.chi2_without - fit.chi2_with >= params_.sweep.joint_min_chi2_drop &&
                            !at_limit(fit) && adequate &&
                            fit.nearest_other_m >= params_.sweep.declared_exclusion_m;
@@ -709,6 +713,7 @@ std::vector<NearbyRobot> Controller::NearbyForRightOfWay() const {
 }
 
 void Controller::EnterRandomWalk() {
+  revisiting_ = false;
   if (EnterSweep()) return;
   sweeping_ = false;
   mode_ = ControlState::kRandomWalk;
@@ -716,6 +721,7 @@ void Controller::EnterRandomWalk() {
 }
 
 void Controller::EnterDirectedWalk(const CoverageMap& replica) {
+  revisiting_ = false;
   if (EnterSweep()) return;
   sweeping_ = false;
   const std::optional<Uv> goal_S = ChooseDirectedWalkGoal(replica, params_.directed_walk, rng_);
@@ -723,8 +729,42 @@ void Controller::EnterDirectedWalk(const CoverageMap& replica) {
     EnterRandomWalk();
     return;
   }
+  WalkTo(*goal_S);
+}
+
+bool Controller::StartRevisit() {
+  if (!declared_field_ || !params_.sweep.revisit ||
+      revisited_S_.size() >= static_cast<std::size_t>(params_.sweep.max_revisits)) {
+    return false;
+  }
+  declared_field_->Refit();
+  const auto revisited = [&](const Uv& uv_S) {
+    return std::any_of(revisited_S_.begin(), revisited_S_.end(), [&](const Uv& before_S) {
+      return surface_.Distance(uv_S, before_S) <= params_.sweep.revisit_radius_m;
+    });
+  };
+  std::optional<Uv> nearest_S;
+  double nearest_m = std::numeric_limits<double>::infinity();
+  for (const auto& [uv_S, unexplained_mps2] :
+       declared_field_->UnexplainedCues(params_.cue.threshold_mps2())) {
+    if (NearDeclaredSource(uv_S, unexplained_mps2) || NearActiveNiche(uv_S) || revisited(uv_S)) continue;
+    const double distance_m = surface_.Distance(uv_S_, uv_S);
+    if (distance_m < nearest_m) {
+      nearest_m = distance_m;
+      nearest_S = uv_S;
+    }
+  }
+  if (!nearest_S) return false;
+  revisited_S_.push_back(*nearest_S);
+  sweeping_ = false;
+  WalkTo(*nearest_S);
+  revisiting_ = true;
+  return true;
+}
+
+void Controller::WalkTo(const Uv& goal_uv_S) {
   mode_ = ControlState::kDirectedWalk;
-  goal_uv_S_ = *goal_S;
+  goal_uv_S_ = goal_uv_S;
   planner_.SetGoal(goal_uv_S_);
   const double length_m = planner_.PathLength(uv_S_).value_or(surface_.Distance(uv_S_, goal_uv_S_));
   goal_steps_left_ = static_cast<int>(std::ceil(params_.directed_walk.timeout_factor *
@@ -733,6 +773,7 @@ void Controller::EnterDirectedWalk(const CoverageMap& replica) {
 }
 
 void Controller::EnterNicheApproach(const Uv& target_uv_S) {
+  revisiting_ = false;
   mode_ = ControlState::kNicheApproach;
   goal_uv_S_ = target_uv_S;
   goal_steps_left_ = params_.niche.approach_timeout_steps;
@@ -740,6 +781,8 @@ void Controller::EnterNicheApproach(const Uv& target_uv_S) {
 }
 
 void Controller::EnterPso(const BestReading& start, bool initiator, ControllerOutput& out) {
+  if (initiator) revisit_niche_ = revisiting_;
+  revisiting_ = false;
   mode_ = ControlState::kPso;
   sweeping_ = false;
   cue_track_.reset();

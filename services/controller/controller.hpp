@@ -175,6 +175,11 @@ class Controller {
 
   void EnterRandomWalk();
   void EnterDirectedWalk(const CoverageMap& replica);
+  /// Directed walk to goal_uv_S by the planner.
+  void WalkTo(const Uv& goal_uv_S);
+  /// SweepParams::revisit: walks to the nearest unexplained cue not yet revisited. Returns whether
+  /// there was one.
+  bool StartRevisit();
   /// Strategy::kSweep: back to sweeping, unless the sweep is exhausted. Returns whether it did.
   bool EnterSweep();
   std::vector<NearbyRobot> NearbyForRightOfWay() const;
@@ -267,6 +272,10 @@ class Controller {
   // SweepParams::explain_declared: the declared sources' models, and steps since the last fit.
   std::optional<DeclaredField> declared_field_;
   int steps_since_refit_{0};
+  // SweepParams::revisit: walking to an unexplained cue, and the cues walked to so far.
+  bool revisiting_{false};
+  std::vector<Uv> revisited_S_;
+  bool revisit_niche_{false};  // the niche it initiates began on a revisit
 };
 
 }  // namespace swarmtwin

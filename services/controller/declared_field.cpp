@@ -187,6 +187,19 @@ double DeclaredField::Explained(const Uv& uv_S) const {
   return sum;
 }
 
+std::vector<std::pair<Uv, double>> DeclaredField::UnexplainedCues(double threshold_mps2) const {
+  std::vector<std::pair<Uv, double>> cues;
+  for (const auto& [key, reading] : readings_) {
+    const auto& [uv_S, amplitude_mps2] = reading;
+    const double explained_mps2 = Explained(uv_S);
+    const double unexplained_mps2 = amplitude_mps2 - explained_mps2;
+    if (unexplained_mps2 > threshold_mps2 + params_.model_uncertainty * explained_mps2) {
+      cues.emplace_back(uv_S, unexplained_mps2);
+    }
+  }
+  return cues;
+}
+
 void DeclaredField::Fit(std::size_t source) {
   SourceModel& model = models_[source];
   const double floor_mps2 = params_.floor_sigmas * noise_sigma_mps2_;

@@ -112,6 +112,11 @@ class DeclaredField {
   /// model_uncertainty x Explained(uv_S), m/s².
   double Uncertainty(const Uv& uv_S) const { return params_.model_uncertainty * Explained(uv_S); }
   const std::vector<SourceModel>& models() const { return models_; }
+  /// The kept readings that the declared sources leave above a cue: Unexplained(uv, r) >
+  /// threshold_mps2 + Uncertainty(uv), as (position, unexplained amplitude), in (robot, seq)
+  /// order. A source with no peak of its own beside a declared one shows here once that one's
+  /// model is fitted, though its readings were taken before (SweepParams::revisit).
+  std::vector<std::pair<Uv, double>> UnexplainedCues(double threshold_mps2) const;
   /// Tells a second source next to declared ones from a misfit of theirs. The readings within
   /// radius_m of the candidate or of a declared source within 2 radius_m of it (none behind an
   /// obstacle from one of those centres within radius_m) are fitted by Levenberg-Marquardt on the

@@ -79,6 +79,8 @@ void SweepParams::Validate() const {
   RequirePositive(joint.max_shift_m, "JointFitParams::max_shift_m");
   RequirePositive(joint.adequate_chi2, "JointFitParams::adequate_chi2");
   RequireAtLeast(joint.max_extra_sources, 0, "JointFitParams::max_extra_sources");
+  RequirePositive(revisit_radius_m, "SweepParams::revisit_radius_m");
+  RequireAtLeast(max_revisits, 0, "SweepParams::max_revisits");
   RequireAtLeast(refit_period_steps, 1, "SweepParams::refit_period_steps");
 }
 

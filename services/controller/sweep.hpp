@@ -110,6 +110,17 @@ struct SweepParams {
   bool joint_fit{true};
   double joint_min_chi2_drop{1000.0};
   JointFitParams joint;
+  /// With explain_declared: a robot whose share of the plan is done walks, once the coverage
+  /// threshold is reached and before it stops, to the nearest kept reading that the declared
+  /// models leave above a cue (DeclaredField::UnexplainedCues) and that lies more than
+  /// revisit_radius_m from every one it went to before, at most max_revisits times; a cue on its
+  /// way starts a climb as anywhere else, and the joint fit of a niche begun so must also explain
+  /// its readings (JointFitParams::adequate_chi2). A source with no peak of its own, on the flank of one
+  /// declared after the lanes had passed it, shows only in the residuals of readings already
+  /// taken, and no lane comes back to it (EXPERIMENTS.md §4, "Revisits").
+  bool revisit{true};
+  double revisit_radius_m{0.5};
+  int max_revisits{4};
   /// With explain_declared: the models are refitted at most once per this many steps.
   int refit_period_steps{10};
   /// @throws swarmtwin::Error (kInvalidArgument) naming the field.

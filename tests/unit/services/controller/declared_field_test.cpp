@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -92,6 +93,25 @@ TEST(DeclaredField, LeavesASecondSourceNextToADeclaredOneStandingOutOfItsFlank) 
   EXPECT_LT(field.Unexplained(far_flank, FieldAt(truth, far_flank)), cue_threshold);
   const Uv side(2.35, 1.6);
   EXPECT_LT(field.Unexplained(side, FieldAt(truth, side)), cue_threshold);
+}
+
+TEST(DeclaredField, ListsTheReadingsOfASecondSourceAsUnexplainedCuesAndNoneOfTheDeclaredOnes) {
+  const PlaneSurface surface(4.0, 4.0);
+  const std::vector<TrueSource> truth{{Uv(2.0, 1.6), 5e-4, 0.3, 0.6}, {Uv(2.0, 2.5), 4e-4, 0.3, 0.6}};
+  const DeclaredField field = FieldDeclaredAt(surface, truth, 2, Uv(2.0, 1.6));
+  const double cue_threshold = kBackground + 20 * kNoise;
+  const std::vector<std::pair<Uv, double>> cues = field.UnexplainedCues(cue_threshold);
+  ASSERT_FALSE(cues.empty());
+  const auto best = std::max_element(cues.begin(), cues.end(),
+                                     [](const auto& a, const auto& b) { return a.second < b.second; });
+  EXPECT_LT((best->first - Uv(2.0, 2.5)).norm(), 0.15) << "the strongest is at the second source";
+  for (const auto& [uv_S, unexplained] : cues) {
+    EXPECT_GT(unexplained, cue_threshold);
+    EXPECT_GT((uv_S - Uv(2.0, 1.6)).norm(), 0.5) << "at " << uv_S.transpose() << ": the declared source's own";
+  }
+  // With only the declared source in the field, nothing is left over.
+  const DeclaredField alone = FieldDeclaredAt(surface, {truth[0]}, 2, Uv(2.0, 1.6));
+  EXPECT_TRUE(alone.UnexplainedCues(cue_threshold).empty());
 }
 
 TEST(DeclaredField, ANeighboursManyReadingsDoNotWidenTheDeclaredSourcesFit) {

@@ -185,6 +185,19 @@ TEST(JointFit, NoRobotStandsPressedAgainstABoxBesideAPeer) {
   EXPECT_EQ(joint.stuck_robots, 0) << "longest still run " << joint.longest_still_ticks << " ticks";
 }
 
+TEST(Revisit, FindsASourceOnTheFlankOfOneDeclaredAfterTheLanesHadPassedIt) {
+  // gen-11-177: source 1 lies 0.12 m from the cylinder's end, on the flank of source 3 (1.04 m
+  // away and stronger), with no peak of its own. Source 3 is declared at 546 s, long after the
+  // lanes had passed source 1; once its model is taken off, source 1's readings stand above a
+  // cue, and a robot whose share is done walks back to them.
+  const TrialMetrics without = ExplainedTrial(11, 177, {{"joint_fit", true}, {"revisit", false}});
+  ASSERT_EQ(without.sources.size(), 3u);
+  EXPECT_FALSE(without.sources[0].found);
+  const TrialMetrics with = ExplainedTrial(11, 177, {{"joint_fit", true}});
+  EXPECT_TRUE(with.all_sources_found());
+  EXPECT_EQ(with.unmatched_declarations, 0);
+}
+
 TEST(TrialConfig, UsesTheTrialSeedAndOneTrackPointPerTick) {
   Scenario scenario;
   scenario.config.mission.seed = 1;
