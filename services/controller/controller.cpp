@@ -47,6 +47,10 @@ bool IsWalkingState(ControlState state) {
 // walks to it by the planner (Strategy::kSweep).
 constexpr int kRejoinSteps = 20;
 constexpr double kRejoinDistanceM = 0.5;
+// SweepParams::split_peaks: the weaker of two sources, in cue amplitudes (k_sigma noise σ). The
+// true second sources of split peaks in the generated sets were 1.7-7 e-4 m/s²; the false ones
+// (a shadow or a flank reshaped) 1.1-1.4 e-4 m/s², at a cue of 1.0e-4.
+constexpr double kSplitWeakerCues = 1.5;
 // SweepParams::joint_fit: fits repeated from where a candidate's centre stopped at its limit.
 constexpr int kJointRefits = 2;
 
@@ -841,6 +845,7 @@ void Controller::Declare(const CoverageMap& replica, ControllerOutput& out) {
       joint_verdict_->fitted_uv_S) {
     declaration.uv_S = *joint_verdict_->fitted_uv_S;
   }
+  if (const std::optional<Uv> split_S = SplitSource()) declaration.uv_S = *split_S;
   declaration.peak_mps2 = niche_bracket_.best_mps2();
   declaration.niche_members = {id_, *partner_};
   seen_declarations_.insert({declaration.robot_id, declaration.seq});
@@ -848,6 +853,26 @@ void Controller::Declare(const CoverageMap& replica, ControllerOutput& out) {
   out.outbox.declarations.push_back(declaration);
   ClearNiche();
   EnterDirectedWalk(replica);
+}
+
+std::optional<Uv> Controller::SplitSource() const {
+  if (!declared_field_ || !params_.sweep.split_peaks) return std::nullopt;
+  const Uv& peak_S = *niche_bracket_.best_uv_S();
+  const PeakSplit split = declared_field_->SplitPeak(peak_S, niche_bracket_.best_mps2(), params_.sweep.joint);
+  // Two sources must explain the readings (chi2 per reading adequate), and the weaker stand
+  // clear of the cue threshold: a pair that only reshapes an obstacle's shadow or a declared
+  // source's misfit flank leaves much unexplained or makes a weak second source.
+  const double readings = static_cast<double>(split.readings);
+  const bool two = split.chi2_one - split.chi2_two >= params_.sweep.joint_min_chi2_drop &&
+                   split.chi2_two <= params_.sweep.joint.adequate_chi2 * readings &&
+                   surface_.Distance(split.stronger.uv_S, split.weaker.uv_S) >= params_.sweep.declared_exclusion_m &&
+                   split.weaker.amplitude_mps2 >= kSplitWeakerCues * params_.cue.k_sigma * params_.cue.noise_sigma_mps2 &&
+                   surface_.Contains(split.stronger.uv_S) && surface_.Contains(split.weaker.uv_S);
+  if (!two) return std::nullopt;
+  // The one of the two nearer the niche's peak: the other is left unexplained, a cue of its own.
+  return surface_.Distance(peak_S, split.stronger.uv_S) <= surface_.Distance(peak_S, split.weaker.uv_S)
+             ? split.stronger.uv_S
+             : split.weaker.uv_S;
 }
 
 double Controller::Effective(const Uv& uv_S, double amplitude_mps2) const {

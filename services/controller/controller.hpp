@@ -198,6 +198,9 @@ class Controller {
   /// The reading the algorithm works with: the raw one, or (explain_declared) what the declared
   /// sources' models leave of it.
   double Effective(const Uv& uv_S, double amplitude_mps2) const;
+  /// SweepParams::split_peaks: where the niche's peak is two sources merged into one maximum,
+  /// the centre of the one nearer the peak.
+  std::optional<Uv> SplitSource() const;
   void AddKnownSource(const SourceDeclaration& declaration);
 
   RobotId id_;

@@ -372,6 +372,46 @@ CandidateFit DeclaredField::FitCandidate(const Uv& candidate_uv_S, double residu
   return fit;
 }
 
+PeakSplit DeclaredField::SplitPeak(const Uv& peak_uv_S, double residual_mps2,
+                                   const JointFitParams& joint) const {
+  std::vector<Reading> readings;
+  for (const auto& [key, reading] : readings_) {
+    const auto& [uv_S, amplitude] = reading;
+    if (surface_.Distance(peak_uv_S, uv_S) > joint.split_radius_m || surface_.ObstaclesCrossed(peak_uv_S, uv_S) > 0) {
+      continue;
+    }
+    readings.push_back({uv_S, amplitude - background_mps2_ - Explained(uv_S)});
+  }
+  PeakSplit split;
+  split.readings = readings.size();
+  const auto fitted = [&](std::vector<SourceModel> models, double* chi2) {
+    std::vector<Uv> anchors;
+    for (const SourceModel& m : models) anchors.push_back(m.uv_S);
+    return FitJointly(surface_, readings, std::move(models), anchors, joint.max_shift_m, noise_sigma_mps2_, chi2);
+  };
+  const double amplitude_mps2 = std::max(residual_mps2 - background_mps2_, noise_sigma_mps2_);
+  split.one = fitted({SourceModel{peak_uv_S, amplitude_mps2, params_.prior_sigma_u_m, params_.prior_sigma_v_m}},
+                     &split.chi2_one)[0];
+  split.chi2_two = std::numeric_limits<double>::infinity();
+  for (const Uv& axis : {Uv(1.0, 0.0), Uv(0.0, 1.0)}) {
+    const double offset_m = 0.5 * (axis.x() * split.one.sigma_u_m + axis.y() * split.one.sigma_v_m);
+    std::vector<SourceModel> pair;
+    for (const double side : {-1.0, 1.0}) {
+      pair.push_back(SourceModel{surface_.Normalize(split.one.uv_S + side * offset_m * axis),
+                                 0.7 * split.one.amplitude_mps2, params_.prior_sigma_u_m, params_.prior_sigma_v_m});
+    }
+    double chi2 = 0.0;
+    pair = fitted(pair, &chi2);
+    if (chi2 < split.chi2_two) {
+      split.chi2_two = chi2;
+      const bool first = pair[0].amplitude_mps2 >= pair[1].amplitude_mps2;
+      split.stronger = pair[first ? 0 : 1];
+      split.weaker = pair[first ? 1 : 0];
+    }
+  }
+  return split;
+}
+
 void DeclaredField::Refit() {
   if (!dirty_) return;
   dirty_ = false;

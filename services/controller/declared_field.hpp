@@ -72,10 +72,14 @@ struct SourceModel {
 /// - adequate_chi2 = 3: chi2 per reading of a fit that explains the readings (1 is pure noise);
 ///   above it, an undeclared neighbour is left over, and an extra source is added for it.
 /// - max_extra_sources = 2.
+/// - split_radius_m = 0.7 (SplitPeak): the cores of two sources 0.9-1.2 m apart, whose fields
+///   merge into one maximum between them, lie within it; at 1.5 m a neighbour's flank made one
+///   source look like two.
 struct JointFitParams {
   double max_shift_m{0.5};
   double adequate_chi2{3.0};
   int max_extra_sources{2};
+  double split_radius_m{0.7};
 };
 
 /// What a joint fit of the readings around a candidate second source says (DeclaredField::
@@ -89,6 +93,16 @@ struct CandidateFit {
   SourceModel candidate;           ///< the candidate's fitted Gaussian
   double shift_m{0.0};             ///< how far its centre moved (at most max_shift_m)
   double nearest_other_m{0.0};     ///< from its centre to the nearest other source's
+};
+
+/// What DeclaredField::SplitPeak says about a peak. chi2 in noise σ units.
+struct PeakSplit {
+  std::size_t readings{0};
+  double chi2_one{0.0};  ///< one source at the peak
+  double chi2_two{0.0};  ///< the better pair
+  SourceModel one;
+  SourceModel stronger;  ///< of the pair
+  SourceModel weaker;
 };
 
 class DeclaredField {
@@ -129,6 +143,13 @@ class DeclaredField {
   /// Deterministic: the readings are visited in (robot, seq) order.
   CandidateFit FitCandidate(const Uv& candidate_uv_S, double residual_mps2,
                             const JointFitParams& joint) const;
+  /// One source at a peak of the unexplained readings, or two whose fields merge into that one
+  /// maximum: the readings within joint.split_radius_m of peak_uv_S (none behind an obstacle from it), minus
+  /// every declared model, fitted by Levenberg-Marquardt with one source (started at the peak,
+  /// `residual_mps2` and the prior widths) and with two, started either side of the one's centre
+  /// along u and along v (the better of the two kept); every centre within joint.max_shift_m of
+  /// where it started. Deterministic, as FitCandidate.
+  PeakSplit SplitPeak(const Uv& peak_uv_S, double residual_mps2, const JointFitParams& joint) const;
 
  private:
   double ModelAt(const SourceModel& model, const Uv& uv_S) const;

@@ -121,6 +121,12 @@ struct SweepParams {
   bool revisit{true};
   double revisit_radius_m{0.5};
   int max_revisits{4};
+  /// With explain_declared: a peak about to be declared is fitted as one source and as two
+  /// (DeclaredField::SplitPeak); where two lower chi2 by joint_min_chi2_drop, lie at least
+  /// declared_exclusion_m apart and the weaker is a cue's worth (k_sigma noise σ), the
+  /// declaration is made at the centre of the one nearer the peak. Two sources 0.9-1.2 m apart
+  /// merge into one maximum between them; declared there, one model explained both.
+  bool split_peaks{true};
   /// With explain_declared: the models are refitted at most once per this many steps.
   int refit_period_steps{10};
   /// @throws swarmtwin::Error (kInvalidArgument) naming the field.

@@ -220,6 +220,38 @@ TEST(DeclaredFieldJointFit, FitsNothingWithoutADeclaredSourceNearby) {
   EXPECT_EQ(fit.readings, 0u);
 }
 
+TEST(DeclaredFieldSplit, TellsTwoSourcesMergedIntoOneMaximumApartAtTheirCentres) {
+  const PlaneSurface surface(4.0, 4.0);
+  // 1.05 m apart along v with σv 0.55 m: the sum has one maximum, between them.
+  const std::vector<TrueSource> truth{{Uv(2.0, 1.45), 7e-4, 0.3, 0.55}, {Uv(2.0, 2.5), 6e-4, 0.3, 0.55}};
+  DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});
+  for (const Sample& s : Readings(truth, 3)) field.Observe(s);
+  const Uv peak(2.0, 1.9);
+  const PeakSplit split = field.SplitPeak(peak, FieldAt(truth, peak), JointFitParams{});
+  EXPECT_GT(split.chi2_one - split.chi2_two, 1000.0);
+  EXPECT_LT(split.chi2_two, 3.0 * static_cast<double>(split.readings)) << "two sources explain the readings";
+  EXPECT_LT((split.stronger.uv_S - Uv(2.0, 1.45)).norm(), 0.1) << split.stronger.uv_S.transpose();
+  EXPECT_LT((split.weaker.uv_S - Uv(2.0, 2.5)).norm(), 0.1) << split.weaker.uv_S.transpose();
+  // The sum's one maximum lies between them (checked on the noise-free field along v).
+  int maxima = 0;
+  for (double v = 0.5; v < 3.5; v += 0.01) {
+    const double here = FieldAt(truth, Uv(2.0, v));
+    maxima += here > FieldAt(truth, Uv(2.0, v - 0.01)) && here > FieldAt(truth, Uv(2.0, v + 0.01));
+  }
+  EXPECT_EQ(maxima, 1);
+}
+
+TEST(DeclaredFieldSplit, FindsNoSecondSourceInOneSourcesPeak) {
+  const PlaneSurface surface(4.0, 4.0);
+  const std::vector<TrueSource> truth{{Uv(2.0, 2.0), 5e-4, 0.3, 0.8}};
+  DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});
+  for (const Sample& s : Readings(truth, 4)) field.Observe(s);
+  const Uv peak(2.0, 2.0);
+  const PeakSplit split = field.SplitPeak(peak, FieldAt(truth, peak), JointFitParams{});
+  EXPECT_LT(split.chi2_one - split.chi2_two, 100.0) << "a second source explains only noise";
+  EXPECT_LT((split.one.uv_S - peak).norm(), 0.02);
+}
+
 TEST(DeclaredField, RejectsANonPositiveRadiusNamingIt) {
   DeclaredFieldParams params;
   params.radius_m = 0.0;

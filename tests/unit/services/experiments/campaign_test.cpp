@@ -120,11 +120,12 @@ TEST(RunCampaign, GivesTheSameCsvForOneWorkerAndTwo) {
 }
 
 // A generated scenario (EXPERIMENTS.md section 4), its one trial, with the declared sources
-// explained away without the joint fit (the campaign's sweep-explain variant) and `check`
-// ({"flank_check": true} or {"joint_fit": true}, the sweep's defaults) on top.
+// explained away without the joint fit and the split (the campaign's sweep-explain variant) and
+// `check` ({"flank_check": true}, {"joint_fit": true}, {"split_peaks": true}: the last two the
+// sweep's defaults) on top.
 TrialMetrics ExplainedTrial(std::uint64_t generator_seed, int index, const nlohmann::json& check) {
   nlohmann::json document = GenerateScenarioJson(generator_seed, index);
-  nlohmann::json sweep = {{"explain_declared", true}, {"joint_fit", false}};
+  nlohmann::json sweep = {{"explain_declared", true}, {"joint_fit", false}, {"split_peaks", false}};
   sweep.merge_patch(check);
   document.merge_patch({{"controller", {{"strategy", "sweep"}, {"sweep", sweep}}}});
   CampaignOptions options;
@@ -196,6 +197,18 @@ TEST(Revisit, FindsASourceOnTheFlankOfOneDeclaredAfterTheLanesHadPassedIt) {
   const TrialMetrics with = ExplainedTrial(11, 177, {{"joint_fit", true}});
   EXPECT_TRUE(with.all_sources_found());
   EXPECT_EQ(with.unmatched_declarations, 0);
+}
+
+TEST(SplitPeaks, DeclaresEachOfTwoSourcesWhoseFieldsMergeIntoOneMaximum) {
+  // gen-11-194: sources 1 and 3 lie 1.1 m apart along the cylinder's axis; their fields have
+  // one maximum between them. Declared there, one fitted model explained both and source 1 was
+  // missed; split, the declaration is at source 3 and source 1 is a cue of its own.
+  const TrialMetrics whole = ExplainedTrial(11, 194, {{"joint_fit", true}});
+  ASSERT_EQ(whole.sources.size(), 3u);
+  EXPECT_FALSE(whole.sources[0].found);
+  const TrialMetrics split = ExplainedTrial(11, 194, {{"joint_fit", true}, {"split_peaks", true}});
+  EXPECT_TRUE(split.all_sources_found());
+  EXPECT_EQ(split.unmatched_declarations, 0);
 }
 
 TEST(TrialConfig, UsesTheTrialSeedAndOneTrackPointPerTick) {
