@@ -523,7 +523,12 @@ bool Controller::JointFitNeedsSource() const {
     verdict.needs_source = fit.chi2_without - fit.chi2_with >= params_.sweep.joint_min_chi2_drop &&
                            !at_limit(fit) && adequate &&
                            fit.nearest_other_m >= params_.sweep.declared_exclusion_m;
-    if (verdict.needs_source && surface_.Contains(fit.candidate.uv_S)) {
+    // A centre behind an obstacle from the niche's peak was fitted to other readings than the
+    // niche's (the fit leaves out the readings in a centre's shadow): the niche's peak is the
+    // better place. Refitted round a box, a centre came to rest 1.3 m from a peak 0.26 m from
+    // its source (gen-1-70).
+    if (verdict.needs_source && surface_.Contains(fit.candidate.uv_S) &&
+        surface_.ObstaclesCrossed(peak_S, fit.candidate.uv_S) == 0) {
       verdict.fitted_uv_S = fit.candidate.uv_S;
     }
   }

@@ -186,6 +186,17 @@ TEST(JointFit, NoRobotStandsPressedAgainstABoxBesideAPeer) {
   EXPECT_EQ(joint.stuck_robots, 0) << "longest still run " << joint.longest_still_ticks << " ticks";
 }
 
+TEST(JointFit, DeclaresAtTheNichesPeakWhereTheFittedCentreLiesBehindABox) {
+  // gen-1-70: a niche's peak lay 0.26 m from source 1, beside a 1.1 x 0.2 m box. The joint fit,
+  // refitted from the limit of its shift, moved the centre round the box to 1.3 m from the peak,
+  // and the declaration there matched no source (nor did a later one on the box's other side).
+  const TrialMetrics joint = ExplainedTrial(1, 70, {{"joint_fit", true}, {"split_peaks", true}});
+  EXPECT_TRUE(joint.all_sources_found());
+  EXPECT_EQ(joint.unmatched_declarations, 0);
+  ASSERT_EQ(joint.sources.size(), 5u);
+  EXPECT_LT(joint.sources[0].error_m, 0.3) << "source 1, declared at the niche's peak";
+}
+
 TEST(Revisit, FindsASourceOnTheFlankOfOneDeclaredAfterTheLanesHadPassedIt) {
   // gen-11-177: source 1 lies 0.12 m from the cylinder's end, on the flank of source 3 (1.04 m
   // away and stronger), with no peak of its own. Source 3 is declared at 546 s, long after the
