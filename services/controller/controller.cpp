@@ -306,15 +306,20 @@ void Controller::HandleDeclarations(const std::vector<SourceDeclaration>& declar
 
 void Controller::HandleSamples(const std::vector<Sample>& samples) {
   if (!partner_) return;
-  // The niche is local: a recruit's readings far from the initiator's peak (e.g. taken near
-  // another source on its way here) must not become the niche's best. The initiator's readings
-  // are the niche's own, wherever its climb leads: a recruit that measured them against its own
-  // best lost them once the initiator had climbed more than the radius away from it, and then
-  // stayed on its own weaker best for the rest of the niche's life, so that the two bests never
-  // met and the source went unconfirmed (a source beside a wall in a generated scenario).
   for (const Sample& sample : samples) {
     if (sample.robot_id != *partner_) continue;
     if (initiator_ && surface_.Distance(sample.uv_S, pbest_.uv_S) > params_.exclusion_radius_m) continue;
+    if (sweeper_ && initiator_ && !partner_arrived_) {
+      // The sweep's recruit's readings are the niche's from where it begins its climb, within
+      // kRejoinDistanceM of the niche's best. Those of its walk here may lie on a neighbour's
+      // flank within the niche's 1.5 m radius: one stronger than anything on this peak stayed
+      // the niche's best, 0.86 m from the initiator's, and the niche never confirmed (900 s,
+      // three times over, in gen-11-93). The paper mode keeps them: its recruit climbs from the
+      // first cue within 1 m, and leaving them out there (until the recruit's first PSO state)
+      // lost two sources of Scenario I in 100 seeds.
+      if (surface_.Distance(sample.uv_S, pbest_.uv_S) > kRejoinDistanceM) continue;
+      partner_arrived_ = true;
+    }
     const double amplitude = Effective(sample.uv_S, sample.amplitude_mps2);
     if (!partner_best_) {
       partner_best_ = BestReading{sample.uv_S, amplitude};
@@ -339,6 +344,7 @@ void Controller::HandleNicheMessages(const std::vector<NicheMessage>& messages,
             *pending_recruit_ == message.from && message.niche_id == niche_id_) {
           partner_ = message.from;
           partner_best_.reset();
+          partner_arrived_ = false;
           pending_recruit_.reset();
         } else {
           // A late or stale acceptance: tell the robot it is not needed.
@@ -360,6 +366,7 @@ void Controller::HandleNicheMessages(const std::vector<NicheMessage>& messages,
             declined_.insert(message.from);
             partner_.reset();
             partner_best_.reset();
+            partner_arrived_ = false;
             recruit_wait_steps_ = params_.niche.recruit_retry_steps;
           } else {
             ClearNiche();
@@ -807,6 +814,7 @@ void Controller::EnterPso(const BestReading& start, bool initiator, ControllerOu
   niche_id_ = (static_cast<std::uint64_t>(id_.value()) << 32) | ++niche_counter_;
   partner_.reset();
   partner_best_.reset();
+  partner_arrived_ = false;
   declined_.clear();
   pending_recruit_.reset();
   if (sweeper_ && params_.sweep.recruit_delay_steps > 0) {
@@ -927,6 +935,7 @@ void Controller::LeaveNiche(ControllerOutput& out) {
 void Controller::ClearNiche() {
   partner_.reset();
   partner_best_.reset();
+  partner_arrived_ = false;
   pending_recruit_.reset();
   initiator_ = false;
   declined_.clear();

@@ -245,6 +245,7 @@ class Controller {
   int pso_steps_{0};
   std::optional<RobotId> partner_;
   std::optional<BestReading> partner_best_;
+  bool partner_arrived_{false};  // the initiator's recruit has come to the niche's best (HandleSamples)
   PeakBracket niche_bracket_;
   // SweepParams::flank_check: the niche's raw readings (not minus the declared models).
   PeakBracket raw_bracket_;

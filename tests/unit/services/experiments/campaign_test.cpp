@@ -149,16 +149,16 @@ TEST(FlankCheck, RefusesTheFlankOfADeclaredSourceThatItsModelUnderFits) {
 }
 
 TEST(JointFit, FindsTheSourceBesideADeclaredOneThatTheFlankCheckRefuses) {
-  // gen-1-198: source 3 lies 0.88 m from source 1, and the first declaration of the two sits
-  // between them. The flank check takes the other's peak for that declaration's misfit flank;
-  // the joint fit needs a source there, and declares it at the fitted centre.
-  const TrialMetrics flank = ExplainedTrial(1, 198, {{"flank_check", true}});
-  EXPECT_FALSE(flank.all_sources_found());
-  const TrialMetrics joint = ExplainedTrial(1, 198, {{"joint_fit", true}});
+  // gen-1-90: source 1 lies 0.87 m from source 2, on the flank of its model once source 2 is
+  // declared (at 465 s). With the flank check alone source 1 is never declared; the joint fit
+  // needs a source there.
+  const TrialMetrics flank = ExplainedTrial(1, 90, {{"flank_check", true}});
+  ASSERT_EQ(flank.sources.size(), 5u);
+  EXPECT_FALSE(flank.sources[0].found);
+  const TrialMetrics joint = ExplainedTrial(1, 90, {{"joint_fit", true}});
   EXPECT_TRUE(joint.all_sources_found());
   EXPECT_EQ(joint.unmatched_declarations, 0);
-  ASSERT_EQ(joint.sources.size(), 3u);
-  EXPECT_LT(joint.sources[2].error_m, 0.05) << "source 3, declared at the fitted centre";
+  EXPECT_LT(joint.sources[0].error_m, 0.05) << "source 1";
 }
 
 TEST(JointFit, ConfirmsASourceBesideAWallWhoseRecruitStoodBehindABox) {
@@ -195,6 +195,16 @@ TEST(JointFit, DeclaresAtTheNichesPeakWhereTheFittedCentreLiesBehindABox) {
   EXPECT_EQ(joint.unmatched_declarations, 0);
   ASSERT_EQ(joint.sources.size(), 5u);
   EXPECT_LT(joint.sources[0].error_m, 0.3) << "source 1, declared at the niche's peak";
+}
+
+TEST(Niche, ConfirmsAPeakWhoseRecruitPassedAStrongerReadingOnANeighboursFlank) {
+  // gen-11-93: the recruit walking to source 1's niche read 4.65e-4 m/s² on source 2's flank,
+  // 0.86 m from the initiator's best (4.56e-4) and within the niche's radius. That reading stayed
+  // the niche's best, the two bests never met, and each niche on source 1 ran out its 900 s: the
+  // mission ended at 4893 s with sources 1 and 2 unfound.
+  const TrialMetrics trial = ExplainedTrial(11, 93, {{"joint_fit", true}, {"split_peaks", true}});
+  EXPECT_TRUE(trial.all_sources_found());
+  EXPECT_EQ(trial.unmatched_declarations, 0);
 }
 
 TEST(Revisit, FindsASourceOnTheFlankOfOneDeclaredAfterTheLanesHadPassedIt) {
