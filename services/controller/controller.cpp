@@ -306,6 +306,12 @@ void Controller::HandleDeclarations(const std::vector<SourceDeclaration>& declar
 
 void Controller::HandleSamples(const std::vector<Sample>& samples) {
   if (!partner_) return;
+  // The niche is local: a recruit's readings far from the initiator's peak (e.g. taken near
+  // another source on its way here) must not become the niche's best. The initiator's readings
+  // are the niche's own, wherever its climb leads: a recruit that measured them against its own
+  // best lost them once the initiator had climbed more than the radius away from it, and then
+  // stayed on its own weaker best for the rest of the niche's life, so that the two bests never
+  // met and the source went unconfirmed (a source beside a wall in a generated scenario).
   for (const Sample& sample : samples) {
     if (sample.robot_id != *partner_) continue;
     if (initiator_ && surface_.Distance(sample.uv_S, pbest_.uv_S) > params_.exclusion_radius_m) continue;
