@@ -172,12 +172,13 @@ void FillSourceReport(void* sample, Rng* rng, uint32_t index) {
   r->robot_id = U32(rng);
   r->mission_id = U32(rng);
   r->seq = index + 1;
-  r->kind = (swarmtwin_msg_SourceReportKind)RngBelow(rng, 2);
+  r->kind = (swarmtwin_msg_SourceReportKind)RngBelow(rng, 3);
   r->mission_time_s = Value(rng);
   FillVec3(rng, &r->p_W);
   FillSurfacePoint(rng, &r->uv);
   r->peak_mps2 = Value(rng);
   FillUintSequence(rng, index, &r->niche_members, swarmtwin_msg_MAX_NICHE_MEMBERS);
+  r->refines_seq = index;
 }
 
 void FillNicheMessage(void* sample, Rng* rng, uint32_t index) {

@@ -91,6 +91,7 @@ void SourceReportToJson(Json* json, const char* key, const swarmtwin_msg_SourceR
   SurfacePointToJson(json, "uv", &r->uv);
   JsonDouble(json, "peak_mps2", r->peak_mps2);
   UintArray(json, "niche_members", r->niche_members._buffer, r->niche_members._length);
+  JsonUint(json, "refines_seq", r->refines_seq);
   JsonEndObject(json);
 }
 

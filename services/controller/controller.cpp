@@ -53,6 +53,10 @@ constexpr double kRejoinDistanceM = 0.5;
 constexpr double kSplitWeakerCues = 1.5;
 // SweepParams::joint_fit: fits repeated from where a candidate's centre stopped at its limit.
 constexpr int kJointRefits = 2;
+// SweepParams::refine_declarations: refinements per declaration at most. Each moves a source by
+// more than refine_min_shift_m and within max_shift_m of where it was declared, so a couple
+// settle it; the bound keeps two robots' fits from answering each other without end.
+constexpr int kMaxRefinements = 3;
 
 int StepsFor(double distance_m, double step_m) {
   return static_cast<int>(std::ceil(distance_m / step_m));
@@ -163,9 +167,14 @@ ControllerOutput Controller::Step(const RobotObservation& observation, const Swa
                mode_ != ControlState::kNicheApproach && !revisiting_) {
       // The sweep finishes its plan, any localisation in progress and its revisits before it
       // stops: past the threshold, the rest of the lanes cost little and may hold a source.
-      if (!StartRevisit()) mode_ = ControlState::kDone;
+      if (!StartRevisit()) {
+        mode_ = ControlState::kDone;
+        sweep_finished_ = true;
+        refine_due_ = true;
+      }
     }
   }
+  if (refine_due_ && mode_ == ControlState::kDone) RefineDeclarations(out);
 
   reported_ = mode_;
   bool ca_active = false;
@@ -278,6 +287,10 @@ void Controller::HandleDeclarations(const std::vector<SourceDeclaration>& declar
                                     const CoverageMap& replica, ControllerOutput& out) {
   for (const SourceDeclaration& declaration : declarations) {
     if (!seen_declarations_.insert({declaration.robot_id, declaration.seq}).second) continue;
+    // The declared models stay where the sources were declared (RefineDeclarations).
+    if (declaration.refines_seq) continue;
+    // A robot that is done refines its declarations again once another's changes the field.
+    refine_due_ = refine_due_ || sweep_finished_;
     AddKnownSource(declaration);
     if (!IsActive()) continue;
     const bool member =
@@ -903,6 +916,41 @@ void Controller::AddKnownSource(const SourceDeclaration& declaration) {
   if (declared_field_) {
     declared_field_->AddSource(declaration);
     declared_field_->Refit();
+  }
+}
+
+void Controller::RefineDeclarations(ControllerOutput& out) {
+  refine_due_ = false;
+  if (!declared_field_ || !params_.sweep.refine_declarations) return;
+  declared_field_->Refit();
+  // The declared models stay where the sources were declared, and each fit starts from there: a
+  // refinement made while a neighbour is undeclared may have stretched towards it, and a model
+  // moved there explained the neighbour away, which was then never declared (gen-5-139). Such a
+  // refinement is corrected by the next, once the neighbour is declared.
+  for (std::size_t k = 0; k < known_sources_.size(); ++k) {
+    const SourceDeclaration& known = known_sources_[k];
+    if (known.robot_id != id_) continue;
+    auto [published, inserted] = published_.try_emplace(known.seq, Published{known.uv_S, 0});
+    if (published->second.refinements >= kMaxRefinements) continue;
+    const SourceRefinement fit = declared_field_->RefineSource(k, params_.sweep.joint);
+    const Uv& refined_S = fit.uv_S;
+    // Only a fit that explains the readings moves a source: one that leaves them unexplained may
+    // have an undeclared neighbour too close for an extra source of its own, and have stretched
+    // the declared one towards it. Without this check, one declaration in the 700 generated
+    // scenarios came out false that is right with it (and one the other way round).
+    const bool adequate = fit.chi2 <= params_.sweep.joint.adequate_chi2 * static_cast<double>(fit.readings);
+    if (!adequate || surface_.Distance(refined_S, published->second.uv_S) <= params_.sweep.refine_min_shift_m ||
+        !surface_.Contains(refined_S)) {
+      continue;
+    }
+    SourceDeclaration refinement = known;
+    refinement.seq = declaration_seq_++;
+    refinement.mission_time_s = time_s_;
+    refinement.uv_S = refined_S;
+    refinement.refines_seq = known.seq;
+    published->second = Published{refined_S, published->second.refinements + 1};
+    seen_declarations_.insert({id_, refinement.seq});
+    out.outbox.declarations.push_back(refinement);
   }
 }
 

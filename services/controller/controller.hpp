@@ -202,6 +202,9 @@ class Controller {
   /// the centre of the one nearer the peak.
   std::optional<Uv> SplitSource() const;
   void AddKnownSource(const SourceDeclaration& declaration);
+  /// SweepParams::refine_declarations: declares again, where the readings now put them, the
+  /// sources this robot declared (at most kMaxRefinements times each).
+  void RefineDeclarations(ControllerOutput& out);
 
   RobotId id_;
   const Surface& surface_;
@@ -232,6 +235,15 @@ class Controller {
   std::map<RobotId, PeerState> peers_;
   std::vector<SourceDeclaration> known_sources_;
   std::set<std::pair<RobotId, std::uint64_t>> seen_declarations_;
+  // SweepParams::refine_declarations: the sweep is done (not aborted), a refinement is due, and
+  // where each own declaration (by seq) was last published and how often refined.
+  bool sweep_finished_{false};
+  bool refine_due_{false};
+  struct Published {
+    Uv uv_S;
+    int refinements{0};
+  };
+  std::map<std::uint64_t, Published> published_;
 
   // RW: the current walk as a heading and a budget of gait steps.
   double walk_heading_rad_{0.0};

@@ -20,16 +20,19 @@ constexpr double kMaxSigmaM = 5.0;
 constexpr int kJointIterations = 60;
 constexpr int kParamsPerSource = 5;  // u, v, ln A, ln σu, ln σv
 
-struct Reading {
-  Uv uv_S;
-  double y;  // above the background and the models kept fixed, m/s²
-};
+// The model's amplitude at uv_S, m/s² (0 beyond e^-30 of its peak).
+double ModelValue(const Surface& surface, const SourceModel& model, const Uv& uv_S) {
+  const Uv d_S = surface.Displacement(model.uv_S, uv_S);
+  const double e = d_S.x() * d_S.x() / (2.0 * model.sigma_u_m * model.sigma_u_m) +
+                   d_S.y() * d_S.y() / (2.0 * model.sigma_v_m * model.sigma_v_m);
+  return e > 30.0 ? 0.0 : model.amplitude_mps2 * std::exp(-e);
+}
 
 // Sum of squared residuals, in noise σ units, of the sum of the models.
-double Chi2(const Surface& surface, const std::vector<Reading>& readings,
+double Chi2(const Surface& surface, const std::vector<FitReading>& readings,
             const std::vector<SourceModel>& models, double sigma_mps2) {
   double chi2 = 0.0;
-  for (const Reading& r : readings) {
+  for (const FitReading& r : readings) {
     double f = 0.0;
     for (const SourceModel& m : models) {
       const Uv d = surface.Displacement(m.uv_S, r.uv_S);
@@ -46,7 +49,7 @@ double Chi2(const Surface& surface, const std::vector<Reading>& readings,
 // Levenberg-Marquardt over every model's five parameters; widths stay within [kMinSigmaM,
 // kMaxSigmaM] and each centre within max_shift_m of its anchor. Returns the fitted models and
 // leaves their chi2 in *chi2.
-std::vector<SourceModel> FitJointly(const Surface& surface, const std::vector<Reading>& readings,
+std::vector<SourceModel> FitJointly(const Surface& surface, const std::vector<FitReading>& readings,
                                     std::vector<SourceModel> models, const std::vector<Uv>& anchors,
                                     double max_shift_m, double sigma_mps2, double* chi2) {
   const auto n_params = static_cast<Eigen::Index>(kParamsPerSource * models.size());
@@ -75,7 +78,7 @@ std::vector<SourceModel> FitJointly(const Surface& surface, const std::vector<Re
   Eigen::VectorXd residual(n);
   for (int iteration = 0; iteration < kJointIterations; ++iteration) {
     for (Eigen::Index i = 0; i < n; ++i) {
-      const Reading& r = readings[static_cast<std::size_t>(i)];
+      const FitReading& r = readings[static_cast<std::size_t>(i)];
       double f = 0.0;
       for (std::size_t k = 0; k < models.size(); ++k) {
         const SourceModel& m = models[k];
@@ -117,6 +120,56 @@ std::vector<SourceModel> FitJointly(const Surface& surface, const std::vector<Re
     if (!improved) break;
   }
   return models;
+}
+
+// Sources fitted jointly, each centre held near its anchor.
+struct JointModels {
+  std::vector<SourceModel> models;
+  std::vector<Uv> anchors;
+  double chi2{0.0};
+  int extra_sources{0};
+};
+
+// Fits `fit` and, while it leaves the readings unexplained (chi2 per reading above
+// joint.adequate_chi2), adds up to joint.max_extra_sources more sources, each seeded (of the prior's
+// widths) at the worst-explained reading farther than 2 joint.max_shift_m from every point of
+// clear_of, and kept if it lowers chi2: an undeclared neighbour that the fitted sources alone
+// would stretch to, not a second model of one of their peaks.
+JointModels FitGrowing(const Surface& surface, const std::vector<FitReading>& readings, JointModels fit,
+                       const std::vector<Uv>& clear_of, const JointFitParams& joint, double sigma_mps2,
+                       const SourceModel& prior_shape) {
+  fit.models = FitJointly(surface, readings, std::move(fit.models), fit.anchors, joint.max_shift_m, sigma_mps2,
+                          &fit.chi2);
+  while (fit.extra_sources < joint.max_extra_sources &&
+         fit.chi2 > joint.adequate_chi2 * static_cast<double>(readings.size())) {
+    std::size_t worst = 0;
+    double worst_residual = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < readings.size(); ++i) {
+      const bool near_one = std::any_of(clear_of.begin(), clear_of.end(), [&](const Uv& c) {
+        return surface.Distance(readings[i].uv_S, c) <= 2.0 * joint.max_shift_m;
+      });
+      if (near_one) continue;
+      double f = 0.0;
+      for (const SourceModel& m : fit.models) f += ModelValue(surface, m, readings[i].uv_S);
+      if (readings[i].y - f > worst_residual) {
+        worst_residual = readings[i].y - f;
+        worst = i;
+      }
+    }
+    if (!std::isfinite(worst_residual)) break;
+    JointModels grown = fit;
+    SourceModel extra = prior_shape;
+    extra.uv_S = readings[worst].uv_S;
+    extra.amplitude_mps2 = std::max(worst_residual, sigma_mps2);
+    grown.models.push_back(extra);
+    grown.anchors.push_back(readings[worst].uv_S);
+    grown.models = FitJointly(surface, readings, std::move(grown.models), grown.anchors, joint.max_shift_m,
+                              sigma_mps2, &grown.chi2);
+    if (!(grown.chi2 < fit.chi2)) break;
+    fit = std::move(grown);
+    ++fit.extra_sources;
+  }
+  return fit;
 }
 
 void RequirePositive(double value, const std::string& name) {
@@ -175,10 +228,7 @@ void DeclaredField::Observe(const Sample& sample) {
 }
 
 double DeclaredField::ModelAt(const SourceModel& model, const Uv& uv_S) const {
-  const Uv d_S = surface_.Displacement(model.uv_S, uv_S);
-  const double e = d_S.x() * d_S.x() / (2.0 * model.sigma_u_m * model.sigma_u_m) +
-                   d_S.y() * d_S.y() / (2.0 * model.sigma_v_m * model.sigma_v_m);
-  return e > 30.0 ? 0.0 : model.amplitude_mps2 * std::exp(-e);
+  return ModelValue(surface_, model, uv_S);
 }
 
 double DeclaredField::Explained(const Uv& uv_S) const {
@@ -280,16 +330,84 @@ void DeclaredField::Fit(std::size_t source) {
 
 CandidateFit DeclaredField::FitCandidate(const Uv& candidate_uv_S, double residual_mps2,
                                          const JointFitParams& joint) const {
-  std::vector<std::size_t> nearby;
-  for (std::size_t k = 0; k < models_.size(); ++k) {
-    if (surface_.Distance(models_[k].uv_S, candidate_uv_S) <= 2.0 * params_.radius_m) nearby.push_back(k);
-  }
+  const std::vector<std::size_t> nearby = Nearby(candidate_uv_S);
   CandidateFit fit;
   fit.declared_nearby = nearby.size();
   if (nearby.empty()) return fit;
   std::vector<Uv> centres{candidate_uv_S};
   for (std::size_t k : nearby) centres.push_back(models_[k].uv_S);
-  std::vector<Reading> readings;
+  const std::vector<FitReading> readings = ReadingsAround(centres, nearby);
+  fit.readings = readings.size();
+  const SourceModel prior_shape{candidate_uv_S, 0.0, params_.prior_sigma_u_m, params_.prior_sigma_v_m};
+  // With the candidate: the declared sources (anchored where they are declared), the candidate,
+  // and the undeclared neighbours that the candidate alone would stretch to.
+  JointModels with;
+  for (std::size_t k : nearby) {
+    with.models.push_back(models_[k]);
+    with.anchors.push_back(models_[k].uv_S);
+  }
+  SourceModel candidate = prior_shape;
+  candidate.amplitude_mps2 = std::max(residual_mps2, noise_sigma_mps2_);
+  with.models.push_back(candidate);
+  with.anchors.push_back(candidate_uv_S);
+  const std::size_t index = with.models.size() - 1;
+  with = FitGrowing(surface_, readings, std::move(with), {candidate_uv_S}, joint, noise_sigma_mps2_, prior_shape);
+  fit.chi2_with = with.chi2;
+  fit.extra_sources = with.extra_sources;
+  // Without it: the same sources but the candidate, from where the fit with it left them.
+  std::vector<SourceModel> without = with.models;
+  std::vector<Uv> without_anchors = with.anchors;
+  without.erase(without.begin() + static_cast<std::ptrdiff_t>(index));
+  without_anchors.erase(without_anchors.begin() + static_cast<std::ptrdiff_t>(index));
+  FitJointly(surface_, readings, std::move(without), without_anchors, joint.max_shift_m, noise_sigma_mps2_,
+             &fit.chi2_without);
+  fit.candidate = with.models[index];
+  fit.shift_m = surface_.Distance(candidate_uv_S, fit.candidate.uv_S);
+  fit.nearest_other_m = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < with.models.size(); ++k) {
+    if (k == index) continue;
+    fit.nearest_other_m = std::min(fit.nearest_other_m, surface_.Distance(with.models[k].uv_S, fit.candidate.uv_S));
+  }
+  return fit;
+}
+
+SourceRefinement DeclaredField::RefineSource(std::size_t index, const JointFitParams& joint) const {
+  RequireSource(index, "RefineSource");
+  const std::vector<std::size_t> nearby = Nearby(models_[index].uv_S);
+  JointModels fit;
+  std::vector<Uv> centres;
+  std::size_t position = 0;
+  for (std::size_t k : nearby) {
+    if (k == index) position = fit.models.size();
+    fit.models.push_back(models_[k]);
+    fit.anchors.push_back(models_[k].uv_S);
+    centres.push_back(models_[k].uv_S);
+  }
+  const std::vector<FitReading> readings = ReadingsAround(centres, nearby);
+  const SourceModel prior_shape{models_[index].uv_S, 0.0, params_.prior_sigma_u_m, params_.prior_sigma_v_m};
+  fit = FitGrowing(surface_, readings, std::move(fit), centres, joint, noise_sigma_mps2_, prior_shape);
+  const Uv& uv_S = fit.models[position].uv_S;
+  return SourceRefinement{uv_S, surface_.Distance(models_[index].uv_S, uv_S), readings.size(), fit.chi2};
+}
+
+void DeclaredField::RequireSource(std::size_t index, const char* caller) const {
+  if (index >= models_.size()) {
+    ThrowInvalidArgument(std::string("DeclaredField::") + caller + ": source " + std::to_string(index) +
+                         " is not declared; expected an index below " + std::to_string(models_.size()));
+  }
+}
+
+std::vector<std::size_t> DeclaredField::Nearby(const Uv& uv_S) const {
+  std::vector<std::size_t> nearby;
+  for (std::size_t k = 0; k < models_.size(); ++k) {
+    if (surface_.Distance(models_[k].uv_S, uv_S) <= 2.0 * params_.radius_m) nearby.push_back(k);
+  }
+  return nearby;
+}
+
+std::vector<FitReading> DeclaredField::ReadingsAround(const std::vector<Uv>& centres,
+                                                      const std::vector<std::size_t>& fitted) const {
+  std::vector<FitReading> readings;
   for (const auto& [key, reading] : readings_) {
     const auto& [uv_S, amplitude] = reading;
     bool near = false;
@@ -302,79 +420,16 @@ CandidateFit DeclaredField::FitCandidate(const Uv& candidate_uv_S, double residu
     if (!near || shadowed) continue;
     double y = amplitude - background_mps2_;
     for (std::size_t k = 0; k < models_.size(); ++k) {
-      if (std::find(nearby.begin(), nearby.end(), k) == nearby.end()) y -= ModelAt(models_[k], uv_S);
+      if (std::find(fitted.begin(), fitted.end(), k) == fitted.end()) y -= ModelAt(models_[k], uv_S);
     }
     readings.push_back({uv_S, y});
   }
-  fit.readings = readings.size();
-  const auto seed = [&](const Uv& uv_S, double amplitude_mps2) {
-    return SourceModel{uv_S, std::max(amplitude_mps2, noise_sigma_mps2_), params_.prior_sigma_u_m,
-                       params_.prior_sigma_v_m};
-  };
-  const auto fitted = [&](std::vector<SourceModel> models, const std::vector<Uv>& anchors, double* chi2) {
-    return FitJointly(surface_, readings, std::move(models), anchors, joint.max_shift_m, noise_sigma_mps2_,
-                      chi2);
-  };
-  // With the candidate: the declared sources (anchored where they were declared), the candidate,
-  // and, while the fit leaves readings unexplained, up to max_extra_sources more sources seeded at
-  // the worst-explained reading beyond 2 max_shift_m of the candidate (an undeclared neighbour
-  // that the candidate alone would stretch to).
-  std::vector<SourceModel> with;
-  std::vector<Uv> anchors;
-  for (std::size_t k : nearby) {
-    with.push_back(models_[k]);
-    anchors.push_back(models_[k].uv_S);
-  }
-  with.push_back(seed(candidate_uv_S, residual_mps2));
-  anchors.push_back(candidate_uv_S);
-  const std::size_t candidate = with.size() - 1;
-  with = fitted(with, anchors, &fit.chi2_with);
-  while (fit.extra_sources < joint.max_extra_sources &&
-         fit.chi2_with > joint.adequate_chi2 * static_cast<double>(readings.size())) {
-    std::size_t worst = 0;
-    double worst_residual = -std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < readings.size(); ++i) {
-      // An extra source is for a neighbour, not a second model of the candidate's own peak.
-      if (surface_.Distance(readings[i].uv_S, candidate_uv_S) <= 2.0 * joint.max_shift_m) continue;
-      double f = 0.0;
-      for (const SourceModel& m : with) f += ModelAt(m, readings[i].uv_S);
-      if (readings[i].y - f > worst_residual) {
-        worst_residual = readings[i].y - f;
-        worst = i;
-      }
-    }
-    if (!std::isfinite(worst_residual)) break;
-    std::vector<SourceModel> grown = with;
-    std::vector<Uv> grown_anchors = anchors;
-    grown.push_back(seed(readings[worst].uv_S, worst_residual));
-    grown_anchors.push_back(readings[worst].uv_S);
-    double chi2 = 0.0;
-    grown = fitted(grown, grown_anchors, &chi2);
-    if (!(chi2 < fit.chi2_with)) break;
-    with = std::move(grown);
-    anchors = std::move(grown_anchors);
-    fit.chi2_with = chi2;
-    ++fit.extra_sources;
-  }
-  // Without it: the same sources but the candidate, from where the fit with it left them.
-  std::vector<SourceModel> without = with;
-  std::vector<Uv> without_anchors = anchors;
-  without.erase(without.begin() + static_cast<std::ptrdiff_t>(candidate));
-  without_anchors.erase(without_anchors.begin() + static_cast<std::ptrdiff_t>(candidate));
-  fitted(without, without_anchors, &fit.chi2_without);
-  fit.candidate = with[candidate];
-  fit.shift_m = surface_.Distance(candidate_uv_S, fit.candidate.uv_S);
-  fit.nearest_other_m = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < with.size(); ++k) {
-    if (k == candidate) continue;
-    fit.nearest_other_m = std::min(fit.nearest_other_m, surface_.Distance(with[k].uv_S, fit.candidate.uv_S));
-  }
-  return fit;
+  return readings;
 }
 
 PeakSplit DeclaredField::SplitPeak(const Uv& peak_uv_S, double residual_mps2,
                                    const JointFitParams& joint) const {
-  std::vector<Reading> readings;
+  std::vector<FitReading> readings;
   for (const auto& [key, reading] : readings_) {
     const auto& [uv_S, amplitude] = reading;
     if (surface_.Distance(peak_uv_S, uv_S) > joint.split_radius_m || surface_.ObstaclesCrossed(peak_uv_S, uv_S) > 0) {

@@ -105,6 +105,20 @@ struct PeakSplit {
   SourceModel weaker;
 };
 
+/// What DeclaredField::RefineSource says about a declared source. chi2 in noise σ units.
+struct SourceRefinement {
+  Uv uv_S{0.0, 0.0};  ///< its fitted centre
+  double shift_m{0.0};  ///< from where it was declared (at most max_shift_m)
+  std::size_t readings{0};
+  double chi2{0.0};  ///< of the fit of it, its declared neighbours and the extra sources
+};
+
+/// A reading as the joint fits see it (surface (u, v) metres).
+struct FitReading {
+  Uv uv_S;
+  double y;  ///< above the background and the models kept fixed, m/s²
+};
+
 class DeclaredField {
  public:
   /// surface must outlive it. @throws swarmtwin::Error if params.Validate() throws.
@@ -150,10 +164,27 @@ class DeclaredField {
   /// along u and along v (the better of the two kept); every centre within joint.max_shift_m of
   /// where it started. Deterministic, as FitCandidate.
   PeakSplit SplitPeak(const Uv& peak_uv_S, double residual_mps2, const JointFitParams& joint) const;
+  /// Where the readings put declared source `index` (in AddSource order) now: the readings within
+  /// radius_m of it or of a declared source within 2 radius_m of it (none behind an obstacle from
+  /// one of those within radius_m) fitted by Levenberg-Marquardt as in FitCandidate, those sources
+  /// and up to joint.max_extra_sources undeclared neighbours (seeded at the worst-explained
+  /// reading farther than 2 joint.max_shift_m from every one of them) with every parameter free
+  /// and each declared centre within joint.max_shift_m of where it was declared. A declaration
+  /// made between two sources whose fields merge, or pulled by an undeclared neighbour, moves to
+  /// its own source once the neighbour's readings (or declaration) are in. Deterministic, as
+  /// FitCandidate. @throws swarmtwin::Error (kInvalidArgument) if index is not a declared source.
+  SourceRefinement RefineSource(std::size_t index, const JointFitParams& joint) const;
 
  private:
   double ModelAt(const SourceModel& model, const Uv& uv_S) const;
   void Fit(std::size_t source);
+  void RequireSource(std::size_t index, const char* caller) const;
+  /// The declared sources within 2 radius_m of uv_S.
+  std::vector<std::size_t> Nearby(const Uv& uv_S) const;
+  /// The readings (above the background) within radius_m of any of `centres`, none behind an
+  /// obstacle from one of them within radius_m, less the models of the declared sources not in
+  /// `fitted`.
+  std::vector<FitReading> ReadingsAround(const std::vector<Uv>& centres, const std::vector<std::size_t>& fitted) const;
 
   const Surface& surface_;
   double background_mps2_;

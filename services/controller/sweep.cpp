@@ -81,6 +81,7 @@ void SweepParams::Validate() const {
   RequireAtLeast(joint.max_extra_sources, 0, "JointFitParams::max_extra_sources");
   RequirePositive(revisit_radius_m, "SweepParams::revisit_radius_m");
   RequireAtLeast(max_revisits, 0, "SweepParams::max_revisits");
+  RequirePositive(refine_min_shift_m, "SweepParams::refine_min_shift_m");
   RequireAtLeast(refit_period_steps, 1, "SweepParams::refit_period_steps");
 }
 

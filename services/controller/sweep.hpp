@@ -127,6 +127,17 @@ struct SweepParams {
   /// declaration is made at the centre of the one nearer the peak. Two sources 0.9-1.2 m apart
   /// merge into one maximum between them; declared there, one model explained both.
   bool split_peaks{true};
+  /// With explain_declared: a robot whose sweep is done refits the sources it declared jointly
+  /// with their declared neighbours (DeclaredField::RefineSource) and, where a fit explains the
+  /// readings (JointFitParams::adequate_chi2) and puts the centre more than refine_min_shift_m
+  /// from where it was last published, declares it again there (SourceDeclaration::
+  /// refines_seq); again whenever a new declaration arrives while it is done. A declaration made
+  /// between two close sources, or pulled by a neighbour undeclared then, moves to its own source
+  /// once the neighbour is declared. The robots' models stay where the sources were declared, so
+  /// the mission runs as without it (EXPERIMENTS.md §4, "Refining declarations").
+  bool refine_declarations{true};
+  /// 0.1 m: two gait steps; a smaller move is within a declaration's own noise.
+  double refine_min_shift_m{0.1};
   /// With explain_declared: the models are refitted at most once per this many steps.
   int refit_period_steps{10};
   /// @throws swarmtwin::Error (kInvalidArgument) naming the field.

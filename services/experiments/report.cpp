@@ -73,6 +73,7 @@ nlohmann::json TrialJson(const TrialMetrics& t) {
           {"longest_still_ticks", t.longest_still_ticks},
           {"duplicate_declarations", t.duplicate_declarations},
           {"unmatched_declarations", t.unmatched_declarations},
+          {"refinements", t.refinements},
           {"sources", sources},
           {"seconds_in_state_per_robot", seconds}};
 }
@@ -104,7 +105,7 @@ void WriteTrialsCsv(std::ostream& out, const CampaignResult& result) {
   out << "scenario,seed,robots,ticks,end_time_s,all_robots_done,time_to_threshold_s,"
          "coverage_lower_bound_s,threshold_to_bound_ratio,final_covered_fraction,all_sources_found,"
          "threshold_reached,stuck_robots,longest_still_ticks,no_robot_stuck,duplicate_declarations,"
-         "unmatched_declarations";
+         "unmatched_declarations,refinements";
   for (std::size_t k = 1; k <= sources; ++k) {
     out << ",source" << k << "_found,source" << k << "_error_m,source" << k << "_time_found_s,source" << k
         << "_own_peak";
@@ -119,7 +120,7 @@ void WriteTrialsCsv(std::ostream& out, const CampaignResult& result) {
           << Optional(t.threshold_to_bound_ratio) << ',' << Number(t.final_covered_fraction) << ','
           << Bool(t.all_sources_found()) << ',' << Bool(t.threshold_reached()) << ','
           << t.stuck_robots << ',' << t.longest_still_ticks << ',' << Bool(t.no_robot_stuck()) << ','
-          << t.duplicate_declarations << ',' << t.unmatched_declarations;
+          << t.duplicate_declarations << ',' << t.unmatched_declarations << ',' << t.refinements;
       for (std::size_t k = 0; k < sources; ++k) {
         if (k >= t.sources.size()) {
           out << ",,,,";

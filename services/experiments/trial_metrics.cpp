@@ -137,6 +137,7 @@ TrialMetrics MeasureTrial(const std::string& scenario, const MissionResult& resu
   }
   m.duplicate_declarations = result.duplicate_declarations;
   m.unmatched_declarations = result.unmatched_declarations;
+  m.refinements = result.refinements;
   for (const RobotOutcome& robot : result.robots) {
     std::array<double, kReportedStates.size()> row{};
     for (std::size_t i = 0; i < kReportedStates.size(); ++i) {

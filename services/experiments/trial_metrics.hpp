@@ -97,6 +97,7 @@ struct TrialMetrics {
   std::vector<SourceMetrics> sources;  ///< one per ground-truth source, in scenario order
   int duplicate_declarations{0};
   int unmatched_declarations{0};
+  int refinements{0};  ///< declarations refined (MissionResult::refinements)
   /// Mission seconds per robot in each of kReportedStates (same order), one row per robot.
   std::vector<std::array<double, kReportedStates.size()>> robot_seconds;
   int longest_still_ticks{0};  ///< over all robots

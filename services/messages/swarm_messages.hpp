@@ -49,6 +49,9 @@ struct SourceDeclaration {
   Uv uv_S{0.0, 0.0};      ///< best estimate of the source position
   double peak_mps2{0.0};  ///< highest amplitude the niche sensed
   std::vector<RobotId> niche_members;
+  /// A refinement: the seq of this robot's earlier declaration whose position uv_S corrects (the
+  /// source is the same; peak and niche as declared then). Empty for a new declaration.
+  std::optional<std::uint64_t> refines_seq;
 };
 
 enum class NicheMessageKind : int {

@@ -305,7 +305,21 @@ MissionResult Mission::Result() const {
     source.truth_uv_S = uv_S;
     result.sources.push_back(source);
   }
+  // Each source as declared, where the last of its refinements put it, in the order declared.
+  std::vector<SourceDeclaration> final_declarations;
   for (const SourceDeclaration& declaration : declarations_) {
+    if (!declaration.refines_seq) {
+      final_declarations.push_back(declaration);
+      continue;
+    }
+    ++result.refinements;
+    for (SourceDeclaration& declared : final_declarations) {
+      if (declared.robot_id == declaration.robot_id && declared.seq == *declaration.refines_seq) {
+        declared.uv_S = declaration.uv_S;
+      }
+    }
+  }
+  for (const SourceDeclaration& declaration : final_declarations) {
     std::optional<std::size_t> nearest;
     double nearest_m = std::numeric_limits<double>::infinity();
     for (std::size_t s = 0; s < truth.size(); ++s) {

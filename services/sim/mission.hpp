@@ -95,7 +95,7 @@ struct RobotOutcome {
 struct SourceOutcome {
   Uv truth_uv_S{0.0, 0.0};
   bool found{false};
-  Uv found_uv_S{0.0, 0.0};  ///< first matching declaration
+  Uv found_uv_S{0.0, 0.0};  ///< first matching declaration, where its last refinement put it
   double error_m{0.0};
   double time_found_s{0.0};
   RobotId declared_by;
@@ -115,7 +115,8 @@ struct MissionResult {
   std::optional<double> time_to_threshold_s;
   double final_covered_fraction{0.0};
   std::vector<SourceOutcome> sources;  ///< one per ground-truth source, in its order
-  std::vector<SourceDeclaration> declarations;
+  std::vector<SourceDeclaration> declarations;  ///< as sent, refinements included
+  int refinements{0};             ///< declarations that refine an earlier one (refines_seq)
   int duplicate_declarations{0};  ///< matched a source that was already found
   int unmatched_declarations{0};  ///< not within the match radius of any source
   std::vector<RobotOutcome> robots;

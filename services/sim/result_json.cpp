@@ -38,11 +38,15 @@ nlohmann::json ToJson(const MissionResult& result) {
   }
   j["declarations"] = nlohmann::json::array();
   for (const SourceDeclaration& d : result.declarations) {
-    j["declarations"].push_back({{"uv", UvJson(d.uv_S)},
-                                 {"peak_mps2", d.peak_mps2},
-                                 {"time_s", d.mission_time_s},
-                                 {"declared_by", d.robot_id.value()}});
+    nlohmann::json declaration = {{"uv", UvJson(d.uv_S)},
+                                  {"peak_mps2", d.peak_mps2},
+                                  {"time_s", d.mission_time_s},
+                                  {"declared_by", d.robot_id.value()},
+                                  {"seq", d.seq}};
+    if (d.refines_seq) declaration["refines_seq"] = *d.refines_seq;
+    j["declarations"].push_back(std::move(declaration));
   }
+  j["refinements"] = result.refinements;
   j["duplicate_declarations"] = result.duplicate_declarations;
   j["unmatched_declarations"] = result.unmatched_declarations;
   j["robots"] = nlohmann::json::array();

@@ -228,7 +228,8 @@ void ParseController(const Object& root, Scenario& scenario) {
                         "right_of_way_distance_m", "max_wait_steps", "exclusion_radius_m",
                         "declared_exclusion_m", "recruit_delay_steps", "flank_band_m",
                         "explain_declared", "model_uncertainty", "flank_check", "flank_margin", "joint_fit",
-                        "joint_min_chi2_drop", "joint_max_shift_m", "revisit", "max_revisits", "split_peaks"});
+                        "joint_min_chi2_drop", "joint_max_shift_m", "revisit", "max_revisits", "split_peaks",
+                        "refine_declarations", "refine_min_shift_m"});
     SweepParams& w = params.sweep;
     w.plan.lane_spacing_m = sweep.Number("lane_spacing_m", w.plan.lane_spacing_m, Positive(10.0));
     w.plan.side_clearance_m =
@@ -252,6 +253,8 @@ void ParseController(const Object& root, Scenario& scenario) {
     w.joint.max_shift_m = sweep.Number("joint_max_shift_m", w.joint.max_shift_m, Positive(100.0));
     w.revisit = sweep.Bool("revisit", w.revisit);
     w.split_peaks = sweep.Bool("split_peaks", w.split_peaks);
+    w.refine_declarations = sweep.Bool("refine_declarations", w.refine_declarations);
+    w.refine_min_shift_m = sweep.Number("refine_min_shift_m", w.refine_min_shift_m, Positive(10.0));
     w.max_revisits = static_cast<int>(sweep.Integer("max_revisits", w.max_revisits, 0, 1000));
     w.declared_field.model_uncertainty =
         sweep.Number("model_uncertainty", w.declared_field.model_uncertainty, Closed(0.0, 100.0));

@@ -41,7 +41,8 @@ msg::SourceReport ToMsg(const SourceDeclaration& declaration, const WireContext&
   out.robot_id(declaration.robot_id.value());
   out.mission_id(ctx.mission_id);
   out.seq(declaration.seq);
-  out.kind(msg::SOURCE_REPORT_KIND_CONFIRMED);
+  out.kind(declaration.refines_seq ? msg::SOURCE_REPORT_KIND_REFINED : msg::SOURCE_REPORT_KIND_CONFIRMED);
+  out.refines_seq(declaration.refines_seq.value_or(0));
   out.mission_time_s(declaration.mission_time_s);
   out.p_W(ToMsg(ctx.surface->PointAt(declaration.uv_S)));
   out.uv(ToMsg(declaration.uv_S));

@@ -66,7 +66,10 @@ SourceReportRecord FromMsg(const msg::SourceReport& report) {
   out.robot_id = RobotId(report.robot_id());
   out.mission_id = MissionId(report.mission_id());
   out.seq = report.seq();
-  out.confirmed = report.kind() == msg::SOURCE_REPORT_KIND_CONFIRMED;
+  // A refinement speaks for a confirmed report; any other kind is a candidate.
+  out.confirmed = report.kind() == msg::SOURCE_REPORT_KIND_CONFIRMED ||
+                  report.kind() == msg::SOURCE_REPORT_KIND_REFINED;
+  if (report.kind() == msg::SOURCE_REPORT_KIND_REFINED) out.refines_seq = report.refines_seq();
   out.mission_time_s = report.mission_time_s();
   out.p_W = FromMsg(report.p_W());
   out.uv_S = FromMsg(report.uv());

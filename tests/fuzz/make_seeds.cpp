@@ -129,6 +129,14 @@ msg::SourceReport WireReport(std::uint32_t robot, std::uint64_t seq, bool confir
   return r;
 }
 
+// Robot `robot`'s report `seq` moving its report `refines` to uv.
+msg::SourceReport WireRefinement(std::uint32_t robot, std::uint64_t seq, std::uint64_t refines, Uv uv) {
+  msg::SourceReport r = WireReport(robot, seq, true, uv);
+  r.kind(msg::SOURCE_REPORT_KIND_REFINED);
+  r.refines_seq(refines);
+  return r;
+}
+
 msg::MissionCommand WireCommand(msg::CommandKind kind) {
   msg::MissionCommand c;
   c.mission_id(fuzz::kMission.value());
@@ -148,6 +156,7 @@ void IngestSeeds() {
   Append(good, 0, Cdr<msg::RobotStatePubSubType>(WireState(2, 1, 2.0, Uv(0.7, 0.2))));
   Append(good, 2, Cdr<msg::SourceReportPubSubType>(WireReport(1, 0, true, Uv(0.4, 0.3))));
   Append(good, 2, Cdr<msg::SourceReportPubSubType>(WireReport(2, 0, true, Uv(0.41, 0.3))));
+  Append(good, 2, Cdr<msg::SourceReportPubSubType>(WireRefinement(1, 1, 0, Uv(0.45, 0.3))));
   Append(good, 3, Cdr<msg::MissionCommandPubSubType>(WireCommand(msg::COMMAND_KIND_PAUSE)));
   Append(good, 3, Cdr<msg::MissionCommandPubSubType>(WireCommand(msg::COMMAND_KIND_RESUME)));
   Write("ingest", "mission", good);
@@ -256,6 +265,7 @@ void CheckpointSeeds() {
   }
   model.IngestReport(wire::FromMsg(WireReport(1, 0, true, Uv(0.4, 0.3))), fuzz::Now());
   model.IngestReport(wire::FromMsg(WireReport(2, 0, true, Uv(0.41, 0.3))), fuzz::Now());
+  model.IngestReport(wire::FromMsg(WireRefinement(1, 1, 0, Uv(0.45, 0.3))), fuzz::Now());
   const Bytes file = EncodeCheckpoint(model.Snapshot());
   auto moded = [](std::uint8_t mode, const Bytes& b) {
     Bytes out{mode};

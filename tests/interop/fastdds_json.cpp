@@ -74,7 +74,8 @@ json ToJson(const msg::SourceReport& r) {
           {"p_W", ToJson(r.p_W())},
           {"uv", ToJson(r.uv())},
           {"peak_mps2", r.peak_mps2()},
-          {"niche_members", Array(r.niche_members())}};
+          {"niche_members", Array(r.niche_members())},
+          {"refines_seq", r.refines_seq()}};
 }
 
 json ToJson(const msg::NicheMessage& m) {
@@ -345,12 +346,13 @@ msg::SourceReport MakeSample<msg::SourceReport>(std::mt19937_64& rng, std::uint3
   r.robot_id(g.U32());
   r.mission_id(g.U32());
   r.seq(index + 1);
-  r.kind(static_cast<msg::SourceReportKind>(g.Below(2)));
+  r.kind(static_cast<msg::SourceReportKind>(g.Below(3)));
   r.mission_time_s(g.Value());
   r.p_W(g.Vec3());
   r.uv(g.Point());
   r.peak_mps2(g.Value());
   r.niche_members(g.U32s(msg::MAX_NICHE_MEMBERS));
+  r.refines_seq(index);
   return r;
 }
 

@@ -307,14 +307,17 @@ void WritePayload(Writer& w, const TwinModelSnapshot& s) {
     w.F64(source.peak_mps2);
     WriteRobots(w, source.confirmed_by);
     w.F64(source.time_found_s);
-    w.Count(source.report_count);
-    w.Vec2(entry.anchor_uv_S);
-    w.Vec2(entry.sum_displacement);
-    w.F64(entry.sum_squared_displacement);
+    w.Count(entry.reports.size());
+    for (const SourceRegistry::FusedReport& report : entry.reports) {
+      w.Robot(report.robot_id);
+      w.U64(report.seq);
+      w.Vec2(report.uv_S);
+    }
   }
   w.Count(s.sources.pending.size());
   for (const PendingReport& report : s.sources.pending) {
     w.Robot(report.robot_id);
+    w.U64(report.seq);
     w.Bool(report.confirmed);
     w.F64(report.mission_time_s);
     w.Vec2(report.uv_S);
@@ -395,16 +398,22 @@ TwinModelSnapshot ReadPayload(Reader& r) {
     source.peak_mps2 = r.F64("source.peak_mps2");
     source.confirmed_by = ReadRobots(r, "source.confirmed_by");
     source.time_found_s = r.F64("source.time_found_s");
-    source.report_count = static_cast<std::size_t>(r.U64("source.report_count"));
-    entry.anchor_uv_S = r.Vec2("source.anchor_uv_S");
-    entry.sum_displacement = r.Vec2("source.sum_displacement");
-    entry.sum_squared_displacement = r.F64("source.sum_squared_displacement");
+    const std::size_t reports = r.Count("source.reports", 28);
+    for (std::size_t k = 0; k < reports; ++k) {
+      SourceRegistry::FusedReport report;
+      report.robot_id = r.Robot("source.report.robot_id");
+      report.seq = r.U64("source.report.seq");
+      report.uv_S = r.Vec2("source.report.uv_S");
+      entry.reports.push_back(report);
+    }
+    source.report_count = entry.reports.size();
     s.sources.sources.push_back(std::move(entry));
   }
-  const std::size_t pending = r.Count("pending", 45);
+  const std::size_t pending = r.Count("pending", 53);
   for (std::size_t i = 0; i < pending; ++i) {
     PendingReport report;
     report.robot_id = r.Robot("pending.robot_id");
+    report.seq = r.U64("pending.seq");
     report.confirmed = r.Bool("pending.confirmed");
     report.mission_time_s = r.F64("pending.mission_time_s");
     report.uv_S = r.Vec2("pending.uv_S");

@@ -27,9 +27,11 @@
 
 namespace swarmtwin {
 
-/// 2: robot incarnations, the mission clock, samples_sent and 11 reject reasons. A twin finding
-/// an older version refuses the file with a message and rebuilds from the robots' history.
-inline constexpr std::uint32_t kCheckpointFormatVersion = 2;
+/// 2: robot incarnations, the mission clock, samples_sent and 11 reject reasons. 3: a source's
+/// fused reports (robot, seq, position) in place of its running sums, so that a refinement can
+/// move one. A twin finding an older version refuses the file with a message and rebuilds from
+/// the robots' history.
+inline constexpr std::uint32_t kCheckpointFormatVersion = 3;
 
 /// CRC-32 (IEEE 802.3 polynomial, reflected, init and final xor 0xFFFFFFFF: the zlib CRC).
 std::uint32_t Crc32(std::span<const std::uint8_t> bytes);

@@ -369,6 +369,13 @@ std::optional<Rejection> IngestGate::Check(const SourceReportRecord& report) con
   if (auto r = CheckFiniteNumber(name, "peak_mps2", report.peak_mps2)) return r;
   if (auto r = CheckFinitePlace(name, report.p_W, report.uv_S)) return r;
   if (auto r = CheckSeq(name)) return r;
+  if (report.refines_seq && (*report.refines_seq < params_.first_seq || *report.refines_seq >= report.seq)) {
+    return MakeRejection(RejectReason::kInvalidValue,
+                         name.str() + ": refines_seq = " + std::to_string(*report.refines_seq) +
+                             " is not valid; a refinement corrects an earlier report of its robot, expected " +
+                             std::to_string(params_.first_seq) + " <= refines_seq < seq = " +
+                             std::to_string(report.seq));
+  }
   if (auto r = CheckTime(name, report.mission_time_s)) return r;
   if (auto r = CheckPlace(name, report.p_W, report.uv_S)) return r;
   return CheckAmplitude(name, "peak_mps2", report.peak_mps2);

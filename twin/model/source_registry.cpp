@@ -44,31 +44,56 @@ SourceRegistry::SourceRegistry(const Surface& surface, SourceFusionParams params
   }
 }
 
-void SourceRegistry::AddToFusion(std::size_t index, const Uv& uv_S) {
-  Fusion& fusion = fusions_[index];
-  const Eigen::Vector2d d = surface_->Displacement(fusion.anchor_uv_S, uv_S);
-  fusion.sum_displacement += d;
-  fusion.sum_squared_displacement += d.squaredNorm();
-  ++sources_[index].report_count;
-}
-
 void SourceRegistry::Recompute(std::size_t index) {
-  const Fusion& fusion = fusions_[index];
+  // The mean of the reports as displacements from the first, so that it is right across a
+  // wrapping cylinder's seam.
+  const std::vector<FusedReport>& reports = fused_[index];
   ConfirmedSource& source = sources_[index];
-  SWARMTWIN_DEMAND(source.report_count > 0);
-  const double n = static_cast<double>(source.report_count);
-  const Eigen::Vector2d mean_d = fusion.sum_displacement / n;
-  source.uv_S = surface_->Normalize(fusion.anchor_uv_S + mean_d);
+  SWARMTWIN_DEMAND(!reports.empty());
+  source.report_count = reports.size();
+  const Uv& anchor_S = reports.front().uv_S;
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  double sum_squared = 0.0;
+  for (const FusedReport& report : reports) {
+    const Eigen::Vector2d d = surface_->Displacement(anchor_S, report.uv_S);
+    sum += d;
+    sum_squared += d.squaredNorm();
+  }
+  const double n = static_cast<double>(reports.size());
+  const Eigen::Vector2d mean_d = sum / n;
+  source.uv_S = surface_->Normalize(anchor_S + mean_d);
   source.p_W = surface_->PointAt(source.uv_S);
-  const double spread2 = std::max(0.0, fusion.sum_squared_displacement / n - mean_d.squaredNorm());
+  const double spread2 = std::max(0.0, sum_squared / n - mean_d.squaredNorm());
   const double step = params_.single_report_uncertainty_m;
   source.uncertainty_m = std::sqrt(spread2 + step * step) / std::sqrt(n);
 }
 
+std::optional<FusionResult> SourceRegistry::Refine(RobotId robot, std::uint64_t seq, const Uv& uv_S) {
+  for (std::size_t i = 0; i < sources_.size(); ++i) {
+    for (FusedReport& report : fused_[i]) {
+      if (report.robot_id != robot || report.seq != seq) continue;
+      report.uv_S = uv_S;
+      Recompute(i);
+      return FusionResult{FusionOutcome::kRefined, sources_[i].id};
+    }
+  }
+  for (PendingReport& report : pending_) {
+    if (report.robot_id != robot || report.seq != seq) continue;
+    report.uv_S = uv_S;
+    return FusionResult{FusionOutcome::kPending, std::nullopt};
+  }
+  return std::nullopt;
+}
+
 FusionResult SourceRegistry::Add(const SourceReportRecord& report) {
-  PendingReport incoming{report.robot_id,        report.confirmed, report.mission_time_s,
-                         surface_->Normalize(report.uv_S), report.peak_mps2,
-                         report.niche_members};
+  PendingReport incoming{report.robot_id,        report.seq,       report.confirmed,
+                         report.mission_time_s,   surface_->Normalize(report.uv_S),
+                         report.peak_mps2,        report.niche_members};
+  if (report.refines_seq) {
+    if (std::optional<FusionResult> refined = Refine(report.robot_id, *report.refines_seq, incoming.uv_S)) {
+      return *refined;
+    }
+  }
   FusionResult result;
 
   // 1. Merge into the nearest confirmed source within the radius.
@@ -83,7 +108,7 @@ FusionResult SourceRegistry::Add(const SourceReportRecord& report) {
   }
   if (nearest) {
     ConfirmedSource& source = sources_[*nearest];
-    AddToFusion(*nearest, incoming.uv_S);
+    fused_[*nearest].push_back(FusedReport{incoming.robot_id, incoming.seq, incoming.uv_S});
     source.peak_mps2 = std::max(source.peak_mps2, incoming.peak_mps2);
     std::set<RobotId> robots(source.confirmed_by.begin(), source.confirmed_by.end());
     AddWitnesses(incoming, robots);
@@ -119,13 +144,13 @@ FusionResult SourceRegistry::Add(const SourceReportRecord& report) {
   ConfirmedSource source;
   source.id = SourceId(next_id_++);
   std::set<RobotId> robots;
-  Fusion fusion{added.uv_S, Eigen::Vector2d::Zero(), 0.0};
   sources_.push_back(source);
-  fusions_.push_back(fusion);
+  // The new report first: the mean is taken as displacements from it.
+  fused_.push_back({FusedReport{added.robot_id, added.seq, added.uv_S}});
   const std::size_t index = sources_.size() - 1;
   for (const std::size_t i : cluster) {
     const PendingReport& member = pending_[i];
-    AddToFusion(index, member.uv_S);
+    if (&member != &added) fused_[index].push_back(FusedReport{member.robot_id, member.seq, member.uv_S});
     AddWitnesses(member, robots);
     sources_[index].peak_mps2 = std::max(sources_[index].peak_mps2, member.peak_mps2);
     sources_[index].time_found_s = std::max(sources_[index].time_found_s, member.mission_time_s);
@@ -192,9 +217,7 @@ SourceRegistry::State SourceRegistry::state() const {
   out.next_id = next_id_;
   out.pending = pending_;
   for (std::size_t i = 0; i < sources_.size(); ++i) {
-    out.sources.push_back(SourceState{sources_[i], fusions_[i].anchor_uv_S,
-                                      fusions_[i].sum_displacement,
-                                      fusions_[i].sum_squared_displacement});
+    out.sources.push_back(SourceState{sources_[i], fused_[i]});
   }
   return out;
 }
@@ -204,7 +227,7 @@ void SourceRegistry::Restore(const State& state) {
     throw Error(ErrorCode::kInvalidArgument, "SourceRegistry::Restore: " + what);
   };
   std::vector<ConfirmedSource> sources;
-  std::vector<Fusion> fusions;
+  std::vector<std::vector<FusedReport>> fused;
   std::uint32_t expected_id = 0;
   for (const SourceState& entry : state.sources) {
     const ConfirmedSource& s = entry.source;
@@ -214,15 +237,17 @@ void SourceRegistry::Restore(const State& state) {
            std::to_string(state.next_id));
     }
     expected_id = s.id.value() + 1;
-    if (s.report_count == 0) fail(name + ": report_count = 0; expected >= 1");
-    if (!entry.anchor_uv_S.allFinite() || !entry.sum_displacement.allFinite() ||
-        !std::isfinite(entry.sum_squared_displacement) || !std::isfinite(s.peak_mps2) ||
-        !std::isfinite(s.time_found_s)) {
-      fail(name + ": a fusion statistic is not finite");
+    if (entry.reports.empty() || s.report_count != entry.reports.size()) {
+      fail(name + ": report_count = " + std::to_string(s.report_count) + " with " +
+           std::to_string(entry.reports.size()) + " reports; expected the number of reports, >= 1");
+    }
+    const bool finite = std::all_of(entry.reports.begin(), entry.reports.end(),
+                                    [](const FusedReport& r) { return r.uv_S.allFinite(); });
+    if (!finite || !std::isfinite(s.peak_mps2) || !std::isfinite(s.time_found_s)) {
+      fail(name + ": a report position, the peak or the time found is not finite");
     }
     sources.push_back(s);
-    fusions.push_back(Fusion{entry.anchor_uv_S, entry.sum_displacement,
-                             entry.sum_squared_displacement});
+    fused.push_back(entry.reports);
   }
   for (const PendingReport& report : state.pending) {
     if (!report.uv_S.allFinite() || !std::isfinite(report.mission_time_s) ||
@@ -232,7 +257,7 @@ void SourceRegistry::Restore(const State& state) {
     }
   }
   sources_ = std::move(sources);
-  fusions_ = std::move(fusions);
+  fused_ = std::move(fused);
   pending_ = state.pending;
   next_id_ = state.next_id;
   for (std::size_t i = 0; i < sources_.size(); ++i) Recompute(i);

@@ -18,6 +18,12 @@
 /// confirmed_by = the reporters plus the niche members of confirmed reports; time_found_s = the
 /// latest mission time among the reports that confirmed it. Sources never merge with each other,
 /// so a SourceId, given in order of confirmation, is stable.
+/// Refinement: a report with refines_seq moves the position of that earlier report of the same
+/// robot (robot, refines_seq) in the source it was fused into, or among the pending reports, and
+/// the source's position and uncertainty are recomputed; it adds no report and no witness. A
+/// source so moved stays itself, even onto another's radius. One refining a report that the
+/// registry does not hold (never accepted, or dropped from the pending bound) is taken as a report
+/// of its own.
 /// Order: for well separated sources (> 2r apart) the outcome does not depend on the order of
 /// the reports; reports between two sources go to whichever formed first.
 /// Thread-compatible, not thread-safe. Holds a reference to the surface, which must outlive it.
@@ -64,6 +70,7 @@ struct ConfirmedSource {
 /// A report kept until it is confirmed or fused.
 struct PendingReport {
   RobotId robot_id;
+  std::uint64_t seq{0};  ///< the reporter's
   bool confirmed{false};
   double mission_time_s{0.0};
   Uv uv_S{Uv::Zero()};
@@ -75,6 +82,7 @@ enum class FusionOutcome {
   kPending,       ///< kept as a candidate
   kConfirmedNew,  ///< confirmed a new source
   kMerged,        ///< fused into an existing source
+  kRefined,       ///< moved a report of an existing source
 };
 
 struct FusionResult {
@@ -101,12 +109,16 @@ struct TruthEvaluation {
 
 class SourceRegistry {
  public:
-  /// A confirmed source with its fusion statistics (for checkpoints).
+  /// A report fused into a source: its reporter, seq and (latest refined) position.
+  struct FusedReport {
+    RobotId robot_id;
+    std::uint64_t seq{0};
+    Uv uv_S{Uv::Zero()};
+  };
+  /// A confirmed source with the reports fused into it (for checkpoints).
   struct SourceState {
     ConfirmedSource source;
-    Uv anchor_uv_S{Uv::Zero()};                ///< the first report's position
-    Eigen::Vector2d sum_displacement{Eigen::Vector2d::Zero()};  ///< Σ (report - anchor)
-    double sum_squared_displacement{0.0};      ///< Σ |report - anchor|²
+    std::vector<FusedReport> reports;  ///< in the order fused; report_count of them
   };
   struct State {
     std::vector<SourceState> sources;  ///< in id order
@@ -133,22 +145,19 @@ class SourceRegistry {
   const SourceFusionParams& params() const { return params_; }
   State state() const;
   /// @throws swarmtwin::Error (kInvalidArgument) if the state is inconsistent (ids not
-  /// increasing from 0, counts zero, values not finite); nothing changes then.
+  /// increasing from 0, no reports or report_count not their number, values not finite);
+  /// nothing changes then.
   void Restore(const State& state);
 
  private:
-  struct Fusion {
-    Uv anchor_uv_S;
-    Eigen::Vector2d sum_displacement;
-    double sum_squared_displacement;
-  };
-  void AddToFusion(std::size_t index, const Uv& uv_S);
+  /// Moves report (robot, seq) to uv_S where it is held; false if it is not.
+  std::optional<FusionResult> Refine(RobotId robot, std::uint64_t seq, const Uv& uv_S);
   void Recompute(std::size_t index);
 
   const Surface* surface_;  // not owned; a pointer so that the object is assignable
   SourceFusionParams params_;
   std::vector<ConfirmedSource> sources_;
-  std::vector<Fusion> fusions_;  // parallel to sources_
+  std::vector<std::vector<FusedReport>> fused_;  // parallel to sources_
   std::vector<PendingReport> pending_;
   std::uint32_t next_id_{0};
 };

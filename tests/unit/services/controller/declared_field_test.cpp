@@ -220,6 +220,39 @@ TEST(DeclaredFieldJointFit, FitsNothingWithoutADeclaredSourceNearby) {
   EXPECT_EQ(fit.readings, 0u);
 }
 
+TEST(DeclaredFieldRefine, MovesADeclarationMadeOffItsSourceBackOntoIt) {
+  const PlaneSurface surface(4.0, 4.0);
+  // Two sources 1.2 m apart along v, both declared: A 0.4 m off towards B (where a niche on
+  // their merged slope had put it), B on its centre.
+  const std::vector<TrueSource> truth{{Uv(2.0, 1.4), 5e-4, 0.4, 0.8}, {Uv(2.0, 2.6), 4.5e-4, 0.4, 0.8}};
+  DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});
+  for (const Sample& s : Readings(truth, 8)) field.Observe(s);
+  field.AddSource(DeclaredAt(Uv(2.0, 1.8), FieldAt(truth, Uv(2.0, 1.8))));
+  field.AddSource(DeclaredAt(Uv(2.0, 2.6), FieldAt(truth, Uv(2.0, 2.6))));
+  field.Refit();
+  const SourceRefinement a = field.RefineSource(0, JointFitParams{});
+  EXPECT_NEAR(a.uv_S.x(), 2.0, 0.03);
+  EXPECT_NEAR(a.uv_S.y(), 1.4, 0.03);
+  EXPECT_NEAR(a.shift_m, 0.4, 0.03);
+  EXPECT_LT(a.chi2, 1.5 * static_cast<double>(a.readings));  // explained to the noise
+  const SourceRefinement b = field.RefineSource(1, JointFitParams{});
+  EXPECT_LT(b.shift_m, 0.03);
+  // The models stay where the sources were declared.
+  EXPECT_EQ(field.models()[0].uv_S, Uv(2.0, 1.8));
+}
+
+TEST(DeclaredFieldRefine, RejectsAnIndexThatIsNotADeclaredSourceNamingTheRange) {
+  const PlaneSurface surface(4.0, 4.0);
+  DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});
+  field.AddSource(DeclaredAt(Uv(1.0, 1.0), 5e-4));
+  try {
+    field.RefineSource(1, JointFitParams{});
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "DeclaredField::RefineSource: source 1 is not declared; expected an index below 1");
+  }
+}
+
 TEST(DeclaredFieldSplit, TellsTwoSourcesMergedIntoOneMaximumApartAtTheirCentres) {
   const PlaneSurface surface(4.0, 4.0);
   // 1.05 m apart along v with σv 0.55 m: the sum has one maximum, between them.

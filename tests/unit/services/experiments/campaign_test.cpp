@@ -120,12 +120,14 @@ TEST(RunCampaign, GivesTheSameCsvForOneWorkerAndTwo) {
 }
 
 // A generated scenario (EXPERIMENTS.md section 4), its one trial, with the declared sources
-// explained away without the joint fit and the split (the campaign's sweep-explain variant) and
-// `check` ({"flank_check": true}, {"joint_fit": true}, {"split_peaks": true}: the last two the
-// sweep's defaults) on top.
+// explained away without the joint fit, the split and the refinement (the campaign's
+// sweep-explain variant) and `check` ({"flank_check": true}, {"joint_fit": true},
+// {"split_peaks": true}, {"refine_declarations": true}: the last three the sweep's defaults) on
+// top.
 TrialMetrics ExplainedTrial(std::uint64_t generator_seed, int index, const nlohmann::json& check) {
   nlohmann::json document = GenerateScenarioJson(generator_seed, index);
-  nlohmann::json sweep = {{"explain_declared", true}, {"joint_fit", false}, {"split_peaks", false}};
+  nlohmann::json sweep = {
+      {"explain_declared", true}, {"joint_fit", false}, {"split_peaks", false}, {"refine_declarations", false}};
   sweep.merge_patch(check);
   document.merge_patch({{"controller", {{"strategy", "sweep"}, {"sweep", sweep}}}});
   CampaignOptions options;
@@ -230,6 +232,27 @@ TEST(SplitPeaks, DeclaresEachOfTwoSourcesWhoseFieldsMergeIntoOneMaximum) {
   const TrialMetrics split = ExplainedTrial(11, 194, {{"joint_fit", true}, {"split_peaks", true}});
   EXPECT_TRUE(split.all_sources_found());
   EXPECT_EQ(split.unmatched_declarations, 0);
+}
+
+TEST(Refine, MovesADeclarationPulledByAnUndeclaredNeighbourOntoItsSource) {
+  // gen-1-113: source 4 was declared at 273 s 0.52 m from where it is, pulled along v by source
+  // 2 (σv 1.05 m, 1.96 m away), undeclared until 930 s. Once it is declared, the robot that
+  // declared source 4 refits it jointly with source 2 and declares it again, 0.02 m from it.
+  const nlohmann::json defaults = {{"joint_fit", true}, {"split_peaks", true}};
+  nlohmann::json without = defaults;
+  without["refine_declarations"] = false;
+  const TrialMetrics unrefined = ExplainedTrial(1, 113, without);
+  ASSERT_EQ(unrefined.sources.size(), 4u);
+  EXPECT_FALSE(unrefined.sources[3].found);
+  EXPECT_EQ(unrefined.unmatched_declarations, 1);
+  EXPECT_EQ(unrefined.refinements, 0);
+  nlohmann::json with = defaults;
+  with["refine_declarations"] = true;
+  const TrialMetrics refined = ExplainedTrial(1, 113, with);
+  EXPECT_TRUE(refined.all_sources_found());
+  EXPECT_EQ(refined.unmatched_declarations, 0);
+  EXPECT_GE(refined.refinements, 1);
+  EXPECT_LT(refined.sources[3].error_m, 0.05) << "source 4, refined";
 }
 
 TEST(TrialConfig, UsesTheTrialSeedAndOneTrackPointPerTick) {

@@ -56,8 +56,9 @@ TEST(TrialsCsv, HasAHeaderAndOneRowPerTrialWithEmptyCellsForMissingValues) {
   EXPECT_EQ(lines[0].rfind("scenario,seed,robots,ticks,end_time_s,", 0), 0u);
   EXPECT_NE(lines[0].find("source2_found,source2_error_m,source2_time_found_s,source2_own_peak,seconds_CA,"),
             std::string::npos);
-  EXPECT_EQ(lines[1], "unit,1,1,10,30,0,27,10,2.7,0,1,1,0,0,1,0,0,1,0.125,12,1,1,0.25,24,1,1,2,3,4,5");
-  EXPECT_EQ(lines[2], "unit,2,1,10,30,0,,10,,0,0,0,0,0,1,0,0,1,0.125,12,1,0,,,1,1,2,3,4,5");
+  EXPECT_NE(lines[0].find(",unmatched_declarations,refinements,source1_found,"), std::string::npos);
+  EXPECT_EQ(lines[1], "unit,1,1,10,30,0,27,10,2.7,0,1,1,0,0,1,0,0,0,1,0.125,12,1,1,0.25,24,1,1,2,3,4,5");
+  EXPECT_EQ(lines[2], "unit,2,1,10,30,0,,10,,0,0,0,0,0,1,0,0,0,1,0.125,12,1,0,,,1,1,2,3,4,5");
 }
 
 TEST(StrategySummary, CountsTheSourcesWithoutAPeakOfTheirOwnApart) {

@@ -153,6 +153,26 @@ TEST(WireTest, ADeclarationIsAConfirmedReportForTheTwin) {
   ASSERT_TRUE(back.has_value());
   EXPECT_EQ(back->uv_S, declaration.uv_S);
   EXPECT_EQ(back->niche_members, declaration.niche_members);
+  EXPECT_FALSE(record.refines_seq.has_value());
+  EXPECT_FALSE(back->refines_seq.has_value());
+}
+
+TEST(WireTest, ARefinementIsARefinedReportNamingTheOneItCorrects) {
+  SourceDeclaration refinement;
+  refinement.robot_id = RobotId(2);
+  refinement.seq = 3;
+  refinement.refines_seq = 0;  // seq 0 is a valid report to refine: kind tells it from "none"
+  refinement.uv_S = Uv(2.0, 2.6);
+  const msg::SourceReport wire = ToMsg(refinement, kContext);
+  EXPECT_EQ(wire.kind(), msg::SOURCE_REPORT_KIND_REFINED);
+  EXPECT_EQ(wire.refines_seq(), 0u);
+  const SourceReportRecord record = FromMsg(wire);
+  EXPECT_TRUE(record.confirmed);
+  EXPECT_EQ(record.refines_seq, std::optional<std::uint64_t>(0));
+  const std::optional<SourceDeclaration> back = ForRobot(wire);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->refines_seq, std::optional<std::uint64_t>(0));
+  EXPECT_EQ(back->uv_S, refinement.uv_S);
 }
 
 }  // namespace

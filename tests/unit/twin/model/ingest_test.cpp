@@ -291,6 +291,20 @@ TEST_F(IngestTest, RejectsReportWithAbsurdPeak) {
   EXPECT_EQ(gate_.counters().reports_rejected, 1U);
 }
 
+TEST_F(IngestTest, RejectsARefinementOfAReportNotEarlierThanItself) {
+  SourceReportRecord r = Report(3);
+  r.refines_seq = 3;
+  const IngestResult result = gate_.AdmitReport(r);
+  ASSERT_EQ(result.outcome, IngestOutcome::kRejected);
+  EXPECT_EQ(result.rejection->reason, RejectReason::kInvalidValue);
+  EXPECT_THAT(result.rejection->message,
+              HasSubstr("report robot 1 seq 3: refines_seq = 3 is not valid; a refinement corrects an earlier "
+                        "report of its robot, expected 0 <= refines_seq < seq = 3"));
+  EXPECT_EQ(gate_.counters().reports_rejected, 1U);
+  r.refines_seq = 2;
+  EXPECT_EQ(gate_.AdmitReport(r).outcome, IngestOutcome::kAccepted);
+}
+
 TEST_F(IngestTest, AcceptsSurfaceCoordinatesAcrossTheSeamOfAClosedCylinder) {
   const CylinderSurface closed(1.0, 2.0 * 3.14159265358979323846, 2.0);
   IngestGate gate(closed, kMission);

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -28,6 +29,7 @@ class SourceRegistryTest : public ::testing::Test {
                             double peak_mps2 = 5e-4) const {
     SourceReportRecord r;
     r.robot_id = RobotId(robot);
+    r.seq = next_seq_[robot]++;
     r.confirmed = confirmed;
     r.mission_time_s = time_s;
     r.uv_S = uv_S;
@@ -37,8 +39,16 @@ class SourceRegistryTest : public ::testing::Test {
     return r;
   }
 
+  // A refinement by `robot` of its report `seq`, now at uv_S.
+  SourceReportRecord Refinement(std::uint32_t robot, std::uint64_t seq, Uv uv_S) const {
+    SourceReportRecord r = Report(robot, uv_S, true, {robot, robot + 1});
+    r.refines_seq = seq;
+    return r;
+  }
+
   CylinderSurface surface_;
   SourceRegistry registry_;
+  mutable std::map<std::uint32_t, std::uint64_t> next_seq_;
 };
 
 TEST_F(SourceRegistryTest, SingleCandidateStaysPending) {
@@ -112,6 +122,49 @@ TEST_F(SourceRegistryTest, ReportNearAConfirmedSourceMergesIntoIt) {
   EXPECT_DOUBLE_EQ(s.time_found_s, 5.0);  // found when confirmed, not when merged into
   EXPECT_THAT(s.confirmed_by, ElementsAre(RobotId(1), RobotId(2), RobotId(3)));
   EXPECT_TRUE(registry_.pending().empty());
+}
+
+TEST_F(SourceRegistryTest, RefinementMovesItsReportWithinTheSourceAndAddsNoWitness) {
+  registry_.Add(Report(1, Uv(2.0, 3.0), true, {1, 2}));  // robot 1's seq 0
+  registry_.Add(Report(3, Uv(2.0, 3.2)));                 // merged
+  const FusionResult refined = registry_.Add(Refinement(1, 0, Uv(2.0, 3.6)));
+  EXPECT_EQ(refined.outcome, FusionOutcome::kRefined);
+  EXPECT_EQ(refined.source, SourceId(0));
+  ASSERT_EQ(registry_.sources().size(), 1U);
+  const ConfirmedSource& s = registry_.sources()[0];
+  EXPECT_NEAR(s.uv_S.y(), 3.4, 1e-12);  // the mean of 3.6 and 3.2
+  EXPECT_NEAR(s.uncertainty_m, std::sqrt(0.2 * 0.2 + kStep * kStep) / std::sqrt(2.0), 1e-12);
+  EXPECT_EQ(s.report_count, 2U);
+  EXPECT_THAT(s.confirmed_by, ElementsAre(RobotId(1), RobotId(2), RobotId(3)));
+}
+
+TEST_F(SourceRegistryTest, RefinementOutsideTheRadiusMovesTheSourceAndKeepsItsId) {
+  registry_.Add(Report(1, Uv(2.0, 3.0), true, {1, 2}));
+  registry_.Add(Report(4, Uv(0.5, 0.5), true, {4, 5}));
+  ASSERT_EQ(registry_.Add(Refinement(1, 0, Uv(2.45, 3.0))).outcome, FusionOutcome::kRefined);
+  ASSERT_EQ(registry_.Add(Refinement(1, 0, Uv(2.5, 3.0))).outcome, FusionOutcome::kRefined);
+  ASSERT_EQ(registry_.sources().size(), 2U);
+  EXPECT_EQ(registry_.sources()[0].id, SourceId(0));
+  EXPECT_NEAR(registry_.sources()[0].uv_S.x(), 2.5, 1e-12);  // the latest refinement counts
+  EXPECT_EQ(registry_.sources()[0].report_count, 1U);
+  // A report where the source is now merges into it.
+  EXPECT_EQ(registry_.Add(Report(6, Uv(2.6, 3.0))).source, SourceId(0));
+}
+
+TEST_F(SourceRegistryTest, RefinementOfAPendingReportMovesIt) {
+  registry_.Add(Report(1, Uv(2.0, 3.0)));  // a candidate, pending
+  EXPECT_EQ(registry_.Add(Refinement(1, 0, Uv(2.0, 3.25))).outcome, FusionOutcome::kPending);
+  ASSERT_EQ(registry_.pending().size(), 1U);
+  EXPECT_NEAR(registry_.pending()[0].uv_S.y(), 3.25, 1e-12);
+}
+
+TEST_F(SourceRegistryTest, RefinementOfAReportNeverHeldCountsAsAReportOfItsOwn) {
+  registry_.Add(Report(1, Uv(2.0, 3.0), true, {1, 2}));
+  // Robot 7 has no report 0 here (it was never accepted): its refinement is a declaration.
+  const FusionResult result = registry_.Add(Refinement(7, 0, Uv(0.5, 0.5)));
+  EXPECT_EQ(result.outcome, FusionOutcome::kConfirmedNew);
+  ASSERT_EQ(registry_.sources().size(), 2U);
+  EXPECT_NEAR(registry_.sources()[0].uv_S.y(), 3.0, 1e-12);  // robot 1's source did not move
 }
 
 TEST_F(SourceRegistryTest, SourceIdsFollowTheOrderOfConfirmation) {
@@ -219,6 +272,11 @@ TEST_F(SourceRegistryTest, RestoredRegistryFusesLikeTheOriginal) {
   EXPECT_EQ(restored.sources()[0].confirmed_by, registry_.sources()[0].confirmed_by);
   EXPECT_EQ(restored.pending().size(), 1U);
   EXPECT_EQ(restored.Add(Report(6, Uv(0.5, 0.6))).source, SourceId(1));
+  // The restored registry knows which report is which: a refinement moves the same one.
+  const SourceReportRecord refinement = Refinement(1, 0, Uv(2.0, 2.9));
+  EXPECT_EQ(registry_.Add(refinement).outcome, FusionOutcome::kRefined);
+  EXPECT_EQ(restored.Add(refinement).outcome, FusionOutcome::kRefined);
+  EXPECT_EQ(restored.sources()[0].uv_S, registry_.sources()[0].uv_S);
 }
 
 TEST_F(SourceRegistryTest, RestoreRejectsAnInconsistentState) {
@@ -230,7 +288,8 @@ TEST_F(SourceRegistryTest, RestoreRejectsAnInconsistentState) {
     registry_.Restore(state);
     FAIL() << "expected an Error";
   } catch (const Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("source 0: report_count = 0; expected >= 1"));
+    EXPECT_THAT(e.what(), HasSubstr("source 0: report_count = 0 with 0 reports; expected the number of "
+                                    "reports, >= 1"));
   }
 }
 

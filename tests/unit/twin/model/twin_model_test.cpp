@@ -319,6 +319,22 @@ TEST_F(TwinModelTest, VersionsTellWhatChanged) {
   EXPECT_EQ(model.version(), v1);
 }
 
+TEST_F(TwinModelTest, ARefinementMovesTheSourceItsReportConfirmed) {
+  TwinModel model(surface_, Params());
+  model.IngestReport(Report(1, 0, Uv(2.0, 3.0), 2.0, {RobotId(1), RobotId(2)}), kT0);
+  const std::uint64_t s0 = model.sources_version();
+  SourceReportRecord refinement = Report(1, 1, Uv(2.0, 3.4), 9.0, {RobotId(1), RobotId(2)});
+  refinement.refines_seq = 0;
+  const ReportIngestResult result = model.IngestReport(refinement, kT0);
+  ASSERT_TRUE(result.fusion.has_value());
+  EXPECT_EQ(result.fusion->outcome, FusionOutcome::kRefined);
+  EXPECT_GT(model.sources_version(), s0);
+  ASSERT_EQ(model.sources().size(), 1U);
+  EXPECT_NEAR(model.sources()[0].uv_S.y(), 3.4, 1e-12);
+  EXPECT_DOUBLE_EQ(model.sources()[0].time_found_s, 2.0);  // found when first confirmed
+  EXPECT_EQ(model.status().ingest.reports_accepted, 2U);
+}
+
 TEST_F(TwinModelTest, TickMarksSilentRobotsLost) {
   TwinModel model(surface_, Params());
   model.IngestState(State(1, 1, 1.0), kT0);
