@@ -122,6 +122,56 @@ TEST_F(TwinServiceTest, BadSamplesAreRejectedAndCountedAndNeverTouchTheMap) {
   EXPECT_TRUE(twin_->running());
 }
 
+TEST_F(TwinServiceTest, ARefinedReportMovesThePublishedSourceAndOneOfALaterReportIsRejected) {
+  sdds::Writer<msg::SourceReport> writer(participant_);
+  ASSERT_TRUE(writer.WaitForMatch(1, 30s));
+  const auto report = [&](std::uint64_t seq, msg::SourceReportKind kind, std::uint64_t refines, double u, double v) {
+    const msg::VibrationSample at = Sample(0, u, v, 0.0);
+    msg::SourceReport r;
+    r.robot_id(3);
+    r.mission_id(1);
+    r.seq(seq);
+    r.kind(kind);
+    r.mission_time_s(40.0 + static_cast<double>(seq));
+    r.p_W(at.p_W());
+    r.uv(at.uv());
+    r.peak_mps2(5e-4);
+    r.niche_members({3, 4});
+    r.refines_seq(refines);
+    return r;
+  };
+  writer.Write(report(0, msg::SOURCE_REPORT_KIND_CONFIRMED, 0, 1.0, 1.0));
+  writer.Write(report(1, msg::SOURCE_REPORT_KIND_REFINED, 0, 1.2, 1.1));
+  writer.Write(report(2, msg::SOURCE_REPORT_KIND_REFINED, 2, 0.5, 0.5));  // refines itself
+  sdds::QueryClient client(participant_);
+  msg::MissionStatus status;
+  ASSERT_TRUE(test::WaitUntil(
+      [&] {
+        status = test::QueryStatus(client);
+        return status.reports_accepted() + status.reports_rejected() >= 3;
+      },
+      30s))
+      << twin_->Output();
+  EXPECT_EQ(status.reports_accepted(), 2u);
+  EXPECT_EQ(status.reports_rejected(), 1u);
+  EXPECT_EQ(status.sources_confirmed(), 1u);
+  EXPECT_NE(twin_->Output().find("refines_seq = 2 is not valid"), std::string::npos) << twin_->Output();
+  // The source on the twin's topic is where the refinement put it, under its first id.
+  sdds::Reader<msg::ConfirmedSource> sources(participant_);
+  std::map<std::uint32_t, msg::ConfirmedSource> latest;
+  EXPECT_TRUE(test::WaitUntil(
+      [&] {
+        for (auto& source : sources.Take()) latest[source.source_id()] = source;
+        return latest.size() == 1 && std::abs(latest.begin()->second.uv().u_m() - 1.2) < 1e-9;
+      },
+      10s))
+      << latest.size() << " sources";
+  ASSERT_EQ(latest.count(0), 1u);
+  EXPECT_NEAR(latest[0].uv().v_m(), 1.1, 1e-9);
+  EXPECT_EQ(latest[0].confirmed_by(), (std::vector<std::uint32_t>{3, 4}));
+  EXPECT_TRUE(twin_->running());
+}
+
 TEST_F(TwinServiceTest, QueriesAnswerWithErrorCodesThatNameTheProblem) {
   sdds::QueryClient client(participant_);
   msg::QueryRequest request;
