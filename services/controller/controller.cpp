@@ -289,7 +289,7 @@ void Controller::HandleDeclarations(const std::vector<SourceDeclaration>& declar
     if (!seen_declarations_.insert({declaration.robot_id, declaration.seq}).second) continue;
     // The declared models stay where the sources were declared (RefineDeclarations).
     if (declaration.refines_seq) continue;
-    // A robot that is done refines its declarations again once another's changes the field.
+    // A robot that is done refits its declarations once a new one may change their fits.
     refine_due_ = refine_due_ || sweep_finished_;
     AddKnownSource(declaration);
     if (!IsActive()) continue;
@@ -930,7 +930,7 @@ void Controller::RefineDeclarations(ControllerOutput& out) {
   for (std::size_t k = 0; k < known_sources_.size(); ++k) {
     const SourceDeclaration& known = known_sources_[k];
     if (known.robot_id != id_) continue;
-    auto [published, inserted] = published_.try_emplace(known.seq, Published{known.uv_S, 0});
+    const auto published = published_.try_emplace(known.seq, Published{known.uv_S, 0}).first;
     if (published->second.refinements >= kMaxRefinements) continue;
     const SourceRefinement fit = declared_field_->RefineSource(k, params_.sweep.joint);
     const Uv& refined_S = fit.uv_S;

@@ -372,7 +372,10 @@ CandidateFit DeclaredField::FitCandidate(const Uv& candidate_uv_S, double residu
 }
 
 SourceRefinement DeclaredField::RefineSource(std::size_t index, const JointFitParams& joint) const {
-  RequireSource(index, "RefineSource");
+  if (index >= models_.size()) {
+    ThrowInvalidArgument("DeclaredField::RefineSource: source " + std::to_string(index) +
+                         " is not declared; expected an index below " + std::to_string(models_.size()));
+  }
   const std::vector<std::size_t> nearby = Nearby(models_[index].uv_S);
   JointModels fit;
   std::vector<Uv> centres;
@@ -388,13 +391,6 @@ SourceRefinement DeclaredField::RefineSource(std::size_t index, const JointFitPa
   fit = FitGrowing(surface_, readings, std::move(fit), centres, joint, noise_sigma_mps2_, prior_shape);
   const Uv& uv_S = fit.models[position].uv_S;
   return SourceRefinement{uv_S, surface_.Distance(models_[index].uv_S, uv_S), readings.size(), fit.chi2};
-}
-
-void DeclaredField::RequireSource(std::size_t index, const char* caller) const {
-  if (index >= models_.size()) {
-    ThrowInvalidArgument(std::string("DeclaredField::") + caller + ": source " + std::to_string(index) +
-                         " is not declared; expected an index below " + std::to_string(models_.size()));
-  }
 }
 
 std::vector<std::size_t> DeclaredField::Nearby(const Uv& uv_S) const {

@@ -178,7 +178,6 @@ class DeclaredField {
  private:
   double ModelAt(const SourceModel& model, const Uv& uv_S) const;
   void Fit(std::size_t source);
-  void RequireSource(std::size_t index, const char* caller) const;
   /// The declared sources within 2 radius_m of uv_S.
   std::vector<std::size_t> Nearby(const Uv& uv_S) const;
   /// The readings (above the background) within radius_m of any of `centres`, none behind an
