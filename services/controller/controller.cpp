@@ -57,6 +57,11 @@ constexpr int kJointRefits = 2;
 // more than refine_min_shift_m and within max_shift_m of where it was declared, so a couple
 // settle it; the bound keeps two robots' fits from answering each other without end.
 constexpr int kMaxRefinements = 3;
+// SweepParams::declare_fitted: a fitted source is declared only if this many robots have readings
+// within its 1σ ellipse (two, as a niche), and names at most kMaxFittedNiche of them (the
+// contract's MAX_NICHE_MEMBERS).
+constexpr std::size_t kMinFittedWitnesses = 2;
+constexpr std::size_t kMaxFittedNiche = 8;
 
 int StepsFor(double distance_m, double step_m) {
   return static_cast<int>(std::ceil(distance_m / step_m));
@@ -927,6 +932,7 @@ void Controller::RefineDeclarations(ControllerOutput& out) {
   // refinement made while a neighbour is undeclared may have stretched towards it, and a model
   // moved there explained the neighbour away, which was then never declared (gen-5-139). Such a
   // refinement is corrected by the next, once the neighbour is declared.
+  std::vector<ExtraSource> extras;
   for (std::size_t k = 0; k < known_sources_.size(); ++k) {
     const SourceDeclaration& known = known_sources_[k];
     if (known.robot_id != id_) continue;
@@ -939,6 +945,11 @@ void Controller::RefineDeclarations(ControllerOutput& out) {
     // the declared one towards it. Without this check, one declaration in the 700 generated
     // scenarios came out false that is right with it (and one the other way round).
     const bool adequate = fit.chi2 <= params_.sweep.joint.adequate_chi2 * static_cast<double>(fit.readings);
+    if (adequate && params_.sweep.declare_fitted) {
+      for (const ExtraSource& extra : fit.extras) {
+        if (NearestKnownSource(extra.model.uv_S) == k) extras.push_back(extra);
+      }
+    }
     if (!adequate || surface_.Distance(refined_S, published->second.uv_S) <= params_.sweep.refine_min_shift_m ||
         !surface_.Contains(refined_S)) {
       continue;
@@ -952,6 +963,47 @@ void Controller::RefineDeclarations(ControllerOutput& out) {
     seen_declarations_.insert({id_, refinement.seq});
     out.outbox.declarations.push_back(refinement);
   }
+  for (const ExtraSource& extra : extras) {
+    if (!FitNeedsSource(extra)) continue;
+    SourceDeclaration declaration;
+    declaration.robot_id = id_;
+    declaration.seq = declaration_seq_++;
+    declaration.mission_time_s = time_s_;
+    declaration.uv_S = extra.model.uv_S;
+    declaration.peak_mps2 = extra.peak_mps2;
+    // The robots that sensed its core stand in for a niche's members (so the twin's fusion
+    // takes it as agreed, SourceRegistry rule 2a): the declarer first, then at most
+    // kMaxFittedNiche - 1 of the others.
+    declaration.niche_members = {id_};
+    for (const RobotId& witness : extra.witnesses) {
+      if (witness != id_ && declaration.niche_members.size() < kMaxFittedNiche) declaration.niche_members.push_back(witness);
+    }
+    seen_declarations_.insert({id_, declaration.seq});
+    AddKnownSource(declaration);
+    published_.try_emplace(declaration.seq, Published{declaration.uv_S, 0});
+    out.outbox.declarations.push_back(declaration);
+  }
+}
+
+std::size_t Controller::NearestKnownSource(const Uv& uv_S) const {
+  std::size_t nearest = 0;
+  for (std::size_t k = 1; k < known_sources_.size(); ++k) {
+    if (surface_.Distance(known_sources_[k].uv_S, uv_S) < surface_.Distance(known_sources_[nearest].uv_S, uv_S)) {
+      nearest = k;
+    }
+  }
+  return nearest;
+}
+
+bool Controller::FitNeedsSource(const ExtraSource& extra) const {
+  const Uv& uv_S = extra.model.uv_S;
+  const bool clear = std::none_of(known_sources_.begin(), known_sources_.end(), [&](const SourceDeclaration& known) {
+    return surface_.Distance(known.uv_S, uv_S) < params_.sweep.declared_exclusion_m;
+  });
+  return clear && extra.witnesses.size() >= kMinFittedWitnesses && !extra.at_limit && extra.chi2_drop >= params_.sweep.joint_min_chi2_drop &&
+         extra.model.amplitude_mps2 >= kSplitWeakerCues * params_.cue.k_sigma * params_.cue.noise_sigma_mps2 &&
+         extra.nearest_other_m >= params_.sweep.declared_exclusion_m && surface_.Contains(uv_S) &&
+         surface_.IsInspectable(uv_S);
 }
 
 Uv Controller::PeakCentroid() const {

@@ -205,6 +205,10 @@ class Controller {
   /// SweepParams::refine_declarations: declares again, where the readings now put them, the
   /// sources this robot declared (at most kMaxRefinements times each).
   void RefineDeclarations(ControllerOutput& out);
+  /// Whether an undeclared source of a refinement's fit is to be declared (SweepParams::declare_fitted).
+  bool FitNeedsSource(const ExtraSource& extra) const;
+  /// Index in known_sources_ of the declaration nearest to uv_S (known_sources_ not empty).
+  std::size_t NearestKnownSource(const Uv& uv_S) const;
 
   RobotId id_;
   const Surface& surface_;

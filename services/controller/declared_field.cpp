@@ -18,7 +18,8 @@ constexpr int kTrimRounds = 12;  // the kept readings settle in a few rounds; th
 constexpr double kMinSigmaM = 0.05;
 constexpr double kMaxSigmaM = 5.0;
 constexpr int kJointIterations = 60;
-constexpr int kParamsPerSource = 5;  // u, v, ln A, ln σu, ln σv
+constexpr int kParamsPerSource = 5;
+constexpr int kExtraRefits = 2;  // RefineSource: fits repeated from where an extra source stopped  // u, v, ln A, ln σu, ln σv
 
 // The model's amplitude at uv_S, m/s² (0 beyond e^-30 of its peak).
 double ModelValue(const Surface& surface, const SourceModel& model, const Uv& uv_S) {
@@ -389,8 +390,49 @@ SourceRefinement DeclaredField::RefineSource(std::size_t index, const JointFitPa
   const std::vector<FitReading> readings = ReadingsAround(centres, nearby);
   const SourceModel prior_shape{models_[index].uv_S, 0.0, params_.prior_sigma_u_m, params_.prior_sigma_v_m};
   fit = FitGrowing(surface_, readings, std::move(fit), centres, joint, noise_sigma_mps2_, prior_shape);
+  // An extra source is seeded at the worst-explained reading; one that stopped at its shift limit
+  // is refitted from there (at most twice), so that it can reach the source pulling it.
+  for (int refit = 0; refit < kExtraRefits; ++refit) {
+    bool moved = false;
+    for (std::size_t j = nearby.size(); j < fit.models.size(); ++j) {
+      if (surface_.Distance(fit.anchors[j], fit.models[j].uv_S) < joint.max_shift_m - 1e-6) continue;
+      fit.anchors[j] = fit.models[j].uv_S;
+      moved = true;
+    }
+    if (!moved) break;
+    fit.models = FitJointly(surface_, readings, std::move(fit.models), fit.anchors, joint.max_shift_m,
+                            noise_sigma_mps2_, &fit.chi2);
+  }
   const Uv& uv_S = fit.models[position].uv_S;
-  return SourceRefinement{uv_S, surface_.Distance(models_[index].uv_S, uv_S), readings.size(), fit.chi2};
+  SourceRefinement refinement{uv_S, surface_.Distance(models_[index].uv_S, uv_S), readings.size(), fit.chi2, {}};
+  // Each extra source is judged by how much the fit of the rest, refitted, loses without it.
+  for (std::size_t j = nearby.size(); j < fit.models.size(); ++j) {
+    std::vector<SourceModel> rest = fit.models;
+    std::vector<Uv> anchors = fit.anchors;
+    rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(j));
+    anchors.erase(anchors.begin() + static_cast<std::ptrdiff_t>(j));
+    double chi2_without = 0.0;
+    FitJointly(surface_, readings, std::move(rest), anchors, joint.max_shift_m, noise_sigma_mps2_, &chi2_without);
+    ExtraSource extra{fit.models[j], chi2_without - fit.chi2,
+                      surface_.Distance(fit.anchors[j], fit.models[j].uv_S) >= joint.max_shift_m - 1e-6,
+                      std::numeric_limits<double>::infinity(), background_mps2_};
+    for (std::size_t k = 0; k < fit.models.size(); ++k) {
+      extra.peak_mps2 += ModelAt(fit.models[k], fit.models[j].uv_S);
+      if (k != j) extra.nearest_other_m = std::min(extra.nearest_other_m, surface_.Distance(fit.models[k].uv_S, fit.models[j].uv_S));
+    }
+    const SourceModel& m = fit.models[j];
+    for (const auto& [key, reading] : readings_) {
+      const Uv d_S = surface_.Displacement(m.uv_S, reading.first);
+      const double e = d_S.x() * d_S.x() / (m.sigma_u_m * m.sigma_u_m) + d_S.y() * d_S.y() / (m.sigma_v_m * m.sigma_v_m);
+      const RobotId robot(key.first);
+      if (e <= 1.0 && std::find(extra.witnesses.begin(), extra.witnesses.end(), robot) == extra.witnesses.end()) {
+        extra.witnesses.push_back(robot);
+      }
+    }
+    std::sort(extra.witnesses.begin(), extra.witnesses.end());
+    refinement.extras.push_back(extra);
+  }
+  return refinement;
 }
 
 std::vector<std::size_t> DeclaredField::Nearby(const Uv& uv_S) const {

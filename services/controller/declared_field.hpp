@@ -105,12 +105,23 @@ struct PeakSplit {
   SourceModel weaker;
 };
 
+/// An undeclared source that a joint fit added (JointFitParams::max_extra_sources).
+struct ExtraSource {
+  SourceModel model;
+  double chi2_drop{0.0};   ///< how much worse the fit is without it, refitted (noise σ units)
+  bool at_limit{false};    ///< its centre stopped at max_shift_m from where it was seeded
+  double nearest_other_m{0.0};  ///< from its centre to the nearest other source of the fit
+  double peak_mps2{0.0};   ///< what the fit predicts a reading at its centre to be (background included)
+  std::vector<RobotId> witnesses;  ///< the robots with readings within its 1σ ellipse, ascending
+};
+
 /// What DeclaredField::RefineSource says about a declared source. chi2 in noise σ units.
 struct SourceRefinement {
   Uv uv_S{0.0, 0.0};  ///< its fitted centre
   double shift_m{0.0};  ///< from where it was declared (at most max_shift_m)
   std::size_t readings{0};
   double chi2{0.0};  ///< of the fit of it, its declared neighbours and the extra sources
+  std::vector<ExtraSource> extras;  ///< the undeclared neighbours the fit added
 };
 
 /// A reading as the joint fits see it (surface (u, v) metres).

@@ -138,6 +138,15 @@ struct SweepParams {
   bool refine_declarations{true};
   /// 0.1 m: two gait steps; a smaller move is within a declaration's own noise.
   double refine_min_shift_m{0.1};
+  /// With refine_declarations: an undeclared neighbour that a refinement's fit added
+  /// (SourceRefinement::extras) is declared at its fitted centre, without a niche, where the fit
+  /// explains the readings, this robot's source is the declared one nearest to it, it lowers chi2
+  /// by joint_min_chi2_drop, stands a split's weaker source's worth above the background, lies
+  /// declared_exclusion_m from every other source, did not stop at its shift limit, and at least
+  /// two robots have readings within its 1σ ellipse (those robots are named as the niche). A
+  /// source with no peak of its own, whose readings the lanes took but no climb can reach
+  /// (EXPERIMENTS.md §4, "Declaring what the refinement's fit needs").
+  bool declare_fitted{true};
   /// With explain_declared: the models are refitted at most once per this many steps.
   int refit_period_steps{10};
   /// @throws swarmtwin::Error (kInvalidArgument) naming the field.

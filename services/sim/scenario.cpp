@@ -229,7 +229,7 @@ void ParseController(const Object& root, Scenario& scenario) {
                         "declared_exclusion_m", "recruit_delay_steps", "flank_band_m",
                         "explain_declared", "model_uncertainty", "flank_check", "flank_margin", "joint_fit",
                         "joint_min_chi2_drop", "joint_max_shift_m", "revisit", "max_revisits", "split_peaks",
-                        "refine_declarations", "refine_min_shift_m"});
+                        "refine_declarations", "refine_min_shift_m", "declare_fitted"});
     SweepParams& w = params.sweep;
     w.plan.lane_spacing_m = sweep.Number("lane_spacing_m", w.plan.lane_spacing_m, Positive(10.0));
     w.plan.side_clearance_m =
@@ -255,6 +255,7 @@ void ParseController(const Object& root, Scenario& scenario) {
     w.split_peaks = sweep.Bool("split_peaks", w.split_peaks);
     w.refine_declarations = sweep.Bool("refine_declarations", w.refine_declarations);
     w.refine_min_shift_m = sweep.Number("refine_min_shift_m", w.refine_min_shift_m, Positive(10.0));
+    w.declare_fitted = sweep.Bool("declare_fitted", w.declare_fitted);
     w.max_revisits = static_cast<int>(sweep.Integer("max_revisits", w.max_revisits, 0, 1000));
     w.declared_field.model_uncertainty =
         sweep.Number("model_uncertainty", w.declared_field.model_uncertainty, Closed(0.0, 100.0));

@@ -241,6 +241,42 @@ TEST(DeclaredFieldRefine, MovesADeclarationMadeOffItsSourceBackOntoIt) {
   EXPECT_EQ(field.models()[0].uv_S, Uv(2.0, 1.8));
 }
 
+TEST(DeclaredFieldRefine, NamesAnUndeclaredNeighbourTheFitNeedsAndTheRobotsThatSensedIt) {
+  const PlaneSurface surface(4.0, 4.0);
+  // B lies 1.3 m from A along v, on its flank with no peak of its own (their sum has one
+  // maximum, between them); only A is declared. Robots 1 and 3 took the readings, on alternate
+  // lanes.
+  const std::vector<TrueSource> truth{{Uv(2.0, 1.2), 6e-4, 0.4, 0.8}, {Uv(2.0, 2.5), 4e-4, 0.4, 0.7}};
+  DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});
+  for (Sample s : Readings(truth, 9)) {
+    if (static_cast<int>(std::lround(s.uv_S.x() / 0.05)) % 2 == 0) s.robot_id = RobotId(3);
+    field.Observe(s);
+  }
+  field.AddSource(DeclaredAt(Uv(2.0, 1.2), FieldAt(truth, Uv(2.0, 1.2))));
+  field.Refit();
+  const SourceRefinement a = field.RefineSource(0, JointFitParams{});
+  ASSERT_EQ(a.extras.size(), 1u) << "chi2 per reading " << a.chi2 / static_cast<double>(a.readings) << " shift " << a.shift_m;
+  const ExtraSource& b = a.extras[0];
+  EXPECT_LT((b.model.uv_S - Uv(2.0, 2.5)).norm(), 0.05) << b.model.uv_S.transpose();
+  EXPECT_NEAR(b.model.amplitude_mps2, 4e-4, 0.2e-4);
+  EXPECT_GT(b.chi2_drop, 1000.0) << "without it the fit leaves B's readings unexplained";
+  EXPECT_FALSE(b.at_limit);
+  EXPECT_NEAR(b.nearest_other_m, 1.3, 0.05);
+  EXPECT_NEAR(b.peak_mps2, FieldAt(truth, b.model.uv_S), 1e-5);
+  EXPECT_EQ(b.witnesses, (std::vector<RobotId>{RobotId(1), RobotId(3)}));
+  EXPECT_LT(a.shift_m, 0.03) << "A stays where it was declared";
+}
+
+TEST(DeclaredFieldRefine, AddsNoSourceToOneThatExplainsItsReadings) {
+  const PlaneSurface surface(4.0, 4.0);
+  const std::vector<TrueSource> truth{{Uv(2.0, 2.0), 5e-4, 0.35, 0.7}};
+  DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});
+  for (const Sample& s : Readings(truth, 10)) field.Observe(s);
+  field.AddSource(DeclaredAt(Uv(2.0, 2.0), FieldAt(truth, Uv(2.0, 2.0))));
+  field.Refit();
+  EXPECT_TRUE(field.RefineSource(0, JointFitParams{}).extras.empty());
+}
+
 TEST(DeclaredFieldRefine, RejectsAnIndexThatIsNotADeclaredSourceNamingTheRange) {
   const PlaneSurface surface(4.0, 4.0);
   DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});

@@ -255,6 +255,26 @@ TEST(Refine, MovesADeclarationPulledByAnUndeclaredNeighbourOntoItsSource) {
   EXPECT_LT(refined.sources[3].error_m, 0.05) << "source 4, refined";
 }
 
+TEST(DeclareFitted, DeclaresASourceWithNoPeakOfItsOwnThatTheRefinementFitNeeds) {
+  // gen-1-51: source 2 lies 0.87 m from source 1, on its flank, with no peak of its own; their
+  // merged peak is declared once, and refined onto source 1. The refinement's fit needs a second
+  // source 0.04 m from source 2, sensed by four robots: declared, it is found.
+  const nlohmann::json defaults = {{"joint_fit", true}, {"split_peaks", true}, {"refine_declarations", true}};
+  nlohmann::json without = defaults;
+  without["declare_fitted"] = false;
+  const TrialMetrics refined = ExplainedTrial(1, 51, without);
+  ASSERT_EQ(refined.sources.size(), 2u);
+  EXPECT_TRUE(refined.sources[0].found);
+  EXPECT_FALSE(refined.sources[1].found);
+  nlohmann::json with = defaults;
+  with["declare_fitted"] = true;
+  const TrialMetrics fitted = ExplainedTrial(1, 51, with);
+  EXPECT_TRUE(fitted.all_sources_found());
+  EXPECT_EQ(fitted.unmatched_declarations, 0);
+  EXPECT_EQ(fitted.duplicate_declarations, 0);
+  EXPECT_LT(fitted.sources[1].error_m, 0.05) << "source 2, fitted";
+}
+
 TEST(TrialConfig, UsesTheTrialSeedAndOneTrackPointPerTick) {
   Scenario scenario;
   scenario.config.mission.seed = 1;
