@@ -62,6 +62,15 @@ constexpr int kMaxRefinements = 3;
 // contract's MAX_NICHE_MEMBERS).
 constexpr std::size_t kMinFittedWitnesses = 2;
 constexpr std::size_t kMaxFittedNiche = 8;
+// ... and only if its amplitude stands this many cues above the background: twice a cue, as it is
+// declared without a climb. The false ones seen in the generated sets were 1.6-2.4e-4 m/s², most
+// below 1.9e-4, the true 2.9-7.3e-4, at a cue of 1.0e-4 (1.5 cues, the split's: 2 false more).
+constexpr double kFittedCues = 2.0;
+// The refinement's fit adds an extra source while chi2 per reading stays above this (and below
+// JointFitParams::adequate_chi2, 3, the fit explains the readings): a source with no peak of its
+// own stretched into one model with its neighbour leaves 2-3 per reading (gen-1-2, 1-53); a lone
+// source's fit leaves 1-1.5.
+constexpr double kRefineGrowChi2 = 2.0;
 
 int StepsFor(double distance_m, double step_m) {
   return static_cast<int>(std::ceil(distance_m / step_m));
@@ -938,7 +947,9 @@ void Controller::RefineDeclarations(ControllerOutput& out) {
     if (known.robot_id != id_) continue;
     const auto published = published_.try_emplace(known.seq, Published{known.uv_S, 0}).first;
     if (published->second.refinements >= kMaxRefinements) continue;
-    const SourceRefinement fit = declared_field_->RefineSource(k, params_.sweep.joint);
+    JointFitParams joint = params_.sweep.joint;
+    joint.adequate_chi2 = std::min(joint.adequate_chi2, kRefineGrowChi2);
+    const SourceRefinement fit = declared_field_->RefineSource(k, joint);
     const Uv& refined_S = fit.uv_S;
     // Only a fit that explains the readings moves a source: one that leaves them unexplained may
     // have an undeclared neighbour too close for an extra source of its own, and have stretched
@@ -950,7 +961,12 @@ void Controller::RefineDeclarations(ControllerOutput& out) {
         if (NearestKnownSource(extra.model.uv_S) == k) extras.push_back(extra);
       }
     }
-    if (!adequate || surface_.Distance(refined_S, published->second.uv_S) <= params_.sweep.refine_min_shift_m ||
+    // An extra source nearer to where this one was declared than its refined centre took its
+    // place in the fit, and pushed it off its source (gen-11-267).
+    const bool swapped = std::any_of(fit.extras.begin(), fit.extras.end(), [&](const ExtraSource& extra) {
+      return surface_.Distance(extra.model.uv_S, known.uv_S) < fit.shift_m;
+    });
+    if (!adequate || swapped || surface_.Distance(refined_S, published->second.uv_S) <= params_.sweep.refine_min_shift_m ||
         !surface_.Contains(refined_S)) {
       continue;
     }
@@ -1001,7 +1017,7 @@ bool Controller::FitNeedsSource(const ExtraSource& extra) const {
     return surface_.Distance(known.uv_S, uv_S) < params_.sweep.declared_exclusion_m;
   });
   return clear && extra.witnesses.size() >= kMinFittedWitnesses && !extra.at_limit && extra.chi2_drop >= params_.sweep.joint_min_chi2_drop &&
-         extra.model.amplitude_mps2 >= kSplitWeakerCues * params_.cue.k_sigma * params_.cue.noise_sigma_mps2 &&
+         extra.model.amplitude_mps2 >= kFittedCues * params_.cue.k_sigma * params_.cue.noise_sigma_mps2 &&
          extra.nearest_other_m >= params_.sweep.declared_exclusion_m && surface_.Contains(uv_S) &&
          surface_.IsInspectable(uv_S);
 }

@@ -182,8 +182,11 @@ class DeclaredField {
   /// reading farther than 2 joint.max_shift_m from every one of them) with every parameter free
   /// and each declared centre within joint.max_shift_m of where it was declared. A declaration
   /// made between two sources whose fields merge, or pulled by an undeclared neighbour, moves to
-  /// its own source once the neighbour's readings (or declaration) are in. Deterministic, as
-  /// FitCandidate. @throws swarmtwin::Error (kInvalidArgument) if index is not a declared source.
+  /// its own source once the neighbour's readings (or declaration) are in. The extra sources are
+  /// returned (SourceRefinement::extras), each refitted from where it stopped if that was at its
+  /// shift limit (twice at most), with how much chi2 rises without it and the robots whose
+  /// readings lie within its 1σ ellipse. Deterministic, as FitCandidate.
+  /// @throws swarmtwin::Error (kInvalidArgument) if index is not a declared source.
   SourceRefinement RefineSource(std::size_t index, const JointFitParams& joint) const;
 
  private:

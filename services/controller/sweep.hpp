@@ -141,7 +141,7 @@ struct SweepParams {
   /// With refine_declarations: an undeclared neighbour that a refinement's fit added
   /// (SourceRefinement::extras) is declared at its fitted centre, without a niche, where the fit
   /// explains the readings, this robot's source is the declared one nearest to it, it lowers chi2
-  /// by joint_min_chi2_drop, stands a split's weaker source's worth above the background, lies
+  /// by joint_min_chi2_drop, stands two cues above the background, lies
   /// declared_exclusion_m from every other source, did not stop at its shift limit, and at least
   /// two robots have readings within its 1σ ellipse (those robots are named as the niche). A
   /// source with no peak of its own, whose readings the lanes took but no climb can reach
