@@ -1,7 +1,9 @@
 // Whole missions over real DDS: the twin and the simulated swarm as separate processes. For several
 // seeds, Scenario I and Scenario II reach the coverage threshold and find all three sources within
 // a bounded mission time, and the twin agrees. A mission over DDS is the same mission as in process
-// for the same seed.
+// for the same seed. A source that only a robot's fit of the swarm's readings found (a fitted
+// declaration) is confirmed by the twin too.
+#include "services/experiments/scenario_generator.hpp"
 #include "services/sim/scenario.hpp"
 #include "services/sim/mission.hpp"
 #include "services/sim/result_json.hpp"
@@ -12,6 +14,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <fstream>
 
@@ -67,6 +71,45 @@ TEST_P(DdsMission, ReachesTheThresholdAndFindsEverySourceAndTheTwinAgrees) {
       << "phase " << status.phase() << ", " << status.sources_confirmed() << " sources";
   EXPECT_EQ(status.samples_rejected(), 0u);
   EXPECT_NEAR(status.time_complete_s(), result["time_to_threshold_s"].get<double>(), 3.0 + 1e-9);
+  twin.Signal(SIGTERM);
+  EXPECT_EQ(twin.WaitExit(20s), 0) << twin.Output();
+}
+
+TEST(DdsFittedSource, TheTwinConfirmsASourceThatOnlyARefinementFitFound) {
+  // gen-1-51 under the sweep: source 2 has no peak of its own beside source 1; the robot that
+  // declared source 1 declares it from its refinement's fit, naming the robots that sensed it.
+  // (With sweep.declare_fitted false, source 2 is not found.)
+  nlohmann::json document = swarmtwin::experiments::GenerateScenarioJson(1, 51);
+  document.merge_patch({{"controller", {{"strategy", "sweep"}}}});
+  const std::string dir = test::MakeTempDir("dds-fitted");
+  const std::string scenario = dir + "/gen-1-51.json";
+  std::ofstream(scenario) << document.dump(1);
+  test::ChildProcess twin({kTwin, "--scenario", scenario, "--state-dir", dir + "/state"}, dir + "/twin.log");
+  test::ChildProcess sim({kSim, "--scenario", scenario, "--seed", "1", "--result", dir + "/result.json",
+                          "--wait-for-twin", "30"},
+                         dir + "/sim.log");
+  ASSERT_EQ(sim.WaitExit(180s), 0) << sim.Output();
+  const nlohmann::json result = ReadJson(dir + "/result.json");
+  ASSERT_EQ(result["sources"].size(), 2u);
+  const nlohmann::json& fitted = result["sources"][1];
+  ASSERT_TRUE(fitted["found"].get<bool>()) << result["sources"].dump();
+  EXPECT_LT(fitted["error_m"].get<double>(), 0.05) << fitted.dump();
+
+  sdds::Participant participant;
+  sdds::QueryClient client(participant);
+  ASSERT_TRUE(test::WaitUntil([&] { return test::QueryStatus(client).sources_confirmed() >= 2; }, 30s))
+      << twin.Output();
+  std::vector<msg::ConfirmedSource> sources;
+  for (const auto& r : test::Ask(client, msg::QUERY_KIND_SOURCES)) {
+    sources.insert(sources.end(), r.sources().begin(), r.sources().end());
+  }
+  const double u = fitted["truth_uv"][0].get<double>();
+  const double v = fitted["truth_uv"][1].get<double>();
+  const auto near = std::find_if(sources.begin(), sources.end(), [&](const msg::ConfirmedSource& s) {
+    return std::hypot(s.uv().u_m() - u, s.uv().v_m() - v) < 0.05;
+  });
+  ASSERT_NE(near, sources.end()) << "no confirmed source within 0.05 m of source 2";
+  EXPECT_GE(near->confirmed_by().size(), 2u) << "the robots that sensed it";
   twin.Signal(SIGTERM);
   EXPECT_EQ(twin.WaitExit(20s), 0) << twin.Output();
 }
