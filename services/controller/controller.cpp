@@ -992,7 +992,9 @@ void Controller::RefineDeclarations(ControllerOutput& out) {
     // kMaxFittedNiche - 1 of the others.
     declaration.niche_members = {id_};
     for (const RobotId& witness : extra.witnesses) {
-      if (witness != id_ && declaration.niche_members.size() < kMaxFittedNiche) declaration.niche_members.push_back(witness);
+      if (witness != id_ && declaration.niche_members.size() < kMaxFittedNiche) {
+        declaration.niche_members.push_back(witness);
+      }
     }
     seen_declarations_.insert({id_, declaration.seq});
     AddKnownSource(declaration);
@@ -1016,10 +1018,10 @@ bool Controller::FitNeedsSource(const ExtraSource& extra) const {
   const bool clear = std::none_of(known_sources_.begin(), known_sources_.end(), [&](const SourceDeclaration& known) {
     return surface_.Distance(known.uv_S, uv_S) < params_.sweep.declared_exclusion_m;
   });
-  return clear && extra.witnesses.size() >= kMinFittedWitnesses && !extra.at_limit && extra.chi2_drop >= params_.sweep.joint_min_chi2_drop &&
+  return clear && extra.nearest_other_m >= params_.sweep.declared_exclusion_m && !extra.at_limit &&
+         extra.chi2_drop >= params_.sweep.joint_min_chi2_drop &&
          extra.model.amplitude_mps2 >= kFittedCues * params_.cue.k_sigma * params_.cue.noise_sigma_mps2 &&
-         extra.nearest_other_m >= params_.sweep.declared_exclusion_m && surface_.Contains(uv_S) &&
-         surface_.IsInspectable(uv_S);
+         extra.witnesses.size() >= kMinFittedWitnesses && surface_.Contains(uv_S) && surface_.IsInspectable(uv_S);
 }
 
 Uv Controller::PeakCentroid() const {

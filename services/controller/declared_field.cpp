@@ -18,8 +18,8 @@ constexpr int kTrimRounds = 12;  // the kept readings settle in a few rounds; th
 constexpr double kMinSigmaM = 0.05;
 constexpr double kMaxSigmaM = 5.0;
 constexpr int kJointIterations = 60;
-constexpr int kParamsPerSource = 5;
-constexpr int kExtraRefits = 2;  // RefineSource: fits repeated from where an extra source stopped  // u, v, ln A, ln σu, ln σv
+constexpr int kParamsPerSource = 5;  // u, v, ln A, ln σu, ln σv
+constexpr int kExtraRefits = 2;      // RefineSource: fits repeated from where an extra source stopped
 
 // The model's amplitude at uv_S, m/s² (0 beyond e^-30 of its peak).
 double ModelValue(const Surface& surface, const SourceModel& model, const Uv& uv_S) {
@@ -420,19 +420,25 @@ SourceRefinement DeclaredField::RefineSource(std::size_t index, const JointFitPa
       extra.peak_mps2 += ModelAt(fit.models[k], fit.models[j].uv_S);
       if (k != j) extra.nearest_other_m = std::min(extra.nearest_other_m, surface_.Distance(fit.models[k].uv_S, fit.models[j].uv_S));
     }
-    const SourceModel& m = fit.models[j];
-    for (const auto& [key, reading] : readings_) {
-      const Uv d_S = surface_.Displacement(m.uv_S, reading.first);
-      const double e = d_S.x() * d_S.x() / (m.sigma_u_m * m.sigma_u_m) + d_S.y() * d_S.y() / (m.sigma_v_m * m.sigma_v_m);
-      const RobotId robot(key.first);
-      if (e <= 1.0 && std::find(extra.witnesses.begin(), extra.witnesses.end(), robot) == extra.witnesses.end()) {
-        extra.witnesses.push_back(robot);
-      }
-    }
-    std::sort(extra.witnesses.begin(), extra.witnesses.end());
-    refinement.extras.push_back(extra);
+    extra.witnesses = RobotsWithinOneSigma(fit.models[j]);
+    refinement.extras.push_back(std::move(extra));
   }
   return refinement;
+}
+
+std::vector<RobotId> DeclaredField::RobotsWithinOneSigma(const SourceModel& model) const {
+  std::vector<RobotId> robots;
+  for (const auto& [key, reading] : readings_) {
+    const Uv d_S = surface_.Displacement(model.uv_S, reading.first);
+    const double eu = d_S.x() / model.sigma_u_m;
+    const double ev = d_S.y() / model.sigma_v_m;
+    const RobotId robot(key.first);
+    if (eu * eu + ev * ev <= 1.0 && std::find(robots.begin(), robots.end(), robot) == robots.end()) {
+      robots.push_back(robot);
+    }
+  }
+  std::sort(robots.begin(), robots.end());
+  return robots;
 }
 
 std::vector<std::size_t> DeclaredField::Nearby(const Uv& uv_S) const {

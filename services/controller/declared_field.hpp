@@ -194,6 +194,8 @@ class DeclaredField {
   void Fit(std::size_t source);
   /// The declared sources within 2 radius_m of uv_S.
   std::vector<std::size_t> Nearby(const Uv& uv_S) const;
+  /// The robots with a kept reading within model's 1σ ellipse, ascending.
+  std::vector<RobotId> RobotsWithinOneSigma(const SourceModel& model) const;
   /// The readings (above the background) within radius_m of any of `centres`, none behind an
   /// obstacle from one of them within radius_m, less the models of the declared sources not in
   /// `fitted`.
