@@ -482,7 +482,13 @@ bool Controller::CueDetected(double amplitude_mps2) const {
   const double margin_mps2 = declared_field_ ? declared_field_->Uncertainty(uv_S_) : 0.0;
   return amplitude_mps2 > params_.cue.threshold_mps2() + margin_mps2 &&
          !NearDeclaredSource(uv_S_, amplitude_mps2) &&
-         !NearActiveNiche(uv_S_);
+         !NearActiveNiche(uv_S_) && !NearAbandonedPeak(uv_S_);
+}
+
+bool Controller::NearAbandonedPeak(const Uv& uv_S) const {
+  return std::any_of(abandoned_S_.begin(), abandoned_S_.end(), [&](const Uv& peak_S) {
+    return surface_.Distance(uv_S, peak_S) <= params_.sweep.declared_exclusion_m;
+  });
 }
 
 void Controller::TrackBest(BestReading& best, const Uv& uv_S, double amplitude_mps2) {
@@ -597,7 +603,7 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
           cue_track_.reset();
           cue_track_steps_ = 0;
           if (!NearDeclaredSource(start.uv_S, start.amplitude_mps2) && !OnDeclaredFlank(start.uv_S) &&
-              !NearActiveNiche(start.uv_S)) {
+              !NearActiveNiche(start.uv_S) && !NearAbandonedPeak(start.uv_S)) {
             EnterPso(start, /*initiator=*/true, out);
             break;
           }
@@ -643,6 +649,9 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
         break;
       }
       if (pso_steps_ > params_.niche.max_pso_steps || (initiator_ && YieldsToOtherNiche())) {
+        if (sweeper_ && pso_steps_ > params_.niche.max_pso_steps) {
+          abandoned_S_.push_back(pbest_.uv_S);
+        }
         LeaveNiche(out);
         EnterRandomWalk();
         break;
@@ -796,7 +805,10 @@ bool Controller::StartRevisit() {
   double nearest_m = std::numeric_limits<double>::infinity();
   for (const auto& [uv_S, unexplained_mps2] :
        declared_field_->UnexplainedCues(params_.cue.threshold_mps2())) {
-    if (NearDeclaredSource(uv_S, unexplained_mps2) || NearActiveNiche(uv_S) || revisited(uv_S)) continue;
+    if (NearDeclaredSource(uv_S, unexplained_mps2) || NearActiveNiche(uv_S) || NearAbandonedPeak(uv_S) ||
+        revisited(uv_S)) {
+      continue;
+    }
     const double distance_m = surface_.Distance(uv_S_, uv_S);
     if (distance_m < nearest_m) {
       nearest_m = distance_m;

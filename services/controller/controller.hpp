@@ -51,7 +51,11 @@ struct NicheParams {
   int recruit_retry_steps{3};
   int approach_timeout_steps{150};        ///< 7.5 min: crossing the 4 m patch takes ~80 steps
   double approach_arrival_radius_m{0.1};  ///< two steps from the target: start PSO anyway
-  int max_pso_steps{300};                 ///< 15 min without confirmation: abandon the niche
+  /// 15 min without confirmation: abandon the niche. Under Strategy::kSweep the robot then starts
+  /// no climb within sweep.declared_exclusion_m of that niche's best again: a peak that no niche
+  /// can confirm (beside an obstacle, or pushed off by a declared neighbour's model) was climbed
+  /// again and again, and the mission ran to its time limit (gen-11-256, 14 400 s).
+  int max_pso_steps{300};
 };
 
 /// Source confirmation rule (checked by the niche initiator each step): the source is declared
@@ -162,6 +166,9 @@ class Controller {
   /// below amplitude_mps2.
   bool NearDeclaredSource(const Uv& uv_S, double amplitude_mps2) const;
   bool NearActiveNiche(const Uv& uv_S) const;
+  /// Strategy::kSweep: within sweep.declared_exclusion_m of the best of a niche it abandoned
+  /// after niche.max_pso_steps.
+  bool NearAbandonedPeak(const Uv& uv_S) const;
   bool OnDeclaredFlank(const Uv& uv_S) const;
   bool ConfirmationHolds() const;
   /// SweepParams::flank_check: the niche's peak is not a declared source's misfit flank.
@@ -296,6 +303,7 @@ class Controller {
   bool revisiting_{false};
   std::vector<Uv> revisited_S_;
   bool revisit_niche_{false};  // the niche it initiates began on a revisit
+  std::vector<Uv> abandoned_S_;  // the bests of the niches it abandoned (NearAbandonedPeak)
 };
 
 }  // namespace swarmtwin

@@ -360,5 +360,29 @@ TEST_F(ControllerTest, SweepFollowsTheCueAlongItsLaneBeforePso) {
   EXPECT_EQ(controller.pbest().uv_S, Uv(0.12, 0.6));  // PSO starts from the lane's best reading
 }
 
+TEST_F(ControllerTest, SweepClimbsNoPeakAgainWhoseNicheItAbandoned) {
+  ControllerParams params = SweepParamsForTest();
+  params.niche.max_pso_steps = 5;
+  Controller controller(RobotId(1), surface_, params, 1);
+  double time_s = 0.0;
+  // A cue that rises along the lane and falls again: PSO starts from the lane's best (u, v).
+  const auto cross_cue = [&](double u, double v) {
+    controller.Step(At(time_s += 3.0, Uv(u, v - 0.05), kCue), {}, replica_);
+    controller.Step(At(time_s += 3.0, Uv(u, v), 2.0 * kCue), {}, replica_);
+    controller.Step(At(time_s += 3.0, Uv(u, v + 0.05), kCue), {}, replica_);
+  };
+  controller.Step(At(time_s, Uv(0.12, 0.5), kQuiet), {}, replica_);
+  cross_cue(0.12, 0.6);
+  ASSERT_EQ(controller.mode(), ControlState::kPso);
+  for (int step = 0; step <= params.niche.max_pso_steps; ++step) {
+    controller.Step(At(time_s += 3.0, Uv(0.12, 0.62), kCue), {}, replica_);
+  }
+  ASSERT_EQ(controller.mode(), ControlState::kDirectedWalk) << "the niche is abandoned";
+  cross_cue(0.3, 0.7);  // within declared_exclusion_m (0.5 m) of the abandoned niche's best
+  EXPECT_EQ(controller.mode(), ControlState::kDirectedWalk);
+  cross_cue(1.2, 0.6);  // 1.08 m from it: a new peak
+  EXPECT_EQ(controller.mode(), ControlState::kPso);
+}
+
 }  // namespace
 }  // namespace swarmtwin
