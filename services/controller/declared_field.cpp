@@ -403,6 +403,24 @@ SourceRefinement DeclaredField::RefineSource(std::size_t index, const JointFitPa
     fit.models = FitJointly(surface_, readings, std::move(fit.models), fit.anchors, joint.max_shift_m,
                             noise_sigma_mps2_, &fit.chi2);
   }
+  // An extra source that ended within max_shift_m of another source of the fit models that one's
+  // peak a second time: it is dropped and the rest refitted. Kept, it let the declared source slide
+  // onto a neighbour's peak when the neighbour's extra was left out to judge it, and that
+  // neighbour's chi2 drop came out at 2 instead of 45 000 (gen-5-57).
+  bool dropped = false;
+  for (std::size_t j = fit.models.size(); j-- > nearby.size();) {
+    const bool twice = std::any_of(fit.models.begin(), fit.models.end(), [&](const SourceModel& other) {
+      return &other != &fit.models[j] && surface_.Distance(other.uv_S, fit.models[j].uv_S) < joint.max_shift_m;
+    });
+    if (!twice) continue;
+    fit.models.erase(fit.models.begin() + static_cast<std::ptrdiff_t>(j));
+    fit.anchors.erase(fit.anchors.begin() + static_cast<std::ptrdiff_t>(j));
+    dropped = true;
+  }
+  if (dropped) {
+    fit.models = FitJointly(surface_, readings, std::move(fit.models), fit.anchors, joint.max_shift_m,
+                            noise_sigma_mps2_, &fit.chi2);
+  }
   const Uv& uv_S = fit.models[position].uv_S;
   SourceRefinement refinement{uv_S, surface_.Distance(models_[index].uv_S, uv_S), readings.size(), fit.chi2, {}};
   // Each extra source is judged by how much the fit of the rest, refitted, loses without it.

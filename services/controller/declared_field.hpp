@@ -185,7 +185,8 @@ class DeclaredField {
   /// its own source once the neighbour's readings (or declaration) are in. The extra sources are
   /// returned (SourceRefinement::extras), each refitted from where it stopped if that was at its
   /// shift limit (twice at most), with how much chi2 rises without it and the robots whose
-  /// readings lie within its 1σ ellipse. Deterministic, as FitCandidate.
+  /// readings lie within its 1σ ellipse; one that ends within joint.max_shift_m of another source
+  /// of the fit (a second model of its peak) is dropped. Deterministic, as FitCandidate.
   /// @throws swarmtwin::Error (kInvalidArgument) if index is not a declared source.
   SourceRefinement RefineSource(std::size_t index, const JointFitParams& joint) const;
 

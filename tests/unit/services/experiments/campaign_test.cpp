@@ -275,6 +275,31 @@ TEST(DeclareFitted, DeclaresASourceWithNoPeakOfItsOwnThatTheRefinementFitNeeds) 
   EXPECT_LT(fitted.sources[1].error_m, 0.05) << "source 2, fitted";
 }
 
+TEST(DeclareFitted, DeclaresTheNeighbourOfASourceThatTheRefinementFitModelledTwice) {
+  // gen-5-57: sources 1 and 3, 0.98 m apart, were declared once, between them. The declaring
+  // robot's refinement fit added an extra source on source 3 and a second one on source 1, 0.1 m
+  // from the declared model there; left out to judge the first, the declared model slid onto
+  // source 3 (the second extra kept source 1) and the fit lost only 2 in chi2 without it. With the
+  // second model of source 1 dropped, it loses 45 000: source 3 is declared.
+  const TrialMetrics trial =
+      ExplainedTrial(5, 57, {{"joint_fit", true}, {"split_peaks", true}, {"refine_declarations", true}});
+  ASSERT_EQ(trial.sources.size(), 6u);
+  EXPECT_TRUE(trial.all_sources_found());
+  EXPECT_EQ(trial.unmatched_declarations, 0);
+  EXPECT_LT(trial.sources[2].error_m, 0.05) << "source 3, fitted";
+}
+
+TEST(Niche, EndsAMissionWhosePeakNoNicheCanConfirm) {
+  // gen-11-256: beside a box, source 1's peak (minus the model of source 5, declared between the
+  // two) lies where no niche brackets it. Two robots climbed it one niche after the other, each
+  // abandoned after max_pso_steps, until the mission's 14 400 s limit; now a robot climbs no peak
+  // again whose niche it abandoned, and the mission ends.
+  const TrialMetrics trial =
+      ExplainedTrial(11, 256, {{"joint_fit", true}, {"split_peaks", true}, {"refine_declarations", true}});
+  EXPECT_TRUE(trial.all_robots_done);
+  EXPECT_LT(trial.end_time_s, 7200.0);
+}
+
 TEST(TrialConfig, UsesTheTrialSeedAndOneTrackPointPerTick) {
   Scenario scenario;
   scenario.config.mission.seed = 1;
