@@ -642,8 +642,9 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
       TrackBest(pbest_, uv_S_, amplitude);
       if (initiator_) AddNicheReading(BestReading{uv_S_, amplitude});
       ++pso_steps_;
-      if (NearDeclaredSource(pbest_.uv_S, pbest_.amplitude_mps2)) {
-        // Climbing a peak that is already declared: re-initialise as after a declaration.
+      if (NearDeclaredSource(pbest_.uv_S, pbest_.amplitude_mps2) || (initiator_ && NearAbandonedPeak(pbest_.uv_S))) {
+        // Climbing a peak that is already declared, or one whose niche it abandoned (from a start
+        // beyond its radius): re-initialise as after a declaration.
         LeaveNiche(out);
         EnterDirectedWalk(replica);
         break;

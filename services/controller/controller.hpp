@@ -52,9 +52,10 @@ struct NicheParams {
   int approach_timeout_steps{150};        ///< 7.5 min: crossing the 4 m patch takes ~80 steps
   double approach_arrival_radius_m{0.1};  ///< two steps from the target: start PSO anyway
   /// 15 min without confirmation: abandon the niche. Under Strategy::kSweep the robot then starts
-  /// no climb within sweep.declared_exclusion_m of that niche's best again: a peak that no niche
-  /// can confirm (beside an obstacle, or pushed off by a declared neighbour's model) was climbed
-  /// again and again, and the mission ran to its time limit (gen-11-256, 14 400 s).
+  /// no climb within sweep.declared_exclusion_m of that niche's best again, and ends one whose
+  /// best comes there: a peak that no niche can confirm (beside an obstacle, or pushed off by a
+  /// declared neighbour's model) was climbed again and again, and the mission ran to its time
+  /// limit (gen-11-256, 14 400 s).
   int max_pso_steps{300};
 };
 

@@ -381,7 +381,10 @@ TEST_F(ControllerTest, SweepClimbsNoPeakAgainWhoseNicheItAbandoned) {
   cross_cue(0.3, 0.7);  // within declared_exclusion_m (0.5 m) of the abandoned niche's best
   EXPECT_EQ(controller.mode(), ControlState::kDirectedWalk);
   cross_cue(1.2, 0.6);  // 1.08 m from it: a new peak
-  EXPECT_EQ(controller.mode(), ControlState::kPso);
+  ASSERT_EQ(controller.mode(), ControlState::kPso);
+  // The climb leads back to the abandoned peak: it ends there.
+  controller.Step(At(time_s += 3.0, Uv(0.5, 0.6), 3.0 * kCue), {}, replica_);
+  EXPECT_EQ(controller.mode(), ControlState::kDirectedWalk);
 }
 
 }  // namespace
