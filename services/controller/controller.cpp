@@ -642,7 +642,8 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
       TrackBest(pbest_, uv_S_, amplitude);
       if (initiator_) AddNicheReading(BestReading{uv_S_, amplitude});
       ++pso_steps_;
-      if (NearDeclaredSource(pbest_.uv_S, pbest_.amplitude_mps2) || (initiator_ && NearAbandonedPeak(pbest_.uv_S))) {
+      if (NearDeclaredSource(pbest_.uv_S, pbest_.amplitude_mps2) ||
+          (initiator_ && NearAbandonedPeak(pbest_.uv_S))) {
         // Climbing a peak that is already declared, or one whose niche it abandoned (from a start
         // beyond its radius): re-initialise as after a declaration.
         LeaveNiche(out);
@@ -979,8 +980,8 @@ void Controller::RefineDeclarations(ControllerOutput& out) {
     const bool swapped = std::any_of(fit.extras.begin(), fit.extras.end(), [&](const ExtraSource& extra) {
       return surface_.Distance(extra.model.uv_S, known.uv_S) < fit.shift_m;
     });
-    if (!adequate || swapped || surface_.Distance(refined_S, published->second.uv_S) <= params_.sweep.refine_min_shift_m ||
-        !surface_.Contains(refined_S)) {
+    if (!adequate || swapped || !surface_.Contains(refined_S) ||
+        surface_.Distance(refined_S, published->second.uv_S) <= params_.sweep.refine_min_shift_m) {
       continue;
     }
     SourceDeclaration refinement = known;
