@@ -20,6 +20,18 @@ constexpr double kMaxSigmaM = 5.0;
 constexpr int kJointIterations = 60;
 constexpr int kParamsPerSource = 5;  // u, v, ln A, ln σu, ln σv
 constexpr int kExtraRefits = 2;      // RefineSource: fits repeated from where an extra source stopped
+// ReadingsAround: a centre's shadow is widened by kShadowMarginM where its model is strong, within
+// kShadowCoreSigmas prior σ of it (above e^-2 of its peak). The fitted models know no shadow, and
+// a centre is known to a few centimetres (a declared one's p95 error is 0.08 m; a candidate's is a
+// niche's peak): a reading just outside the shadow edge drawn from the fitted centre may lie
+// inside the true one, where its source is attenuated and the model over-predicts it by up to
+// 0.7 of itself. Such readings beside a box's corner left 14 chi2 per reading in a joint fit that
+// needed the candidate by 100 000, and the revisit's adequacy rule refused it (gen-1-57). Beyond
+// the core the misfit is small and the readings hold a neighbour's peak: widened everywhere, the
+// shadow of a centre 1.3 m away took the core of an undeclared source out of a refinement's fit
+// (gen-11-144). On the 700 generated scenarios a margin of 0.10-0.20 m gave 1-4 trials more.
+constexpr double kShadowMarginM = 0.15;
+constexpr double kShadowCoreSigmas = 2.0;
 
 // The model's amplitude at uv_S, m/s² (0 beyond e^-30 of its peak).
 double ModelValue(const Surface& surface, const SourceModel& model, const Uv& uv_S) {
@@ -477,7 +489,11 @@ std::vector<FitReading> DeclaredField::ReadingsAround(const std::vector<Uv>& cen
     for (const Uv& c : centres) {
       if (surface_.Distance(c, uv_S) > params_.radius_m) continue;
       near = true;
-      shadowed = shadowed || surface_.ObstaclesCrossed(c, uv_S) > 0;
+      const Uv d_S = surface_.Displacement(c, uv_S);
+      const double eu = d_S.x() / params_.prior_sigma_u_m;
+      const double ev = d_S.y() / params_.prior_sigma_v_m;
+      const bool core = eu * eu + ev * ev <= kShadowCoreSigmas * kShadowCoreSigmas;
+      shadowed = shadowed || surface_.ObstaclesCrossed(c, uv_S, core ? kShadowMarginM : 0.0) > 0;
     }
     if (!near || shadowed) continue;
     double y = amplitude - background_mps2_;

@@ -158,7 +158,8 @@ class DeclaredField {
   std::vector<std::pair<Uv, double>> UnexplainedCues(double threshold_mps2) const;
   /// Tells a second source next to declared ones from a misfit of theirs. The readings within
   /// radius_m of the candidate or of a declared source within 2 radius_m of it (none behind an
-  /// obstacle from one of those centres within radius_m) are fitted by Levenberg-Marquardt on the
+  /// obstacle from one of those centres within radius_m, nor within 0.15 m of its shadow where
+  /// that centre's prior model is above e^-2 of its peak) are fitted by Levenberg-Marquardt on the
   /// amplitudes themselves, every amplitude and width free and every centre within
   /// joint.max_shift_m of where it started: with the nearby declared sources and the candidate
   /// (started at `residual_mps2` and the prior widths), adding extra sources while readings stay
@@ -176,8 +177,8 @@ class DeclaredField {
   /// where it started. Deterministic, as FitCandidate.
   PeakSplit SplitPeak(const Uv& peak_uv_S, double residual_mps2, const JointFitParams& joint) const;
   /// Where the readings put declared source `index` (in AddSource order) now: the readings within
-  /// radius_m of it or of a declared source within 2 radius_m of it (none behind an obstacle from
-  /// one of those within radius_m) fitted by Levenberg-Marquardt as in FitCandidate, those sources
+  /// radius_m of it or of a declared source within 2 radius_m of it (those of FitCandidate's shadow
+  /// rule left out) fitted by Levenberg-Marquardt as in FitCandidate, those sources
   /// and up to joint.max_extra_sources undeclared neighbours (seeded at the worst-explained
   /// reading farther than 2 joint.max_shift_m from every one of them) with every parameter free
   /// and each declared centre within joint.max_shift_m of where it was declared. A declaration
@@ -198,8 +199,8 @@ class DeclaredField {
   /// The robots with a kept reading within model's 1σ ellipse, ascending.
   std::vector<RobotId> RobotsWithinOneSigma(const SourceModel& model) const;
   /// The readings (above the background) within radius_m of any of `centres`, none behind an
-  /// obstacle from one of them within radius_m, less the models of the declared sources not in
-  /// `fitted`.
+  /// obstacle from one of them within radius_m nor, within 2 prior σ of it, within 0.15 m of its
+  /// shadow (declared_field.cpp says why), less the models of the declared sources not in `fitted`.
   std::vector<FitReading> ReadingsAround(const std::vector<Uv>& centres, const std::vector<std::size_t>& fitted) const;
 
   const Surface& surface_;

@@ -79,12 +79,14 @@ Uv Surface::Displacement(const Uv& a_S, const Uv& b_S) const {
   return d;
 }
 
-int Surface::ObstaclesCrossed(const Uv& a_S, const Uv& b_S) const {
+int Surface::ObstaclesCrossed(const Uv& a_S, const Uv& b_S, double margin_m) const {
   // The segment runs from a_S the short way round; on a wrapping cylinder it may leave [0, L),
   // so obstacles are also tested shifted by one turn.
   const Uv end = a_S + Displacement(a_S, b_S);
   int crossed = 0;
-  for (const RectUv& obstacle : obstacles_) {
+  for (const RectUv& bounds : obstacles_) {
+    const RectUv obstacle{bounds.u_min_m - margin_m, bounds.u_max_m + margin_m, bounds.v_min_m - margin_m,
+                          bounds.v_max_m + margin_m};
     bool hit = SegmentIntersectsRect(a_S, end, obstacle);
     if (!hit && wraps_u()) {
       for (const double shift : {-u_length_m(), u_length_m()}) {

@@ -76,8 +76,9 @@ class Surface {
   /// Distance from uv_S to its nearest wall point.
   double WallDistance(const Uv& uv_S) const;
   /// How many obstacles the straight (u, v) segment from a_S to b_S (the short way round when u
-  /// wraps) crosses, each counted once; touching an obstacle's boundary counts as crossing.
-  int ObstaclesCrossed(const Uv& a_S, const Uv& b_S) const;
+  /// wraps) crosses, each counted once; touching an obstacle's boundary counts as crossing. With
+  /// margin_m > 0 every obstacle is taken as grown by margin_m on each side (metres).
+  int ObstaclesCrossed(const Uv& a_S, const Uv& b_S, double margin_m = 0.0) const;
 
   /// Adds an obstacle (a builder step: call before sharing the surface with readers).
   /// @throws swarmtwin::Error (kInvalidArgument) unless its bounds are finite, u_min < u_max,

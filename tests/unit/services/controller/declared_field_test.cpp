@@ -30,15 +30,30 @@ double FieldAt(const std::vector<TrueSource>& sources, const Uv& uv) {
   return sum;
 }
 
+// As FieldAt, each source's part multiplied by 0.3 (the simulator's default obstacle
+// transmission) for every obstacle of `surface` between it and uv.
+double ShadowedFieldAt(const Surface& surface, const std::vector<TrueSource>& sources, const Uv& uv) {
+  double sum = kBackground;
+  for (const auto& s : sources) {
+    sum += (FieldAt({s}, uv) - kBackground) * std::pow(0.3, surface.ObstaclesCrossed(s.uv_S, uv));
+  }
+  return sum;
+}
+
 // Noisy readings on a 5 cm grid over the patch, as sweeping robots would take them, by robot 1.
-std::vector<Sample> Readings(const std::vector<TrueSource>& sources, std::uint64_t seed) {
+// With `shadowing`, none inside its obstacles and the field shadowed by them (ShadowedFieldAt).
+std::vector<Sample> Readings(const std::vector<TrueSource>& sources, std::uint64_t seed,
+                             const Surface* shadowing = nullptr) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, kNoise);
   std::vector<Sample> out;
   std::uint64_t seq = 0;
   for (double u = 0.05; u < 4.0; u += 0.05) {
     for (double v = 0.05; v < 4.0; v += 0.05) {
-      out.push_back(Sample{RobotId(1), seq++, 0.0, Uv(u, v), FieldAt(sources, Uv(u, v)) + noise(rng)});
+      const Uv uv(u, v);
+      if (shadowing && !shadowing->IsInspectable(uv)) continue;
+      const double field = shadowing ? ShadowedFieldAt(*shadowing, sources, uv) : FieldAt(sources, uv);
+      out.push_back(Sample{RobotId(1), seq++, 0.0, uv, field + noise(rng)});
     }
   }
   return out;
@@ -209,6 +224,28 @@ TEST(DeclaredFieldJointFit, AddsAnExtraSourceForAnUndeclaredNeighbour) {
   EXPECT_NEAR(fit.candidate.uv_S.x(), 2.5, 0.03);
   EXPECT_NEAR(fit.candidate.uv_S.y(), 2.05, 0.03);
   EXPECT_GT(fit.chi2_without - fit.chi2_with, 1e4);
+}
+
+TEST(DeclaredFieldJointFit, LeavesOutTheReadingsBesideTheShadowEdgeOfADeclaredSourceSlightlyOff) {
+  PlaneSurface surface(4.0, 4.0);
+  surface.AddObstacle(RectUv{1.865, 2.808, 2.01, 2.164});
+  // A above the box's left end, declared 0.08 m off its centre; B, the candidate, below the box
+  // and left of its corner. Drawn from A's declared centre, the shadow's edge misses readings
+  // beside the corner that A's true centre shadows (gen-1-57).
+  const std::vector<TrueSource> truth{{Uv(1.947, 2.52), 3.8e-4, 0.32, 0.65}, {Uv(1.729, 1.434), 4.42e-4, 0.33, 0.79}};
+  DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});
+  for (const Sample& s : Readings(truth, 12, &surface)) field.Observe(s);
+  const Uv declared(1.909, 2.59);
+  field.AddSource(DeclaredAt(declared, ShadowedFieldAt(surface, truth, declared)));
+  field.Refit();
+  const Uv peak(1.705, 1.477);
+  const CandidateFit fit =
+      field.FitCandidate(peak, field.Unexplained(peak, ShadowedFieldAt(surface, truth, peak)), JointFitParams{});
+  EXPECT_GT(fit.chi2_without - fit.chi2_with, 1e4);
+  // The fit explains what it keeps (JointFitParams::adequate_chi2).
+  EXPECT_LE(fit.chi2_with, 3.0 * static_cast<double>(fit.readings));
+  EXPECT_NEAR(fit.candidate.uv_S.x(), 1.729, 0.05);
+  EXPECT_NEAR(fit.candidate.uv_S.y(), 1.434, 0.05);
 }
 
 TEST(DeclaredFieldJointFit, FitsNothingWithoutADeclaredSourceNearby) {

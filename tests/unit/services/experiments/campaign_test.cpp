@@ -199,6 +199,20 @@ TEST(JointFit, DeclaresAtTheNichesPeakWhereTheFittedCentreLiesBehindABox) {
   EXPECT_LT(joint.sources[0].error_m, 0.3) << "source 1, declared at the niche's peak";
 }
 
+TEST(JointFit, ConfirmsASourceBesideTheShadowEdgeOfADeclaredNeighbour) {
+  // gen-1-57: source 3, declared 0.08 m off, lies 1.1 m from source 1 across a box's end. Drawn
+  // from where it was declared, its shadow's edge missed readings beside the box's corner that it
+  // shadows: the joint fit of source 1's niches left 14 chi2 per reading, and the revisit's
+  // adequacy rule refused source 1 until both niches ran out of steps. With the shadow widened
+  // where the model is strong the fit explains its readings.
+  const TrialMetrics trial =
+      ExplainedTrial(1, 57, {{"joint_fit", true}, {"split_peaks", true}, {"refine_declarations", true}});
+  ASSERT_EQ(trial.sources.size(), 4u);
+  EXPECT_TRUE(trial.all_sources_found());
+  EXPECT_EQ(trial.unmatched_declarations, 0);
+  EXPECT_LT(trial.sources[0].error_m, 0.05) << "source 1";
+}
+
 TEST(Niche, ConfirmsAPeakWhoseRecruitPassedAStrongerReadingOnANeighboursFlank) {
   // gen-11-93: the recruit walking to source 1's niche read 4.65e-4 m/s² on source 2's flank,
   // 0.86 m from the initiator's best (4.56e-4) and within the niche's radius. That reading stayed

@@ -194,6 +194,27 @@ TEST(SurfaceTest, ObstacleTouchingTheSeamBlocksBothSides) {
   EXPECT_TRUE(s.IsInspectable(Uv(0.01, 0.3)));
 }
 
+TEST(SurfaceTest, CountsTheObstaclesASegmentCrossesEachOnceAndGrownByAMargin) {
+  PlaneSurface s(4.0, 4.0);
+  s.AddObstacle(RectUv{1.0, 2.0, 1.0, 1.5});
+  s.AddObstacle(RectUv{2.5, 3.0, 1.0, 1.5});
+  EXPECT_EQ(s.ObstaclesCrossed(Uv(0.5, 1.2), Uv(3.5, 1.2)), 2);
+  EXPECT_EQ(s.ObstaclesCrossed(Uv(0.5, 1.2), Uv(1.5, 1.2)), 1);  // ends inside the first
+  EXPECT_EQ(s.ObstaclesCrossed(Uv(0.5, 1.5), Uv(2.2, 1.5)), 1);  // along its boundary
+  // Passing 0.05 m above the first: clear of it, but not of it grown by 0.1 m.
+  EXPECT_EQ(s.ObstaclesCrossed(Uv(0.5, 1.55), Uv(2.2, 1.55)), 0);
+  EXPECT_EQ(s.ObstaclesCrossed(Uv(0.5, 1.55), Uv(2.2, 1.55), 0.1), 1);
+  EXPECT_EQ(s.ObstaclesCrossed(Uv(0.5, 1.55), Uv(2.2, 1.55), 0.04), 0);
+}
+
+TEST(SurfaceTest, ObstacleGrownByAMarginIsCrossedAcrossTheSeam) {
+  CylinderSurface s(1.0, 2 * kPi, 1.0);
+  s.AddObstacle(RectUv{0.1, 0.3, 0.2, 0.4});
+  // From just left of the seam the short way round passes 0.05 m below the obstacle.
+  EXPECT_EQ(s.ObstaclesCrossed(Uv(2 * kPi - 0.2, 0.15), Uv(0.6, 0.15)), 0);
+  EXPECT_EQ(s.ObstaclesCrossed(Uv(2 * kPi - 0.2, 0.15), Uv(0.6, 0.15), 0.1), 1);
+}
+
 TEST(SurfaceTest, RejectsInvalidObstaclesWithMessages) {
   PlaneSurface s(4.0, 4.0);
   const std::string inverted = ErrorMessage([&] { s.AddObstacle(RectUv{2.0, 1.0, 0.0, 1.0}); });
