@@ -20,7 +20,7 @@ constexpr double kMaxSigmaM = 5.0;
 constexpr int kJointIterations = 60;
 constexpr int kParamsPerSource = 5;  // u, v, ln A, ln σu, ln σv
 constexpr int kExtraRefits = 2;      // RefineSource: fits repeated from where an extra source stopped
-// ReadingsAround: a centre's shadow is widened by kShadowMarginM where its model is strong, within
+// InShadow: a centre's shadow is widened by kShadowMarginM where its model is strong, within
 // kShadowCoreSigmas prior σ of it (above e^-2 of its peak). The fitted models know no shadow, and
 // a centre is known to a few centimetres (a declared one's p95 error is 0.08 m; a candidate's is a
 // niche's peak): a reading just outside the shadow edge drawn from the fitted centre may lie
@@ -238,6 +238,14 @@ void DeclaredField::Observe(const Sample& sample) {
                         std::make_pair(sample.uv_S, sample.amplitude_mps2)).second) {
     dirty_ = true;
   }
+}
+
+bool DeclaredField::InShadow(const Uv& centre_uv_S, const Uv& uv_S) const {
+  const Uv d_S = surface_.Displacement(centre_uv_S, uv_S);
+  const double eu = d_S.x() / params_.prior_sigma_u_m;
+  const double ev = d_S.y() / params_.prior_sigma_v_m;
+  const bool core = eu * eu + ev * ev <= kShadowCoreSigmas * kShadowCoreSigmas;
+  return surface_.ObstaclesCrossed(centre_uv_S, uv_S, core ? kShadowMarginM : 0.0) > 0;
 }
 
 double DeclaredField::ModelAt(const SourceModel& model, const Uv& uv_S) const {
@@ -489,11 +497,7 @@ std::vector<FitReading> DeclaredField::ReadingsAround(const std::vector<Uv>& cen
     for (const Uv& c : centres) {
       if (surface_.Distance(c, uv_S) > params_.radius_m) continue;
       near = true;
-      const Uv d_S = surface_.Displacement(c, uv_S);
-      const double eu = d_S.x() / params_.prior_sigma_u_m;
-      const double ev = d_S.y() / params_.prior_sigma_v_m;
-      const bool core = eu * eu + ev * ev <= kShadowCoreSigmas * kShadowCoreSigmas;
-      shadowed = shadowed || surface_.ObstaclesCrossed(c, uv_S, core ? kShadowMarginM : 0.0) > 0;
+      shadowed = shadowed || InShadow(c, uv_S);
     }
     if (!near || shadowed) continue;
     double y = amplitude - background_mps2_;

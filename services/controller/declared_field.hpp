@@ -193,6 +193,9 @@ class DeclaredField {
 
  private:
   double ModelAt(const SourceModel& model, const Uv& uv_S) const;
+  /// Behind an obstacle from centre_uv_S, or within 0.15 m of its shadow where the centre's prior
+  /// model is above e^-2 of its peak (declared_field.cpp says why).
+  bool InShadow(const Uv& centre_uv_S, const Uv& uv_S) const;
   void Fit(std::size_t source);
   /// The declared sources within 2 radius_m of uv_S.
   std::vector<std::size_t> Nearby(const Uv& uv_S) const;
