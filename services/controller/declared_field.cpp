@@ -20,16 +20,17 @@ constexpr double kMaxSigmaM = 5.0;
 constexpr int kJointIterations = 60;
 constexpr int kParamsPerSource = 5;  // u, v, ln A, ln σu, ln σv
 constexpr int kExtraRefits = 2;      // RefineSource: fits repeated from where an extra source stopped
-// InShadow: a centre's shadow is widened by kShadowMarginM where its model is strong, within
-// kShadowCoreSigmas prior σ of it (above e^-2 of its peak). The fitted models know no shadow, and
-// a centre is known to a few centimetres (a declared one's p95 error is 0.08 m; a candidate's is a
-// niche's peak): a reading just outside the shadow edge drawn from the fitted centre may lie
-// inside the true one, where its source is attenuated and the model over-predicts it by up to
-// 0.7 of itself. Such readings beside a box's corner left 14 chi2 per reading in a joint fit that
-// needed the candidate by 100 000, and the revisit's adequacy rule refused it (gen-1-57). Beyond
-// the core the misfit is small and the readings hold a neighbour's peak: widened everywhere, the
-// shadow of a centre 1.3 m away took the core of an undeclared source out of a refinement's fit
-// (gen-11-144). On the 700 generated scenarios a margin of 0.10-0.20 m gave 1-4 trials more.
+// InShadow, the readings every fit here leaves out: a centre's shadow is widened by kShadowMarginM
+// where its model is strong, within kShadowCoreSigmas prior σ of it (above e^-2 of its peak). The
+// fitted models know no shadow, and a centre is known to a few centimetres (a declared one's p95
+// error is 0.08 m; a candidate's is a niche's peak): a reading just outside the shadow edge drawn
+// from the fitted centre may lie inside the true one, where its source is attenuated and the
+// model over-predicts it by up to 0.7 of itself. Such readings beside a box's corner left 14 chi2
+// per reading in a joint fit that needed the candidate by 100 000, and the revisit's adequacy
+// rule refused it (gen-1-57). Beyond the core the misfit is small and the readings hold a
+// neighbour's peak: widened everywhere, the shadow of a centre 1.3 m away took the core of an
+// undeclared source out of a refinement's fit (gen-11-144). On the 700 generated scenarios a
+// margin of 0.10-0.20 m gave 1-4 trials more (EXPERIMENTS.md §4).
 constexpr double kShadowMarginM = 0.15;
 constexpr double kShadowCoreSigmas = 2.0;
 
@@ -287,7 +288,7 @@ void DeclaredField::Fit(std::size_t source) {
     if (d_S.norm() > params_.radius_m) continue;
     // Behind an obstacle the field is weakened by an amount the model does not know: such a
     // reading would narrow the fit and leave the open side's flank unexplained (a false cue).
-    if (surface_.ObstaclesCrossed(model.uv_S, uv_S) > 0) continue;
+    if (InShadow(model.uv_S, uv_S)) continue;
     double y = amplitude - background_mps2_;
     for (std::size_t k = 0; k < models_.size(); ++k) {
       if (k != source) y -= ModelAt(models_[k], uv_S);
@@ -514,7 +515,7 @@ PeakSplit DeclaredField::SplitPeak(const Uv& peak_uv_S, double residual_mps2,
   std::vector<FitReading> readings;
   for (const auto& [key, reading] : readings_) {
     const auto& [uv_S, amplitude] = reading;
-    if (surface_.Distance(peak_uv_S, uv_S) > joint.split_radius_m || surface_.ObstaclesCrossed(peak_uv_S, uv_S) > 0) {
+    if (surface_.Distance(peak_uv_S, uv_S) > joint.split_radius_m || InShadow(peak_uv_S, uv_S)) {
       continue;
     }
     readings.push_back({uv_S, amplitude - background_mps2_ - Explained(uv_S)});

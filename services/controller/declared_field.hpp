@@ -8,7 +8,8 @@
 /// is linear in (ln A, 1/2σu², 1/2σv²), so each fit is a 3 x 3 weighted least squares (weight
 /// (r - b)², the inverse variance of the log of a noisy reading), with readings above
 /// floor_sigmas noise σ only, none behind an obstacle as seen from the source (its shadow, which
-/// the model does not have: there it over-explains, which hides nothing new), a weak prior
+/// the model does not have: there it over-explains, which hides nothing new; near the source
+/// widened by 0.15 m, as every fit here does, InShadow), a weak prior
 /// (prior_*) that keeps it defined when the readings lie along one lane, and trimming: readings
 /// well above the model (another peak's slope) are left out and the fit repeated, each round
 /// judging every reading against the last fit, the first against the prior's shape. The sources are fitted in turn, each against the readings minus
@@ -157,9 +158,8 @@ class DeclaredField {
   /// model is fitted, though its readings were taken before (SweepParams::revisit).
   std::vector<std::pair<Uv, double>> UnexplainedCues(double threshold_mps2) const;
   /// Tells a second source next to declared ones from a misfit of theirs. The readings within
-  /// radius_m of the candidate or of a declared source within 2 radius_m of it (none behind an
-  /// obstacle from one of those centres within radius_m, nor within 0.15 m of its shadow where
-  /// that centre's prior model is above e^-2 of its peak) are fitted by Levenberg-Marquardt on the
+  /// radius_m of the candidate or of a declared source within 2 radius_m of it (none in the
+  /// shadow, InShadow, of one of those centres within radius_m) are fitted by Levenberg-Marquardt on the
   /// amplitudes themselves, every amplitude and width free and every centre within
   /// joint.max_shift_m of where it started: with the nearby declared sources and the candidate
   /// (started at `residual_mps2` and the prior widths), adding extra sources while readings stay
@@ -170,7 +170,7 @@ class DeclaredField {
   CandidateFit FitCandidate(const Uv& candidate_uv_S, double residual_mps2,
                             const JointFitParams& joint) const;
   /// One source at a peak of the unexplained readings, or two whose fields merge into that one
-  /// maximum: the readings within joint.split_radius_m of peak_uv_S (none behind an obstacle from it), minus
+  /// maximum: the readings within joint.split_radius_m of peak_uv_S (none in its shadow, InShadow), minus
   /// every declared model, fitted by Levenberg-Marquardt with one source (started at the peak,
   /// `residual_mps2` and the prior widths) and with two, started either side of the one's centre
   /// along u and along v (the better of the two kept); every centre within joint.max_shift_m of
@@ -201,9 +201,9 @@ class DeclaredField {
   std::vector<std::size_t> Nearby(const Uv& uv_S) const;
   /// The robots with a kept reading within model's 1σ ellipse, ascending.
   std::vector<RobotId> RobotsWithinOneSigma(const SourceModel& model) const;
-  /// The readings (above the background) within radius_m of any of `centres`, none behind an
-  /// obstacle from one of them within radius_m nor, within 2 prior σ of it, within 0.15 m of its
-  /// shadow (declared_field.cpp says why), less the models of the declared sources not in `fitted`.
+  /// The readings (above the background) within radius_m of any of `centres`, none in the shadow
+  /// of one of them within radius_m (InShadow), less the models of the declared sources not in
+  /// `fitted`.
   std::vector<FitReading> ReadingsAround(const std::vector<Uv>& centres, const std::vector<std::size_t>& fitted) const;
 
   const Surface& surface_;
