@@ -232,15 +232,16 @@ TEST(DeclaredFieldJointFit, LeavesOutTheReadingsBesideTheShadowEdgeOfADeclaredSo
   // A above the box's left end, declared 0.08 m off its centre; B, the candidate, below the box
   // and left of its corner. Drawn from A's declared centre, the shadow's edge misses readings
   // beside the corner that A's true centre shadows (gen-1-57).
-  const std::vector<TrueSource> truth{{Uv(1.947, 2.52), 3.8e-4, 0.32, 0.65}, {Uv(1.729, 1.434), 4.42e-4, 0.33, 0.79}};
+  const std::vector<TrueSource> truth{{Uv(1.947, 2.52), 3.8e-4, 0.32, 0.65},
+                                      {Uv(1.729, 1.434), 4.42e-4, 0.33, 0.79}};
   DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});
   for (const Sample& s : Readings(truth, 12, &surface)) field.Observe(s);
   const Uv declared(1.909, 2.59);
   field.AddSource(DeclaredAt(declared, ShadowedFieldAt(surface, truth, declared)));
   field.Refit();
   const Uv peak(1.705, 1.477);
-  const CandidateFit fit =
-      field.FitCandidate(peak, field.Unexplained(peak, ShadowedFieldAt(surface, truth, peak)), JointFitParams{});
+  const double residual = field.Unexplained(peak, ShadowedFieldAt(surface, truth, peak));
+  const CandidateFit fit = field.FitCandidate(peak, residual, JointFitParams{});
   EXPECT_GT(fit.chi2_without - fit.chi2_with, 1e4);
   // The fit explains what it keeps (JointFitParams::adequate_chi2).
   EXPECT_LE(fit.chi2_with, 3.0 * static_cast<double>(fit.readings));

@@ -138,6 +138,12 @@ TrialMetrics ExplainedTrial(std::uint64_t generator_seed, int index, const nlohm
   return RunCampaign({{name, ParseScenarioText(document.dump(), "")}}, options).scenarios[0].trials[0];
 }
 
+// The same with the sweep's defaults: the joint fit, the split and the refinement on.
+TrialMetrics SweepTrial(std::uint64_t generator_seed, int index) {
+  return ExplainedTrial(generator_seed, index,
+                        {{"joint_fit", true}, {"split_peaks", true}, {"refine_declarations", true}});
+}
+
 TEST(FlankCheck, RefusesTheFlankOfADeclaredSourceThatItsModelUnderFits) {
   // gen-11-54: without the check a peak of the unexplained readings on source 2's far flank,
   // 1.5 m from it along v and farther from the others, is declared (1.2e-4 m/s²); its raw
@@ -205,8 +211,7 @@ TEST(JointFit, ConfirmsASourceBesideTheShadowEdgeOfADeclaredNeighbour) {
   // shadows: the joint fit of source 1's niches left 14 chi2 per reading, and the revisit's
   // adequacy rule refused source 1 until both niches ran out of steps. With the shadow widened
   // where the model is strong the fit explains its readings.
-  const TrialMetrics trial =
-      ExplainedTrial(1, 57, {{"joint_fit", true}, {"split_peaks", true}, {"refine_declarations", true}});
+  const TrialMetrics trial = SweepTrial(1, 57);
   ASSERT_EQ(trial.sources.size(), 4u);
   EXPECT_TRUE(trial.all_sources_found());
   EXPECT_EQ(trial.unmatched_declarations, 0);
@@ -295,8 +300,7 @@ TEST(DeclareFitted, DeclaresTheNeighbourOfASourceThatTheRefinementFitModelledTwi
   // from the declared model there; left out to judge the first, the declared model slid onto
   // source 3 (the second extra kept source 1) and the fit lost only 2 in chi2 without it. With the
   // second model of source 1 dropped, it loses 45 000: source 3 is declared.
-  const TrialMetrics trial =
-      ExplainedTrial(5, 57, {{"joint_fit", true}, {"split_peaks", true}, {"refine_declarations", true}});
+  const TrialMetrics trial = SweepTrial(5, 57);
   ASSERT_EQ(trial.sources.size(), 6u);
   EXPECT_TRUE(trial.all_sources_found());
   EXPECT_EQ(trial.unmatched_declarations, 0);
@@ -308,8 +312,7 @@ TEST(Niche, EndsAMissionWhosePeakNoNicheCanConfirm) {
   // two) lies where no niche brackets it. Two robots climbed it one niche after the other, each
   // abandoned after max_pso_steps, until the mission's 14 400 s limit; now a robot climbs no peak
   // again whose niche it abandoned, and the mission ends.
-  const TrialMetrics trial =
-      ExplainedTrial(11, 256, {{"joint_fit", true}, {"split_peaks", true}, {"refine_declarations", true}});
+  const TrialMetrics trial = SweepTrial(11, 256);
   EXPECT_TRUE(trial.all_robots_done);
   EXPECT_LT(trial.end_time_s, 7200.0);
 }
