@@ -47,3 +47,5 @@ swarmtwin_add_unit_test(wire_test SOURCES wire/wire_test.cpp LIBS swarmtwin::wir
 swarmtwin_add_unit_test(region_shards_test SOURCES coverage/region_shards_test.cpp
   LIBS swarmtwin::coverage)
 swarmtwin_add_unit_test(shard_status_test SOURCES wire/shard_status_test.cpp LIBS swarmtwin::wire)
+
+swarmtwin_add_unit_test(mcap_test SOURCES mcap/mcap_test.cpp LIBS swarmtwin::mcap)
