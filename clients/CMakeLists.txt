@@ -1,5 +1,6 @@
 add_subdirectory(cli)
 add_subdirectory(gateway)
+add_subdirectory(recorder)
 if(SWARMTWIN_BUILD_INTEROP)
   add_subdirectory(cyclone)
 endif()

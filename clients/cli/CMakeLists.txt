@@ -4,6 +4,7 @@ add_library(swarmtwin_cli_core STATIC
   commands.cpp commands.hpp
   heat_map.cpp heat_map.hpp
   inbox.hpp
+  replay.cpp replay.hpp
   report.cpp report.hpp
   sim_result.cpp sim_result.hpp
   surface_svg.cpp surface_svg.hpp
@@ -14,7 +15,7 @@ add_library(swarmtwin_cli_core STATIC
   wire_json.cpp wire_json.hpp)
 add_library(swarmtwin::cli_core ALIAS swarmtwin_cli_core)
 target_link_libraries(swarmtwin_cli_core
-  PUBLIC swarmtwin::common swarmtwin::dds swarmtwin::wire swarmtwin::scenario swarmtwin::coverage
+  PUBLIC swarmtwin::common swarmtwin::dds swarmtwin::wire swarmtwin::history swarmtwin::scenario swarmtwin::coverage
     nlohmann_json::nlohmann_json
   PRIVATE swarmtwin::warnings)
 

@@ -1,5 +1,6 @@
 // swarmtwin: the operator CLI of the swarmtwin digital twin. See clients/cli/README.md.
 #include "clients/cli/commands.hpp"
+#include "clients/cli/replay.hpp"
 #include "services/dds/shutdown.hpp"
 
 #include <CLI/CLI.hpp>
@@ -37,6 +38,8 @@ constexpr const char* kFooter =
     "  swarmtwin report --sim-result missions/x/sim-result.json \\\n"
     "      --scenario config/scenarios/scenario-1.json --out missions/x\n"
     "                                        report.json, coverage.ot, surface.svg and tables\n"
+    "  swarmtwin replay missions/x/mission.mcap --max-rate\n"
+    "                                        a recorded mission back onto DDS, for a fresh twin\n"
     "\n"
     "Run 'swarmtwin COMMAND --help' for a command's options. Global options (--json, --timeout,\n"
     "--domain, --profile) may stand before or after the command.\n"
@@ -169,6 +172,32 @@ int main(int argc, char** argv) {
       "unrolled surface: coverage, obstacles, robot tracks, true and found sources), and prints tables.\n"
       "\nExample: swarmtwin report --sim-result sim-result.json --scenario config/scenarios/scenario-1.json --out out");
 
+  ReplayOptions replay;
+  double from_s = 0;
+  double to_s = 0;
+  auto* replay_cmd = app.add_subcommand("replay", "write a recording's robot-side topics back onto DDS, for a fresh twin");
+  replay_cmd->add_option("file", replay.file, "the recording (swarmtwin-recorder's MCAP file)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  auto* rate_option = replay_cmd->add_option("--rate", replay.rate, "x real time, by the recorded receive times")
+                          ->check(CLI::Range(0.001, 1e6))
+                          ->capture_default_str();
+  replay_cmd->add_flag("--max-rate", replay.max_rate, "as fast as the readers acknowledge")->excludes(rate_option);
+  auto* from_option = replay_cmd->add_option("--from", from_s, "start at this mission time (s)")->check(CLI::Range(0.0, 1e9));
+  auto* to_option = replay_cmd->add_option("--to", to_s, "stop after this mission time (s)")->check(CLI::Range(0.0, 1e9));
+  replay_cmd->add_option("--topics", replay.topics,
+                         "topic names to replay (default: swarmtwin/robot/state, swarmtwin/robot/samples, "
+                         "swarmtwin/robot/source_report, swarmtwin/mission/command: what a twin reads)");
+  replay_cmd->footer(
+      "\nThe records keep their robot ids and sequence numbers; start the twin with the recording's mission\n"
+      "id (swarmtwin-twin --mission-id N) and a fresh --state-dir. Mission time is the recording's mission\n"
+      "clock: the latest mission time of the robot-side records before a message.\n"
+      "\nExample: swarmtwin replay missions/x/mission.mcap --max-rate");
+
+  std::string recording_file;
+  auto* recording_cmd = app.add_subcommand("recording", "what a recording holds: chunks, messages per topic, metadata");
+  recording_cmd->add_option("file", recording_file, "the recording (MCAP)")->required()->check(CLI::ExistingFile);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -184,7 +213,9 @@ int main(int argc, char** argv) {
   if (!identity.empty()) setenv("SWARMTWIN_SECURITY_IDENTITY", identity.c_str(), 1);
 
   // watch stops cleanly on Ctrl-C; the signal mask must be set before DDS starts its threads.
-  if (*watch_cmd) ShutdownSignal::Install();
+  if (*watch_cmd || *replay_cmd) ShutdownSignal::Install();
+  if (from_option->count() > 0) replay.from_s = from_s;
+  if (to_option->count() > 0) replay.to_s = to_s;
 
   try {
     if (*status) return RunStatus(global);
@@ -198,6 +229,8 @@ int main(int argc, char** argv) {
     if (*least) return RunCoverageLeast(global, k, window_m);
     if (*command) return RunCommand(global, action);
     if (*report_cmd) return RunReport(global, report);
+    if (*replay_cmd) return RunReplay(global, replay);
+    if (*recording_cmd) return RunRecordingInfo(global, recording_file);
   } catch (const Error& e) {
     std::cerr << "swarmtwin: " << e.what() << '\n';
     return ExitCodeFor(e);

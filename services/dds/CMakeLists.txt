@@ -9,6 +9,7 @@ add_library(swarmtwin_dds
   participant.cpp participant.hpp
   partitions.cpp partitions.hpp
   qos.cpp qos.hpp
+  raw_endpoint.cpp raw_endpoint.hpp
   reply_filter.cpp reply_filter.hpp
   request_reply.cpp request_reply.hpp
   security.cpp security.hpp

@@ -23,6 +23,7 @@
 #include <functional>
 #include <mutex>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -65,13 +66,15 @@ std::string TopicLabel(TopicId topic);
 
 /// The incarnation of the process that wrote a sample: a 64-bit FNV-1a hash of its writer's GUID
 /// prefix (one per participant, so a robot's samples, states and reports share it, and a
-/// restarted robot gets a new one). Never 0, which records use for "unknown".
-inline std::uint64_t IncarnationOf(const eprosima::fastdds::dds::SampleInfo& info) {
+/// restarted robot gets a new one). Never 0, which records use for "unknown". IncarnationOfPrefix
+/// is the same of the prefix's 12 octets (e.g. parsed from a recording's writer_guid).
+inline std::uint64_t IncarnationOfPrefix(std::span<const std::uint8_t, 12> guid_prefix) {
   std::uint64_t hash = 14695981039346656037ULL;
-  for (const auto octet : info.sample_identity.writer_guid().guidPrefix.value) {
-    hash = (hash ^ static_cast<std::uint8_t>(octet)) * 1099511628211ULL;
-  }
+  for (const auto octet : guid_prefix) hash = (hash ^ octet) * 1099511628211ULL;
   return hash == 0 ? 1 : hash;
+}
+inline std::uint64_t IncarnationOf(const eprosima::fastdds::dds::SampleInfo& info) {
+  return IncarnationOfPrefix(info.sample_identity.writer_guid().guidPrefix.value);
 }
 
 /// Wakes a thread of ours when any of the readers that share it has data: Fast DDS's listener

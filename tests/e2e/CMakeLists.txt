@@ -14,4 +14,4 @@ add_dependencies(dds_mission_test swarmtwin-twin swarmtwin-sim)
 swarmtwin_add_isolated_test(mission_script_test LABEL e2e TIMEOUT 900
   SOURCES mission_script_test.cpp
   LIBS swarmtwin::scenario swarmtwin::coverage nlohmann_json::nlohmann_json swarmtwin::test_support)
-add_dependencies(mission_script_test swarmtwin_cli swarmtwin-twin swarmtwin-sim)
+add_dependencies(mission_script_test swarmtwin_cli swarmtwin-twin swarmtwin-sim swarmtwin-recorder)

@@ -94,6 +94,10 @@ TEST(MissionScript, RunsAShortMissionAndWritesAReportThatAgreesWithTheTwin) {
   EXPECT_NE(output.find("phase=COMPLETE"), std::string::npos) << output;
   EXPECT_NE(output.find("Sources (ground truth"), std::string::npos) << output;
   EXPECT_NE(output.find(out + "/report.json"), std::string::npos) << output;
+  // Every mission is recorded by default, and the script says how big the recording is.
+  EXPECT_GT(std::filesystem::file_size(out + "/mission.mcap"), 1000u);
+  EXPECT_NE(output.find("mission: recording " + out + "/mission.mcap, "), std::string::npos) << output;
+  EXPECT_NE(output.find(" 0 lost"), std::string::npos) << output;
 
   const std::vector<std::string> leftovers = LeftoverChildren();
   EXPECT_TRUE(leftovers.empty()) << "left behind: " << (leftovers.empty() ? "" : leftovers.front());
