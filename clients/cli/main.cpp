@@ -38,6 +38,7 @@ constexpr const char* kFooter =
     "  swarmtwin report --sim-result missions/x/sim-result.json \\\n"
     "      --scenario config/scenarios/scenario-1.json --out missions/x\n"
     "                                        report.json, coverage.ot, surface.svg and tables\n"
+    "  swarmtwin status --at 600             the mission at t = 600 s (a twin with --history FILE)\n"
     "  swarmtwin replay missions/x/mission.mcap --max-rate\n"
     "                                        a recorded mission back onto DDS, for a fresh twin\n"
     "\n"
@@ -70,6 +71,11 @@ int main(int argc, char** argv) {
   app.add_option("--profile", profile,
                  "Fast DDS XML profile (default: $SWARMTWIN_DDS_PROFILE, else config/dds/fastdds-loopback.xml)")
       ->check(CLI::ExistingFile);
+  double at_s = 0;
+  auto* at_option = app.add_option("--at", at_s,
+                                   "status, robots, sources, map, coverage: the mission at this mission time (s), "
+                                   "rebuilt by a twin started with --history FILE")
+                        ->check(CLI::Range(0.0, 1e9));
   std::string security_dir;
   std::string identity;
   app.add_option("--security", security_dir,
@@ -208,6 +214,13 @@ int main(int argc, char** argv) {
   global.timeout_given = timeout_option->count() > 0;
   global.connect.profile_file = profile;
   global.connect.domain_id = domain;
+  if (at_option->count() > 0) {
+    if (*watch_cmd || *command || *report_cmd || *replay_cmd || *recording_cmd) {
+      std::cerr << "swarmtwin: --at applies to status, robots, sources, map and coverage only\n";
+      return kExitBadArguments;
+    }
+    global.connect.at_mission_time_s = at_s;
+  }
   // Every participant of this process reads the PKI from the environment (services/dds/security.hpp).
   if (!security_dir.empty()) setenv("SWARMTWIN_SECURITY_DIR", security_dir.c_str(), 1);
   if (!identity.empty()) setenv("SWARMTWIN_SECURITY_IDENTITY", identity.c_str(), 1);

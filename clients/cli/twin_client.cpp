@@ -39,6 +39,10 @@ TwinClient::~TwinClient() {
 
 std::vector<std::vector<msg::QueryReply>> TwinClient::Ask(msg::QueryRequest request) {
   const std::string what = swarmtwin::dds::QueryKindName(request.kind());
+  if (options_.at_mission_time_s && request.kind() != msg::QUERY_KIND_COMMAND) {
+    request.at_time(true);
+    request.at_mission_time_s(*options_.at_mission_time_s);
+  }
   std::vector<std::vector<msg::QueryReply>> shards;
   try {
     shards = client_->RequestAllShards(request, options_.timeout);

@@ -8,6 +8,7 @@
 #include "services/dds/request_reply.hpp"
 
 #include <chrono>
+#include <optional>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -27,6 +28,9 @@ struct ConnectOptions {
   std::string profile_file;
   int domain_id{-1};
   std::chrono::milliseconds timeout{std::chrono::seconds(5)};
+  /// Read queries ask for this mission time (s) instead of the present: the twin answers from
+  /// its recording (swarmtwin-twin --history FILE). Commands are never sent with it.
+  std::optional<double> at_mission_time_s;
 };
 
 /// The domain id that options resolve to.

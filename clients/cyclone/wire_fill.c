@@ -232,6 +232,8 @@ void FillQueryRequest(void* sample, Rng* rng, uint32_t index) {
   r->k = U32(rng);
   r->window_m = Value(rng);
   r->command = (swarmtwin_msg_CommandKind)RngBelow(rng, 4);
+  r->at_time = Bool(rng);
+  r->at_mission_time_s = Value(rng);
 }
 
 void FillQueryReply(void* sample, Rng* rng, uint32_t index) {

@@ -196,6 +196,8 @@ void QueryRequestToJson(Json* json, const char* key, const swarmtwin_msg_QueryRe
   JsonUint(json, "k", r->k);
   JsonDouble(json, "window_m", r->window_m);
   JsonInt(json, "command", (int64_t)r->command);
+  JsonBool(json, "at_time", r->at_time);
+  JsonDouble(json, "at_mission_time_s", r->at_mission_time_s);
   JsonEndObject(json);
 }
 

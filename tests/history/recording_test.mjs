@@ -141,11 +141,23 @@ try {
   const full = await startRecorder("recorder-full", path.join(fullDir, "full.mcap"));
   await sleep(1000);  // the recorders' readers match the robots' writers as the twin's do
 
+  // 100x real time: slow enough to pause the mission twice and note what the live twin answered.
   const sim = run("sim", bins.sim, ["--scenario", scenario, "--mission-id", "1", "--wait-for-twin", "30", "--linger", "600",
-                                    "--result", path.join(dir, "sim-result.json")]);
-  // SIGKILL one recorder mid-mission, once the twin has a third of the map.
-  await waitFor(async () => (await cliJson(["status"])).coverage_fraction > 0.3, 120000, "a third of the map covered");
-  await stop(killed, "SIGKILL");
+                                    "--real-time-factor", "100", "--result", path.join(dir, "sim-result.json")]);
+  const pauses = [];
+  for (const fraction of [0.3, 0.6]) {
+    await waitFor(async () => (await cliJson(["status"])).coverage_fraction > fraction, 120000, `${fraction} of the map covered`);
+    // SIGKILL one recorder mid-mission.
+    if (fraction === 0.3) await stop(killed, "SIGKILL");
+    check((await exec(bins.cli, ["command", "pause", "--timeout", "10"])).code === 0, `paused at coverage > ${fraction}`);
+    await waitFor(async () => (await cliJson(["robots"])).every((r) => r.state === "PAUSED"), 20000, "every robot PAUSED");
+    const status = await settled();
+    const robots = await cliJson(["robots"]);
+    const ot = path.join(dir, `live-${fraction}.ot`);
+    check((await exec(bins.cli, ["map", "export", ot, "--timeout", "10"])).code === 0, "the paused twin's map exported");
+    pauses.push({ t: Math.max(...robots.map((r) => r.mission_time_s)), status, robots, sources: await cliJson(["sources"]), ot });
+    check((await exec(bins.cli, ["command", "resume", "--timeout", "10"])).code === 0, "resumed");
+  }
   await waitFor(() => existsSync(path.join(dir, "sim-result.json")), 180000, "the mission to end");
   const live = await settled();
   check(live.phase === "COMPLETE", `the live twin completed the mission (phase ${live.phase})`);
@@ -254,7 +266,7 @@ try {
 
   // ---- a window: --to T --------------------------------------------------------------------------
   const half = live.elapsed_s / 2;
-  await startTwin("twin-c");
+  const twinC = await startTwin("twin-c");
   const window = await exec(bins.cli, ["replay", recording, "--max-rate", "--to", String(half), "--json", "--timeout", "30"], 120000);
   check(window.code === 0, `replay --to ${half.toFixed(1)} exits 0`);
   const windowed = JSON.parse(window.stdout);
@@ -267,6 +279,35 @@ try {
   const halfStatus = await cliJson(["status"]);
   check(halfStatus.covered_cells > 0 && halfStatus.covered_cells < live.covered_cells,
         `the window's map covers ${halfStatus.covered_cells} of the ${live.covered_cells} cells`);
+  const noHistory = await exec(bins.cli, ["status", "--at", "100", "--timeout", "5"]);
+  check(noHistory.code === 1 && noHistory.stderr.includes("keeps no history"),
+        `a twin without --history refuses --at, saying why: ${noHistory.stderr.trim()}`);
+  await stop(twinC);
+
+  // ---- time travel: --at T from a twin with --history, against what the live twin answered at T ----
+  const twinH = run("twin-h", bins.twin, ["--scenario", scenario, "--mission-id", "1", "--state-dir", path.join(dir, "state-h"),
+                                          "--no-restore", "--history", recording, "--seek-interval", "60"]);
+  await waitFor(() => cliJson(["status"]).then(() => true), 30000, "the history twin to answer");
+  for (const pause of [...pauses, { t: live.elapsed_s + 1000, status: live, robots: liveRobots, sources: liveSources, ot: liveOt }]) {
+    const at = ["--at", String(pause.t)];
+    const started = Date.now();
+    const s = await cliJson(["status", ...at]);
+    console.log(`status --at ${pause.t.toFixed(1)}: ${Date.now() - started} ms`);
+    for (const key of ["phase", "covered_cells", "samples_accepted", "sources_confirmed", "reports_accepted"]) {
+      check(s[key] === pause.status[key], `--at ${pause.t.toFixed(1)}: ${key} ${s[key]} = the live twin's ${pause.status[key]}`);
+    }
+    const ot = path.join(dir, `at-${pause.t}.ot`);
+    check((await exec(bins.cli, ["map", "export", ot, ...at, "--timeout", "10"])).code === 0, "map export --at");
+    check(Buffer.compare(readFileSync(ot), readFileSync(pause.ot)) === 0, `--at ${pause.t.toFixed(1)}: the map equals the live twin's byte for byte`);
+    check(JSON.stringify(await cliJson(["sources", ...at])) === JSON.stringify(pause.sources), `--at ${pause.t.toFixed(1)}: the sources equal the live twin's`);
+    const robotsAt = await cliJson(["robots", ...at]);
+    check(robotsAt.length === pause.robots.length && robotsAt.every((r, i) =>
+            close(r.uv[0], pause.robots[i].uv[0]) && close(r.uv[1], pause.robots[i].uv[1]) && r.mission_time_s <= pause.t),
+          `--at ${pause.t.toFixed(1)}: every robot stands where the live twin had it`);
+  }
+  const early = await cliJson(["status", "--at", "0"]);
+  check(early.covered_cells < pauses[0].status.covered_cells, `--at 0 covers ${early.covered_cells} cells`);
+  await stop(twinH);
 } catch (e) {
   console.error(`FAIL: ${e.stack || e}`);
   for (const c of children) {

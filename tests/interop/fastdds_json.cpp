@@ -156,7 +156,8 @@ json ToJson(const msg::QueryRequest& r) {
   return {{"request_id", r.request_id()}, {"client_id", r.client_id()},
           {"kind", Enum(r.kind())},       {"point", ToJson(r.point())},
           {"region", ToJson(r.region())}, {"k", r.k()},
-          {"window_m", r.window_m()},     {"command", Enum(r.command())}};
+          {"window_m", r.window_m()},     {"command", Enum(r.command())},
+          {"at_time", r.at_time()},       {"at_mission_time_s", r.at_mission_time_s()}};
 }
 
 json ToJson(const msg::RegionCoverage& r) {
@@ -420,6 +421,8 @@ msg::QueryRequest MakeSample<msg::QueryRequest>(std::mt19937_64& rng, std::uint3
   r.k(g.U32());
   r.window_m(g.Value());
   r.command(static_cast<msg::CommandKind>(g.Below(4)));
+  r.at_time(g.Bool());
+  r.at_mission_time_s(g.Value());
   return r;
 }
 

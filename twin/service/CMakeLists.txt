@@ -7,7 +7,7 @@ add_library(swarmtwin_twin_service
   writer_partitions.cpp writer_partitions.hpp)
 add_library(swarmtwin::twin_service ALIAS swarmtwin_twin_service)
 target_link_libraries(swarmtwin_twin_service
-  PUBLIC swarmtwin::wire swarmtwin::twin_model
+  PUBLIC swarmtwin::wire swarmtwin::twin_model swarmtwin::twin_history
   PRIVATE swarmtwin::warnings)
 
 add_executable(swarmtwin-twin main.cpp)

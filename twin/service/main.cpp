@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   std::string security_dir;
   std::string shard = "0/1";
   bool shared_memory = false;
+  std::string history_file;
+  double seek_interval_s = 30.0;
   app.add_option("--scenario", scenario_path, "scenario JSON (surface, obstacles, coverage map, ground truth)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -51,6 +53,12 @@ int main(int argc, char** argv) {
   app.add_flag("--shared-memory", shared_memory,
                "also exchange data over shared memory (faster on one host; a twin restarted after "
                "SIGKILL may then stay cut off, RELIABILITY.md)");
+  app.add_option("--history", history_file,
+                 "the mission's recording (swarmtwin-recorder --out): answer queries --at T from it")
+      ->check(CLI::ExistingFile);
+  app.add_option("--seek-interval", seek_interval_s, "mission seconds between the history's seek points")
+      ->check(CLI::Range(0.1, 1e6))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -71,6 +79,8 @@ int main(int argc, char** argv) {
     if (!state_dir.empty()) options.state_dir = state_dir;
     options.restore = !no_restore;
     options.checkpoint_period = std::chrono::milliseconds(static_cast<int64_t>(checkpoint_period_s * 1000));
+    if (!history_file.empty()) options.history_file = history_file;
+    options.history_seek_interval_s = seek_interval_s;
 
     swarmtwin::dds::Participant participant(swarmtwin::dds::ParticipantOptions{
         .name = "swarmtwin-twin", .security_dir = security_dir, .identity = "twin", .shared_memory = shared_memory});

@@ -4,6 +4,7 @@
 #include "services/dds/request_reply.hpp"
 #include "services/dds/shutdown.hpp"
 #include "services/wire/twin_wire.hpp"
+#include "twin/history/mission_history.hpp"
 #include "twin/service/query_answers.hpp"
 #include "twin/service/reply_cache.hpp"
 #include "twin/service/status_wire.hpp"
@@ -69,6 +70,7 @@ class TwinService::Impl {
       : options_(std::move(options)),
         participant_(participant),
         partitions_(participant.secure()),
+        surface_(surface),
         model_(surface, std::move(params)),
         status_writer_(participant),
         source_writer_(participant),
@@ -355,9 +357,13 @@ class TwinService::Impl {
     ++counters_.queries;
     std::vector<msg::QueryReply> replies;
     try {
-      replies = request.kind() == msg::QUERY_KIND_COMMAND
-                    ? AnswerCommand(request)
-                    : AnswerRead(request, mutex_, model_, Service());
+      if (request.kind() == msg::QUERY_KIND_COMMAND) {
+        replies = AnswerCommand(request);
+      } else if (request.at_time()) {
+        replies = AnswerAt(request);
+      } else {
+        replies = AnswerRead(request, mutex_, model_, Service());
+      }
     } catch (const Error& e) {
       replies = {ErrorReply(request, e.code(), e.what())};
     } catch (const std::exception& e) {
@@ -374,6 +380,35 @@ class TwinService::Impl {
     reply.shard_index(static_cast<std::uint16_t>(shard.index));
     reply.shard_count(static_cast<std::uint16_t>(shard.count));
     return reply;
+  }
+
+  // A read query for a past mission time: the model rebuilt from the recording (twin/history).
+  // Runs on the query thread; ingest goes on meanwhile.
+  std::vector<msg::QueryReply> AnswerAt(const msg::QueryRequest& request) {
+    if (!options_.history_file) {
+      throw Error(ErrorCode::kInvalidArgument,
+                  dds::QueryKindName(request.kind()) + " at mission time " + std::to_string(request.at_mission_time_s()) +
+                      " s: this twin keeps no history; start swarmtwin-twin with --history FILE (the mission's "
+                      "recording, swarmtwin-recorder --out FILE)");
+    }
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(*options_.history_file, ec);
+    if (ec) {
+      throw Error(ErrorCode::kNotFound, "history: " + options_.history_file->string() + ": " + ec.message());
+    }
+    if (!history_ || size != history_size_) {
+      history_.reset();
+      recording_ = std::make_unique<history::RecordingFile>(*options_.history_file);
+      // A recording still being written gets no seek file: it would be stale at the next query.
+      history_ = std::make_unique<MissionHistory>(
+          *recording_, surface_, model_.params(),
+          HistoryOptions{.seek_interval_s = options_.history_seek_interval_s,
+                         .use_seek_file = recording_->reader().complete()});
+      history_size_ = size;
+    }
+    const auto model = history_->At(request.at_mission_time_s());
+    std::mutex unshared;
+    return AnswerRead(request, unshared, *model, Service());
   }
 
   std::vector<msg::QueryReply> AnswerCommand(const msg::QueryRequest& request) {
@@ -411,7 +446,12 @@ class TwinService::Impl {
   dds::Participant& participant_;
   WriterPartitions partitions_;
   mutable std::mutex mutex_;  // guards model_ and log_
+  const Surface& surface_;
   TwinModel model_;
+  // Time travel, on the query thread only (AnswerAt).
+  std::unique_ptr<history::RecordingFile> recording_;
+  std::unique_ptr<MissionHistory> history_;
+  std::uintmax_t history_size_{0};
   RejectionLog log_;
   std::optional<Checkpointer> checkpointer_;
 

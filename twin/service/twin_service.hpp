@@ -38,6 +38,12 @@ struct TwinServiceOptions {
   std::chrono::milliseconds status_keepalive{std::chrono::seconds(1)};
   /// Changed tiles are published at most this often (dashboards need no more than a few Hz).
   std::chrono::milliseconds tile_period{std::chrono::milliseconds(250)};
+  /// The mission's recording (clients/recorder): read queries with at_time answer from it, for
+  /// that mission time (twin/history). It may still be growing: a live recording is re-read when
+  /// its size changed, a closed one keeps its seek points beside it (<file>.seek). None: such
+  /// queries are refused.
+  std::optional<std::filesystem::path> history_file;
+  double history_seek_interval_s{30.0};  ///< mission seconds between seek points
 };
 
 /// Counts of what the adapter did (the model keeps the ingest counters).
