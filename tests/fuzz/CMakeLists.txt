@@ -37,6 +37,7 @@ swarmtwin_add_fuzz_harness(checkpoint LIBS swarmtwin::twin_model)
 swarmtwin_add_fuzz_harness(ingest LIBS swarmtwin::twin_model swarmtwin::wire)
 swarmtwin_add_fuzz_harness(query LIBS swarmtwin::twin_service)
 swarmtwin_add_fuzz_harness(gateway LIBS swarmtwin::gateway_core)
+swarmtwin_add_fuzz_harness(mcap LIBS swarmtwin::mcap)
 
 # scripts/fuzz builds this one target.
 add_custom_target(fuzz_all DEPENDS ${SWARMTWIN_FUZZ_HARNESSES})
@@ -44,5 +45,5 @@ add_custom_target(fuzz_all DEPENDS ${SWARMTWIN_FUZZ_HARNESSES})
 # The generator of the binary seeds (not a test; run it by hand after a format change).
 if(NOT SWARMTWIN_FUZZ)
   add_executable(fuzz_make_seeds ${_fuzz_dir}/make_seeds.cpp)
-  target_link_libraries(fuzz_make_seeds PRIVATE swarmtwin::twin_model swarmtwin::wire swarmtwin::warnings)
+  target_link_libraries(fuzz_make_seeds PRIVATE swarmtwin::twin_model swarmtwin::wire swarmtwin::mcap swarmtwin::warnings)
 endif()

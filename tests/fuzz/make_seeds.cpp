@@ -4,6 +4,7 @@
 // program's output (rerun it after a wire or file format change):
 //   fuzz_make_seeds tests/fuzz/corpus
 #include "services/coverage/coverage_map.hpp"
+#include "services/mcap/writer.hpp"
 #include "services/wire/twin_wire.hpp"
 #include "tests/fuzz/cdr.hpp"
 #include "tests/fuzz/fixtures.hpp"
@@ -18,10 +19,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <memory>
 #include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 namespace {
 using namespace swarmtwin;
@@ -284,6 +289,48 @@ void CheckpointSeeds() {
 }
 }  // namespace
 
+// mcap: a small closed recording (two channels, several zstd chunks), the same uncompressed, one
+// cut by a SIGKILL (no summary), and broken variants.
+Bytes McapFile(int zstd_level, bool close) {
+  const fs::path path = fs::temp_directory_path() / ("make_seeds_" + std::to_string(::getpid()) + ".mcap");
+  {
+    auto writer = std::make_unique<mcap::Writer>(
+        path, mcap::WriterOptions{.chunk_size_bytes = 200, .zstd_level = zstd_level});
+    const std::string idl = "module m { struct A { long x; }; };";
+    const auto schema = writer->AddSchema("m::A", "omgidl", Of(idl));
+    const auto a = writer->AddChannel(schema, "swarmtwin/robot/state", "cdr", {{"writer_guid", "01.02"}});
+    const auto b = writer->AddChannel(schema, "swarmtwin/robot/samples", "cdr", {});
+    writer->AddMetadata({"swarmtwin", {{"mission_id", "1"}}});
+    for (std::uint32_t i = 0; i < 40; ++i) {
+      const Bytes payload{0, 1, 0, 0, static_cast<std::uint8_t>(i), 0, 0, 0};
+      writer->Write({.channel_id = i % 3 == 0 ? b : a, .sequence = i, .log_time_ns = 1000 + i,
+                     .publish_time_ns = 900 + i, .data = payload});
+    }
+    if (close) {
+      writer->Close();
+    } else {
+      writer->Flush();
+      writer.release();  // leaks the descriptor, as a killed process would: no summary
+    }
+  }
+  std::ifstream in(path, std::ios::binary);
+  Bytes bytes((std::istreambuf_iterator<char>(in)), {});
+  fs::remove(path);
+  return bytes;
+}
+
+void McapSeeds() {
+  const Bytes closed = McapFile(3, true);
+  Write("mcap", "closed", closed);
+  Write("mcap", "uncompressed", McapFile(0, true));
+  const Bytes cut = McapFile(3, false);
+  Write("mcap", "killed", cut);
+  Write("mcap", "truncated", Truncated(closed, closed.size() / 2));
+  Write("mcap", "flipped-chunk", Flipped(closed, 120));
+  Write("mcap", "flipped-summary", Flipped(closed, closed.size() - 60));
+  Write("mcap", "wrong-magic", Flipped(closed, 1));
+}
+
 int main(int argc, char** argv) {
   if (argc != 2) {
     std::fprintf(stderr, "usage: %s CORPUS_ROOT (tests/fuzz/corpus)\n", argv[0]);
@@ -294,6 +341,7 @@ int main(int argc, char** argv) {
   QuerySeeds();
   OtSeeds();
   CheckpointSeeds();
+  McapSeeds();
   std::printf("make_seeds: wrote the binary seeds under %s\n", g_root.c_str());
   return 0;
 }
