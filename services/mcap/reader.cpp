@@ -244,6 +244,10 @@ void Reader::ReadSummary(std::uint64_t summary_start, std::uint64_t summary_offs
                                        ") outside the data section [" + std::to_string(readable_bytes_) +
                                        ", " + std::to_string(summary_start) + ")");
         }
+        if (ci.uncompressed_size > kMaxChunkBytes) {
+          content.FailAt(r.offset, "Chunk Index uncompressed_size " + std::to_string(ci.uncompressed_size) +
+                                       " is above the limit of " + std::to_string(kMaxChunkBytes) + " bytes");
+        }
         chunks_.push_back(std::move(ci));
         break;
       }
@@ -326,6 +330,13 @@ std::span<const std::uint8_t> Reader::ChunkRecords(const ChunkIndex& chunk,
   }
   const ChunkHeader h =
       ParseChunk(Cursor(r.content, r.offset + kRecordPrefixBytes, name_), r.offset, chunk.chunk_length);
+  // The index the reader hands out must describe the chunk it reads.
+  if (h.index.uncompressed_size != chunk.uncompressed_size || h.index.compression != chunk.compression) {
+    c.FailAt(r.offset, "the Chunk holds " + std::to_string(h.index.uncompressed_size) + " bytes of records (" +
+                           (h.index.compression.empty() ? "uncompressed" : h.index.compression) +
+                           "), its Chunk Index says " + std::to_string(chunk.uncompressed_size) + " (" +
+                           (chunk.compression.empty() ? "uncompressed" : chunk.compression) + ")");
+  }
   std::span<const std::uint8_t> records = h.records;
   if (h.index.compression == "zstd") {
     const unsigned long long frame = ZSTD_getFrameContentSize(h.records.data(), h.records.size());

@@ -29,6 +29,13 @@ if(SWARMTWIN_BUILD_BENCHMARKS)
   add_dependencies(swarmtwin_bench_dds swarmtwin_bench_loadgen swarmtwin_bench_raw_sink swarmtwin-twin
     swarmtwin-sim)
 
+  # A recording read back: offline replay, seek points, the model at T (BENCHMARKS.md h.).
+  add_executable(swarmtwin_bench_history history_bench.cpp)
+  set_target_properties(swarmtwin_bench_history PROPERTIES OUTPUT_NAME swarmtwin-bench-history)
+  target_link_libraries(swarmtwin_bench_history PRIVATE swarmtwin::twin_history swarmtwin::site
+    CLI11::CLI11 nlohmann_json::nlohmann_json swarmtwin::warnings)
+  add_dependencies(swarmtwin_bench_dds swarmtwin_bench_history swarmtwin-recorder swarmtwin_cli)
+
   # Everything scripts/bench builds (the gateway and the CLI for gateway_bench.mjs).
   add_custom_target(swarmtwin_benchmarks DEPENDS swarmtwin_bench_dds swarmtwin_bench_coverage swarmtwin-gateway swarmtwin_cli)
 endif()

@@ -56,7 +56,7 @@ struct Options {
 };
 
 struct Paths {
-  std::string twin, sim, loadgen, sink, scenario1, work;
+  std::string twin, sim, loadgen, sink, recorder, cli, bench_history, scenario1, work;
 };
 
 std::string LoadAverage() {
@@ -619,6 +619,102 @@ nlohmann::json Queries(const Paths& p, const Options& o) {
   return out;
 }
 
+// ---------------------------------------------------------------------------------------------
+// h. Mission history: the recorder beside the raw sink under the ingest benchmark's load, then the
+// recording read back (swarmtwin-bench-history) and replayed over DDS into a fresh twin.
+std::optional<std::uint64_t> PeakRssKib(int pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stoull(line.substr(6));
+  }
+  return std::nullopt;
+}
+
+nlohmann::json History(const Paths& p, const Options& o) {
+  // The rate of a.'s CPU comparison, for long enough to make a 10^7-sample mission.
+  constexpr double kRate = 1189207;
+  constexpr double kSamples = 1e7;
+  const double duration_s = kSamples / kRate;
+  std::printf("\n== h. mission history: swarmtwin-recorder beside the raw sink, loadgen 8 robots x 256-sample batches "
+              "at %.0f S/s for %.1f s (%.0e samples); read back; replayed over DDS; %d repetitions ==\n",
+              kRate, duration_s, kSamples, o.reps);
+  std::printf("  %-4s %10s %10s %6s %11s %11s %8s %8s %12s %9s %12s %10s %10s\n", "rep", "sent", "recorded", "lost",
+              "rec [us/S]", "sink [us/S]", "RSS MiB", "B/S disk", "offline S/s", "seek [s]", "DDS replay", "at T [s]",
+              "at T file");
+  nlohmann::json runs = nlohmann::json::array();
+  for (int rep = 1; rep <= o.reps; ++rep) {
+    const std::string tag = "history-r" + std::to_string(rep);
+    const std::string file = p.work + "/" + tag + ".mcap";
+    nlohmann::json run{{"rep", rep}};
+    {
+      Receiver sink(p, "sink", tag);
+      stest::ChildProcess recorder({p.recorder, "--out", file, "--mission-id", "1"}, p.work + "/" + tag + "-recorder.log");
+      stest::WaitUntil([&] { return recorder.Output().find("recording") != std::string::npos; }, 10s);
+      std::this_thread::sleep_for(1s);  // its readers match the loadgen's writers as the sink's do
+      const auto rec0 = ReadProcessCpuSeconds(recorder.pid());
+      const auto sink0 = ReadProcessCpuSeconds(sink.pid());
+      const auto result = RunLoadgen(p, {"--robots", "8", "--batch", "256", "--rate", std::to_string(kRate),
+                                         "--duration", std::to_string(duration_s), "--drain-timeout", "10"},
+                                     tag, 120s);
+      std::this_thread::sleep_for(2s);  // the recorder's queue drains, its last chunk closes
+      const auto rec1 = ReadProcessCpuSeconds(recorder.pid());
+      const auto sink1 = ReadProcessCpuSeconds(sink.pid());
+      run["recorder_peak_rss_kib"] = PeakRssKib(recorder.pid()).value_or(0);
+      recorder.Signal(SIGTERM);
+      recorder.WaitExit(60s);
+      run["recorder_summary"] = recorder.Output();
+      if (result) run["loadgen"] = *result;
+      if (rec0 && rec1) run["recorder_cpu_s"] = *rec1 - *rec0;
+      if (sink0 && sink1) run["sink_cpu_s"] = *sink1 - *sink0;
+    }
+    const auto [code, output] = stest::RunCommand(
+        {p.bench_history, file, "--scenario", p.scenario1, "--seek-interval", "1", "--points", "5"}, 600s);
+    try {
+      run["read_back"] = LastJsonLine(output);
+    } catch (const std::exception&) {
+      std::printf("  %s: swarmtwin-bench-history exited %d: %s\n", tag.c_str(), code, output.c_str());
+      runs.push_back(run);
+      continue;
+    }
+    {
+      Receiver twin(p, "twin-udp", tag + "-replay");
+      const auto [replay_code, replay_output] =
+          stest::RunCommand({p.cli, "replay", file, "--max-rate", "--json", "--timeout", "60"}, 600s);
+      try {
+        run["dds_replay"] = LastJsonLine(replay_output);
+      } catch (const std::exception&) {
+        std::printf("  %s: swarmtwin replay exited %d: %s\n", tag.c_str(), replay_code, replay_output.c_str());
+      }
+    }
+    const auto& back = run["read_back"];
+    const double sent = run.contains("loadgen") ? run["loadgen"]["sent_samples"].get<double>() : 0.0;
+    const double recorded = back["samples"].get<double>();
+    const double sink_delivered = run.contains("loadgen") ? run["loadgen"]["delivered"].get<double>() : 0.0;
+    double at_max = 0.0;
+    double at_file_max = 0.0;
+    for (const auto& a : back["at"]) {
+      at_max = std::max(at_max, a["s"].get<double>());
+      at_file_max = std::max(at_file_max, a["from_seek_file_s"].get<double>());
+    }
+    const double replay_s = run.contains("dds_replay") ? run["dds_replay"]["seconds"].get<double>() : 0.0;
+    std::printf("  %-4d %10.0f %10.0f %6.0f %11.3f %11.3f %8.1f %8.2f %12.0f %9.2f %12.0f %10.3f %10.3f\n", rep, sent,
+                recorded, sent - recorded,
+                recorded > 0 ? 1e6 * run.value("recorder_cpu_s", 0.0) / recorded : 0.0,
+                sink_delivered > 0 ? 1e6 * run.value("sink_cpu_s", 0.0) / sink_delivered : 0.0,
+                run["recorder_peak_rss_kib"].get<double>() / 1024.0, back["bytes_per_sample"].get<double>(),
+                back["replay_samples_per_s"].get<double>(), back["seek_build_s"].get<double>(),
+                replay_s > 0 ? recorded / replay_s : 0.0, at_max, at_file_max);
+    std::filesystem::remove(file);
+    std::filesystem::remove(file + ".seek");
+    runs.push_back(run);
+  }
+  std::printf("  (rec, sink: CPU per sample of the recorder and of the raw sink in the same run; B/S disk: file bytes per\n"
+              "   recorded sample; offline: MissionHistory::Replay; seek: building the seek points, 1 s apart; DDS replay:\n"
+              "   swarmtwin replay --max-rate into a fresh twin, samples/s until every reader acknowledged; at T: the\n"
+              "   slowest of 5 MissionHistory::At(T) across the mission, seek points in memory / loaded from the file)\n");
+  return runs;
+}
+
 int Run(const Options& o) {
   const auto interfaces = UpNonLoopbackInterfaces();
   if (!interfaces.empty() && !o.allow_host_network) {
@@ -633,9 +729,12 @@ int Run(const Options& o) {
   p.sim = o.bin_dir + "/services/sim/swarmtwin-sim";
   p.loadgen = o.bin_dir + "/tests/bench/swarmtwin-loadgen";
   p.sink = o.bin_dir + "/tests/bench/swarmtwin-raw-sink";
+  p.recorder = o.bin_dir + "/clients/recorder/swarmtwin-recorder";
+  p.cli = o.bin_dir + "/clients/cli/swarmtwin";
+  p.bench_history = o.bin_dir + "/tests/bench/swarmtwin-bench-history";
   p.scenario1 = o.source_dir + "/config/scenarios/scenario-1.json";
   p.work = stest::MakeTempDir("swarmtwin-bench");
-  for (const std::string& exe : {p.twin, p.sim, p.loadgen, p.sink}) {
+  for (const std::string& exe : {p.twin, p.sim, p.loadgen, p.sink, p.recorder, p.cli, p.bench_history}) {
     if (!std::filesystem::exists(exe)) {
       std::fprintf(stderr, "swarmtwin-bench-dds: %s is not built\n", exe.c_str());
       return 2;
@@ -651,6 +750,7 @@ int Run(const Options& o) {
   if (want("scale")) out["scale"] = Scale(p, o);
   if (want("sim")) out["sim"] = SimSpeed(p, o);
   if (want("queries")) out["queries"] = Queries(p, o);
+  if (want("history")) out["history"] = History(p, o);
   if (!o.out_json.empty()) std::ofstream(o.out_json) << out.dump(1) << "\n";
   return 0;
 }
@@ -660,10 +760,10 @@ int Run(const Options& o) {
 
 int main(int argc, char** argv) {
   swarmtwin::bench::Options o;
-  CLI::App app{"swarmtwin-bench-dds: DDS benchmarks (ingest, ddsperf, latency, scale, sim, queries); prints tables"};
+  CLI::App app{"swarmtwin-bench-dds: DDS benchmarks (ingest, ddsperf, latency, scale, sim, queries, history); prints tables"};
   std::vector<std::string> only;
-  app.add_option("--only", only, "benchmarks to run: ingest ddsperf latency scale sim queries (default: all)")
-      ->check(CLI::IsMember({"ingest", "ddsperf", "latency", "scale", "sim", "queries"}));
+  app.add_option("--only", only, "benchmarks to run: ingest ddsperf latency scale sim queries history (default: all)")
+      ->check(CLI::IsMember({"ingest", "ddsperf", "latency", "scale", "sim", "queries", "history"}));
   app.add_option("--reps", o.reps, "repetitions of ingest and sim")->check(CLI::Range(1, 20))->capture_default_str();
   app.add_option("--duration", o.duration_s, "seconds of load per run")->check(CLI::Range(1.0, 60.0))->capture_default_str();
   app.add_option("--bin-dir", o.bin_dir, "build folder")->capture_default_str();
