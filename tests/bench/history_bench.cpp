@@ -47,6 +47,8 @@ int main(int argc, char** argv) {
     std::uint64_t batches = 0;
     std::uint64_t samples = 0;
     std::uint64_t messages = 0;
+    // This pass reads, decompresses and decodes every batch: the part of a replay before the model.
+    t0 = Clock::now();
     recording.ForEach([&](const history::Recorded& r) {
       ++messages;
       if (r.channel->topic == swarmtwin::dds::TopicId::kSamples) {
@@ -55,6 +57,7 @@ int main(int argc, char** argv) {
       }
       return true;
     });
+    const double decode_s = Since(t0);
     const auto bytes = std::filesystem::file_size(file);
 
     std::filesystem::remove(file + ".seek");
@@ -91,6 +94,8 @@ int main(int argc, char** argv) {
                                        {"samples", samples},
                                        {"bytes_per_sample", samples > 0 ? static_cast<double>(bytes) / samples : 0.0},
                                        {"open_s", open_s},
+                                       {"decode_s", decode_s},
+                                       {"decode_samples_per_s", decode_s > 0 ? samples / decode_s : 0.0},
                                        {"replay_s", replay_s},
                                        {"replay_samples", counts.samples},
                                        {"replay_rejected", counts.rejected},
