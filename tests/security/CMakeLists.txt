@@ -7,8 +7,8 @@ swarmtwin_add_unit_test(writer_partitions_test
 
 swarmtwin_add_isolated_test(secure_twin_test LABEL security TIMEOUT 600
   SOURCES secure_twin_test.cpp pki.hpp
-  LIBS swarmtwin::test_twin_client swarmtwin::test_support swarmtwin::scenario)
-add_dependencies(secure_twin_test swarmtwin-twin swarmtwin-sim swarmtwin_cli)
+  LIBS swarmtwin::test_twin_client swarmtwin::test_support swarmtwin::scenario swarmtwin::history)
+add_dependencies(secure_twin_test swarmtwin-twin swarmtwin-sim swarmtwin_cli swarmtwin-recorder)
 
 swarmtwin_add_isolated_test(secure_mission_test LABEL security TIMEOUT 600
   SOURCES secure_mission_test.cpp pki.hpp

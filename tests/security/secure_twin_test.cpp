@@ -2,8 +2,11 @@
 // scripts/make-pki for each test suite: outsiders (no certificate, another CA's, an expired one)
 // discover nothing and change nothing; a monitor cannot command, an operator can; a robot's
 // certificate cannot write as another robot; tampered governance or permissions stop a
-// participant from starting, with an error that names the file.
+// participant from starting, with an error that names the file; the recorder, as a monitor,
+// records the secure mission and may write none of it.
+#include "services/dds/raw_endpoint.hpp"
 #include "services/dds/request_reply.hpp"
+#include "services/history/recording_file.hpp"
 #include "services/dds/security.hpp"
 #include "services/sim/scenario.hpp"
 #include "tests/security/pki.hpp"
@@ -15,6 +18,8 @@
 
 #include <csignal>
 #include <filesystem>
+#include <map>
+#include <thread>
 
 namespace sdds = swarmtwin::dds;
 namespace msg = swarmtwin::msg;
@@ -243,6 +248,37 @@ TEST_F(SecureTwinTest, AMonitorCannotCommandAndTheRobotsKeepRunningButAnOperator
   EXPECT_EQ(OperatorStatus().phase(), msg::MISSION_PHASE_PAUSED);
   sim.Signal(SIGTERM);
   EXPECT_TRUE(sim.WaitExit(30s).has_value());
+}
+
+TEST_F(SecureTwinTest, TheRecorderAsAMonitorRecordsTheSecureMissionAndCannotWriteIt) {
+  const std::string file = dir_ + "/mission.mcap";
+  test::ChildProcess recorder({test::kBinaryDir + "/clients/recorder/swarmtwin-recorder", "--out", file, "--security",
+                               *pki_, "--identity", "monitor-1", "--flush-interval", "0.2"},
+                              dir_ + "/recorder.log");
+  ASSERT_TRUE(test::WaitUntil([&] { return recorder.Output().find("secure)") != std::string::npos; }, 20s))
+      << recorder.Output();
+  // Robot 1 writes as itself; the twin takes it, and so does the recorder.
+  sdds::Participant robot1(As("robot-1"));
+  sdds::Writer<msg::VibrationSampleBatch> samples(robot1);
+  sdds::Writer<msg::RobotState> state(robot1);
+  ASSERT_TRUE(samples.WaitForMatch(2, 30s)) << "the twin's and the recorder's readers";
+  state.Write(State(1, 1, 1.0, 0.5));
+  samples.Write(Batch(1, 1, 1, 10, 1.0));
+  ASSERT_TRUE(test::WaitUntil([&] { return OperatorStatus().samples_accepted() == 10; }, 30s));
+  std::this_thread::sleep_for(1s);
+  recorder.Signal(SIGTERM);
+  ASSERT_EQ(recorder.WaitExit(20s), 0) << recorder.Output();
+  const swarmtwin::history::RecordingFile recording(file);
+  std::map<sdds::TopicId, int> messages;
+  recording.ForEach([&](const swarmtwin::history::Recorded& r) { return ++messages[r.channel->topic], true; });
+  EXPECT_EQ(messages[sdds::TopicId::kSamples], 1);
+  EXPECT_GE(messages[sdds::TopicId::kRobotState], 1);
+  EXPECT_GE(messages[sdds::TopicId::kStatus], 1) << "the twin's status, which only monitors and operators read";
+
+  // A monitor may write none of what it records: replaying as monitor-1 is refused at the writer.
+  sdds::Participant monitor(As("monitor-1"));
+  EXPECT_THROW(sdds::RawWriter(monitor, sdds::TopicId::kSamples), swarmtwin::Error);
+  EXPECT_THROW(sdds::RawWriter(monitor, sdds::TopicId::kRobotState), swarmtwin::Error);
 }
 
 TEST_F(SecureTwinTest, RobotThreesCertificateWritingAsRobotFiveIsRefusedAndCounted) {
