@@ -3,6 +3,7 @@
 add_library(swarmtwin_cli_core STATIC
   commands.cpp commands.hpp
   heat_map.cpp heat_map.hpp
+  history_twin.cpp history_twin.hpp
   inbox.hpp
   replay.cpp replay.hpp
   report.cpp report.hpp

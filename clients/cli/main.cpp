@@ -1,5 +1,6 @@
 // swarmtwin: the operator CLI of the swarmtwin digital twin. See clients/cli/README.md.
 #include "clients/cli/commands.hpp"
+#include "clients/cli/history_twin.hpp"
 #include "clients/cli/replay.hpp"
 #include "services/dds/shutdown.hpp"
 
@@ -8,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 
 using namespace swarmtwin;
 using namespace swarmtwin::cli;
@@ -39,6 +41,8 @@ constexpr const char* kFooter =
     "      --scenario config/scenarios/scenario-1.json --out missions/x\n"
     "                                        report.json, coverage.ot, surface.svg and tables\n"
     "  swarmtwin status --at 600             the mission at t = 600 s (a twin with --history FILE)\n"
+    "  swarmtwin sources --recording missions/x/mission.mcap --at 600\n"
+    "                                        the same from the recording alone\n"
     "  swarmtwin replay missions/x/mission.mcap --max-rate\n"
     "                                        a recorded mission back onto DDS, for a fresh twin\n"
     "\n"
@@ -76,6 +80,12 @@ int main(int argc, char** argv) {
                                    "status, robots, sources, map, coverage: the mission at this mission time (s), "
                                    "rebuilt by a twin started with --history FILE")
                         ->check(CLI::Range(0.0, 1e9));
+  std::string recording;
+  auto* recording_option =
+      app.add_option("--recording", recording,
+                     "with status, robots, sources, map, coverage: ask a private twin started on this recording "
+                     "(at --at T, else its end) instead of a running one")
+          ->check(CLI::ExistingFile);
   std::string security_dir;
   std::string identity;
   app.add_option("--security", security_dir,
@@ -214,12 +224,13 @@ int main(int argc, char** argv) {
   global.timeout_given = timeout_option->count() > 0;
   global.connect.profile_file = profile;
   global.connect.domain_id = domain;
-  if (at_option->count() > 0) {
+  if (at_option->count() > 0 || recording_option->count() > 0) {
     if (*watch_cmd || *command || *report_cmd || *replay_cmd || *recording_cmd) {
-      std::cerr << "swarmtwin: --at applies to status, robots, sources, map and coverage only\n";
+      std::cerr << "swarmtwin: --at and --recording apply to status, robots, sources, map and coverage only\n";
       return kExitBadArguments;
     }
-    global.connect.at_mission_time_s = at_s;
+    // Without --at, a recording answers for its end (any time past it is the end).
+    global.connect.at_mission_time_s = at_option->count() > 0 ? at_s : 1e9;
   }
   // Every participant of this process reads the PKI from the environment (services/dds/security.hpp).
   if (!security_dir.empty()) setenv("SWARMTWIN_SECURITY_DIR", security_dir.c_str(), 1);
@@ -231,6 +242,11 @@ int main(int argc, char** argv) {
   if (to_option->count() > 0) replay.to_s = to_s;
 
   try {
+    std::optional<HistoryTwin> history_twin;
+    if (!recording.empty()) {
+      history_twin.emplace(recording, global.connect);
+      global.connect = history_twin->connect();
+    }
     if (*status) return RunStatus(global);
     if (*watch_cmd) return RunWatch(global, watch);
     if (*robots) return RunRobots(global);

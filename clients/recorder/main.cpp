@@ -13,6 +13,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
+#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -114,7 +115,9 @@ int main(int argc, char** argv) {
   std::string security_dir;
   std::string identity = "monitor-1";
   app.add_option("--out", out, "the MCAP file to write (rotated parts get -001, -002, ... before .mcap)")->required();
-  app.add_option("--scenario", scenario, "the scenario's name, kept in the file's metadata");
+  app.add_option("--scenario", scenario,
+                 "the mission's scenario file (its name and absolute path go into the file's metadata, for "
+                 "swarmtwin --recording), or only a name");
   app.add_option("--mission-id", mission_id, "the mission id, kept in the file's metadata")->capture_default_str();
   app.add_option("--max-mib", max_mib, "start the next file past this size (MiB; 0: never)")
       ->check(CLI::Range(0.0, 1e6))->capture_default_str();
@@ -147,8 +150,11 @@ int main(int argc, char** argv) {
     options.idl_text = idl::kIdlText;
     options.header = {{"version", SWARMTWIN_VERSION},
                       {"idl_sha256", idl::kIdlSha256},
-                      {"scenario", scenario},
+                      {"scenario", std::filesystem::path(scenario).stem().string()},
                       {"mission_id", std::to_string(mission_id)}};
+    if (std::error_code ec; !scenario.empty() && std::filesystem::is_regular_file(scenario, ec)) {
+      options.header["scenario_file"] = std::filesystem::absolute(scenario).string();
+    }
     recorder::Recording recording(options);
 
     Queue queue(static_cast<std::size_t>(queue_mib * 1024 * 1024));

@@ -59,7 +59,7 @@ function startTwin(name) {
   return waitFor(() => cliJson(["status"]).then(() => twin), 30000, `${name} to answer`);
 }
 function startRecorder(name, out) {
-  const recorder = run(name, recorderBin, ["--out", out, "--scenario", path.basename(scenario), "--mission-id", "1",
+  const recorder = run(name, recorderBin, ["--out", out, "--scenario", scenario, "--mission-id", "1",
                                            "--flush-interval", "0.2", "--chunk-kib", "64"]);
   return waitFor(() => logOf(name).includes("swarmtwin-recorder: recording") && recorder, 15000, `${name} to start`);
 }
@@ -308,6 +308,12 @@ try {
   const early = await cliJson(["status", "--at", "0"]);
   check(early.covered_cells < pauses[0].status.covered_cells, `--at 0 covers ${early.covered_cells} cells`);
   await stop(twinH);
+  // The same from the file alone: --recording starts a private twin on a domain of its own.
+  const viaFile = await cliJson(["status", "--recording", recording, "--at", String(pauses[1].t)]);
+  check(viaFile.covered_cells === pauses[1].status.covered_cells && viaFile.samples_accepted === pauses[1].status.samples_accepted,
+        `status --recording FILE --at ${pauses[1].t.toFixed(1)} answers without a running twin (${viaFile.covered_cells} cells)`);
+  const endViaFile = await cliJson(["sources", "--recording", recording]);
+  check(JSON.stringify(endViaFile) === JSON.stringify(liveSources), "sources --recording FILE (its end) equal the live twin's");
 } catch (e) {
   console.error(`FAIL: ${e.stack || e}`);
   for (const c of children) {
