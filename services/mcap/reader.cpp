@@ -201,17 +201,8 @@ void Reader::ReadSummary(std::uint64_t summary_start, std::uint64_t summary_offs
   while (c.left() > 0) {
     const Record r = NextRecord(c);
     Cursor content(r.content, r.offset + kRecordPrefixBytes, name_);
+    if (Define(r.opcode, content)) continue;
     switch (static_cast<Opcode>(r.opcode)) {
-      case Opcode::kSchema: {
-        Schema s = ParseSchema(content);
-        schemas_[s.id] = std::move(s);
-        break;
-      }
-      case Opcode::kChannel: {
-        Channel ch = ParseChannel(content);
-        channels_[ch.id] = std::move(ch);
-        break;
-      }
       case Opcode::kStatistics: {
         Statistics s;
         s.message_count = content.Int<std::uint64_t>("Statistics message_count");
@@ -276,6 +267,20 @@ void Reader::ReadSummary(std::uint64_t summary_start, std::uint64_t summary_offs
   });
 }
 
+bool Reader::Define(std::uint8_t opcode, detail::Cursor& content) {
+  if (opcode == static_cast<std::uint8_t>(Opcode::kSchema)) {
+    Schema s = ParseSchema(content);
+    schemas_[s.id] = std::move(s);
+    return true;
+  }
+  if (opcode == static_cast<std::uint8_t>(Opcode::kChannel)) {
+    Channel ch = ParseChannel(content);
+    channels_[ch.id] = std::move(ch);
+    return true;
+  }
+  return false;
+}
+
 void Reader::Scan() {
   Cursor c(bytes_.subspan(readable_bytes_), readable_bytes_, name_);
   std::vector<std::uint8_t> buffer;
@@ -284,16 +289,6 @@ void Reader::Scan() {
       const Record r = NextRecord(c);
       Cursor content(r.content, r.offset + kRecordPrefixBytes, name_);
       switch (static_cast<Opcode>(r.opcode)) {
-        case Opcode::kSchema: {
-          Schema s = ParseSchema(content);
-          schemas_[s.id] = std::move(s);
-          break;
-        }
-        case Opcode::kChannel: {
-          Channel ch = ParseChannel(content);
-          channels_[ch.id] = std::move(ch);
-          break;
-        }
         case Opcode::kMetadata:
           metadata_.push_back(ParseMetadata(content));
           break;
@@ -308,6 +303,7 @@ void Reader::Scan() {
           readable_bytes_ = c.offset();
           return;
         default:
+          if (Define(r.opcode, content)) break;
           if (r.opcode == 0 || (r.opcode > static_cast<std::uint8_t>(Opcode::kDataEnd) && r.opcode < 0x80)) {
             c.FailAt(r.offset, OpcodeName(r.opcode) + ": MCAP version 0 defines opcodes 0x01-0x0F "
                                                       "(0x80-0xFF are private records, skipped)");

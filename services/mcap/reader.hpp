@@ -27,6 +27,10 @@
 
 namespace swarmtwin::mcap {
 
+namespace detail {
+class Cursor;
+}
+
 /// The largest uncompressed chunk a reader accepts (bytes).
 inline constexpr std::uint64_t kMaxChunkBytes = 256ull << 20;
 
@@ -77,6 +81,8 @@ class Reader {
   void ReadSummary(std::uint64_t summary_start, std::uint64_t summary_offset_start,
                    std::uint32_t summary_crc);
   void Scan();
+  /// Keeps a Schema or Channel record (summary and scan alike); false for any other opcode.
+  bool Define(std::uint8_t opcode, detail::Cursor& content);
   /// Decompresses a chunk and checks it; returns the records.
   std::span<const std::uint8_t> ChunkRecords(const ChunkIndex& chunk, std::vector<std::uint8_t>& buffer) const;
   bool VisitChunk(std::size_t chunk, std::uint64_t from, const Visitor& visit,
