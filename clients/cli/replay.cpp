@@ -89,8 +89,10 @@ int RunReplay(const GlobalOptions& options, const ReplayOptions& replay) {
     if (writer == writers.end()) return true;
     if (replay.from_s && r.mission_time_s < *replay.from_s) return true;
     if (!replay.max_rate) {
-      if (!first_log_ns) first_log_ns = r.message->log_time_ns;
-      const double offset_s = static_cast<double>(r.message->log_time_ns - std::min(*first_log_ns, r.message->log_time_ns)) * 1e-9;
+      // The recorded pace: receive times, relative to the first message replayed.
+      const std::uint64_t log_ns = r.message->log_time_ns;
+      if (!first_log_ns) first_log_ns = log_ns;
+      const double offset_s = log_ns > *first_log_ns ? static_cast<double>(log_ns - *first_log_ns) * 1e-9 : 0.0;
       std::this_thread::sleep_until(started + std::chrono::duration_cast<Clock::duration>(
                                                   std::chrono::duration<double>(offset_s / replay.rate)));
     }

@@ -6,7 +6,8 @@
 // cell (compare_octrees and byte for byte), with the same sources and robot states; a window
 // replayed with --to; a recorder killed with SIGKILL readable to its last chunk; a recorder on a
 // full disk that survives, says what it lost, and leaves the twin unaffected.
-// Env: HISTORY_SCENARIO (default config/scenarios/scenario-1-short.json).
+// Env: HISTORY_SCENARIO (default config/scenarios/scenario-1-short.json), HISTORY_RTF (the swarm's
+// real-time factor, default 50: a paused mission's clock runs on, so a pause costs mission time).
 import { spawn, execFile } from "node:child_process";
 import { mkdtempSync, openSync, readFileSync, rmSync, statSync, mkdirSync, existsSync } from "node:fs";
 import { open } from "node:fs/promises";
@@ -63,8 +64,9 @@ function startRecorder(name, out) {
                                            "--flush-interval", "0.2", "--chunk-kib", "64"]);
   return waitFor(() => logOf(name).includes("swarmtwin-recorder: recording") && recorder, 15000, `${name} to start`);
 }
-/// Waits until the twin's status stops changing (the mission is over and every sample is in).
-async function settled() {
+/// Waits until the twin's status stops changing (the mission is over and every sample is in, or
+/// the mission is paused) for `polls` polls in a row.
+async function settled(polls = 10) {
   let last = "";
   let same = 0;
   return waitFor(async () => {
@@ -72,7 +74,7 @@ async function settled() {
     const key = `${s.phase} ${s.covered_cells} ${s.samples_accepted} ${s.sources_confirmed} ${s.reports_accepted}`;
     same = key === last ? same + 1 : 0;
     last = key;
-    return same >= 10 && s;
+    return same >= polls && s;
   }, 120000, "the twin's status to settle");
 }
 
@@ -141,9 +143,11 @@ try {
   const full = await startRecorder("recorder-full", path.join(fullDir, "full.mcap"));
   await sleep(1000);  // the recorders' readers match the robots' writers as the twin's do
 
-  // 100x real time: slow enough to pause the mission twice and note what the live twin answered.
+  // Slow enough to pause the mission twice and note what the live twin answered, fast enough that
+  // the pauses (a few seconds each, while the mission clock runs on) fit the time limit.
+  const rtf = process.env.HISTORY_RTF || "50";
   const sim = run("sim", bins.sim, ["--scenario", scenario, "--mission-id", "1", "--wait-for-twin", "30", "--linger", "600",
-                                    "--real-time-factor", "100", "--result", path.join(dir, "sim-result.json")]);
+                                    "--real-time-factor", rtf, "--result", path.join(dir, "sim-result.json")]);
   const pauses = [];
   for (const fraction of [0.3, 0.6]) {
     await waitFor(async () => (await cliJson(["status"])).coverage_fraction > fraction, 120000, `${fraction} of the map covered`);
@@ -151,7 +155,7 @@ try {
     if (fraction === 0.3) await stop(killed, "SIGKILL");
     check((await exec(bins.cli, ["command", "pause", "--timeout", "10"])).code === 0, `paused at coverage > ${fraction}`);
     await waitFor(async () => (await cliJson(["robots"])).every((r) => r.state === "PAUSED"), 20000, "every robot PAUSED");
-    const status = await settled();
+    const status = await settled(3);
     const robots = await cliJson(["robots"]);
     const ot = path.join(dir, `live-${fraction}.ot`);
     check((await exec(bins.cli, ["map", "export", ot, "--timeout", "10"])).code === 0, "the paused twin's map exported");
@@ -267,8 +271,9 @@ try {
   // ---- a window: --to T --------------------------------------------------------------------------
   const half = live.elapsed_s / 2;
   const twinC = await startTwin("twin-c");
-  const window = await exec(bins.cli, ["replay", recording, "--max-rate", "--to", String(half), "--json", "--timeout", "30"], 120000);
-  check(window.code === 0, `replay --to ${half.toFixed(1)} exits 0`);
+  // At 50x the recorded pace: a few seconds.
+  const window = await exec(bins.cli, ["replay", recording, "--rate", "50", "--to", String(half), "--json", "--timeout", "30"], 120000);
+  check(window.code === 0, `replay --rate 50 --to ${half.toFixed(1)} exits 0`);
   const windowed = JSON.parse(window.stdout);
   const halfRobots = await waitFor(async () => {
     const r = await cliJson(["robots"]);
