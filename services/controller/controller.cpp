@@ -68,8 +68,8 @@ constexpr std::size_t kMaxFittedNiche = 8;
 constexpr double kFittedCues = 2.0;
 // The refinement's fit adds an extra source while chi2 per reading stays above this (and below
 // JointFitParams::adequate_chi2, 3, the fit explains the readings): a source with no peak of its
-// own stretched into one model with its neighbour leaves 2-3 per reading (gen-1-2, 1-53); a lone
-// source's fit leaves 1-1.5.
+// own stretched into one model with its neighbour leaves 2-3 per reading; a lone source's fit
+// leaves 1-1.5 (the trials behind this: EXPERIMENTS.md §4, "The cases behind the controller's rules").
 constexpr double kRefineGrowChi2 = 2.0;
 
 int StepsFor(double distance_m, double step_m) {
@@ -346,8 +346,8 @@ void Controller::HandleSamples(const std::vector<Sample>& samples) {
       // The sweep's recruit's readings are the niche's from where it begins its climb, within
       // kRejoinDistanceM of the niche's best. Those of its walk here may lie on a neighbour's
       // flank within the niche's 1.5 m radius: one stronger than anything on this peak stayed
-      // the niche's best, 0.86 m from the initiator's, and the niche never confirmed (900 s,
-      // three times over, in gen-11-93). The paper mode keeps them: its recruit climbs from the
+      // the niche's best, 0.86 m from the initiator's, and the niche never confirmed it: a 900 s
+      // niche, abandoned and formed again three times over. The paper mode keeps them: its recruit climbs from the
       // first cue within 1 m, and leaving them out there (until the recruit's first PSO state)
       // lost two sources of Scenario I in 100 seeds.
       if (surface_.Distance(sample.uv_S, pbest_.uv_S) > kRejoinDistanceM) continue;
@@ -571,8 +571,8 @@ bool Controller::JointFitNeedsSource() const {
                            fit.nearest_other_m >= params_.sweep.declared_exclusion_m;
     // A centre behind an obstacle from the niche's peak was fitted to other readings than the
     // niche's (the fit leaves out the readings in a centre's shadow): the niche's peak is the
-    // better place. Refitted round a box, a centre came to rest 1.3 m from a peak 0.26 m from
-    // its source (gen-1-70).
+    // better place: refitted round a box, such a centre came to rest 1.3 m from a peak 0.26 m
+    // from its source.
     if (verdict.needs_source && surface_.Contains(fit.candidate.uv_S) &&
         surface_.ObstaclesCrossed(peak_S, fit.candidate.uv_S) == 0) {
       verdict.fitted_uv_S = fit.candidate.uv_S;
@@ -953,8 +953,8 @@ void Controller::RefineDeclarations(ControllerOutput& out) {
   declared_field_->Refit();
   // The declared models stay where the sources were declared, and each fit starts from there: a
   // refinement made while a neighbour is undeclared may have stretched towards it, and a model
-  // moved there explained the neighbour away, which was then never declared (gen-5-139). Such a
-  // refinement is corrected by the next, once the neighbour is declared.
+  // moved there explained the neighbour away, which was then never declared. Such a refinement is
+  // corrected by the next, once the neighbour is declared.
   std::vector<ExtraSource> extras;
   for (std::size_t k = 0; k < known_sources_.size(); ++k) {
     const SourceDeclaration& known = known_sources_[k];
@@ -975,8 +975,8 @@ void Controller::RefineDeclarations(ControllerOutput& out) {
         if (NearestKnownSource(extra.model.uv_S) == k) extras.push_back(extra);
       }
     }
-    // An extra source nearer to where this one was declared than its refined centre took its
-    // place in the fit, and pushed it off its source (gen-11-267).
+    // An extra source nearer to where this one was declared than its refined centre has taken its
+    // place in the fit and would push it off its source: the refinement is not published.
     const bool swapped = std::any_of(fit.extras.begin(), fit.extras.end(), [&](const ExtraSource& extra) {
       return surface_.Distance(extra.model.uv_S, known.uv_S) < fit.shift_m;
     });

@@ -54,8 +54,8 @@ struct NicheParams {
   /// 15 min without confirmation: abandon the niche. Under Strategy::kSweep the robot then starts
   /// no climb within sweep.declared_exclusion_m of that niche's best again, and ends one whose
   /// best comes there: a peak that no niche can confirm (beside an obstacle, or pushed off by a
-  /// declared neighbour's model) was climbed again and again, and the mission ran to its time
-  /// limit (gen-11-256, 14 400 s).
+  /// declared neighbour's model) would otherwise be climbed again and again until the mission's
+  /// time limit.
   int max_pso_steps{300};
 };
 

@@ -27,10 +27,10 @@ constexpr int kExtraRefits = 2;      // RefineSource: fits repeated from where a
 // from the fitted centre may lie inside the true one, where its source is attenuated and the
 // model over-predicts it by up to 0.7 of itself. Such readings beside a box's corner left 14 chi2
 // per reading in a joint fit that needed the candidate by 100 000, and the revisit's adequacy
-// rule refused it (gen-1-57). Beyond the core the misfit is small and the readings hold a
-// neighbour's peak: widened everywhere, the shadow of a centre 1.3 m away took the core of an
-// undeclared source out of a refinement's fit (gen-11-144). On the 700 generated scenarios a
-// margin of 0.10-0.20 m gave 1-4 trials more (EXPERIMENTS.md §4).
+// rule refused it. Beyond the core the misfit is small and the readings hold a neighbour's peak:
+// widened everywhere, the shadow of a centre 1.3 m away took the core of an undeclared source out
+// of a refinement's fit. On the 700 generated scenarios a margin of 0.10-0.20 m gave 1-4 trials
+// more (EXPERIMENTS.md §4, with the trials behind both halves of the rule).
 constexpr double kShadowMarginM = 0.15;
 constexpr double kShadowCoreSigmas = 2.0;
 
@@ -427,7 +427,7 @@ SourceRefinement DeclaredField::RefineSource(std::size_t index, const JointFitPa
   // An extra source that ended within max_shift_m of another source of the fit models that one's
   // peak a second time: it is dropped and the rest refitted. Kept, it let the declared source slide
   // onto a neighbour's peak when the neighbour's extra was left out to judge it, and that
-  // neighbour's chi2 drop came out at 2 instead of 45 000 (gen-5-57).
+  // neighbour's chi2 drop came out at 2 instead of 45 000.
   bool dropped = false;
   for (std::size_t j = fit.models.size(); j-- > nearby.size();) {
     const bool twice = std::any_of(fit.models.begin(), fit.models.end(), [&](const SourceModel& other) {
