@@ -69,7 +69,8 @@ constexpr double kFittedCues = 2.0;
 // The refinement's fit adds an extra source while chi2 per reading stays above this (and below
 // JointFitParams::adequate_chi2, 3, the fit explains the readings): a source with no peak of its
 // own stretched into one model with its neighbour leaves 2-3 per reading; a lone source's fit
-// leaves 1-1.5 (the trials behind this: EXPERIMENTS.md §4, "The cases behind the controller's rules").
+// leaves 1-1.5. The trials behind these rules: EXPERIMENTS.md §4, "The cases behind the
+// controller's rules".
 constexpr double kRefineGrowChi2 = 2.0;
 
 int StepsFor(double distance_m, double step_m) {
@@ -347,9 +348,9 @@ void Controller::HandleSamples(const std::vector<Sample>& samples) {
       // kRejoinDistanceM of the niche's best. Those of its walk here may lie on a neighbour's
       // flank within the niche's 1.5 m radius: one stronger than anything on this peak stayed
       // the niche's best, 0.86 m from the initiator's, and the niche never confirmed it: a 900 s
-      // niche, abandoned and formed again three times over. The paper mode keeps them: its recruit climbs from the
-      // first cue within 1 m, and leaving them out there (until the recruit's first PSO state)
-      // lost two sources of Scenario I in 100 seeds.
+      // niche, abandoned and formed again three times over. The paper mode keeps them: its
+      // recruit climbs from the first cue within 1 m, and leaving them out there (until the
+      // recruit's first PSO state) lost two sources of Scenario I in 100 seeds.
       if (surface_.Distance(sample.uv_S, pbest_.uv_S) > kRejoinDistanceM) continue;
       partner_arrived_ = true;
     }
