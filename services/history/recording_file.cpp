@@ -3,7 +3,6 @@
 #include "services/common/error.hpp"
 #include "services/dds/endpoint.hpp"
 #include "services/dds/raw_endpoint.hpp"
-#include "services/history/recorded.hpp"
 
 #include "idl/idl_text.hpp"
 
@@ -107,11 +106,14 @@ std::string RecordingFile::Header(const std::string& key) const {
 }
 
 void RecordingFile::ForEach(const Visitor& visit, mcap::Position first, double clock_s) const {
+  DecodedMessage decoded;
   reader_.ForEachMessage(
       [&](const mcap::MessageView& message, const mcap::Position& position) {
         const ChannelInfo& channel = channels_.at(message.channel_id);
-        if (const auto t = MissionTimeOf(channel.topic, message.data); t && *t > clock_s) clock_s = *t;
-        return visit(Recorded{&channel, &message, clock_s, position});
+        decoded = Decode(channel.topic, message.data);
+        const bool undecodable = Decodes(channel.topic) && std::holds_alternative<std::monostate>(decoded);
+        if (const auto t = MissionTimeOf(decoded); t && *t > clock_s) clock_s = *t;
+        return visit(Recorded{&channel, &message, &decoded, undecodable, clock_s, position});
       },
       first);
 }

@@ -11,6 +11,7 @@
 /// differs is named), its message encoding is "cdr", its writer_guid parses. Thread-compatible.
 
 #include "services/dds/qos.hpp"
+#include "services/history/recorded.hpp"
 #include "services/mcap/reader.hpp"
 
 #include <cstdint>
@@ -32,6 +33,10 @@ struct ChannelInfo {
 struct Recorded {
   const ChannelInfo* channel{nullptr};
   const mcap::MessageView* message{nullptr};
+  /// The message decoded if its topic is one Decode decodes (monostate also for bytes that do
+  /// not decode: `undecodable` then says so).
+  const DecodedMessage* decoded{nullptr};
+  bool undecodable{false};
   /// The recording's mission clock at this message (s): its own mission time if it carries
   /// one, else that of the latest robot-side message before it (0 before any).
   double mission_time_s{0};

@@ -2,7 +2,6 @@
 // and bytes per sample, the offline replay into the twin model (samples/s), building the seek
 // points, and the model at T for T across the mission, with the seek points in memory and loaded
 // from the .seek file. Prints one JSON object on stdout.
-#include "services/dds/raw_endpoint.hpp"
 #include "services/scenario/site.hpp"
 #include "twin/history/mission_history.hpp"
 
@@ -47,13 +46,14 @@ int main(int argc, char** argv) {
     std::uint64_t batches = 0;
     std::uint64_t samples = 0;
     std::uint64_t messages = 0;
-    // This pass reads, decompresses and decodes every batch: the part of a replay before the model.
+    // This pass reads, decompresses and decodes every message (RecordingFile decodes each once):
+    // the part of a replay before the model.
     t0 = Clock::now();
     recording.ForEach([&](const history::Recorded& r) {
       ++messages;
-      if (r.channel->topic == swarmtwin::dds::TopicId::kSamples) {
+      if (const auto* b = std::get_if<msg::VibrationSampleBatch>(r.decoded)) {
         ++batches;
-        if (const auto b = swarmtwin::dds::DecodeRaw<msg::VibrationSampleBatch>(r.message->data)) samples += b->samples().size();
+        samples += b->samples().size();
       }
       return true;
     });

@@ -1,7 +1,6 @@
 #include "twin/history/mission_history.hpp"
 
 #include "services/common/error.hpp"
-#include "services/dds/raw_endpoint.hpp"
 #include "services/mcap/writer.hpp"
 #include "services/wire/twin_wire.hpp"
 #include "twin/model/checkpoint.hpp"
@@ -9,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <variant>
 
 namespace swarmtwin::twin {
 
@@ -31,50 +31,35 @@ SteadyTime NowOf(const mcap::MessageView& message) {
   return SteadyTime(std::chrono::duration_cast<SteadyTime::duration>(std::chrono::nanoseconds(message.log_time_ns)));
 }
 
-/// One record into the model; false if its bytes do not decode.
-bool Ingest(TwinModel& model, const history::Recorded& r, FeedCounts& counts) {
-  const auto bytes = r.message->data;
+/// One record into the model, as the live twin ingests it (the recording decoded it already).
+/// Niche messages and the twin's own topics: the live twin ingests none of them.
+void Ingest(TwinModel& model, const history::Recorded& r, FeedCounts& counts) {
+  if (r.undecodable) {
+    ++counts.undecodable;
+    return;
+  }
   const auto now = NowOf(*r.message);
   const auto incarnation = r.channel->incarnation;
-  switch (r.channel->topic) {
-    case dds::TopicId::kRobotState: {
-      const auto wire = dds::DecodeRaw<msg::RobotState>(bytes);
-      if (!wire) return false;
-      RobotStateRecord record = wire::FromMsg(*wire);
+  if (const auto* wire = std::get_if<msg::RobotState>(r.decoded)) {
+    RobotStateRecord record = wire::FromMsg(*wire);
+    record.incarnation = incarnation;
+    ++counts.records;
+    if (!model.IngestState(record, now).accepted()) ++counts.rejected;
+  } else if (const auto* batch = std::get_if<msg::VibrationSampleBatch>(r.decoded)) {
+    for (auto& record : wire::FromMsg(*batch)) {
       record.incarnation = incarnation;
       ++counts.records;
-      if (!model.IngestState(record, now).accepted()) ++counts.rejected;
-      return true;
+      ++counts.samples;
+      if (!model.IngestSample(record, now).accepted()) ++counts.rejected;
     }
-    case dds::TopicId::kSamples: {
-      const auto wire = dds::DecodeRaw<msg::VibrationSampleBatch>(bytes);
-      if (!wire) return false;
-      for (auto& record : wire::FromMsg(*wire)) {
-        record.incarnation = incarnation;
-        ++counts.records;
-        ++counts.samples;
-        if (!model.IngestSample(record, now).accepted()) ++counts.rejected;
-      }
-      return true;
-    }
-    case dds::TopicId::kSourceReport: {
-      const auto wire = dds::DecodeRaw<msg::SourceReport>(bytes);
-      if (!wire) return false;
-      SourceReportRecord record = wire::FromMsg(*wire);
-      record.incarnation = incarnation;
-      ++counts.records;
-      if (!model.IngestReport(record, now).ingest.accepted()) ++counts.rejected;
-      return true;
-    }
-    case dds::TopicId::kCommand: {
-      const auto wire = dds::DecodeRaw<msg::MissionCommand>(bytes);
-      if (!wire) return false;
-      ++counts.records;
-      if (!model.Apply(wire::FromMsg(*wire)).applied) ++counts.rejected;
-      return true;
-    }
-    default:
-      return true;  // niche messages and the twin's own topics: the live twin ingests none of them
+  } else if (const auto* report = std::get_if<msg::SourceReport>(r.decoded)) {
+    SourceReportRecord record = wire::FromMsg(*report);
+    record.incarnation = incarnation;
+    ++counts.records;
+    if (!model.IngestReport(record, now).ingest.accepted()) ++counts.rejected;
+  } else if (const auto* command = std::get_if<msg::MissionCommand>(r.decoded)) {
+    ++counts.records;
+    if (!model.Apply(wire::FromMsg(*command)).applied) ++counts.rejected;
   }
 }
 
@@ -104,7 +89,7 @@ void MissionHistory::Feed(TwinModel& model, mcap::Position from, double clock_s,
       [&](const history::Recorded& r) {
         if (r.mission_time_s > t_s) return false;
         ++counts.messages;
-        if (!Ingest(model, r, counts)) ++counts.undecodable;
+        Ingest(model, r, counts);
         last_ns = r.message->log_time_ns;
         // Leases expire as the live twin's 1 Hz tick expired them.
         if (last_ns >= last_tick_ns + 1'000'000'000ull) {
@@ -157,7 +142,7 @@ void MissionHistory::Build() {
       while (next_seek < r.mission_time_s) next_seek += options_.seek_interval_s;
     }
     clock = r.mission_time_s;
-    if (!Ingest(*model, r, counts)) ++counts.undecodable;
+    Ingest(*model, r, counts);
     if (r.message->log_time_ns >= last_tick_ns + 1'000'000'000ull) {
       model->Tick(NowOf(*r.message));
       last_tick_ns = r.message->log_time_ns;
