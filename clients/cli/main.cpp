@@ -77,13 +77,13 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   double at_s = 0;
   auto* at_option = app.add_option("--at", at_s,
-                                   "status, robots, sources, map, coverage: the mission at this mission time (s), "
+                                   "status, robots, sources, map export, coverage: the mission at this mission time (s), "
                                    "rebuilt by a twin started with --history FILE")
                         ->check(CLI::Range(0.0, 1e9));
   std::string recording;
   auto* recording_option =
       app.add_option("--recording", recording,
-                     "with status, robots, sources, map, coverage: ask a private twin started on this recording "
+                     "with status, robots, sources, map export, coverage: ask a private twin started on this recording "
                      "(at --at T, else its end) instead of a running one")
           ->check(CLI::ExistingFile);
   std::string security_dir;
@@ -225,8 +225,10 @@ int main(int argc, char** argv) {
   global.connect.profile_file = profile;
   global.connect.domain_id = domain;
   if (at_option->count() > 0 || recording_option->count() > 0) {
-    if (*watch_cmd || *command || *report_cmd || *replay_cmd || *recording_cmd) {
-      std::cerr << "swarmtwin: --at and --recording apply to status, robots, sources, map and coverage only\n";
+    // map show draws the live coverage tiles (a topic, not a query): the map at T is map export.
+    if (*watch_cmd || *command || *report_cmd || *replay_cmd || *recording_cmd || *map_show) {
+      std::cerr << "swarmtwin: --at and --recording apply to status, robots, sources, map export and coverage only "
+                   "(the map at T: swarmtwin map export FILE.ot --at T)\n";
       return kExitBadArguments;
     }
     // Without --at, a recording answers for its end (any time past it is the end).

@@ -287,6 +287,9 @@ try {
   const noHistory = await exec(bins.cli, ["status", "--at", "100", "--timeout", "5"]);
   check(noHistory.code === 1 && noHistory.stderr.includes("keeps no history"),
         `a twin without --history refuses --at, saying why: ${noHistory.stderr.trim()}`);
+  const mapShowAt = await exec(bins.cli, ["map", "show", "--at", "100"]);
+  check(mapShowAt.code === 2 && mapShowAt.stderr.includes("map export FILE.ot --at T"),
+        "map show --at is refused (it draws the live tiles), naming map export --at instead");
   await stop(twinC);
 
   // ---- time travel: --at T from a twin with --history, against what the live twin answered at T ----
