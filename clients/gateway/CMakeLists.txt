@@ -16,12 +16,14 @@ target_link_libraries(swarmtwin_gateway_core
 
 add_library(swarmtwin_gateway STATIC
   dds_adapter.cpp dds_adapter.hpp
+  playback.cpp playback.hpp
+  recording_index.cpp recording_index.hpp
   scene.cpp scene.hpp
   shard_view.cpp shard_view.hpp
   web_server.cpp web_server.hpp)
 add_library(swarmtwin::gateway ALIAS swarmtwin_gateway)
 target_link_libraries(swarmtwin_gateway
-  PUBLIC swarmtwin::gateway_core swarmtwin::cli_core swarmtwin::site civetweb::civetweb
+  PUBLIC swarmtwin::gateway_core swarmtwin::cli_core swarmtwin::history swarmtwin::site civetweb::civetweb
   PRIVATE swarmtwin::warnings)
 
 add_executable(swarmtwin-gateway main.cpp)

@@ -147,13 +147,25 @@ std::optional<Channel> FindChannel(std::uint32_t id) {
   return std::nullopt;
 }
 
-json ServerInfoMessage(const std::string& name, const std::string& session_id) {
-  return {{"op", "serverInfo"},
-          {"name", name},
-          {"capabilities", json::array()},
-          {"supportedEncodings", json::array()},
-          {"metadata", {{"server", "swarmtwin-gateway"}}},
-          {"sessionId", session_id}};
+json ServerInfoMessage(const std::string& name, const std::string& session_id,
+                       const std::vector<std::string>& capabilities,
+                       std::optional<std::pair<std::uint64_t, std::uint64_t>> data_range) {
+  json info{{"op", "serverInfo"},
+            {"name", name},
+            {"capabilities", capabilities},
+            {"supportedEncodings", json::array()},
+            {"metadata", {{"server", "swarmtwin-gateway"}}},
+            {"sessionId", session_id}};
+  if (data_range) {
+    // {sec, nsec}, as the Foxglove SDK writes them (a u64 of ns does not survive a JSON double).
+    const auto stamp = [](std::uint64_t ns) {
+      return json{{"sec", static_cast<std::uint32_t>(ns / 1'000'000'000ull)},
+                  {"nsec", static_cast<std::uint32_t>(ns % 1'000'000'000ull)}};
+    };
+    info["dataStartTime"] = stamp(data_range->first);
+    info["dataEndTime"] = stamp(data_range->second);
+  }
+  return info;
 }
 
 std::vector<Channel> FoxgloveChannels(const json& schemas) {

@@ -42,8 +42,11 @@ std::vector<Channel> FoxgloveChannels(const nlohmann::json& schemas);
 /// The channel with that id, or std::nullopt.
 std::optional<Channel> FindChannel(std::uint32_t id);
 
-/// The protocol's "serverInfo" message (no optional capabilities: the gateway only publishes).
-nlohmann::json ServerInfoMessage(const std::string& name, const std::string& session_id);
+/// The protocol's "serverInfo" message with these optional capabilities ("time",
+/// "playbackControl"); with `data_range` (log time ns) also dataStartTime and dataEndTime.
+nlohmann::json ServerInfoMessage(const std::string& name, const std::string& session_id,
+                                 const std::vector<std::string>& capabilities = {},
+                                 std::optional<std::pair<std::uint64_t, std::uint64_t>> data_range = std::nullopt);
 /// The protocol's "advertise" message for these channels (schemaEncoding "jsonschema").
 nlohmann::json AdvertiseMessage(const std::vector<Channel>& channels = Channels());
 /// The protocol's "status" message; level 0 info, 1 warning, 2 error.

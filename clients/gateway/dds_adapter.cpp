@@ -17,7 +17,9 @@ std::uint64_t SourceNs(const eprosima::fastdds::dds::SampleInfo& info) {
   return static_cast<std::uint64_t>(t.seconds()) * 1'000'000'000ull + t.nanosec();
 }
 
-TileData ToTile(const msg::CoverageTile& t) {
+}  // namespace
+
+TileData ToTileData(const msg::CoverageTile& t) {
   return {.tile_id = t.tile_id(),
           .mission_id = t.mission_id(),
           .tile_u = t.tile_u(),
@@ -28,7 +30,6 @@ TileData ToTile(const msg::CoverageTile& t) {
           .version = t.version(),
           .certainty = t.certainty()};
 }
-}  // namespace
 
 DdsTwinAdapter::DdsTwinAdapter(const cli::ConnectOptions& options) : client_(options) {}
 
@@ -55,7 +56,7 @@ void DdsTwinAdapter::Attach(GatewayCore& core) {
       });
   tiles_ = std::make_unique<dds::Reader<msg::CoverageTile>>(
       participant, [this, &core](const msg::CoverageTile& t, const auto& info) {
-        if (const auto merged = view_.OnTile(t)) core.OnTile(ToTile(*merged), SourceNs(info));
+        if (const auto merged = view_.OnTile(t)) core.OnTile(ToTileData(*merged), SourceNs(info));
       });
   {
     std::lock_guard lock(poll_mutex_);

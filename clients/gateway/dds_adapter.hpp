@@ -22,6 +22,9 @@
 
 namespace swarmtwin::gateway {
 
+/// A coverage tile of the wire in the channels' form.
+TileData ToTileData(const msg::CoverageTile& tile);
+
 class DdsTwinAdapter final : public TwinPort {
  public:
   /// Creates the participant and the query client. @throws swarmtwin::Error as cli::TwinClient.

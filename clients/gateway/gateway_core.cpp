@@ -6,6 +6,8 @@
 #include <prometheus/text_serializer.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -143,6 +145,68 @@ std::string MessageDataFrame(std::uint32_t subscription_id, std::uint64_t time_n
   for (int i = 0; i < 8; ++i) frame[5 + i] = static_cast<char>((time_ns >> (8 * i)) & 0xff);
   frame.append(payload);
   return frame;
+}
+
+namespace {
+void PutLe(std::string& out, std::uint64_t value, int bytes) {
+  for (int i = 0; i < bytes; ++i) out.push_back(static_cast<char>((value >> (8 * i)) & 0xff));
+}
+std::uint64_t GetLe(std::string_view in, std::size_t at, int bytes) {
+  std::uint64_t value = 0;
+  for (int i = 0; i < bytes; ++i) value |= std::uint64_t{static_cast<unsigned char>(in[at + i])} << (8 * i);
+  return value;
+}
+}  // namespace
+
+std::string PlaybackStateFrame(const PlaybackState& state) {
+  std::string frame(1, '\x05');
+  frame.push_back(static_cast<char>(state.status));
+  PutLe(frame, state.current_ns, 8);
+  std::uint32_t speed_bits = 0;
+  std::memcpy(&speed_bits, &state.speed, sizeof speed_bits);
+  PutLe(frame, speed_bits, 4);
+  frame.push_back(state.did_seek ? 1 : 0);
+  PutLe(frame, state.request_id.size(), 4);
+  frame += state.request_id;
+  return frame;
+}
+
+std::string TimeFrame(std::uint64_t time_ns) {
+  std::string frame(1, '\x02');
+  PutLe(frame, time_ns, 8);
+  return frame;
+}
+
+PlaybackRequest ParsePlaybackRequest(std::string_view bytes) {
+  // opcode, command u8, speed f32, had_seek u8, seek_time u64, request_id_len u32, request_id.
+  constexpr std::size_t kFixed = 1 + 1 + 4 + 1 + 8 + 4;
+  const std::string where = "playback control request: ";
+  if (bytes.size() < kFixed || bytes[0] != '\x03') {
+    ThrowInvalidArgument(where + std::to_string(bytes.size()) + " bytes; expected opcode 0x03 and at least " +
+                         std::to_string(kFixed));
+  }
+  const auto command = static_cast<unsigned char>(bytes[1]);
+  if (command > 1) ThrowInvalidArgument(where + "command " + std::to_string(command) + "; expected 0 (play) or 1 (pause)");
+  const auto speed_bits = static_cast<std::uint32_t>(GetLe(bytes, 2, 4));
+  float speed = 0;
+  std::memcpy(&speed, &speed_bits, sizeof speed);
+  if (!std::isfinite(speed) || speed <= 0.0f || speed > 1000.0f) {
+    ThrowInvalidArgument(where + "speed " + std::to_string(speed) + "; expected 0 < speed <= 1000");
+  }
+  PlaybackRequest request{.play = command == 0, .speed = speed};
+  if (bytes[6] != 0) request.seek_ns = GetLe(bytes, 7, 8);
+  const std::uint64_t id_length = GetLe(bytes, 15, 4);
+  if (id_length != bytes.size() - kFixed) {
+    ThrowInvalidArgument(where + "request id of " + std::to_string(id_length) + " bytes with " +
+                         std::to_string(bytes.size() - kFixed) + " left; expected them equal");
+  }
+  request.request_id = std::string(bytes.substr(kFixed));
+  try {
+    (void)json(request.request_id).dump();  // strict: throws on invalid UTF-8
+  } catch (const json::type_error&) {
+    ThrowInvalidArgument(where + "the request id is not UTF-8");
+  }
+  return request;
 }
 
 std::string GenerateToken() {
@@ -430,10 +494,22 @@ void GatewayCore::PushControl(Session& session, const json& message) {
   session.queue_.Push({.frame_class = FrameClass::kControl, .payload = Text(message)});
 }
 
-std::shared_ptr<Session> GatewayCore::OpenSession() {
+std::shared_ptr<Session> GatewayCore::OpenSession(std::string_view subprotocol) {
+  const bool sdk = subprotocol == "foxglove.sdk.v1";
+  // Playback control is a foxglove.sdk.v1 message; a foxglove.websocket.v1 client (the page,
+  // @foxglove/ws-protocol) gets the playback clock's TIME frames only.
+  std::vector<std::string> capabilities;
+  std::optional<std::pair<std::uint64_t, std::uint64_t>> range;
+  if (options_.playback) {
+    capabilities.push_back("time");
+    if (sdk) {
+      capabilities.push_back("playbackControl");
+      range = options_.playback->TimeRange();  // outside mutex_: Control holds its lock and calls On*
+    }
+  }
   std::lock_guard lock(mutex_);
-  auto session = std::make_shared<Session>(next_session_++, options_.client_queue_bytes);
-  PushControl(*session, ServerInfoMessage(options_.server_name, std::to_string(session->id())));
+  auto session = std::make_shared<Session>(next_session_++, options_.client_queue_bytes, sdk);
+  PushControl(*session, ServerInfoMessage(options_.server_name, std::to_string(session->id()), capabilities, range));
   PushControl(*session, AdvertiseMessage(channels_));
   sessions_.push_back(session);
   connections_->Increment();
@@ -591,11 +667,58 @@ bool GatewayCore::HandleClientText(Session& session, std::string_view text) {
   return true;
 }
 
-bool GatewayCore::HandleClientBinary(Session& session, std::size_t bytes) {
-  RefuseMessage(session, "binary",
-                "binary client message of " + std::to_string(bytes) +
-                    " bytes refused; this server advertises no clientPublish or services capability");
-  return bytes <= options_.max_client_message_bytes;
+bool GatewayCore::HandleClientBinary(Session& session, std::string_view bytes) {
+  const bool playback_request = !bytes.empty() && bytes[0] == '\x03';
+  if (!playback_request || options_.playback == nullptr || !session.sdk()) {
+    RefuseMessage(session, "binary",
+                  "binary client message of " + std::to_string(bytes.size()) + " bytes (opcode " +
+                      (bytes.empty() ? std::string("none") : std::to_string(static_cast<unsigned char>(bytes[0]))) +
+                      ") refused; this server takes " +
+                      (options_.playback ? "only playback control requests (opcode 3) of foxglove.sdk.v1 clients"
+                                         : "no binary message (no clientPublish, services or playbackControl)"));
+    return bytes.size() <= options_.max_client_message_bytes;
+  }
+  PlaybackRequest request;
+  try {
+    request = ParsePlaybackRequest(bytes);
+  } catch (const Error& e) {
+    RefuseMessage(session, "playback_request", e.what());
+    return bytes.size() <= options_.max_client_message_bytes;
+  }
+  options_.playback->Control(request);  // it broadcasts the state it reached
+  return true;
+}
+
+void GatewayCore::ResetPicture() {
+  std::lock_guard lock(mutex_);
+  status_.reset();
+  status_json_.reset();
+  status_time_ns_ = 0;
+  robots_.clear();
+  robot_text_.clear();
+  robot_seen_ns_.clear();
+  sources_.clear();
+  source_json_.clear();
+  tiles_.clear();
+  tile_versions_.clear();
+  tile_data_.clear();
+  history_.clear();
+}
+
+void GatewayCore::BroadcastPlaybackState(const PlaybackState& state) {
+  auto frame = std::make_shared<const std::string>(PlaybackStateFrame(state));
+  std::lock_guard lock(mutex_);
+  for (const auto& session : sessions_) {
+    if (session->sdk()) session->queue_.Push({.frame_class = FrameClass::kControl, .payload = frame, .binary = true});
+  }
+}
+
+void GatewayCore::BroadcastTime(std::uint64_t time_ns) {
+  auto frame = std::make_shared<const std::string>(TimeFrame(time_ns));
+  std::lock_guard lock(mutex_);
+  for (const auto& session : sessions_) {
+    session->queue_.Push({.frame_class = FrameClass::kControl, .payload = frame, .binary = true});
+  }
 }
 
 // --------------------------------------------------------------------------------------------
@@ -628,7 +751,7 @@ HttpResponse GatewayCore::HandleHttp(const HttpRequest& request) {
     } else {
       response = ErrorResponse(404, "no resource " + path +
                                         "; try /, /api/status, /api/robots, /api/sources, /api/map.ot, "
-                                        "/api/scene, /api/history, /metrics, or a WebSocket on /ws");
+                                        "/api/scene, /api/history, /api/timeline, /metrics, or a WebSocket on /ws");
     }
   } catch (const std::exception& e) {  // nothing escapes into the server's threads
     response = ErrorResponse(500, std::string("internal error: ") + e.what());
@@ -685,6 +808,7 @@ HttpResponse GatewayCore::Api(const HttpRequest& request) {
   } catch (const Error& e) {
     return ErrorResponse(HttpStatusFor(e), e.what());
   }
+  if (path == "/api/timeline" || path == "/api/at") return Timeline(request);
   if (path == "/api/scene") return JsonResponse(200, options_.scene);
   if (path == "/api/history") {
     std::lock_guard lock(mutex_);
@@ -696,7 +820,59 @@ HttpResponse GatewayCore::Api(const HttpRequest& request) {
   }
   return ErrorResponse(404, "no API resource " + path +
                                 "; expected /api/status, /api/robots, /api/sources, /api/map.ot, /api/scene, "
-                                "/api/history or POST /api/command/{pause,resume,abort}");
+                                "/api/history, /api/timeline, /api/at?t=T or POST /api/command/{pause,resume,abort}");
+}
+
+namespace {
+// The value of `key` in an undecoded query string (numbers only here, so nothing to decode).
+std::optional<std::string> QueryValue(const std::string& query, const std::string& key) {
+  std::stringstream pairs(query);
+  std::string pair;
+  while (std::getline(pairs, pair, '&')) {
+    const auto eq = pair.find('=');
+    if (pair.substr(0, eq) == key) return eq == std::string::npos ? "" : pair.substr(eq + 1);
+  }
+  return std::nullopt;
+}
+
+// A whole number parsed from text, or nullopt (no sign, digits and at most one point, or the
+// integer form for `integer`).
+std::optional<double> ParseNumber(const std::string& text, bool integer) {
+  if (text.empty() || text.size() > 32) return std::nullopt;
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || !std::isfinite(value)) return std::nullopt;
+  if (integer && value != std::floor(value)) return std::nullopt;
+  return value;
+}
+}  // namespace
+
+HttpResponse GatewayCore::Timeline(const HttpRequest& request) {
+  if (options_.timeline == nullptr) {
+    return ErrorResponse(404, "this gateway has no timeline; start it with --history FILE (the recording of the "
+                              "live mission) or --recording FILE (a recording alone)");
+  }
+  try {
+    if (request.path == "/api/timeline") return JsonResponse(200, options_.timeline->Range());
+    const auto t = QueryValue(request.query, "t");
+    const auto t_s = t ? ParseNumber(*t, false) : std::nullopt;
+    if (!t_s) {
+      return ErrorResponse(400, "/api/at: t=" + (t ? "\"" + t->substr(0, 32) + "\"" : std::string("(missing)")) +
+                                    "; expected t=<mission time in s>, e.g. /api/at?t=120.5");
+    }
+    std::optional<std::int64_t> since;
+    if (const auto text = QueryValue(request.query, "since")) {
+      const auto value = ParseNumber(*text, true);
+      if (!value || *value < -1 || *value > 9e15) {
+        return ErrorResponse(400, "/api/at: since=\"" + text->substr(0, 32) +
+                                      "\"; expected the \"place\" of an earlier picture (an integer >= -1)");
+      }
+      since = static_cast<std::int64_t>(*value);
+    }
+    return JsonResponse(200, options_.timeline->At(*t_s, since));
+  } catch (const Error& e) {
+    return ErrorResponse(e.code() == ErrorCode::kNotFound ? 404 : 500, e.what());  // the file is damaged or gone
+  }
 }
 
 HttpResponse GatewayCore::Command(const HttpRequest& request, const std::string& kind) {

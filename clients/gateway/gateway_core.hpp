@@ -60,9 +60,64 @@ class TwinPort {
   virtual std::vector<Matched> MatchedEndpoints() = 0;
 };
 
+/// The mission's recording as a timeline, when the gateway has one (--history: the recording a
+/// live mission is writing; --recording: a recording served alone). Calls may read the file (a
+/// growing recording is re-indexed) and may throw swarmtwin::Error (kInvalidArgument for a damaged
+/// file, naming it).
+class TimelinePort {
+ public:
+  virtual ~TimelinePort() = default;
+  /// {"file", "live", "mission_id", "scenario", "complete", "start_s", "end_s", "start_ns",
+  /// "end_ns", "messages"}: "live" if a live twin is served beside it.
+  virtual nlohmann::json Range() = 0;
+  /// The picture at mission time t_s (RecordingIndex::Picture) with "time_s" and "place"; with
+  /// `since` (the "place" of an earlier picture, not after this one) only what changed since;
+  /// without it also "chart" (RecordingIndex::Chart).
+  virtual nlohmann::json At(double t_s, std::optional<std::int64_t> since) = 0;
+};
+
+/// The Foxglove protocol's playback control (foxglove.sdk.v1, capability "playbackControl"): one
+/// shared playback clock for every client, in log time (ns since the Unix epoch).
+struct PlaybackState {
+  enum class Status : std::uint8_t { kPlaying = 0, kPaused = 1, kBuffering = 2, kEnded = 3 };
+  Status status{Status::kPaused};
+  std::uint64_t current_ns{0};
+  float speed{1.0f};
+  bool did_seek{false};
+  std::string request_id;  ///< of the request it answers ("" for a change of the server's own)
+};
+struct PlaybackRequest {
+  bool play{false};  ///< play, else pause
+  float speed{1.0f};
+  std::optional<std::uint64_t> seek_ns;
+  std::string request_id;
+};
+/// The binary PLAYBACK_STATE frame (opcode 5) and TIME frame (opcode 2).
+std::string PlaybackStateFrame(const PlaybackState& state);
+std::string TimeFrame(std::uint64_t time_ns);
+/// Parses a client's PLAYBACK_CONTROL_REQUEST (opcode 3; bytes include the opcode).
+/// @throws swarmtwin::Error (kInvalidArgument) naming what is wrong: the length, the command byte,
+/// the speed (finite, 0 < speed <= 1000), the request id's length or UTF-8.
+PlaybackRequest ParsePlaybackRequest(std::string_view bytes);
+
+/// What the core asks of a recording's playback (only a gateway serving --recording has one).
+/// Control calls back into the core (BroadcastPlaybackState, ResetPicture, On*): the core calls
+/// it without its lock.
+class PlaybackPort {
+ public:
+  virtual ~PlaybackPort() = default;
+  /// The data range, log time ns (serverInfo's dataStartTime and dataEndTime).
+  virtual std::pair<std::uint64_t, std::uint64_t> TimeRange() = 0;
+  /// Applies a request (seek first, then speed, then play or pause), broadcasts the state it
+  /// reached (with the request's id) and, after a seek, the picture at the new time; returns the
+  /// state.
+  virtual PlaybackState Control(const PlaybackRequest& request) = 0;
+};
+
 struct HttpRequest {
   std::string method;                          ///< "GET", "POST", ...
   std::string path;                            ///< URL path, decoded, without the query
+  std::string query;                           ///< the query string, undecoded ("t=12.5&since=3")
   std::map<std::string, std::string> headers;  ///< lower-case names
   std::string body;
   std::string Header(const std::string& lower_name) const;
@@ -97,14 +152,20 @@ struct GatewayOptions {
   /// The surface embedding for the SceneUpdate channel (empty: the plane (u, v, 0)).
   PointAtFn point_at;
   std::string server_name{"swarmtwin-gateway"};
+  /// The page's timeline (null: none); must outlive the core.
+  TimelinePort* timeline{nullptr};
+  /// Foxglove's playback control (null: none); must outlive the core.
+  PlaybackPort* playback{nullptr};
 };
 
 /// One WebSocket client. Created by GatewayCore::OpenSession; the web server's sender thread
 /// drains queue() and writes each frame with the session's subscription ids.
 class Session {
  public:
-  Session(std::uint64_t id, std::size_t queue_bytes) : id_(id), queue_(queue_bytes) {}
+  Session(std::uint64_t id, std::size_t queue_bytes, bool sdk = false) : id_(id), sdk_(sdk), queue_(queue_bytes) {}
   std::uint64_t id() const { return id_; }
+  /// True for a client that chose the foxglove.sdk.v1 subprotocol (it may get playback frames).
+  bool sdk() const { return sdk_; }
   SendQueue& queue() { return queue_; }
   /// The subscription ids this client holds on channel (usually zero or one).
   std::vector<std::uint32_t> SubscriptionsFor(std::uint32_t channel) const;
@@ -115,6 +176,7 @@ class Session {
  private:
   friend class GatewayCore;
   const std::uint64_t id_;
+  const bool sdk_;
   SendQueue queue_;
   mutable std::mutex mutex_;
   std::map<std::uint32_t, std::uint32_t> subscriptions_;  // subscription id -> channel; guarded
@@ -145,6 +207,12 @@ class GatewayCore {
   void OnRobotsLost(const std::map<std::uint32_t, bool>& lost);
   void OnSource(std::uint32_t source_id, const nlohmann::json& source, std::uint64_t time_ns = 0);
   void OnTile(const TileData& tile, std::uint64_t time_ns = 0);
+  /// Forgets the cached picture (status, robots, sources, tiles, history): a playback seeked.
+  void ResetPicture();
+  /// Queues a PLAYBACK_STATE frame for every foxglove.sdk.v1 client (never dropped).
+  void BroadcastPlaybackState(const PlaybackState& state);
+  /// Queues a TIME frame for every client (the playback clock; never dropped).
+  void BroadcastTime(std::uint64_t time_ns);
 
   // --- HTTP (civetweb worker threads) ---
   HttpResponse HandleHttp(const HttpRequest& request);
@@ -153,13 +221,16 @@ class GatewayCore {
   /// Whether an upgrade request may open a session: an Origin (if any) that is the gateway's own
   /// or allowed, and a subprotocol the gateway speaks. On refusal *why says which, and it is counted.
   bool AcceptWebSocket(const HttpRequest& upgrade, std::string* why);
-  /// A new session with serverInfo and advertise queued.
-  std::shared_ptr<Session> OpenSession();
+  /// A new session with serverInfo and advertise queued; `subprotocol` is the one the client chose.
+  std::shared_ptr<Session> OpenSession(std::string_view subprotocol = "foxglove.websocket.v1");
   /// Handles one client text message (subscribe, unsubscribe). Bad input is answered with a
   /// status message and counted. Returns false if the connection should close.
   bool HandleClientText(Session& session, std::string_view text);
-  /// Binary client messages are refused (the gateway advertises no clientPublish/services).
-  bool HandleClientBinary(Session& session, std::size_t bytes);
+  /// Binary client messages: a PLAYBACK_CONTROL_REQUEST of a foxglove.sdk.v1 client when the
+  /// gateway plays a recording (its answer, the PLAYBACK_STATE, goes to every such client);
+  /// anything else is refused (no clientPublish or services), answered and counted. Returns false
+  /// if the connection should close.
+  bool HandleClientBinary(Session& session, std::string_view bytes);
   void CloseSession(Session& session);
   /// A frame went out to a client (counted for /metrics).
   void CountSent(std::size_t frames) { frames_sent_->Increment(static_cast<double>(frames)); }
@@ -193,6 +264,7 @@ class GatewayCore {
 
   HttpResponse Api(const HttpRequest& request);
   HttpResponse Command(const HttpRequest& request, const std::string& kind);
+  HttpResponse Timeline(const HttpRequest& request);
   HttpResponse StaticFile(const std::string& path);
   template <typename F>
   auto Timed(const std::string& query, F&& call);

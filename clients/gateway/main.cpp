@@ -1,6 +1,7 @@
 // swarmtwin-gateway: the mission operations dashboard's server. See clients/gateway/README.md.
 #include "clients/gateway/dds_adapter.hpp"
 #include "clients/gateway/gateway_core.hpp"
+#include "clients/gateway/playback.hpp"
 #include "clients/gateway/scene.hpp"
 #include "clients/gateway/web_server.hpp"
 #include "services/dds/shutdown.hpp"
@@ -9,6 +10,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <sstream>
 
@@ -21,7 +23,9 @@ constexpr const char* kDescription =
     "one port: the dashboard page at /, live updates over the Foxglove WebSocket protocol\n"
     "(Foxglove Studio and Lichtblick connect to ws://ADDR:PORT), /metrics for Prometheus, and REST\n"
     "reads (/api/status, /api/robots, /api/sources, /api/map.ot) in the CLI's --json shapes.\n"
-    "Commands (POST /api/command/{pause,resume,abort}) need Authorization: Bearer <operator token>.";
+    "Commands (POST /api/command/{pause,resume,abort}) need Authorization: Bearer <operator token>.\n"
+    "With --history FILE (the recording the live mission is writing) the page gets a timeline; with\n"
+    "--recording FILE it serves that recording alone (no DDS), and Foxglove's timeline plays it.";
 
 std::string ReadToken(const std::string& file) {
   std::ifstream in(file);
@@ -38,6 +42,29 @@ std::string ReadToken(const std::string& file) {
   }
   return token;
 }
+struct ServeOptions {
+  std::string listen;
+  int threads{64};
+  bool token_generated{false};
+};
+
+// Serves the page, the WebSocket and the REST reads of `twin` until SIGINT or SIGTERM.
+int Serve(const ServeOptions& serve, const GatewayOptions& options, TwinPort& twin,
+          const std::function<void(GatewayCore&)>& attach, const std::function<void()>& detach,
+          const std::string& what) {
+  GatewayCore core(options, twin);
+  attach(core);
+  WebServer server(core, {.listen = serve.listen, .threads = serve.threads});
+  const std::string ws = "ws" + server.url().substr(4);
+  std::cout << "swarmtwin-gateway: dashboard " << server.url() << "  (Foxglove: " << ws << ", metrics: " << server.url()
+            << "metrics) on " << what << std::endl;
+  if (serve.token_generated) std::cout << "swarmtwin-gateway: operator token " << options.operator_token << std::endl;
+  while (!ShutdownSignal::WaitFor(std::chrono::seconds(1))) {
+  }
+  std::cout << "swarmtwin-gateway: stopping" << std::endl;
+  detach();  // no callback into the core once the server is gone
+  return 0;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -52,6 +79,9 @@ int main(int argc, char** argv) {
   double timeout_s = 5.0;
   std::string profile;
   int domain = -1;
+  std::string history_file;
+  std::string recording_file;
+  std::size_t timeline_mib = 2048;
   app.add_option("--listen", listen, "ADDR:PORT to serve on (default 127.0.0.1:8080; port 0: any free port)");
   app.add_option("--scenario", scenario_file, "the mission's scenario file: the page draws its surface, obstacles "
                                               "and true sources (without it: the tiles on a plane)")
@@ -70,6 +100,17 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.1, 600.0));
   app.add_option("--profile", profile, "Fast DDS XML profile (default $SWARMTWIN_DDS_PROFILE or the loopback profile)");
   app.add_option("--domain", domain, "DDS domain id (default $SWARMTWIN_DOMAIN_ID or 0)")->check(CLI::Range(0, 232));
+  auto* history_opt =
+      app.add_option("--history", history_file,
+                     "the recording the live mission is writing (swarmtwin-recorder's FILE): the page's timeline "
+                     "scrubs back through it");
+  app.add_option("--recording", recording_file,
+                 "serve this recording instead of a live twin (no DDS): the page's timeline, and Foxglove's "
+                 "playback control (seek, play, pause, speed) over the WebSocket")
+      ->excludes(history_opt);
+  app.add_option("--max-timeline-mib", timeline_mib,
+                 "memory bound of the timeline's index of a recording, MiB (default 2048)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 20));
   CLI11_PARSE(app, argc, argv);
 
   ShutdownSignal::Install();
@@ -100,24 +141,35 @@ int main(int argc, char** argv) {
       std::cerr << "swarmtwin-gateway: no " << schemas_file
                 << " (run scripts/install-deps): the foxglove.SceneUpdate and foxglove.Grid channels are off\n";
     }
+    const std::string& timeline_file = recording_file.empty() ? history_file : recording_file;
+    std::unique_ptr<RecordingIndex> index;
+    std::unique_ptr<RecordingTimeline> timeline;
+    if (!timeline_file.empty()) {
+      index = std::make_unique<RecordingIndex>(timeline_file, timeline_mib << 20);
+      // A recording served alone must open; the live mission's may not be there yet.
+      if (!recording_file.empty()) index->Refresh();
+      timeline = std::make_unique<RecordingTimeline>(*index, recording_file.empty());
+      options.timeline = timeline.get();
+    }
+    const ServeOptions serve{listen, threads, generated};
+    if (!recording_file.empty()) {
+      RecordingPlayback playback(*index);
+      options.playback = &playback;
+      const RecordingRange range = index->range();
+      return Serve(serve, options, playback, [&](GatewayCore& core) { playback.Attach(core); },
+                   [&] { playback.Detach(); },
+                   "recording " + recording_file + " (mission " + std::to_string(range.mission_id) + ", " +
+                       std::to_string(range.messages) + " messages, mission time " +
+                       std::to_string(static_cast<long>(range.start_s)) + "-" +
+                       std::to_string(static_cast<long>(range.end_s)) + " s)");
+    }
     cli::ConnectOptions connect;
     connect.profile_file = profile;
     connect.domain_id = domain;
     connect.timeout = std::chrono::milliseconds(static_cast<long>(std::lround(timeout_s * 1000.0)));
-
     DdsTwinAdapter twin(connect);
-    GatewayCore core(options, twin);
-    twin.Attach(core);
-    WebServer server(core, {.listen = listen, .threads = threads});
-    const std::string ws = "ws" + server.url().substr(4);
-    std::cout << "swarmtwin-gateway: dashboard " << server.url() << "  (Foxglove: " << ws << ", metrics: "
-              << server.url() << "metrics) on " << cli::DescribeConnection(connect) << std::endl;
-    if (generated) std::cout << "swarmtwin-gateway: operator token " << options.operator_token << std::endl;
-    while (!ShutdownSignal::WaitFor(std::chrono::seconds(1))) {
-    }
-    std::cout << "swarmtwin-gateway: stopping" << std::endl;
-    twin.Detach();  // no callback into the core once the server is gone
-    return 0;
+    return Serve(serve, options, twin, [&](GatewayCore& core) { twin.Attach(core); }, [&] { twin.Detach(); },
+                 cli::DescribeConnection(connect) + (history_file.empty() ? "" : ", timeline " + history_file));
   } catch (const Error& e) {
     std::cerr << "swarmtwin-gateway: " << e.what() << std::endl;
     return e.code() == ErrorCode::kInvalidArgument || e.code() == ErrorCode::kNotFound ? 2 : 1;

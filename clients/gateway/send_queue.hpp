@@ -41,8 +41,10 @@ struct OutFrame {
   std::uint64_t key{0};
   /// Log time of a message frame, ns since the Unix epoch.
   std::uint64_t time_ns{0};
-  /// The message's JSON text (message frames), or a whole protocol text message (control frames).
+  /// The message's JSON text (message frames), or a whole protocol message (control frames).
   std::shared_ptr<const std::string> payload;
+  /// A control frame that is a binary protocol message (opcode first), not a JSON text.
+  bool binary{false};
 };
 
 struct SendQueueCounters {

@@ -26,6 +26,7 @@ HttpRequest RequestOf(const mg_connection* conn) {
   HttpRequest request;
   request.method = info->request_method ? info->request_method : "";
   request.path = info->local_uri ? info->local_uri : "";
+  request.query = info->query_string ? info->query_string : "";
   for (int i = 0; i < info->num_headers; ++i) {
     request.headers[Lower(info->http_headers[i].name)] = info->http_headers[i].value;
   }
@@ -51,7 +52,8 @@ struct Connection {
       }
       if (!frame) continue;
       if (frame->frame_class == FrameClass::kControl) {
-        if (mg_websocket_write(conn, MG_WEBSOCKET_OPCODE_TEXT, frame->payload->data(), frame->payload->size()) <= 0) {
+        const int opcode = frame->binary ? MG_WEBSOCKET_OPCODE_BINARY : MG_WEBSOCKET_OPCODE_TEXT;
+        if (mg_websocket_write(conn, opcode, frame->payload->data(), frame->payload->size()) <= 0) {
           return;
         }
         core->CountSent(1);
@@ -102,7 +104,8 @@ int WsConnect(const mg_connection* conn, void* data) {
 void WsReady(mg_connection* conn, void* data) {
   auto* core = static_cast<GatewayCore*>(data);
   auto* c = new Connection;
-  c->session = core->OpenSession();
+  const mg_request_info* info = mg_get_request_info(conn);
+  c->session = core->OpenSession(info->acceptedWebSocketSubprotocol ? info->acceptedWebSocketSubprotocol : "");
   c->conn = conn;
   c->core = core;
   mg_set_user_connection_data(conn, c);
@@ -117,7 +120,7 @@ int WsData(mg_connection* conn, int bits, char* bytes, size_t length, void* data
     case MG_WEBSOCKET_OPCODE_TEXT:
       return core->HandleClientText(*c->session, std::string_view(bytes, length)) ? 1 : 0;
     case MG_WEBSOCKET_OPCODE_BINARY:
-      return core->HandleClientBinary(*c->session, length) ? 1 : 0;
+      return core->HandleClientBinary(*c->session, std::string_view(bytes, length)) ? 1 : 0;
     case MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE:
       return 0;
     default:
