@@ -2,6 +2,8 @@
 // /api/history over HTTP and everything live over the Foxglove WebSocket protocol
 // (@foxglove/ws-protocol's FoxgloveClient) from the gateway that served it; commands are POSTs
 // with the operator token. Late joiners get the whole picture on subscribe, then deltas.
+// With a recording (the gateway's --history or --recording), the timeline shows any past mission
+// time from /api/at instead (see "Timeline" below).
 import FoxgloveClient from "@foxglove/ws-protocol";
 import uPlot from "uplot";
 import { HeatMap, drawLegend } from "./heatmap.js";
@@ -10,8 +12,10 @@ import { Surface3D } from "./scene3d.js";
 const $ = (id) => document.getElementById(id);
 const decoder = new TextDecoder();
 const state = { status: null, robots: new Map(), robotSeen: new Map(), sources: new Map(), history: [[], [], [], []] };
-const ui = { dirty: true };
-window.swarmtwinDashboard = { state, ui };
+const ui = { dirty: true, mode: "live" };
+// The timeline: the recording's range, the page's own clock in the past, the last picture's place.
+const timeline = { range: null, t: 0, place: -1, playing: false, timer: null, loading: false, pending: null };
+window.swarmtwinDashboard = { state, ui, timeline };
 
 function fmtDuration(s) {
   if (!(s >= 0)) return "–";
@@ -36,7 +40,17 @@ async function main() {
   ui.view3d = view3d;
   ui.chart = makeChart();
   setupCommands();
-  connect({ heatmap, view3d });
+  const views = { heatmap, view3d };
+  const recordingOnly = await setupTimeline(views);
+  if (recordingOnly) {
+    // A recording served alone: no live mission; the page starts at its end.
+    $("connection").dataset.state = "recording";
+    $("connection").textContent = "recording";
+    document.querySelector(".commands").hidden = true;
+    await goToTime(views, timeline.range.end_s);
+  } else {
+    connect(views);
+  }
   const redraw = () => {
     if (ui.dirty) { render(heatmap); ui.dirty = false; }
     requestAnimationFrame(redraw);
@@ -101,7 +115,9 @@ function connect(views) {
     // The page's own four channels (the scene and grid channels are for Foxglove's panels).
     for (const c of channels) if (kTopics.has(c.topic)) topics.set(client.subscribe(c.id), c.topic);
   });
+  views.reconnectNow = () => { backoffMs = 0; ws.close(); };
   client.on("message", ({ subscriptionId, timestamp, data }) => {
+    if (ui.mode !== "live") return;  // in the past; back to live reconnects for the whole picture
     const topic = topics.get(subscriptionId);
     const m = JSON.parse(decoder.decode(data));
     switch (topic) {
@@ -127,12 +143,138 @@ function connect(views) {
   client.on("close", () => scheduleReconnect(views, "connection closed"));
 }
 
+// ---- Timeline -----------------------------------------------------------------------------
+// Each page scrubs on its own: a picture at a time is a stateless read of the gateway
+// (/api/at?t=T), so one screen going back in time moves no other. Playing advances the page's own
+// clock at the chosen speed and asks only for what changed since the last picture (&since=place).
+// Back to live, the page reconnects and gets the live picture on subscribe.
+
+const kPlayPeriodMs = 250;
+
+// Shows the timeline if the gateway has a recording; true if it serves a recording alone.
+async function setupTimeline(views) {
+  const r = await fetch("/api/timeline");
+  if (!r.ok) return false;
+  timeline.range = await r.json();
+  const bar = $("timeline");
+  bar.hidden = false;
+  $("timeline-file").textContent = timeline.range.file;
+  $("timeline-live").hidden = !timeline.range.live;
+  const slider = $("timeline-slider");
+  const updateRange = () => {
+    slider.min = String(timeline.range.start_s);
+    slider.max = String(timeline.range.end_s);
+    if (ui.mode === "live") slider.value = slider.max;
+  };
+  updateRange();
+  setInterval(async () => {  // a live mission's recording grows
+    if (!timeline.range.live && timeline.range.complete) return;
+    try {
+      const next = await fetch("/api/timeline");
+      if (next.ok) { timeline.range = await next.json(); updateRange(); }
+    } catch { /* the gateway restarts: keep the range */ }
+  }, 2000);
+  slider.addEventListener("input", () => { setPlaying(views, false); goToTime(views, Number(slider.value)); });
+  $("timeline-live").addEventListener("click", () => goLive(views));
+  $("timeline-play").addEventListener("click", () => {
+    if (ui.mode === "live") { goToTime(views, timeline.range.end_s); }
+    setPlaying(views, !timeline.playing);
+  });
+  return !timeline.range.live;
+}
+
+// Shows the mission at mission time t (s); with `delta`, only what changed since the last picture.
+async function goToTime(views, t, delta = false) {
+  if (timeline.loading) { timeline.pending = { t, delta: delta && timeline.pending?.delta !== false }; return; }
+  timeline.loading = true;
+  ui.mode = "past";
+  $("timeline").dataset.mode = "past";
+  try {
+    const since = delta && timeline.place >= 0 ? `&since=${timeline.place}` : "";
+    const r = await fetch(`/api/at?t=${t}${since}`);
+    const picture = await r.json();
+    if (!r.ok) throw new Error(picture.error);
+    if (ui.mode === "past") applyPicture(views, picture, since === "");
+  } catch (e) {
+    console.warn(`timeline: ${e.message}`);
+  } finally {
+    timeline.loading = false;
+  }
+  if (timeline.pending) {
+    const next = timeline.pending;
+    timeline.pending = null;
+    await goToTime(views, next.t, next.delta);
+  }
+}
+
+function applyPicture(views, p, whole) {
+  if (whole) {
+    state.robots.clear();
+    state.robotSeen.clear();
+    state.sources.clear();
+    views.heatmap.clear();
+    if (views.view3d) views.view3d.clearMission();
+    const points = p.chart.points;
+    const threshold = p.status ? 100 * p.status.coverage_threshold : null;
+    state.history = [points.map((x) => x[0]), points.map((x) => 100 * x[1]), points.map(() => threshold), points.map((x) => x[2])];
+    ui.chart.setData(state.history);
+  }
+  if (p.status) {
+    state.status = p.status;
+    if (!whole) appendHistory(p.status);
+  }
+  for (const r of p.robots) { state.robots.set(r.robot_id, r); if (views.view3d) views.view3d.updateRobot(r); }
+  for (const x of p.sources) { state.sources.set(x.source_id, x); if (views.view3d) views.view3d.updateSource(x); }
+  for (const tile of p.tiles) views.heatmap.applyTile(tile);
+  timeline.t = p.time_s;
+  timeline.place = p.place;
+  $("timeline-slider").value = String(p.time_s);
+  $("timeline-time").dataset.value = String(p.time_s);
+  $("timeline-time").textContent = `${fmtDuration(p.time_s)} (${p.time_s.toFixed(1)} s)`;
+  ui.dirty = true;
+}
+
+function setPlaying(views, playing) {
+  timeline.playing = playing;
+  $("timeline-play").dataset.playing = String(playing);
+  $("timeline-play").textContent = playing ? "❚❚ pause" : "▶ play";
+  clearInterval(timeline.timer);
+  if (!playing) return;
+  timeline.timer = setInterval(() => {
+    const speed = Number($("timeline-speed").value);
+    const t = Math.min(timeline.range.end_s, timeline.t + speed * kPlayPeriodMs / 1000);
+    if (t >= timeline.range.end_s) {
+      // The end: a live mission's recording goes on live; a recording stops there.
+      if (timeline.range.live) { goLive(views); return; }
+      setPlaying(views, false);
+    }
+    goToTime(views, t, true);
+  }, kPlayPeriodMs);
+}
+
+function goLive(views) {
+  setPlaying(views, false);
+  ui.mode = "live";
+  timeline.place = -1;
+  $("timeline").dataset.mode = "live";
+  $("timeline-time").dataset.value = "";
+  $("timeline-time").textContent = "live";
+  $("timeline-slider").value = $("timeline-slider").max;
+  state.robots.clear();
+  state.robotSeen.clear();
+  state.sources.clear();
+  views.heatmap.clear();
+  if (views.view3d) views.view3d.clearMission();
+  if (views.reconnectNow) views.reconnectNow();
+  ui.dirty = true;
+}
+
 function scheduleReconnect(views, why) {
   const conn = $("connection");
   conn.dataset.state = "reconnecting";
   conn.textContent = `disconnected (${why}); reconnecting in ${(backoffMs / 1000).toFixed(1)} s`;
   setTimeout(() => connect(views), backoffMs);
-  backoffMs = Math.min(10000, backoffMs * 2);
+  backoffMs = Math.min(10000, Math.max(500, backoffMs * 2));
 }
 
 function render(heatmap) {

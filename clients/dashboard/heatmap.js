@@ -27,6 +27,12 @@ export class HeatMap {
     this.image = ctx.getImageData(0, 0, pixelsU, pixelsV);
   }
 
+  // Forgets every tile (the timeline moved to another time): all cells back to level 0.
+  clear() {
+    this.resize(this.pixelsU, this.pixelsV);
+    this.dirty = true;
+  }
+
   // A coverage tile message (the gateway's swarmtwin/twin/coverage_tile channel).
   applyTile(tile) {
     if (!this.scene.surface) {

@@ -122,6 +122,15 @@ export class Surface3D {
     }
   }
 
+  // Removes every robot (with its track) and confirmed source (the timeline moved to another time).
+  clearMission() {
+    for (const { arrow, track } of this.robots.values()) { this.world.remove(arrow); this.world.remove(track); track.geometry.dispose(); }
+    for (const pin of this.sourcePins.values()) this.world.remove(pin);
+    this.robots.clear();
+    this.sourcePins.clear();
+    this.dirty = true;
+  }
+
   updateSource(s) {
     this.dirty = true;
     if (this.sourcePins.has(s.source_id)) return;

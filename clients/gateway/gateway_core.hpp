@@ -68,7 +68,7 @@ class TimelinePort {
  public:
   virtual ~TimelinePort() = default;
   /// {"file", "live", "mission_id", "scenario", "complete", "start_s", "end_s", "start_ns",
-  /// "end_ns", "messages"}: "live" if a live twin is served beside it.
+  /// "end_ns" (decimal strings), "messages", "error"}: "live" if a live twin is served beside it.
   virtual nlohmann::json Range() = 0;
   /// The picture at mission time t_s (RecordingIndex::Picture) with "time_s" and "place"; with
   /// `since` (the "place" of an earlier picture, not after this one) only what changed since;

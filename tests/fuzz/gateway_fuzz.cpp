@@ -158,7 +158,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         continue;
       }
     } else if (op == "binary") {
-      core.HandleClientBinary(current(), record.size());
+      core.HandleClientBinary(current(), record);
     }
     if (session) CheckQueued(*session);
   }

@@ -17,7 +17,7 @@ find_program(SWARMTWIN_NODE node)
 if(NOT SWARMTWIN_NODE)
   set(SWARMTWIN_NODE node)  # the tests then fail, naming the missing program
 endif()
-foreach(test metrics_rest foxglove_protocol page_browser page_pause)
+foreach(test metrics_rest foxglove_protocol page_browser page_pause timeline)
   add_test(NAME gateway_${test}_test
     COMMAND ${SWARMTWIN_ISOLATED} ${SWARMTWIN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/${test}_test.mjs)
   set_tests_properties(gateway_${test}_test PROPERTIES LABELS gateway TIMEOUT 300 RUN_SERIAL TRUE

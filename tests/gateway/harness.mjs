@@ -20,6 +20,7 @@ export const bins = {
   sim: path.join(binaryDir, "services/sim/swarmtwin-sim"),
   cli: path.join(binaryDir, "clients/cli/swarmtwin"),
   gateway: path.join(binaryDir, "clients/gateway/swarmtwin-gateway"),
+  recorder: path.join(binaryDir, "clients/recorder/swarmtwin-recorder"),
 };
 
 export function fail(message) {
@@ -66,9 +67,10 @@ export async function cliJson(args) {
 
 /// Starts twin + gateway + simulated swarm. Options: scenario (path relative to the source tree),
 /// realTimeFactor (0: as fast as possible), port, shards (> 1: a twin sharded by region, one
-/// swarmtwin-twin --shard K/M per shard). Returns {url, token, dir, stop()}.
+/// swarmtwin-twin --shard K/M per shard), record (a swarmtwin-recorder writing dir/mission.mcap,
+/// which the gateway's timeline reads: --history). Returns {url, token, dir, stop(), recording}.
 export async function startMission({ scenario = "config/scenarios/scenario-1-short.json", realTimeFactor = 0,
-                                     port = 8080, startSim = true, shards = 1 } = {}) {
+                                     port = 8080, startSim = true, shards = 1, record = false } = {}) {
   const dir = mkdtempSync(path.join(tmpdir(), "gateway-test-"));
   const scenarioPath = path.join(sourceDir, scenario);
   const children = [];
@@ -95,13 +97,21 @@ export async function startMission({ scenario = "config/scenarios/scenario-1-sho
           path.join(dir, `state-${k}`), "--lease", "60", ...shard]);
     }
     await waitFor(() => cli(["status", "--timeout", "2"]).then(() => true), 30000, "the twin to answer");
+    const recording = record ? path.join(dir, "mission.mcap") : null;
+    if (record) {
+      run("recorder", bins.recorder, ["--out", recording, "--scenario", scenarioPath, "--mission-id", "1",
+                                      "--flush-interval", "0.2", "--chunk-kib", "64"]);
+      await waitFor(() => readFileSync(path.join(dir, "recorder.log"), "utf8").includes("swarmtwin-recorder: recording"),
+                    15000, "the recorder to start");
+    }
     const token = randomBytes(24).toString("hex");
     const tokenFile = path.join(dir, "token");
     writeFileSync(tokenFile, token + "\n", { mode: 0o600 });
-    run("gateway", bins.gateway, ["--scenario", scenarioPath, "--listen", `127.0.0.1:${port}`, "--operator-token-file", tokenFile]);
+    run("gateway", bins.gateway, ["--scenario", scenarioPath, "--listen", `127.0.0.1:${port}`, "--operator-token-file", tokenFile,
+                                  ...(record ? ["--history", recording] : [])]);
     const url = `http://127.0.0.1:${port}/`;
     await waitFor(() => fetch(url + "api/status").then((r) => r.ok), 30000, "the gateway to serve /api/status");
-    const mission = { url, port, token, dir, scenarioPath, stop, logs, children };
+    const mission = { url, port, token, dir, scenarioPath, stop, logs, children, recording, tokenFile };
     if (startSim) mission.sim = startSwarm(mission, realTimeFactor, run);
     mission.run = run;
     return mission;
