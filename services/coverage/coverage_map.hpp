@@ -174,8 +174,11 @@ class CoverageMap {
 
 /// The .ot file of a whole map from the .ot files of its region shards (WriteOt of maps of one
 /// surface and params, shards 0..M-1 of M): the union of their cells, a cell present in several
-/// files taking its largest certainty. It reads into the unsharded map (RaiseFromOt) when the
-/// files are of every shard.
+/// files taking its largest certainty, every inner node the largest of its children (as WriteOt
+/// writes them). It reads into the unsharded map (RaiseFromOt) when the files are of every shard.
+/// The trees are merged in their serialized form: a subtree held by one file alone is copied
+/// whole, so the cost is linear in the files' bytes (no per-cell insertion). Thread-safe (no
+/// shared state).
 /// @throws swarmtwin::Error (kInvalidArgument) naming the file (by its index) that is not an .ot
 /// file of an OcTree at full depth, or whose resolution differs from the first file's.
 std::string MergeShardOt(const std::vector<std::string>& shard_ot);

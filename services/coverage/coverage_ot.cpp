@@ -12,23 +12,34 @@
 #include <iterator>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
+#include <vector>
 
 namespace swarmtwin {
 using namespace coverage_internal;
 
 namespace {
 
+// OcTree's fixed depth: cells (the leaves WriteOt writes) are nodes at this depth.
+constexpr int kTreeDepth = 16;
+
+// A serialized node: its float log-odds, then a byte whose bit i says child i exists.
+constexpr std::size_t kNodeBytes = sizeof(float) + 1;
+
 struct OtHeader {
   std::string id;          // the tree type, "OcTree" for a coverage map
   double resolution_m{0.0};
   std::size_t size{0};     // nodes
   std::size_t data_pos{0};  // where the node data starts
+  std::optional<int> shallow_leaf_depth;  // of the first leaf above kTreeDepth, in file order
 };
 
 // Checks the structure of an .ot stream (header, then exactly `size` nodes of a float and a
-// child-mask byte, no deeper than the tree depth) before octomap's reader sees it: that reader
+// child-mask byte, in pre-order: a node, then its children's subtrees in child order 0..7; no
+// deeper than the tree depth) before octomap's reader sees it: that reader
 // recurses on whatever bytes it gets and has no bounds checks for truncated or corrupt data.
 OtHeader ValidateOtBytes(const std::string& bytes, const std::string& where) {
   static const std::string kFirstLine = "# Octomap OcTree file";
@@ -66,8 +77,6 @@ OtHeader ValidateOtBytes(const std::string& bytes, const std::string& where) {
     if (pos != bytes.size()) ThrowInvalidArgument(where + "an empty .ot tree is followed by data");
     return header;
   }
-  constexpr std::size_t kNodeBytes = sizeof(float) + 1;
-  constexpr int kMaxDepth = 16;
   // Iterative walk: remaining children to visit at each open depth.
   std::vector<int> pending;
   std::size_t nodes = 0;
@@ -89,12 +98,15 @@ OtHeader ValidateOtBytes(const std::string& bytes, const std::string& where) {
     pos += kNodeBytes;
     ++nodes;
     const int children = std::popcount(mask);
+    const int depth = static_cast<int>(pending.size());
     if (children > 0) {
-      if (static_cast<int>(pending.size()) >= kMaxDepth) {
-        ThrowInvalidArgument(where + "the .ot data nests deeper than " + std::to_string(kMaxDepth) +
+      if (depth >= kTreeDepth) {
+        ThrowInvalidArgument(where + "the .ot data nests deeper than " + std::to_string(kTreeDepth) +
                      " levels (corrupt)");
       }
       pending.push_back(children);
+    } else if (depth < kTreeDepth && !header.shallow_leaf_depth) {
+      header.shallow_leaf_depth = depth;
     }
   }
   if (nodes != declared_size) {
@@ -108,14 +120,20 @@ OtHeader ValidateOtBytes(const std::string& bytes, const std::string& where) {
   return header;
 }
 
+// ValidateOtBytes for a stream that must hold an OcTree (the tree type of a coverage map).
+OtHeader ValidateOcTreeBytes(const std::string& bytes, const std::string& where) {
+  OtHeader header = ValidateOtBytes(bytes, where);
+  if (header.id != "OcTree") {
+    ThrowInvalidArgument(where + "the stream holds an octomap " + header.id + "; expected an OcTree");
+  }
+  return header;
+}
+
 // The OcTree of validated .ot bytes. The node data is read straight into an OcTree: octomap's
 // AbstractOcTree::read would parse the header again and print "Reading octree type ..." on
 // stderr for every read.
 std::unique_ptr<octomap::OcTree> ReadOcTree(const std::string& bytes, const std::string& where) {
-  const OtHeader header = ValidateOtBytes(bytes, where);
-  if (header.id != "OcTree") {
-    ThrowInvalidArgument(where + "the stream holds an octomap " + header.id + "; expected an OcTree");
-  }
+  const OtHeader header = ValidateOcTreeBytes(bytes, where);
   auto tree = std::make_unique<octomap::OcTree>(header.resolution_m);
   if (header.size > 0) {
     std::istringstream stream(bytes.substr(header.data_pos));
@@ -127,6 +145,93 @@ std::unique_ptr<octomap::OcTree> ReadOcTree(const std::string& bytes, const std:
 
 // The .ot header prints the resolution with 6 significant digits.
 bool SameResolution(double a_m, double b_m) { return std::abs(a_m - b_m) <= 1e-5 * b_m; }
+
+// Merges OcTree node data in its serialized form (ValidateOtBytes' pre-order layout) without
+// building a tree: a subtree that one file alone holds is copied whole, a node several files hold
+// is merged child by child, and a cell several hold takes their largest log-odds. Every inner node
+// gets the largest log-odds of its children, as OccupancyOcTreeBase::updateInnerOccupancy sets
+// it. The cost is one read and one write of each file's node bytes: no node is allocated and no
+// cell is looked up by key. The inputs must have passed ValidateOcTreeBytes with every leaf at
+// full depth, so that at any node the files either all have children or are all at a cell.
+class SerializedTreeMerger {
+ public:
+  // Room for `max_nodes` nodes: the sum of the inputs' node counts bounds the merge's.
+  explicit SerializedTreeMerger(std::size_t max_nodes)
+      : out_(std::make_unique_for_overwrite<char[]>(max_nodes * kNodeBytes)),
+        capacity_(max_nodes * kNodeBytes) {}
+
+  // Appends the merge of the subtrees that start at *at[k] (the same node in every file) and
+  // moves each *at[k] past its subtree. Returns the merged node's log-odds.
+  float Merge(const std::vector<const char**>& at) {
+    if (at.size() == 1) return Graft(*at.front());
+    std::vector<unsigned char> masks(at.size());
+    float leaf = 0.0f;
+    unsigned char any = 0;
+    for (std::size_t k = 0; k < at.size(); ++k) {
+      const float value = ReadValue(*at[k]);
+      masks[k] = ReadMask(*at[k]);
+      *at[k] += kNodeBytes;
+      leaf = k == 0 ? value : std::max(leaf, value);
+      any |= masks[k];
+    }
+    const std::size_t node = Put(leaf, any);
+    if (any == 0) return leaf;
+    // Leaves above full depth were refused: at an inner node of one file, every file has children.
+    for (const unsigned char mask : masks) SWARMTWIN_DEMAND(mask != 0);
+    float max = -std::numeric_limits<float>::max();
+    std::vector<const char**> child_at;
+    for (unsigned i = 0; i < 8; ++i) {
+      if ((any >> i & 1u) == 0) continue;
+      child_at.clear();
+      for (std::size_t k = 0; k < at.size(); ++k) {
+        if (masks[k] >> i & 1u) child_at.push_back(at[k]);
+      }
+      max = std::max(max, Merge(child_at));
+    }
+    SetValue(node, max);
+    return max;
+  }
+
+  std::size_t nodes() const { return used_ / kNodeBytes; }
+  std::string_view data() const { return {out_.get(), used_}; }
+
+ private:
+  // Copies the subtree at `at` and moves `at` past it; returns its root's log-odds.
+  float Graft(const char*& at) {
+    const float value = ReadValue(at);
+    const unsigned char mask = ReadMask(at);
+    at += kNodeBytes;
+    const std::size_t node = Put(value, mask);
+    if (mask == 0) return value;
+    float max = -std::numeric_limits<float>::max();
+    for (unsigned i = 0; i < 8; ++i) {
+      if (mask >> i & 1u) max = std::max(max, Graft(at));
+    }
+    SetValue(node, max);
+    return max;
+  }
+
+  static float ReadValue(const char* at) {
+    float value;
+    std::memcpy(&value, at, sizeof(float));
+    return value;
+  }
+  static unsigned char ReadMask(const char* at) { return static_cast<unsigned char>(at[sizeof(float)]); }
+
+  std::size_t Put(float value, unsigned char mask) {
+    SWARMTWIN_DEMAND(used_ + kNodeBytes <= capacity_);
+    const std::size_t at = used_;
+    std::memcpy(out_.get() + at, &value, sizeof(float));
+    out_[at + sizeof(float)] = static_cast<char>(mask);
+    used_ += kNodeBytes;
+    return at;
+  }
+  void SetValue(std::size_t node, float value) { std::memcpy(out_.get() + node, &value, sizeof(float)); }
+
+  std::unique_ptr<char[]> out_;
+  std::size_t capacity_;
+  std::size_t used_{0};
+};
 
 }  // namespace
 
@@ -200,38 +305,41 @@ void CoverageMap::RaiseFromOt(std::istream& in) {
 std::string MergeShardOt(const std::vector<std::string>& shard_ot) {
   const std::string where = "MergeShardOt: ";
   if (shard_ot.empty()) ThrowInvalidArgument(where + "no .ot file given; expected one per shard");
-  const auto check_cells = [](const octomap::OcTree& tree, const std::string& file) {
-    for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
-      if (it.getDepth() != tree.getTreeDepth()) {
-        ThrowInvalidArgument(file + "a voxel of size " + FormatNumber(it.getSize()) +
-                             " m is not a cell; expected a file written by CoverageMap::WriteOt");
-      }
-    }
-  };
-  // The first file's tree is the base (its cells need no second insertion); the others' cells
-  // are inserted into it, the larger certainty winning where files share a cell.
-  std::unique_ptr<octomap::OcTree> merged = ReadOcTree(shard_ot.front(), where + "file 0: ");
-  check_cells(*merged, where + "file 0: ");
-  merged->setClampingThresMin(kMinStored);
-  merged->setClampingThresMax(1.0 - kMinStored);
-  for (std::size_t f = 1; f < shard_ot.size(); ++f) {
+  std::vector<OtHeader> headers;
+  std::size_t max_nodes = 0;
+  for (std::size_t f = 0; f < shard_ot.size(); ++f) {
     const std::string file = where + "file " + std::to_string(f) + ": ";
-    const auto tree = ReadOcTree(shard_ot[f], file);
-    if (!SameResolution(tree->getResolution(), merged->getResolution())) {
-      ThrowInvalidArgument(file + "its resolution " + FormatNumber(tree->getResolution()) + " m differs from file 0's " +
-                           FormatNumber(merged->getResolution()) + " m");
+    const OtHeader& header = headers.emplace_back(ValidateOcTreeBytes(shard_ot[f], file));
+    const double resolution_m = headers.front().resolution_m;
+    if (!SameResolution(header.resolution_m, resolution_m)) {
+      ThrowInvalidArgument(file + "its resolution " + FormatNumber(header.resolution_m) +
+                           " m differs from file 0's " + FormatNumber(resolution_m) + " m");
     }
-    check_cells(*tree, file);
-    for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
-      const octomap::OcTreeNode* existing = merged->search(it.getKey());
-      const float value = existing ? std::max(existing->getLogOdds(), it->getLogOdds()) : it->getLogOdds();
-      merged->setNodeValue(it.getKey(), value, /*lazy_eval=*/true);
+    if (header.shallow_leaf_depth) {
+      const double size_m = header.resolution_m * std::ldexp(1.0, kTreeDepth - *header.shallow_leaf_depth);
+      ThrowInvalidArgument(file + "a voxel of size " + FormatNumber(size_m) + " m is not a cell (cells are " +
+                           FormatNumber(header.resolution_m) +
+                           " m voxels at full depth); expected a file written by CoverageMap::WriteOt");
     }
+    max_nodes += header.size;
   }
-  merged->updateInnerOccupancy();
+  SerializedTreeMerger merger(max_nodes);
+  std::vector<const char*> cursors;
+  for (std::size_t f = 0; f < shard_ot.size(); ++f) {
+    if (headers[f].size > 0) cursors.push_back(shard_ot[f].data() + headers[f].data_pos);
+  }
+  std::vector<const char**> roots;
+  for (const char*& cursor : cursors) roots.push_back(&cursor);
+  if (!roots.empty()) merger.Merge(roots);
+  // The header as octomap's AbstractOcTree::write prints it (the resolution with the stream's
+  // default 6 significant digits).
   std::ostringstream out;
-  merged->write(out);
-  return out.str();
+  out << "# Octomap OcTree file\n"
+      << "# (feel free to add / change comments, but leave the first line as it is!)\n#\n"
+      << "id OcTree\nsize " << merger.nodes() << "\nres " << headers.front().resolution_m << "\ndata\n";
+  std::string merged = std::move(out).str();
+  merged.append(merger.data());
+  return merged;
 }
 
 }  // namespace swarmtwin

@@ -44,8 +44,9 @@ swarmtwin_add_unit_test(sweep_test SOURCES controller/sweep_test.cpp LIBS swarmt
 swarmtwin_add_unit_test(declared_field_test SOURCES controller/declared_field_test.cpp LIBS swarmtwin::controller)
 
 swarmtwin_add_unit_test(wire_test SOURCES wire/wire_test.cpp LIBS swarmtwin::wire)
+# The merge tests write pruned and stale trees with OctoMap itself.
 swarmtwin_add_unit_test(region_shards_test SOURCES coverage/region_shards_test.cpp
-  LIBS swarmtwin::coverage)
+  LIBS swarmtwin::coverage swarmtwin::octomap)
 swarmtwin_add_unit_test(shard_status_test SOURCES wire/shard_status_test.cpp LIBS swarmtwin::wire)
 
 swarmtwin_add_unit_test(mcap_test SOURCES mcap/mcap_test.cpp LIBS swarmtwin::mcap)

@@ -6,6 +6,7 @@
 #include "services/coverage/coverage_map.hpp"
 
 #include <gtest/gtest.h>
+#include <octomap/OcTree.h>
 
 #include <algorithm>
 #include <random>
@@ -151,6 +152,23 @@ TEST(ShardMap, HoldsExactlyTheCellsItsStripOwns) {
   ExpectShardsPartitionTheCells(plane, 7);
 }
 
+std::string OtOf(const CoverageMap& map) {
+  std::ostringstream out;
+  map.WriteOt(out);
+  return out.str();
+}
+
+// Observes `count` seeded uniform samples of the surface in every map.
+void ObserveSamples(const Surface& surface, unsigned seed, int count, const std::vector<CoverageMap*>& maps) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, surface.u_length_m());
+  std::uniform_real_distribution<double> v(0.0, surface.v_length_m());
+  for (int i = 0; i < count; ++i) {
+    const Uv uv(u(rng), v(rng));
+    for (CoverageMap* map : maps) map->Observe(uv);
+  }
+}
+
 TEST(ShardMap, ShardsObservingEverySampleMergeToTheSingleMapCellByCell) {
   // As a sharded twin: every shard sees every sample and raises the cells it holds.
   const PlaneSurface plane(6.0, 2.0);
@@ -158,14 +176,9 @@ TEST(ShardMap, ShardsObservingEverySampleMergeToTheSingleMapCellByCell) {
   CoverageMap single(plane, CoverageMapParams{});
   std::vector<CoverageMap> shard_maps;
   for (int k = 0; k < kShards; ++k) shard_maps.emplace_back(plane, ShardParams(k, kShards));
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(0.0, plane.u_length_m());
-  std::uniform_real_distribution<double> v(0.0, plane.v_length_m());
-  for (int i = 0; i < 600; ++i) {
-    const Uv uv(u(rng), v(rng));
-    single.Observe(uv);
-    for (auto& shard : shard_maps) shard.Observe(uv);
-  }
+  std::vector<CoverageMap*> maps{&single};
+  for (auto& shard : shard_maps) maps.push_back(&shard);
+  ObserveSamples(plane, 11, 600, maps);
   std::vector<std::string> files;
   std::vector<ShardCoverage> coverage;
   std::size_t covered = 0;
@@ -194,6 +207,141 @@ TEST(ShardMap, AShardOutsideItsCountIsRefusedNamingTheValidForm) {
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()),
               "CoverageMap: params.shard = 2/2 is not valid; expected K/M with integers 0 <= K < M <= 256");
+  }
+}
+
+TEST(MergeShardOt, DisjointStripsMergeToTheSingleMapsOtByteForByte) {
+  // Every node, inner values included, as the single map writes it: the strips' subtrees are
+  // grafted whole, and the nodes above them take the largest value of their children.
+  const PlaneSurface plane(6.0, 2.0);
+  const CylinderSurface closed(1.0, 2.0 * 3.141592653589793, 2.0);  // strip 4 wraps onto strip 0
+  for (const auto& [surface, count] : {std::pair<const Surface*, int>{&plane, 4}, {&closed, 5}}) {
+    CoverageMap single(*surface, CoverageMapParams{});
+    std::vector<CoverageMap> shard_maps;
+    for (int k = 0; k < count; ++k) shard_maps.emplace_back(*surface, ShardParams(k, count));
+    std::vector<CoverageMap*> maps{&single};
+    for (auto& shard : shard_maps) maps.push_back(&shard);
+    ObserveSamples(*surface, 5, 300, maps);
+    std::vector<std::string> files;
+    for (const auto& shard : shard_maps) files.push_back(OtOf(shard));
+    EXPECT_EQ(MergeShardOt(files), OtOf(single)) << count << " strips";
+    std::reverse(files.begin(), files.end());
+    EXPECT_EQ(MergeShardOt(files), OtOf(single)) << count << " strips, last first";
+  }
+}
+
+TEST(MergeShardOt, FilesSharingEveryCellMergeToTheMapThatSawAllTheirSamples) {
+  // Coverage is a max register: the cell-wise larger certainty is what one map that saw both
+  // sample sets holds.
+  const PlaneSurface plane(3.0, 2.0);
+  CoverageMap first(plane, CoverageMapParams{});
+  CoverageMap second(plane, CoverageMapParams{});
+  CoverageMap both(plane, CoverageMapParams{});
+  ObserveSamples(plane, 1, 150, {&first, &both});
+  ObserveSamples(plane, 2, 150, {&second, &both});
+  EXPECT_EQ(MergeShardOt({OtOf(first), OtOf(second)}), OtOf(both));
+  EXPECT_EQ(MergeShardOt({OtOf(second), OtOf(first), OtOf(second)}), OtOf(both));
+}
+
+TEST(MergeShardOt, AStripSharingCellsWithAWholeMapRaisesThemToTheLargerCertainty) {
+  const PlaneSurface plane(6.0, 2.0);
+  CoverageMap whole(plane, CoverageMapParams{});
+  CoverageMap strip(plane, ShardParams(1, 2));
+  ObserveSamples(plane, 3, 200, {&whole});
+  ObserveSamples(plane, 4, 200, {&strip});
+  std::vector<double> expected(whole.cell_count());
+  for (std::size_t i = 0; i < whole.cell_count(); ++i) expected[i] = whole.certainty(i);
+  std::size_t raised = 0;
+  for (std::size_t j = 0; j < strip.cell_count(); ++j) {
+    const std::size_t i = whole.CellAtUv(strip.cell(j).uv_S).value();
+    raised += strip.certainty(j) > expected[i] ? 1 : 0;
+    expected[i] = std::max(expected[i], strip.certainty(j));
+  }
+  ASSERT_GT(raised, 0u);  // the case is shown: some cells are larger in the strip's file
+  ASSERT_LT(raised, strip.cell_count());
+  for (const auto& files : {std::vector<std::string>{OtOf(whole), OtOf(strip)},
+                            std::vector<std::string>{OtOf(strip), OtOf(whole)}}) {
+    CoverageMap merged(plane, CoverageMapParams{});
+    std::istringstream in(MergeShardOt(files));
+    merged.RaiseFromOt(in);
+    for (std::size_t i = 0; i < merged.cell_count(); ++i) {
+      ASSERT_NEAR(merged.certainty(i), expected[i], 2e-6) << "cell " << i;
+    }
+  }
+}
+
+TEST(MergeShardOt, AnEmptyTreeAddsNoCells) {
+  const PlaneSurface plane(1.0, 1.0);
+  CoverageMap map(plane, CoverageMapParams{});
+  ObserveSamples(plane, 6, 20, {&map});
+  std::ostringstream empty;
+  octomap::OcTree(CoverageMapParams{}.resolution_m).write(empty);
+  EXPECT_EQ(MergeShardOt({empty.str(), OtOf(map), empty.str()}), OtOf(map));
+  EXPECT_EQ(MergeShardOt({empty.str()}), empty.str());
+}
+
+TEST(MergeShardOt, InnerNodesTakeTheLargestChildEvenWhereAFileLeftThemStale) {
+  // Lazily set cells leave the inner nodes at octomap's initial 0 log-odds until
+  // updateInnerOccupancy; the merge sets them as that would.
+  octomap::OcTree tree(CoverageMapParams{}.resolution_m);
+  for (int i = 0; i < 5; ++i) {
+    tree.setNodeValue(octomap::OcTreeKey(static_cast<octomap::key_type>(32700 + 9 * i), 32768, 32768),
+                      -3.0f + 0.5f * static_cast<float>(i), /*lazy_eval=*/true);
+  }
+  std::ostringstream stale;
+  tree.write(stale);
+  tree.updateInnerOccupancy();
+  std::ostringstream updated;
+  tree.write(updated);
+  ASSERT_NE(stale.str(), updated.str());
+  EXPECT_EQ(MergeShardOt({stale.str()}), updated.str());
+  EXPECT_EQ(MergeShardOt({stale.str(), stale.str()}), updated.str());
+}
+
+// An .ot of eight sibling cells of equal value pruned into one 0.2 m leaf (at depth 15).
+std::string PrunedOt(double resolution_m) {
+  octomap::OcTree tree(resolution_m);
+  for (unsigned i = 0; i < 8; ++i) {
+    const octomap::OcTreeKey key(static_cast<octomap::key_type>(32768 + (i & 1u)),
+                                 static_cast<octomap::key_type>(32768 + (i >> 1 & 1u)),
+                                 static_cast<octomap::key_type>(32768 + (i >> 2 & 1u)));
+    tree.setNodeValue(key, 0.5f, /*lazy_eval=*/true);
+  }
+  tree.prune();
+  std::ostringstream out;
+  tree.write(out);
+  return out.str();
+}
+
+TEST(MergeShardOt, RefusesALeafAboveFullDepthNamingTheFile) {
+  const PlaneSurface plane(1.0, 1.0);
+  const std::string good = OtOf(CoverageMap(plane, CoverageMapParams{}));
+  const std::string pruned = PrunedOt(CoverageMapParams{}.resolution_m);
+  const std::string rule =
+      "a voxel of size 0.2 m is not a cell (cells are 0.1 m voxels at full depth); expected a file "
+      "written by CoverageMap::WriteOt";
+  for (const auto& [files, index] : {std::pair{std::vector<std::string>{good, pruned}, 1},
+                                     std::pair{std::vector<std::string>{pruned, good}, 0}}) {
+    try {
+      MergeShardOt(files);
+      FAIL() << "file " << index;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
+      EXPECT_EQ(std::string(e.what()), "MergeShardOt: file " + std::to_string(index) + ": " + rule);
+    }
+  }
+}
+
+TEST(MergeShardOt, RefusesAFileOfAnotherResolutionNamingBoth) {
+  const PlaneSurface plane(1.0, 1.0);
+  CoverageMapParams coarse;
+  coarse.resolution_m = 0.2;
+  try {
+    MergeShardOt({OtOf(CoverageMap(plane, CoverageMapParams{})), OtOf(CoverageMap(plane, coarse))});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "MergeShardOt: file 1: its resolution 0.2 m differs from file 0's 0.1 m");
   }
 }
 
