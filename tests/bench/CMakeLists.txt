@@ -6,6 +6,11 @@ target_link_libraries(swarmtwin_bench_coverage PRIVATE
   swarmtwin::coverage benchmark::benchmark benchmark::benchmark_main swarmtwin::warnings)
 target_compile_features(swarmtwin_bench_coverage PRIVATE cxx_std_20)
 
+# The sharded export's merge against one map's WriteOt (SCALE.md, scripts/bench merge).
+add_executable(swarmtwin_bench_merge merge_ot_bench.cpp)
+target_link_libraries(swarmtwin_bench_merge PRIVATE swarmtwin::coverage swarmtwin::octomap swarmtwin::warnings)
+target_compile_features(swarmtwin_bench_merge PRIVATE cxx_std_20)
+
 if(SWARMTWIN_BUILD_BENCHMARKS)
   # The load generator: plays many robots publishing sample batches; measures any receiver that
   # answers the STATUS query.
@@ -37,7 +42,7 @@ if(SWARMTWIN_BUILD_BENCHMARKS)
   add_dependencies(swarmtwin_bench_dds swarmtwin_bench_history swarmtwin-recorder swarmtwin_cli)
 
   # Everything scripts/bench builds (the gateway and the CLI for gateway_bench.mjs).
-  add_custom_target(swarmtwin_benchmarks DEPENDS swarmtwin_bench_dds swarmtwin_bench_coverage swarmtwin-gateway swarmtwin_cli)
+  add_custom_target(swarmtwin_benchmarks DEPENDS swarmtwin_bench_dds swarmtwin_bench_coverage swarmtwin_bench_merge swarmtwin-gateway swarmtwin_cli)
 endif()
 
 # The campaign's in-process trials are the missions a DDS run gives: swarmtwin-campaign reruns the
