@@ -4,7 +4,9 @@
 // WebSocket protocol. An input is a list of records, each starting with a line "@@ <op>":
 //   @@ http | @@ ws   then "METHOD /path", header lines "name: value", an empty line, the body
 //   @@ text           the rest of the record is one client text message
-//   @@ binary         a binary client message of the record's size
+//   @@ binary         the rest of the record is one binary client message (a playback control
+//                     request of the Foxglove protocol: the core has a playback, and sessions
+//                     are foxglove.sdk.v1)
 // An input without "@@ " at its start is one client text message.
 // Checked: nothing escapes (an exception would end civetweb's worker thread, i.e. the process);
 // an HTTP refusal is a 4xx with a JSON body whose "error" names the problem, never a 500; a
@@ -39,6 +41,17 @@ class FuzzTwin : public TwinPort {
     return Status();
   }
   std::vector<Matched> MatchedEndpoints() override { return {{"swarmtwin/twin/status", "reader", 1}}; }
+};
+
+// A recording's playback as the core sees it through its port: every request that reaches it
+// must be one ParsePlaybackRequest accepted.
+class FuzzPlayback : public PlaybackPort {
+ public:
+  std::pair<std::uint64_t, std::uint64_t> TimeRange() override { return {1'000'000'000ull, 2'000'000'000ull}; }
+  PlaybackState Control(const PlaybackRequest& request) override {
+    fuzz::Demand(kHarness, request.speed > 0.0f && request.speed <= 1000.0f, "a playback speed out of range got through");
+    return {.current_ns = request.seek_ns.value_or(0), .speed = request.speed, .request_id = request.request_id};
+  }
 };
 
 GatewayOptions Options() {
@@ -117,13 +130,16 @@ void CheckQueued(Session& session) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string_view input(reinterpret_cast<const char*>(data), size);
   FuzzTwin twin;
-  GatewayCore core(Options(), twin);
+  FuzzPlayback playback;
+  GatewayOptions options = Options();
+  options.playback = &playback;
+  GatewayCore core(options, twin);
   // What the twin already published, so that a subscription gets a snapshot.
   core.OnStatus(twin.Status());
   core.OnRobot(3, {{"robot_id", 3}, {"state", "RW"}, {"uv", {0.5, 0.2}}});
   std::shared_ptr<Session> session;
   auto current = [&]() -> Session& {
-    if (!session) session = core.OpenSession();
+    if (!session) session = core.OpenSession("foxglove.sdk.v1");
     return *session;
   };
   if (input.rfind("@@ ", 0) != 0) {
@@ -146,7 +162,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       std::string why;
       if (core.AcceptWebSocket(ParseRequest(record), &why)) {
         if (session) core.CloseSession(*session);
-        session = core.OpenSession();
+        session = core.OpenSession("foxglove.sdk.v1");
       } else {
         fuzz::DemandReason(kHarness, "refused WebSocket upgrade", why);
       }

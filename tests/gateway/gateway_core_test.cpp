@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -342,6 +344,154 @@ TEST(FoxgloveScene, ChannelsNeedBothSchemas) {
   EXPECT_EQ(update["entities"][0]["triangles"][0]["points"].size(), 6u);
   EXPECT_EQ(update["entities"][0]["triangles"][0]["colors"][0], json({{"r", 253 / 255.0}, {"g", 231 / 255.0}, {"b", 37 / 255.0}, {"a", 1.0}}));
   EXPECT_EQ(json::parse(*snapshot[1].payload)["column_count"], 1);
+}
+
+
+// ---- the timeline and Foxglove's playback control ---------------------------------------------
+
+class RecordedPlayback : public PlaybackPort {
+ public:
+  std::pair<std::uint64_t, std::uint64_t> TimeRange() override { return {1'000'000'000'123ull, 1'000'060'000'000ull}; }
+  PlaybackState Control(const PlaybackRequest& request) override {
+    requests.push_back(request);
+    return {.status = request.play ? PlaybackState::Status::kPlaying : PlaybackState::Status::kPaused,
+            .current_ns = request.seek_ns.value_or(0), .speed = request.speed, .request_id = request.request_id};
+  }
+  std::vector<PlaybackRequest> requests;
+};
+
+class FixedTimeline : public TimelinePort {
+ public:
+  json Range() override { return {{"start_s", 0.0}, {"end_s", 100.0}}; }
+  json At(double t_s, std::optional<std::int64_t> since) override {
+    return {{"time_s", t_s}, {"since", since ? json(*since) : json(nullptr)}};
+  }
+};
+
+std::string PlaybackRequestBytes(std::uint8_t command, float speed, std::optional<std::uint64_t> seek, const std::string& id) {
+  std::string b(1, '\x03');
+  b.push_back(static_cast<char>(command));
+  std::uint32_t bits = 0;
+  std::memcpy(&bits, &speed, 4);
+  for (int i = 0; i < 4; ++i) b.push_back(static_cast<char>((bits >> (8 * i)) & 0xff));
+  b.push_back(seek ? 1 : 0);
+  for (int i = 0; i < 8; ++i) b.push_back(static_cast<char>((seek.value_or(0) >> (8 * i)) & 0xff));
+  for (int i = 0; i < 4; ++i) b.push_back(static_cast<char>((id.size() >> (8 * i)) & 0xff));
+  return b + id;
+}
+
+TEST(PlaybackStateFrame, IsTheProtocolsLayout) {
+  // status, current time u64 LE, speed f32 LE, did_seek, request id length u32 LE, request id.
+  const std::string f = PlaybackStateFrame(
+      {.status = PlaybackState::Status::kPlaying, .current_ns = 12345, .speed = 1.0f, .did_seek = true});
+  const std::string expected("\x05\x00\x39\x30\x00\x00\x00\x00\x00\x00\x00\x00\x80\x3f\x01\x00\x00\x00\x00", 19);
+  EXPECT_EQ(f, expected);
+  EXPECT_EQ(PlaybackStateFrame({.request_id = "ab"}).substr(15), std::string("\x02\x00\x00\x00" "ab", 6));
+  EXPECT_EQ(TimeFrame(0x0102030405060708ull), std::string("\x02\x08\x07\x06\x05\x04\x03\x02\x01", 9));
+}
+
+TEST(ParsePlaybackRequest, ReadsASeekThenPlay) {
+  const PlaybackRequest r = ParsePlaybackRequest(PlaybackRequestBytes(0, 2.0f, 100'500'000'000ull, "some-id"));
+  EXPECT_TRUE(r.play);
+  EXPECT_EQ(r.speed, 2.0f);
+  ASSERT_TRUE(r.seek_ns.has_value());
+  EXPECT_EQ(*r.seek_ns, 100'500'000'000ull);
+  EXPECT_EQ(r.request_id, "some-id");
+  EXPECT_FALSE(ParsePlaybackRequest(PlaybackRequestBytes(1, 1.0f, std::nullopt, "p")).seek_ns.has_value());
+}
+
+TEST(ParsePlaybackRequest, RefusesEachMalformedFieldNamingIt) {
+  const auto refused = [](const std::string& bytes, const std::string& names) {
+    try {
+      ParsePlaybackRequest(bytes);
+      ADD_FAILURE() << "accepted; expected a refusal naming " << names;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(names), std::string::npos) << e.what();
+    }
+  };
+  refused(std::string("\x03\x00", 2), "2 bytes; expected opcode 0x03 and at least 19");
+  refused(PlaybackRequestBytes(2, 1.0f, std::nullopt, ""), "command 2; expected 0 (play) or 1 (pause)");
+  refused(PlaybackRequestBytes(0, std::nanf(""), std::nullopt, ""), "expected 0 < speed <= 1000");
+  refused(PlaybackRequestBytes(0, 0.0f, std::nullopt, ""), "expected 0 < speed <= 1000");
+  refused(PlaybackRequestBytes(0, 1.0f, std::nullopt, "abc").substr(0, 20), "request id of 3 bytes with 1 left");
+  refused(PlaybackRequestBytes(0, 1.0f, std::nullopt, "\xff\xfe"), "not UTF-8");
+}
+
+TEST(GatewayCore, OffersPlaybackControlToFoxgloveSdkClientsOnly) {
+  FixedTwin twin;
+  RecordedPlayback playback;
+  GatewayOptions options = Options();
+  options.playback = &playback;
+  GatewayCore core(options, twin);
+  auto sdk = core.OpenSession("foxglove.sdk.v1");
+  const json info = json::parse(*Drain(*sdk).front().payload);
+  EXPECT_EQ(info["capabilities"], json({"time", "playbackControl"}));
+  EXPECT_EQ(info["dataStartTime"], json({{"sec", 1000}, {"nsec", 123}}));
+  EXPECT_EQ(info["dataEndTime"], json({{"sec", 1000}, {"nsec", 60'000'000}}));
+  auto v1 = core.OpenSession("foxglove.websocket.v1");
+  const json v1_info = json::parse(*Drain(*v1).front().payload);
+  EXPECT_EQ(v1_info["capabilities"], json({"time"}));
+  EXPECT_FALSE(v1_info.contains("dataStartTime"));
+
+  EXPECT_TRUE(core.HandleClientBinary(*sdk, PlaybackRequestBytes(0, 2.0f, 1'000'000'000'500ull, "r1")));
+  ASSERT_EQ(playback.requests.size(), 1u);
+  EXPECT_EQ(playback.requests[0].request_id, "r1");
+  EXPECT_TRUE(core.HandleClientBinary(*v1, PlaybackRequestBytes(0, 2.0f, std::nullopt, "r2")));
+  EXPECT_EQ(playback.requests.size(), 1u) << "a foxglove.websocket.v1 client cannot drive the playback";
+  EXPECT_NE(LastControl(*v1)["message"].get<std::string>().find("foxglove.sdk.v1"), std::string::npos);
+  EXPECT_TRUE(core.HandleClientBinary(*sdk, PlaybackRequestBytes(0, -1.0f, std::nullopt, "r3")));
+  EXPECT_EQ(playback.requests.size(), 1u);
+  EXPECT_NE(LastControl(*sdk)["message"].get<std::string>().find("speed -1"), std::string::npos);
+  EXPECT_NE(core.MetricsText().find("swarmtwin_gateway_bad_client_messages_total{reason=\"playback_request\"} 1"),
+            std::string::npos);
+
+  core.BroadcastPlaybackState({.status = PlaybackState::Status::kEnded, .current_ns = 7});
+  core.BroadcastTime(7);
+  const auto sdk_frames = Drain(*sdk);
+  const auto v1_frames = Drain(*v1);
+  ASSERT_EQ(sdk_frames.size(), 2u);
+  EXPECT_TRUE(sdk_frames[0].binary && sdk_frames[1].binary);
+  EXPECT_EQ((*sdk_frames[0].payload)[0], '\x05');
+  ASSERT_EQ(v1_frames.size(), 1u) << "PLAYBACK_STATE goes to foxglove.sdk.v1 clients only; TIME to all";
+  EXPECT_EQ((*v1_frames[0].payload)[0], '\x02');
+  core.CloseSession(*sdk);
+  core.CloseSession(*v1);
+}
+
+TEST(GatewayCore, RefusesBinaryMessagesWithoutAPlayback) {
+  FixedTwin twin;
+  GatewayCore core(Options(), twin);
+  auto s = core.OpenSession("foxglove.sdk.v1");
+  Drain(*s);
+  EXPECT_TRUE(core.HandleClientBinary(*s, PlaybackRequestBytes(0, 1.0f, std::nullopt, "")));
+  EXPECT_NE(LastControl(*s)["message"].get<std::string>().find("no clientPublish, services or playbackControl"),
+            std::string::npos);
+  core.CloseSession(*s);
+}
+
+TEST(GatewayCore, AnswersTheTimelineAndNamesBadQueries) {
+  FixedTwin twin;
+  GatewayCore without(Options(), twin);
+  const HttpResponse none = without.HandleHttp(Get("/api/at"));
+  EXPECT_EQ(none.status, 404);
+  EXPECT_NE(none.body.find("--history FILE"), std::string::npos);
+
+  FixedTimeline timeline;
+  GatewayOptions options = Options();
+  options.timeline = &timeline;
+  GatewayCore core(options, twin);
+  EXPECT_EQ(json::parse(core.HandleHttp(Get("/api/timeline")).body)["end_s"], 100.0);
+  HttpRequest at = Get("/api/at");
+  at.query = "t=12.5&since=3";
+  const json picture = json::parse(core.HandleHttp(at).body);
+  EXPECT_EQ(picture["time_s"], 12.5);
+  EXPECT_EQ(picture["since"], 3);
+  for (const char* bad : {"", "t=", "t=abc", "t=1e999", "t=5&since=1.5", "t=5&since=-2"}) {
+    at.query = bad;
+    const HttpResponse r = core.HandleHttp(at);
+    EXPECT_EQ(r.status, 400) << bad;
+    EXPECT_NE(r.body.find("expected"), std::string::npos) << r.body;
+  }
 }
 
 }  // namespace
