@@ -668,6 +668,12 @@ bool GatewayCore::HandleClientText(Session& session, std::string_view text) {
 }
 
 bool GatewayCore::HandleClientBinary(Session& session, std::string_view bytes) {
+  if (bytes.size() > options_.max_client_message_bytes) {
+    RefuseMessage(session, "oversized",
+                  "binary client message of " + std::to_string(bytes.size()) + " bytes; at most " +
+                      std::to_string(options_.max_client_message_bytes) + " bytes; closing");
+    return false;
+  }
   const bool playback_request = !bytes.empty() && bytes[0] == '\x03';
   if (!playback_request || options_.playback == nullptr || !session.sdk()) {
     RefuseMessage(session, "binary",
@@ -676,14 +682,14 @@ bool GatewayCore::HandleClientBinary(Session& session, std::string_view bytes) {
                       ") refused; this server takes " +
                       (options_.playback ? "only playback control requests (opcode 3) of foxglove.sdk.v1 clients"
                                          : "no binary message (no clientPublish, services or playbackControl)"));
-    return bytes.size() <= options_.max_client_message_bytes;
+    return true;
   }
   PlaybackRequest request;
   try {
     request = ParsePlaybackRequest(bytes);
   } catch (const Error& e) {
     RefuseMessage(session, "playback_request", e.what());
-    return bytes.size() <= options_.max_client_message_bytes;
+    return true;
   }
   options_.playback->Control(request);  // it broadcasts the state it reached
   return true;
