@@ -92,7 +92,9 @@ function appendHistory(s) {
   ui.chart.setData(state.history);
 }
 
-const kTopics = new Set(["swarmtwin/twin/status", "swarmtwin/robot/state", "swarmtwin/twin/source", "swarmtwin/twin/coverage_tile"]);
+// The page's channels: robots come all in one message a few times a second (robot/states), not
+// one frame per robot state as Foxglove's per-robot channel has them.
+const kTopics = new Set(["swarmtwin/twin/status", "swarmtwin/robot/states", "swarmtwin/twin/source", "swarmtwin/twin/coverage_tile"]);
 let backoffMs = 500;
 function connect(views) {
   const url = `${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/`;
@@ -116,7 +118,7 @@ function connect(views) {
     for (const c of channels) if (kTopics.has(c.topic)) topics.set(client.subscribe(c.id), c.topic);
   });
   views.reconnectNow = () => { backoffMs = 0; ws.close(); };
-  client.on("message", ({ subscriptionId, timestamp, data }) => {
+  client.on("message", ({ subscriptionId, data }) => {
     if (ui.mode !== "live") return;  // in the past; back to live reconnects for the whole picture
     const topic = topics.get(subscriptionId);
     const m = JSON.parse(decoder.decode(data));
@@ -125,10 +127,13 @@ function connect(views) {
         state.status = m;
         appendHistory(m);
         break;
-      case "swarmtwin/robot/state":
-        state.robots.set(m.robot_id, m);
-        state.robotSeen.set(m.robot_id, Number(timestamp / 1000000n));
-        if (views.view3d) views.view3d.updateRobot(m);
+      case "swarmtwin/robot/states":
+        state.robots.clear();
+        m.robots.forEach((r, i) => {
+          state.robots.set(r.robot_id, r);
+          state.robotSeen.set(r.robot_id, m.seen_unix_ms[i]);
+          if (views.view3d) views.view3d.updateRobot(r);
+        });
         break;
       case "swarmtwin/twin/source":
         state.sources.set(m.source_id, m);

@@ -100,6 +100,17 @@ json RobotSchema() {
                  {"lost", {{"type", "boolean"}}}});
 }
 
+// Every robot's latest state in one message: the page's own robots channel, paced by the gateway
+// (GatewayOptions::robot_states_period) so that a screen gets a few frames a second, not one per
+// robot state.
+json RobotStatesSchema() {
+  json robot = RobotSchema();
+  robot.erase("$schema");
+  return Strict("swarmtwin.RobotStates",
+                {{"robots", {{"type", "array"}, {"items", robot}}},
+                 {"seen_unix_ms", {{"type", "array"}, {"items", Integer()}}}});
+}
+
 json SourceSchema() {
   return Strict("swarmtwin.ConfirmedSource",
                 {{"source_id", Integer()},
@@ -136,6 +147,8 @@ const std::vector<Channel>& Channels() {
       {ChannelId::kRobots, "swarmtwin/robot/state", "swarmtwin.RobotState", RobotSchema(), FrameClass::kRobot},
       {ChannelId::kSources, "swarmtwin/twin/source", "swarmtwin.ConfirmedSource", SourceSchema(), FrameClass::kSource},
       {ChannelId::kTiles, "swarmtwin/twin/coverage_tile", "swarmtwin.CoverageTile", TileSchema(), FrameClass::kTile},
+      {ChannelId::kRobotStates, "swarmtwin/robot/states", "swarmtwin.RobotStates", RobotStatesSchema(),
+       FrameClass::kRobot},
   };
   return channels;
 }

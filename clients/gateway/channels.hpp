@@ -23,6 +23,7 @@ enum class ChannelId : std::uint32_t {
   kTiles = 4,    ///< swarmtwin/twin/coverage_tile: one message per changed tile
   kScene = 5,    ///< swarmtwin/scene: foxglove.SceneUpdate (tiles, robots, sources as entities)
   kGrid = 6,     ///< swarmtwin/coverage_grid: foxglove.Grid of the whole raster
+  kRobotStates = 7,  ///< swarmtwin/robot/states: every robot's latest state in one message, paced
 };
 
 struct Channel {
@@ -33,7 +34,8 @@ struct Channel {
   FrameClass frame_class;
 };
 
-/// The four swarmtwin channels, in id order.
+/// The five swarmtwin channels (status, robot state, source, tile, all robots' states), in the
+/// order of ChannelId.
 const std::vector<Channel>& Channels();
 /// The two channels for Foxglove's 3D and grid panels, with the JSON Schemas of @foxglove/schemas
 /// (schemas: {"SceneUpdate": {...}, "Grid": {...}}, exported from the npm package at install time).

@@ -383,6 +383,28 @@ void GatewayCore::OnStatus(const json& status, std::uint64_t time_ns) {
   status_time_ns_ = time_ns;
   AppendHistoryLocked(status);
   Publish(ChannelId::kStatus, status.value("mission_id", 0u), std::move(text), time_ns);
+  PublishRobotStatesLocked(NowNs());
+}
+
+std::shared_ptr<const std::string> GatewayCore::RobotStatesTextLocked() const {
+  json robots = json::array();
+  json seen = json::array();
+  for (const auto& [id, robot] : robots_) {
+    robots.push_back(robot);
+    const auto at = robot_seen_ns_.find(id);
+    seen.push_back(at == robot_seen_ns_.end() ? 0 : at->second / 1'000'000);
+  }
+  return Text({{"robots", std::move(robots)}, {"seen_unix_ms", std::move(seen)}});
+}
+
+void GatewayCore::PublishRobotStatesLocked(std::uint64_t now_ns) {
+  const auto period = static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(options_.robot_states_period).count());
+  if (!robot_states_dirty_ || now_ns < robot_states_ns_ + period) return;
+  if (!AnySubscribedLocked(ChannelId::kRobotStates)) return;  // encoded only for someone, once for all
+  robot_states_dirty_ = false;
+  robot_states_ns_ = now_ns;
+  Publish(ChannelId::kRobotStates, 0, RobotStatesTextLocked(), now_ns);
 }
 
 void GatewayCore::OnRobot(std::uint32_t robot_id, json robot, std::uint64_t time_ns) {
@@ -401,6 +423,8 @@ void GatewayCore::OnRobot(std::uint32_t robot_id, json robot, std::uint64_t time
     Publish(ChannelId::kScene, kRobotKey | robot_id, Text(RobotSceneUpdate(robots_[robot_id], style_, now)), now,
             FrameClass::kRobot);
   }
+  robot_states_dirty_ = true;
+  PublishRobotStatesLocked(NowNs());
 }
 
 void GatewayCore::OnRobotsLost(const std::map<std::uint32_t, bool>& lost) {
@@ -409,6 +433,7 @@ void GatewayCore::OnRobotsLost(const std::map<std::uint32_t, bool>& lost) {
     const auto it = robots_.find(id);
     if (it == robots_.end() || it->second.value("lost", false) == flag) continue;
     it->second["lost"] = flag;
+    robot_states_dirty_ = true;
     auto text = Text(it->second);
     robot_text_[id] = text;
     // The log time stays the time its state arrived: a page's "last seen" must not reset.
@@ -418,6 +443,7 @@ void GatewayCore::OnRobotsLost(const std::map<std::uint32_t, bool>& lost) {
               robot_seen_ns_[id], FrameClass::kRobot);
     }
   }
+  PublishRobotStatesLocked(NowNs());
 }
 
 void GatewayCore::OnSource(std::uint32_t source_id, const json& source, std::uint64_t time_ns) {
@@ -578,6 +604,9 @@ void GatewayCore::PushSnapshotLocked(Session& session, ChannelId channel) {
     case ChannelId::kGrid:
       if (!tile_data_.empty()) push(0, GridTextLocked(now), now);
       break;
+    case ChannelId::kRobotStates:
+      if (!robots_.empty()) push(0, RobotStatesTextLocked(), now);
+      break;
   }
 }
 
@@ -703,6 +732,8 @@ void GatewayCore::ResetPicture() {
   robots_.clear();
   robot_text_.clear();
   robot_seen_ns_.clear();
+  robot_states_dirty_ = true;  // the next robot/states says: none yet
+  robot_states_ns_ = 0;
   sources_.clear();
   source_json_.clear();
   tiles_.clear();
@@ -1015,17 +1046,31 @@ std::string GatewayCore::MetricsText() {
 
   SendQueueCounters total;
   std::size_t queued_bytes = 0;
+  // Each open client's own: a slow one shows here, and falls behind alone.
+  auto client_dropped = Family("swarmtwin_gateway_client_frames_dropped_total",
+                               "Frames dropped from one open client's full send queue, by frame class",
+                               MetricType::Counter);
+  auto client_queued = Family("swarmtwin_gateway_client_queued_bytes", "Bytes waiting in one open client's send queue",
+                              MetricType::Gauge);
   {
     std::lock_guard lock(mutex_);
     total = closed_sessions_;
     for (const auto& session : sessions_) {
       const SendQueueCounters c = session->queue_.counters();
+      const std::string client = std::to_string(session->id());
       total.pushed += c.pushed;
       total.coalesced += c.coalesced;
-      for (std::size_t i = 0; i < kFrameClassCount; ++i) total.dropped[i] += c.dropped[i];
+      for (std::size_t i = 0; i < kFrameClassCount; ++i) {
+        total.dropped[i] += c.dropped[i];
+        AddSample(client_dropped, static_cast<double>(c.dropped[i]),
+                  {{"class", FrameClassName(static_cast<FrameClass>(i))}, {"client", client}});
+      }
       queued_bytes += session->queue_.bytes();
+      AddSample(client_queued, static_cast<double>(session->queue_.bytes()), {{"client", client}});
     }
   }
+  families.push_back(client_dropped);
+  families.push_back(client_queued);
   auto dropped = Family("swarmtwin_gateway_frames_dropped_total",
                         "Frames dropped from full client send queues, by frame class", MetricType::Counter);
   for (std::size_t i = 0; i < kFrameClassCount; ++i) {

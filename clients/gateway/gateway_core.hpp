@@ -145,6 +145,9 @@ struct GatewayOptions {
   std::size_t client_queue_bytes{4u << 20};
   /// Client text messages larger than this are refused (and the connection closed).
   std::size_t max_client_message_bytes{64u << 10};
+  /// The swarmtwin/robot/states channel carries every robot's latest state at most this often
+  /// (and only when one changed): the page's robots at a screen's rate, one frame for all.
+  std::chrono::milliseconds robot_states_period{500};
   /// What /api/scene serves (scene.hpp): surface geometry, obstacles, colour map.
   nlohmann::json scene = nlohmann::json::object();
   /// {"SceneUpdate": schema, "Grid": schema} from @foxglove/schemas; null: no such channels.
@@ -254,6 +257,11 @@ class GatewayCore {
   void Publish(ChannelId channel, std::uint64_t key, std::shared_ptr<const std::string> payload,
                std::uint64_t time_ns = 0, std::optional<FrameClass> frame_class = std::nullopt);
   void PushSnapshotLocked(Session& session, ChannelId channel);
+  /// Publishes the robot/states message if a robot changed and the period has passed since the
+  /// last one (or `force`), and someone subscribes. Called on every message from the twin: they
+  /// are its clock (the 1 s LOST poll ticks it when no robot state comes).
+  void PublishRobotStatesLocked(std::uint64_t now_ns);
+  std::shared_ptr<const std::string> RobotStatesTextLocked() const;
   std::optional<Channel> ChannelById(std::uint32_t id) const;
   bool AnySubscribedLocked(ChannelId channel) const;
   std::shared_ptr<const std::string> GridTextLocked(std::uint64_t time_ns) const;
@@ -295,6 +303,8 @@ class GatewayCore {
   std::map<std::uint32_t, nlohmann::json> robots_;                  // robot_id -> state (with lost)
   std::map<std::uint32_t, std::shared_ptr<const std::string>> robot_text_;
   std::map<std::uint32_t, std::uint64_t> robot_seen_ns_;           // when its last state arrived
+  bool robot_states_dirty_{false};                                  // a robot changed since the last robot/states
+  std::uint64_t robot_states_ns_{0};                                // when the last robot/states went out
   std::map<std::uint32_t, std::shared_ptr<const std::string>> sources_;
   std::map<std::uint32_t, nlohmann::json> source_json_;
   std::map<std::uint32_t, std::shared_ptr<const std::string>> tiles_;

@@ -44,7 +44,8 @@ std::string ReadToken(const std::string& file) {
 }
 struct ServeOptions {
   std::string listen;
-  int threads{64};
+  int threads{512};
+  std::chrono::milliseconds batch_window{20};
   bool token_generated{false};
 };
 
@@ -54,7 +55,7 @@ int Serve(const ServeOptions& serve, const GatewayOptions& options, TwinPort& tw
           const std::string& what) {
   GatewayCore core(options, twin);
   attach(core);
-  WebServer server(core, {.listen = serve.listen, .threads = serve.threads});
+  WebServer server(core, {.listen = serve.listen, .threads = serve.threads, .batch_window = serve.batch_window});
   const std::string ws = "ws" + server.url().substr(4);
   std::cout << "swarmtwin-gateway: dashboard " << server.url() << "  (Foxglove: " << ws << ", metrics: " << server.url()
             << "metrics) on " << what << std::endl;
@@ -75,7 +76,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> origins;
   std::string dashboard_dir = SWARMTWIN_DASHBOARD_DIR;
   std::size_t queue_bytes = 4u << 20;
-  int threads = 64;
+  int threads = 512;
+  int batch_ms = 20;
+  int robot_states_ms = 500;
   double timeout_s = 5.0;
   std::string profile;
   int domain = -1;
@@ -94,8 +97,15 @@ int main(int argc, char** argv) {
   app.add_option("--dashboard-dir", dashboard_dir, "the page's files and its node_modules (default: the source tree's)");
   app.add_option("--client-queue-bytes", queue_bytes, "per-client send queue bound in bytes (default 4 MiB)")
       ->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30));
-  app.add_option("--threads", threads, "HTTP/WebSocket worker threads; bounds the concurrent clients (default 64)")
-      ->check(CLI::Range(4, 1024));
+  app.add_option("--threads", threads,
+                 "HTTP/WebSocket worker threads; each open WebSocket holds one (default 512)")
+      ->check(CLI::Range(4, 4096));
+  app.add_option("--client-batch-ms", batch_ms,
+                 "a client's frames queued within this many ms go out in one write (default 20; 0: no wait)")
+      ->check(CLI::Range(0, 1000));
+  app.add_option("--robot-states-ms", robot_states_ms,
+                 "the swarmtwin/robot/states channel (all robots in one message) at most this often (default 500)")
+      ->check(CLI::Range(10, 60000));
   app.add_option("--timeout", timeout_s, "seconds to wait for the twin's reply to a query (default 5)")
       ->check(CLI::Range(0.1, 600.0));
   app.add_option("--profile", profile, "Fast DDS XML profile (default $SWARMTWIN_DDS_PROFILE or the loopback profile)");
@@ -120,6 +130,7 @@ int main(int argc, char** argv) {
     options.node_modules_dir = dashboard_dir + "/node_modules";
     options.allowed_origins = origins;
     options.client_queue_bytes = queue_bytes;
+    options.robot_states_period = std::chrono::milliseconds(robot_states_ms);
     const bool generated = token_file.empty();
     options.operator_token = generated ? GenerateToken() : ReadToken(token_file);
     if (!scenario_file.empty()) {
@@ -151,7 +162,7 @@ int main(int argc, char** argv) {
       timeline = std::make_unique<RecordingTimeline>(*index, recording_file.empty());
       options.timeline = timeline.get();
     }
-    const ServeOptions serve{listen, threads, generated};
+    const ServeOptions serve{listen, threads, std::chrono::milliseconds(batch_ms), generated};
     if (!recording_file.empty()) {
       RecordingPlayback playback(*index);
       options.playback = &playback;

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cctype>
 #include <cstdio>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -33,15 +34,41 @@ HttpRequest RequestOf(const mg_connection* conn) {
   return request;
 }
 
+// Appends one unmasked WebSocket frame (RFC 6455 §5.2: FIN, opcode, payload length) of a server.
+void AppendWebSocketFrame(std::string& out, int opcode, std::string_view head, std::string_view payload) {
+  const std::uint64_t length = head.size() + payload.size();
+  out.push_back(static_cast<char>(0x80 | opcode));
+  if (length < 126) {
+    out.push_back(static_cast<char>(length));
+  } else if (length <= 0xffff) {
+    out.push_back(static_cast<char>(126));
+    for (int shift = 8; shift >= 0; shift -= 8) out.push_back(static_cast<char>((length >> shift) & 0xff));
+  } else {
+    out.push_back(static_cast<char>(127));
+    for (int shift = 56; shift >= 0; shift -= 8) out.push_back(static_cast<char>((length >> shift) & 0xff));
+  }
+  out.append(head);
+  out.append(payload);
+}
+
+// A batch stops growing here (it is written at once).
+constexpr std::size_t kMaxBatchBytes = 1u << 20;
+
 // One open WebSocket: its session and the thread that writes the session's queue.
 struct Connection {
   std::shared_ptr<Session> session;
   mg_connection* conn{nullptr};
   GatewayCore* core{nullptr};
+  std::chrono::milliseconds batch_window{0};
   std::atomic<bool> stop{false};
   std::thread sender;
 
+  // The frames queued within batch_window of the first go out in one write: civetweb's
+  // mg_websocket_write makes two socket writes per frame, and a client of 1 000 robot states a
+  // second would cost as many wake-ups and system calls. The frames are framed here, as civetweb
+  // does, under its connection lock (so that its own pings and pongs do not interleave).
   void Send() {
+    std::string batch;
     while (!stop) {
       auto frame = session->queue().Pop(std::chrono::milliseconds(200));
       if (session->overflowed()) {
@@ -51,19 +78,28 @@ struct Connection {
         return;
       }
       if (!frame) continue;
-      if (frame->frame_class == FrameClass::kControl) {
-        const int opcode = frame->binary ? MG_WEBSOCKET_OPCODE_BINARY : MG_WEBSOCKET_OPCODE_TEXT;
-        if (mg_websocket_write(conn, opcode, frame->payload->data(), frame->payload->size()) <= 0) {
-          return;
+      if (batch_window.count() > 0) std::this_thread::sleep_for(batch_window);
+      batch.clear();
+      std::size_t frames = 0;
+      do {
+        if (frame->frame_class == FrameClass::kControl) {
+          AppendWebSocketFrame(batch, frame->binary ? MG_WEBSOCKET_OPCODE_BINARY : MG_WEBSOCKET_OPCODE_TEXT, {},
+                               *frame->payload);
+          ++frames;
+          continue;
         }
-        core->CountSent(1);
-        continue;
-      }
-      for (const std::uint32_t sub : session->SubscriptionsFor(frame->channel)) {
-        const std::string bytes = MessageDataFrame(sub, frame->time_ns, *frame->payload);
-        if (mg_websocket_write(conn, MG_WEBSOCKET_OPCODE_BINARY, bytes.data(), bytes.size()) <= 0) return;
-        core->CountSent(1);
-      }
+        for (const std::uint32_t sub : session->SubscriptionsFor(frame->channel)) {
+          AppendWebSocketFrame(batch, MG_WEBSOCKET_OPCODE_BINARY, MessageDataFrame(sub, frame->time_ns, {}),
+                               *frame->payload);
+          ++frames;
+        }
+      } while (batch.size() < kMaxBatchBytes && (frame = session->queue().Pop(std::chrono::milliseconds(0))));
+      if (batch.empty()) continue;
+      mg_lock_connection(conn);
+      const int written = mg_write(conn, batch.data(), batch.size());
+      mg_unlock_connection(conn);
+      if (written != static_cast<int>(batch.size())) return;
+      core->CountSent(frames);
     }
   }
 };
@@ -94,7 +130,7 @@ int HttpHandler(mg_connection* conn, void* data) {
 }
 
 int WsConnect(const mg_connection* conn, void* data) {
-  auto* core = static_cast<GatewayCore*>(data);
+  auto* core = static_cast<WebServer::Link*>(data)->core;
   std::string why;
   if (core->AcceptWebSocket(RequestOf(conn), &why)) return 0;
   std::fprintf(stderr, "swarmtwin-gateway: WebSocket refused: %s\n", why.c_str());
@@ -102,18 +138,19 @@ int WsConnect(const mg_connection* conn, void* data) {
 }
 
 void WsReady(mg_connection* conn, void* data) {
-  auto* core = static_cast<GatewayCore*>(data);
+  auto* core = static_cast<WebServer::Link*>(data)->core;
   auto* c = new Connection;
   const mg_request_info* info = mg_get_request_info(conn);
   c->session = core->OpenSession(info->acceptedWebSocketSubprotocol ? info->acceptedWebSocketSubprotocol : "");
   c->conn = conn;
   c->core = core;
+  c->batch_window = static_cast<WebServer::Link*>(data)->batch_window;
   mg_set_user_connection_data(conn, c);
   c->sender = std::thread([c] { c->Send(); });
 }
 
 int WsData(mg_connection* conn, int bits, char* bytes, size_t length, void* data) {
-  auto* core = static_cast<GatewayCore*>(data);
+  auto* core = static_cast<WebServer::Link*>(data)->core;
   auto* c = static_cast<Connection*>(mg_get_user_connection_data(conn));
   if (c == nullptr) return 0;
   switch (bits & 0x0f) {
@@ -129,7 +166,7 @@ int WsData(mg_connection* conn, int bits, char* bytes, size_t length, void* data
 }
 
 void WsClose(const mg_connection* conn, void* data) {
-  auto* core = static_cast<GatewayCore*>(data);
+  auto* core = static_cast<WebServer::Link*>(data)->core;
   auto* c = static_cast<Connection*>(mg_get_user_connection_data(conn));
   if (c == nullptr) return;
   c->stop = true;
@@ -144,7 +181,8 @@ int LogMessage(const mg_connection*, const char* message) {
 }
 }  // namespace
 
-WebServer::WebServer(GatewayCore& core, const WebServerOptions& options) : core_(core) {
+WebServer::WebServer(GatewayCore& core, const WebServerOptions& options)
+    : core_(core), link_{&core, options.batch_window} {
   if (mg_check_feature(16) == 0) {
     throw Error(ErrorCode::kInternal, "WebServer: this civetweb library was built without WebSocket support");
   }
@@ -184,7 +222,7 @@ WebServer::WebServer(GatewayCore& core, const WebServerOptions& options) : core_
   }();
   static mg_websocket_subprotocols subprotocols{static_cast<int>(protocols.size()), protocols.data()};
   mg_set_websocket_handler_with_subprotocols(context_, "/", &subprotocols, WsConnect, WsReady, WsData, WsClose,
-                                             &core_);
+                                             &link_);
   mg_server_port ports[4]{};
   const int n = mg_get_server_ports(context_, 4, ports);
   port_ = n > 0 ? ports[0].port : 0;

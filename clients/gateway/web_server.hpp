@@ -5,10 +5,12 @@
 ///
 /// Threads: civetweb's worker threads call the handlers (one worker per open WebSocket, so
 /// `threads` bounds the concurrent clients); each WebSocket also gets a sender thread of its own
-/// that drains the session's bounded queue, so a stuck client blocks only its own sender.
+/// that drains the session's bounded queue, so a stuck client blocks only its own sender. The
+/// sender writes what queued within `batch_window` of a frame in one socket write.
 
 #include "clients/gateway/gateway_core.hpp"
 
+#include <chrono>
 #include <memory>
 #include <string>
 
@@ -20,7 +22,10 @@ struct WebServerOptions {
   /// "ADDR:PORT" (civetweb's listening_ports syntax; "[::1]:8080" for IPv6). Port 0: any free port.
   std::string listen{"127.0.0.1:8080"};
   /// civetweb worker threads (HTTP requests and open WebSockets together).
-  int threads{64};
+  int threads{512};
+  /// A client's sender waits this long after a frame for more, then writes them all at once
+  /// (0: it writes what is queued at once). It bounds the latency it adds.
+  std::chrono::milliseconds batch_window{20};
 };
 
 class WebServer {
@@ -34,11 +39,17 @@ class WebServer {
   WebServer& operator=(const WebServer&) = delete;
 
   int port() const { return port_; }
+  /// What the WebSocket handlers get from civetweb.
+  struct Link {
+    GatewayCore* core;
+    std::chrono::milliseconds batch_window;
+  };
   /// "http://127.0.0.1:8080/".
   std::string url() const;
 
  private:
   GatewayCore& core_;
+  Link link_;
   std::string host_;
   int port_{0};
   mg_context* context_{nullptr};

@@ -3,10 +3,17 @@
 //  1. Load: swarmtwin-loadgen plays 1000 robot ids (one RobotState per robot and second) and
 //     20 000 samples/s in batches of 10, so the twin publishes status on change and coverage tiles
 //     at its 4 Hz maximum. Gateway CPU with 0 and with N WebSocket clients (@foxglove/ws-protocol's
-//     FoxgloveClient, all channels), and the twin-status-to-client-frame latency: the frame's log
-//     time is the status sample's DDS source timestamp, taken on the same host's clock. For each
-//     client count of GATEWAY_BENCH_CLIENTS (default "20"; e.g. "20 100 200" finds where the
-//     gateway falls behind: frames dropped, latency growing).
+//     FoxgloveClient), and the twin-status-to-client-frame latency: the frame's log time is the
+//     status sample's DDS source timestamp, taken on the same host's clock. For each client count
+//     of GATEWAY_BENCH_CLIENTS (default "20"; e.g. "20 100 200" finds where the gateway falls
+//     behind: frames dropped, latency growing), and each configuration of GATEWAY_BENCH_CONFIGS
+//     (default "per-frame paced"), in the same run:
+//       per-frame  the gateway's sender writes each frame as it comes (--client-batch-ms 0) and
+//                  every client subscribes as the page did before robot/states: the twin's topics
+//                  and every robot state (one frame per robot per second)
+//       paced      the defaults (--client-batch-ms 20), clients alternating between the page
+//                  (the twin's topics and robot/states, all robots in one message twice a second)
+//                  and a Foxglove user (the twin's topics and every robot state, one frame each)
 //  2. Ingest: an unpaced loadgen (8 robots, batches of 256) against the twin alone, and against the
 //     twin with the gateway and the first count's clients attached: samples/s the twin accepted.
 // Prints tables; never fails on a number.
@@ -76,14 +83,29 @@ async function startTwin(tag) {
   await waitFor(() => cli(["status", "--timeout", "2"]).then(() => true), 30000, "the twin");
   return twin;
 }
-async function startGateway(tag) {
-  const gw = start(`${tag}-gateway`, bin.gateway, ["--scenario", scenario, "--listen", "127.0.0.1:8080"]);
+const configs = String(process.env.GATEWAY_BENCH_CONFIGS ?? "per-frame paced").trim().split(/[\s,]+/);
+if (configs.some((c) => c !== "per-frame" && c !== "paced")) {
+  console.error(`gateway_bench: GATEWAY_BENCH_CONFIGS must name per-frame and/or paced, got "${process.env.GATEWAY_BENCH_CONFIGS}"`);
+  process.exit(2);
+}
+// What each kind of client subscribes to.
+const kinds = {
+  old: (topic) => topic.startsWith("swarmtwin/twin/") || topic === "swarmtwin/robot/state",
+  page: (topic) => topic.startsWith("swarmtwin/twin/") || topic === "swarmtwin/robot/states",
+  foxglove: (topic) => topic.startsWith("swarmtwin/twin/") || topic === "swarmtwin/robot/state",
+};
+const kindOf = (config, i) => (config === "per-frame" ? "old" : i % 2 === 0 ? "page" : "foxglove");
+
+async function startGateway(tag, config = "paced") {
+  const gw = start(`${tag}-gateway`, bin.gateway, ["--scenario", scenario, "--listen", "127.0.0.1:8080",
+                                                  "--client-batch-ms", config === "per-frame" ? "0" : "20"]);
   await waitFor(() => fetch("http://127.0.0.1:8080/api/status").then((r) => r.ok), 30000, "the gateway");
   return gw;
 }
-function connectClients(n) {
+function connectClients(n, config = "paced") {
   const clients = [];
   for (let i = 0; i < n; ++i) {
+    const wants = kinds[kindOf(config, i)];
     const ws = new WebSocket("ws://127.0.0.1:8080/", [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
     const client = new FoxgloveClient({ ws });
     const c = { client, ws, latencies: [], frames: 0, statusSub: null, open: false };
@@ -91,7 +113,7 @@ function connectClients(n) {
     client.on("error", () => {});
     client.on("advertise", (channels) => {
       for (const ch of channels) {
-        if (!ch.topic.startsWith("swarmtwin/twin/") && ch.topic !== "swarmtwin/robot/state") continue;  // as the page
+        if (!wants(ch.topic)) continue;
         const sub = client.subscribe(ch.id);
         if (ch.topic === "swarmtwin/twin/status") c.statusSub = sub;
       }
@@ -110,11 +132,11 @@ function connectClients(n) {
 const pct = (xs, q) => { if (!xs.length) return NaN; const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.floor(q * s.length))]; };
 const fmt = (x, d = 1) => (Number.isFinite(x) ? x.toFixed(d) : "-");
 
-async function loadRun(clientsWanted) {
-  const tag = `load${clientsWanted}`;
+async function loadRun(clientsWanted, config) {
+  const tag = `load${clientsWanted}-${config}`;
   const twin = await startTwin(tag);
-  const gw = await startGateway(tag);
-  const clients = connectClients(clientsWanted);
+  const gw = await startGateway(tag, config);
+  const clients = connectClients(clientsWanted, config);
   await waitFor(() => clients.every((c) => c.open && c.statusSub !== null), 20000 + 100 * clientsWanted, "the clients to subscribe");
   await sleep(1000);
   for (const c of clients) { c.measure = true; c.frames = 0; }
@@ -133,7 +155,7 @@ async function loadRun(clientsWanted) {
   for (const c of clients) c.client.close();
   await stop(gw);
   await stop(twin);
-  return { clients: clientsWanted, wall, gatewayCpuPct: (100 * cpu) / wall, twinCpuPct: (100 * twinCpu) / wall,
+  return { clients: clientsWanted, config, wall, gatewayCpuPct: (100 * cpu) / wall, twinCpuPct: (100 * twinCpu) / wall,
            clientsCpuPct: (100 * clientsCpuS) / wall,
            statusFramesPerClient: clientsWanted ? latencies.length / clientsWanted : 0,
            framesPerClient: clientsWanted ? clients.reduce((a, c) => a + c.frames, 0) / clientsWanted : 0,
@@ -166,14 +188,14 @@ async function ingestRun(withGateway) {
 const timer = setTimeout(() => { console.error("gateway_bench: took longer than 25 min; stopping"); process.exit(1); }, 25 * 60 * 1000);
 try {
   console.log(`== g. dashboard gateway under load: 1000 robot ids at 1 Hz state, 20000 samples/s (batches of 10), ${duration} s per run, ${reps} repetition(s)`);
-  console.log("clients  gateway CPU %  per client %  twin CPU %  clients CPU %  tiles in  frames/client  status frames/client  status latency p50 ms  p99 ms  max ms  dropped");
+  console.log("config     clients  gateway CPU %  per client %  twin CPU %  clients CPU %  tiles in  frames/client  status frames/client  status latency p50 ms  p99 ms  max ms  dropped");
   const runs = [];
-  for (let r = 0; r < reps; ++r) for (const n of [0, ...clientCounts]) runs.push(await loadRun(n));
-  for (const n of [0, ...clientCounts]) {
-    for (const x of runs.filter((x) => x.clients === n)) {
-      const base = runs.find((y) => y.clients === 0);
+  for (let r = 0; r < reps; ++r) for (const n of [0, ...clientCounts]) for (const config of configs) runs.push(await loadRun(n, config));
+  for (const config of configs) for (const n of [0, ...clientCounts]) {
+    for (const x of runs.filter((x) => x.clients === n && x.config === config)) {
+      const base = runs.find((y) => y.clients === 0 && y.config === config);
       const perClient = n ? (x.gatewayCpuPct - base.gatewayCpuPct) / n : NaN;
-      console.log(`${String(n).padStart(7)}  ${fmt(x.gatewayCpuPct).padStart(13)}  ${fmt(perClient, 2).padStart(12)}  ${fmt(x.twinCpuPct).padStart(10)}  ${fmt(x.clientsCpuPct).padStart(13)}  ${String(x.tilesIn).padStart(8)}  ${fmt(x.framesPerClient, 0).padStart(13)}  ${fmt(x.statusFramesPerClient, 0).padStart(20)}  ${fmt(x.p50, 2).padStart(21)}  ${fmt(x.p99, 2).padStart(6)}  ${fmt(x.max, 1).padStart(6)}  ${String(x.dropped).padStart(7)}`);
+      console.log(`${config.padEnd(9)}  ${String(n).padStart(7)}  ${fmt(x.gatewayCpuPct).padStart(13)}  ${fmt(perClient, 2).padStart(12)}  ${fmt(x.twinCpuPct).padStart(10)}  ${fmt(x.clientsCpuPct).padStart(13)}  ${String(x.tilesIn).padStart(8)}  ${fmt(x.framesPerClient, 0).padStart(13)}  ${fmt(x.statusFramesPerClient, 0).padStart(20)}  ${fmt(x.p50, 2).padStart(21)}  ${fmt(x.p99, 2).padStart(6)}  ${fmt(x.max, 1).padStart(6)}  ${String(x.dropped).padStart(7)}`);
     }
   }
   console.log(`\n== g'. twin ingest with and without the gateway: unpaced loadgen (8 robots, batches of 256), ${duration} s per run`);

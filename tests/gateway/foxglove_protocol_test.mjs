@@ -54,9 +54,10 @@ await withMission({ realTimeFactor: Number(process.env.GATEWAY_RTF ?? 100) }, 24
   check(live.serverInfo.name === "swarmtwin-gateway", "serverInfo names the gateway");
   check(live.ws.protocol === "foxglove.websocket.v1", "the gateway selected subprotocol foxglove.websocket.v1");
   const topics = live.channels.map((c) => c.topic).sort();
-  check(JSON.stringify(topics) === JSON.stringify(["swarmtwin/coverage_grid", "swarmtwin/robot/state", "swarmtwin/scene",
-                                                  "swarmtwin/twin/coverage_tile", "swarmtwin/twin/source", "swarmtwin/twin/status"]),
-        `advertise lists the six channels (${topics.join(", ")})`);
+  check(JSON.stringify(topics) === JSON.stringify(["swarmtwin/coverage_grid", "swarmtwin/robot/state", "swarmtwin/robot/states",
+                                                  "swarmtwin/scene", "swarmtwin/twin/coverage_tile", "swarmtwin/twin/source",
+                                                  "swarmtwin/twin/status"]),
+        `advertise lists the seven channels (${topics.join(", ")})`);
   const schemaNames = Object.fromEntries(live.channels.map((c) => [c.topic, c.schemaName]));
   check(schemaNames["swarmtwin/scene"] === "foxglove.SceneUpdate" && schemaNames["swarmtwin/coverage_grid"] === "foxglove.Grid",
         "the scene and grid channels carry Foxglove's own schemas (foxglove.SceneUpdate, foxglove.Grid)");
@@ -73,6 +74,10 @@ await withMission({ realTimeFactor: Number(process.env.GATEWAY_RTF ?? 100) }, 24
   check(live.latest("swarmtwin/twin/source", "source_id").size === cliStatus.sources_confirmed,
         `the source channel carried the ${cliStatus.sources_confirmed} confirmed sources`);
   check(live.latest("swarmtwin/robot/state", "robot_id").size === 4, "the robot channel carried all 4 robots");
+  const batches = live.byChannel.get("swarmtwin/robot/states") ?? [];
+  const perRobot = live.byChannel.get("swarmtwin/robot/state").length;
+  check(batches.length > 0 && batches.at(-1).robots.length === 4 && batches.length < perRobot,
+        `the robot/states channel carried all 4 robots in ${batches.length} paced messages (robot/state: ${perRobot})`);
   const statusCount = live.byChannel.get("swarmtwin/twin/status").length;
   const tileCount = live.byChannel.get("swarmtwin/twin/coverage_tile").length;
   check(statusCount >= 5 && tileCount > 4, `the live client saw the mission progress: ${statusCount} status and ${tileCount} tile messages`);

@@ -131,7 +131,7 @@ TEST(GatewayCore, NewSessionGetsServerInfoThenAdvertise) {
   EXPECT_EQ(json::parse(*frames[0].payload)["op"], "serverInfo");
   const json advertise = json::parse(*frames[1].payload);
   EXPECT_EQ(advertise["op"], "advertise");
-  ASSERT_EQ(advertise["channels"].size(), 4u);
+  ASSERT_EQ(advertise["channels"].size(), 5u);
   for (const auto& c : advertise["channels"]) {
     EXPECT_EQ(c["encoding"], "json");
     EXPECT_EQ(c["schemaEncoding"], "jsonschema");
@@ -168,7 +168,7 @@ TEST(GatewayCore, SubscribeToAnUnknownChannelNamesTheChannels) {
   EXPECT_EQ(status["level"], 2);
   EXPECT_EQ(status["message"],
             "subscribe: unknown channel 99; channels are 1 (swarmtwin/twin/status), 2 (swarmtwin/robot/state), "
-            "3 (swarmtwin/twin/source), 4 (swarmtwin/twin/coverage_tile)");
+            "3 (swarmtwin/twin/source), 4 (swarmtwin/twin/coverage_tile), 7 (swarmtwin/robot/states)");
 }
 
 TEST(GatewayCore, MalformedAndUnsupportedMessagesAreAnsweredAndCounted) {
@@ -334,7 +334,7 @@ TEST(FoxgloveScene, ChannelsNeedBothSchemas) {
   GatewayCore core(o, twin);
   auto s = core.OpenSession();
   const auto frames = Drain(*s);
-  EXPECT_EQ(json::parse(*frames[1].payload)["channels"].size(), 6u);
+  EXPECT_EQ(json::parse(*frames[1].payload)["channels"].size(), 7u);
   core.OnTile({.tile_id = 2, .cells_u = 1, .cells_v = 1, .cell_m = 0.1, .version = 1, .certainty = {250}});
   ASSERT_TRUE(core.HandleClientText(*s, R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":5},{"id":2,"channelId":6}]})"));
   const auto snapshot = Drain(*s);
@@ -492,6 +492,52 @@ TEST(GatewayCore, AnswersTheTimelineAndNamesBadQueries) {
     EXPECT_EQ(r.status, 400) << bad;
     EXPECT_NE(r.body.find("expected"), std::string::npos) << r.body;
   }
+}
+
+TEST(GatewayCore, SendsAllRobotsInOnePacedMessageOnTheRobotStatesChannel) {
+  FixedTwin twin;
+  GatewayOptions options = Options();
+  options.robot_states_period = std::chrono::hours(1);
+  GatewayCore core(options, twin);
+  core.OnRobot(1, {{"robot_id", 1}, {"state", "RW"}}, 5'000'000);
+  for (std::uint32_t id = 2; id <= 50; ++id) core.OnRobot(id, {{"robot_id", id}, {"state", "RW"}});
+  auto s = core.OpenSession();
+  Drain(*s);
+  core.HandleClientText(*s, R"({"op":"subscribe","subscriptions":[{"id":9,"channelId":7}]})");
+  const auto snapshot = Drain(*s);
+  ASSERT_EQ(snapshot.size(), 1u) << "the snapshot on subscribe: one message for every robot";
+  const json first = json::parse(*snapshot[0].payload);
+  EXPECT_EQ(first["robots"].size(), 50u);
+  EXPECT_EQ(first["seen_unix_ms"][0], 5);
+  core.OnRobot(2, {{"robot_id", 2}, {"state", "DW"}});
+  const auto frames = Drain(*s);
+  ASSERT_EQ(frames.size(), 1u) << "the first change goes out at once";
+  EXPECT_EQ(json::parse(*frames[0].payload)["robots"][1]["state"], "DW");
+  for (std::uint32_t id = 1; id <= 50; ++id) core.OnRobot(id, {{"robot_id", id}, {"state", "PSO"}});
+  EXPECT_TRUE(Drain(*s).empty()) << "within the period nothing more goes out";
+  core.CloseSession(*s);
+}
+
+TEST(GatewayCore, CountsEachOpenClientsDroppedFrames) {
+  FixedTwin twin;
+  GatewayOptions options = Options();
+  options.client_queue_bytes = 2048;
+  GatewayCore core(options, twin);
+  auto s = core.OpenSession();
+  Drain(*s);
+  core.HandleClientText(*s, R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":4}]})");
+  for (std::uint32_t t = 0; t < 40; ++t) {
+    core.OnTile({.tile_id = t, .cells_u = 4, .cells_v = 4, .cell_m = 0.1, .version = 1,
+                 .certainty = std::vector<std::uint8_t>(16, 7)});
+  }
+  const std::string metrics = core.MetricsText();
+  const std::string client = "client=\"" + std::to_string(s->id()) + "\"";
+  const auto line = metrics.find("swarmtwin_gateway_client_frames_dropped_total{class=\"tile\"," + client + "}");
+  ASSERT_NE(line, std::string::npos) << metrics;
+  EXPECT_NE(metrics.substr(line, 120).find("} "), std::string::npos);
+  EXPECT_EQ(metrics.find("swarmtwin_gateway_client_frames_dropped_total{class=\"tile\"," + client + "} 0\n"),
+            std::string::npos) << "the slow client's own tiles were dropped";
+  core.CloseSession(*s);
 }
 
 }  // namespace
