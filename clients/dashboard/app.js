@@ -156,11 +156,13 @@ function connect(views) {
 
 const kPlayPeriodMs = 250;
 
-// Shows the timeline if the gateway has a recording; true if it serves a recording alone.
+// Shows the timeline if the gateway has a recording ({"recording": false} if not); true if it
+// serves a recording alone.
 async function setupTimeline(views) {
   const r = await fetch("/api/timeline");
-  if (!r.ok) return false;
-  timeline.range = await r.json();
+  const range = r.ok ? await r.json() : { recording: false };
+  if (!range.recording) return false;
+  timeline.range = range;
   const bar = $("timeline");
   bar.hidden = false;
   $("timeline-file").textContent = timeline.range.file;

@@ -886,6 +886,8 @@ std::optional<double> ParseNumber(const std::string& text, bool integer) {
 
 HttpResponse GatewayCore::Timeline(const HttpRequest& request) {
   if (options_.timeline == nullptr) {
+    // The page asks on every load: "none" is an answer, not an error.
+    if (request.path == "/api/timeline") return JsonResponse(200, {{"recording", false}});
     return ErrorResponse(404, "this gateway has no timeline; start it with --history FILE (the recording of the "
                               "live mission) or --recording FILE (a recording alone)");
   }

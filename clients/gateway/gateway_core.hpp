@@ -67,7 +67,7 @@ class TwinPort {
 class TimelinePort {
  public:
   virtual ~TimelinePort() = default;
-  /// {"file", "live", "mission_id", "scenario", "complete", "start_s", "end_s", "start_ns",
+  /// {"recording": true, "file", "live", "mission_id", "scenario", "complete", "start_s", "end_s", "start_ns",
   /// "end_ns" (decimal strings), "messages", "error"}: "live" if a live twin is served beside it.
   virtual nlohmann::json Range() = 0;
   /// The picture at mission time t_s (RecordingIndex::Picture) with "time_s" and "place"; with

@@ -36,7 +36,7 @@ json RecordingTimeline::Range() {
   MaybeRefresh();
   const RecordingRange r = index_.range();
   std::lock_guard lock(mutex_);
-  return {{"file", index_.file().string()}, {"live", live_},           {"mission_id", r.mission_id},
+  return {{"recording", true},              {"file", index_.file().string()}, {"live", live_},           {"mission_id", r.mission_id},
           {"scenario", r.scenario},         {"complete", r.complete},  {"start_s", r.start_s},
           {"end_s", r.end_s},               {"start_ns", std::to_string(r.start_ns)},  {"end_ns", std::to_string(r.end_ns)},
           {"messages", r.messages},         {"error", error_}};

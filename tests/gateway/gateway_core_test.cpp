@@ -475,6 +475,9 @@ TEST(GatewayCore, AnswersTheTimelineAndNamesBadQueries) {
   const HttpResponse none = without.HandleHttp(Get("/api/at"));
   EXPECT_EQ(none.status, 404);
   EXPECT_NE(none.body.find("--history FILE"), std::string::npos);
+  const HttpResponse no_timeline = without.HandleHttp(Get("/api/timeline"));
+  EXPECT_EQ(no_timeline.status, 200) << "the page asks on every load: none is an answer";
+  EXPECT_EQ(json::parse(no_timeline.body)["recording"], false);
 
   FixedTimeline timeline;
   GatewayOptions options = Options();
