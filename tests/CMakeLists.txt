@@ -40,7 +40,5 @@ add_subdirectory(fuzz)
 if(SWARMTWIN_BUILD_INTEROP)
   add_subdirectory(interop)
 endif()
-if(SWARMTWIN_BUILD_BENCHMARKS)
-  add_subdirectory(bench)
-endif()
+add_subdirectory(bench)  # the load generator the faults need; the benchmarks only if SWARMTWIN_BUILD_BENCHMARKS
 add_subdirectory(faults)

@@ -7,13 +7,11 @@ target_link_libraries(swarmtwin_test_faults PUBLIC swarmtwin::test_twin_client s
 target_compile_definitions(swarmtwin_test_faults PUBLIC
   SWARMTWIN_BINARY_DIR="${PROJECT_BINARY_DIR}" SWARMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-if(TARGET swarmtwin_bench_loadgen)
-  swarmtwin_add_isolated_test(fault_loss_test LABEL faults TIMEOUT 600
-    SOURCES loss_test.cpp
-    LIBS swarmtwin_test_faults swarmtwin::scenario)
-  add_dependencies(fault_loss_test swarmtwin-twin swarmtwin_bench_loadgen)
-  add_dependencies(fault_loss_test swarmtwin-sim)
-endif()
+swarmtwin_add_isolated_test(fault_loss_test LABEL faults TIMEOUT 600
+  SOURCES loss_test.cpp
+  LIBS swarmtwin_test_faults swarmtwin::scenario)
+add_dependencies(fault_loss_test swarmtwin-twin swarmtwin_bench_loadgen)
+add_dependencies(fault_loss_test swarmtwin-sim)
 
 swarmtwin_add_isolated_test(fault_crash_test LABEL faults TIMEOUT 600
   SOURCES crash_test.cpp
@@ -30,19 +28,15 @@ swarmtwin_add_isolated_test(fault_dead_robot_test LABEL faults TIMEOUT 600
   LIBS swarmtwin_test_faults swarmtwin::scenario)
 add_dependencies(fault_dead_robot_test swarmtwin-twin swarmtwin-sim)
 
-if(TARGET swarmtwin_bench_loadgen)
-  swarmtwin_add_isolated_test(fault_partition_test LABEL faults TIMEOUT 600
-    SOURCES partition_test.cpp
-    LIBS swarmtwin_test_faults swarmtwin::scenario)
-  add_dependencies(fault_partition_test swarmtwin-twin swarmtwin-sim swarmtwin_bench_loadgen)
-endif()
+swarmtwin_add_isolated_test(fault_partition_test LABEL faults TIMEOUT 600
+  SOURCES partition_test.cpp
+  LIBS swarmtwin_test_faults swarmtwin::scenario)
+add_dependencies(fault_partition_test swarmtwin-twin swarmtwin-sim swarmtwin_bench_loadgen)
 
-if(TARGET swarmtwin_bench_loadgen)
-  swarmtwin_add_isolated_test(fault_overload_test LABEL faults TIMEOUT 600
-    SOURCES overload_test.cpp
-    LIBS swarmtwin_test_faults)
-  add_dependencies(fault_overload_test swarmtwin-twin swarmtwin_bench_loadgen)
-endif()
+swarmtwin_add_isolated_test(fault_overload_test LABEL faults TIMEOUT 600
+  SOURCES overload_test.cpp
+  LIBS swarmtwin_test_faults)
+add_dependencies(fault_overload_test swarmtwin-twin swarmtwin_bench_loadgen)
 
 if(TARGET swarmtwin_cyclone_client)
   swarmtwin_add_isolated_test(fault_cyclone_loss_test LABEL faults TIMEOUT 300
