@@ -1,7 +1,7 @@
 // Writes the binary seed inputs of the fuzz corpus (tests/fuzz/corpus/<harness>/seed-*): files the
-// real writers produce — an .ot export, checkpoints, CDR samples of the robot topics and of query
-// requests — plus a few broken variants of each. Deterministic: the committed seeds are this
-// program's output (rerun it after a wire or file format change):
+// real writers produce — an .ot export, the region shards' .ot files, checkpoints, CDR samples of
+// the robot topics and of query requests — plus a few broken variants of each. Deterministic: the
+// committed seeds are this program's output (rerun it after a wire or file format change):
 //   fuzz_make_seeds tests/fuzz/corpus
 #include "services/coverage/coverage_map.hpp"
 #include "services/mcap/writer.hpp"
@@ -9,6 +9,8 @@
 #include "tests/fuzz/cdr.hpp"
 #include "tests/fuzz/fixtures.hpp"
 #include "twin/model/checkpoint.hpp"
+
+#include <octomap/OcTree.h>
 
 #include "idl/queryPubSubTypes.h"
 #include "idl/robotPubSubTypes.h"
@@ -261,6 +263,45 @@ void OtSeeds() {
   Write("ot_import", "other-surface.ot", Of(foreign.str()));
 }
 
+// merge_ot: the .ot files of region shards (WriteOt of shard maps) as the sharded export merges
+// them, one "@@ shard" line before each file.
+std::string OtOf(const CoverageMap& map) {
+  std::ostringstream out;
+  map.WriteOt(out);
+  return out.str();
+}
+
+CoverageMap ObservedShard(int index, int count, double resolution_m = CoverageMapParams{}.resolution_m) {
+  CoverageMapParams params;
+  params.shard = ShardId{index, count};
+  params.resolution_m = resolution_m;
+  CoverageMap map(fuzz::Surface(), params);
+  for (const Uv& uv : {Uv(0.1, 0.1), Uv(0.45, 0.3), Uv(0.55, 0.3), Uv(0.9, 0.5)}) map.Observe(uv);
+  return map;
+}
+
+Bytes Shards(const std::vector<std::string>& files) {
+  std::string input;
+  for (const std::string& file : files) input += "@@ shard\n" + file;
+  return Of(input);
+}
+
+void MergeOtSeeds() {
+  const std::string first = OtOf(ObservedShard(0, 2));
+  const std::string second = OtOf(ObservedShard(1, 2));
+  Write("merge_ot", "two-shards", Shards({first, second}));
+  Write("merge_ot", "three-shards", Shards({OtOf(ObservedShard(0, 3)), OtOf(ObservedShard(1, 3)), OtOf(ObservedShard(2, 3))}));
+  Write("merge_ot", "shard-and-whole-map", Shards({first, OtOf(Observed())}));
+  Write("merge_ot", "one-file", Of(OtOf(Observed())));
+  std::ostringstream empty;
+  octomap::OcTree(CoverageMapParams{}.resolution_m).write(empty);
+  Write("merge_ot", "empty-tree-and-shard", Shards({empty.str(), first}));
+  Write("merge_ot", "other-resolution", Shards({first, OtOf(ObservedShard(1, 2, 0.2))}));
+  Write("merge_ot", "truncated", Shards({first, second.substr(0, second.size() / 2)}));
+  const Bytes flipped = Flipped(Of(second), second.size() - 9);
+  Write("merge_ot", "flipped", Shards({first, std::string(flipped.begin(), flipped.end())}));
+}
+
 void CheckpointSeeds() {
   TwinModel model(fuzz::Surface(), fuzz::ModelParams());
   const auto states = {WireState(1, 1, 1.0, Uv(0.2, 0.3)), WireState(2, 1, 2.0, Uv(0.7, 0.2))};
@@ -340,6 +381,7 @@ int main(int argc, char** argv) {
   IngestSeeds();
   QuerySeeds();
   OtSeeds();
+  MergeOtSeeds();
   CheckpointSeeds();
   McapSeeds();
   std::printf("make_seeds: wrote the binary seeds under %s\n", g_root.c_str());
