@@ -4,6 +4,11 @@ include(GoogleTest)
 # neither send off the host nor meet another test's participants (see tests/isolated.sh).
 set(SWARMTWIN_ISOLATED ${CMAKE_CURRENT_SOURCE_DIR}/isolated.sh CACHE INTERNAL "")
 
+# A GoogleTest executable run as one ctest (not one ctest per TEST) reports a GTEST_SKIP as ctest's
+# "Skipped" through this pattern, as gtest_discover_tests does for each TEST; scripts/test fails a
+# required tier on any skip.
+set(SWARMTWIN_GTEST_SKIPPED "\\[  SKIPPED \\]")
+
 # swarmtwin_add_unit_test(NAME SOURCES ... LIBS ...): socket-free GoogleTest, one ctest per TEST.
 function(swarmtwin_add_unit_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
@@ -24,7 +29,8 @@ function(swarmtwin_add_isolated_test name)
   target_compile_definitions(${name} PRIVATE
     SWARMTWIN_BINARY_DIR="${PROJECT_BINARY_DIR}" SWARMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME ${name} COMMAND ${SWARMTWIN_ISOLATED} $<TARGET_FILE:${name}>)
-  set_tests_properties(${name} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT})
+  set_tests_properties(${name} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
+    SKIP_REGULAR_EXPRESSION "${SWARMTWIN_GTEST_SKIPPED}")
 endfunction()
 
 add_subdirectory(support)

@@ -4,7 +4,8 @@ target_link_libraries(inprocess_mission_test PRIVATE swarmtwin::scenario GTest::
   GTest::gtest_main swarmtwin::warnings)
 target_compile_definitions(inprocess_mission_test PRIVATE SWARMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME inprocess_mission_test COMMAND inprocess_mission_test)
-set_tests_properties(inprocess_mission_test PROPERTIES LABELS e2e TIMEOUT 120)
+set_tests_properties(inprocess_mission_test PROPERTIES LABELS e2e TIMEOUT 120
+  SKIP_REGULAR_EXPRESSION "${SWARMTWIN_GTEST_SKIPPED}")
 
 swarmtwin_add_isolated_test(dds_mission_test LABEL e2e TIMEOUT 900
   SOURCES dds_mission_test.cpp

@@ -16,8 +16,9 @@ target_compile_definitions(multihost_mission_test PRIVATE
 add_dependencies(multihost_mission_test swarmtwin-twin swarmtwin-sim swarmtwin_cli)
 add_test(NAME multihost_mission
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testbed.sh --hosts 3 -- $<TARGET_FILE:multihost_mission_test>)
-# testbed.sh exits 77 where it cannot build namespaces (not root).
-set_tests_properties(multihost_mission PROPERTIES LABELS multihost TIMEOUT 180 SKIP_RETURN_CODE 77)
+# testbed.sh exits 77 where it cannot build namespaces (not root): a skip, which fails scripts/test.
+set_tests_properties(multihost_mission PROPERTIES LABELS multihost TIMEOUT 180 SKIP_RETURN_CODE 77
+  SKIP_REGULAR_EXPRESSION "${SWARMTWIN_GTEST_SKIPPED}")
 
 # The measured inputs for sharding the twin (SCALE.md): map build, memory, observe and merge
 # costs by patch size, and the boundary share of region strips. Prints tables.
@@ -35,4 +36,5 @@ target_compile_definitions(multihost_shard_test PRIVATE
 add_dependencies(multihost_shard_test swarmtwin-twin swarmtwin-sim swarmtwin_cli)
 add_test(NAME multihost_shards
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/testbed.sh --hosts 3 -- $<TARGET_FILE:multihost_shard_test>)
-set_tests_properties(multihost_shards PROPERTIES LABELS multihost TIMEOUT 300 SKIP_RETURN_CODE 77)
+set_tests_properties(multihost_shards PROPERTIES LABELS multihost TIMEOUT 300 SKIP_RETURN_CODE 77
+  SKIP_REGULAR_EXPRESSION "${SWARMTWIN_GTEST_SKIPPED}")

@@ -7,4 +7,7 @@ add_subdirectory(clients)
 # that the check reports a planted violation of each of its rules.
 add_test(NAME layering COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering.py ${PROJECT_SOURCE_DIR})
 add_test(NAME layering_reports_violations COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering.py --self-test)
-set_tests_properties(layering layering_reports_violations PROPERTIES LABELS unit)
+# scripts/test's judge of a tier's run: it must see a skip of each kind and a tier without tests.
+add_test(NAME ctest_report_fails_skips_and_empty_tiers
+  COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/ctest_report.py --self-test)
+set_tests_properties(layering layering_reports_violations ctest_report_fails_skips_and_empty_tiers PROPERTIES LABELS unit)
