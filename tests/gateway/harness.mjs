@@ -65,12 +65,26 @@ export async function cliJson(args) {
   return JSON.parse(await cli([...args, "--json", "--timeout", "5"]));
 }
 
+/// The URL a gateway started with --listen HOST:0 serves on: the port the system chose, read from
+/// the line "swarmtwin-gateway: dashboard http://HOST:PORT/ ..." it prints on its log. Returns
+/// {url, port}; fails naming the log if the line does not come within timeoutMs.
+export async function gatewayUrlFromLog(logPath, timeoutMs = 30000) {
+  const line = /^swarmtwin-gateway: dashboard (http:\/\/[^\s/]+:(\d+)\/)/m;
+  const found = await waitFor(() => line.exec(readFileSync(logPath, "utf8")), timeoutMs,
+                              `the gateway's "dashboard http://..." line in ${logPath}`);
+  const port = Number(found[2]);
+  check(port > 0, `the gateway listens on a port the system chose, got ${found[2]} in ${logPath}`);
+  return { url: found[1], port };
+}
+
 /// Starts twin + gateway + simulated swarm. Options: scenario (path relative to the source tree),
-/// realTimeFactor (0: as fast as possible), port, shards (> 1: a twin sharded by region, one
+/// realTimeFactor (0: as fast as possible), shards (> 1: a twin sharded by region, one
 /// swarmtwin-twin --shard K/M per shard), record (a swarmtwin-recorder writing dir/mission.mcap,
-/// which the gateway's timeline reads: --history). Returns {url, token, dir, stop(), recording}.
+/// which the gateway's timeline reads: --history). The gateway listens on a free port the system
+/// chooses (--listen 127.0.0.1:0), so that runs never meet on a fixed one.
+/// Returns {url, port, token, dir, stop(), recording}.
 export async function startMission({ scenario = "config/scenarios/scenario-1-short.json", realTimeFactor = 0,
-                                     port = 8080, startSim = true, shards = 1, record = false } = {}) {
+                                     startSim = true, shards = 1, record = false } = {}) {
   const dir = mkdtempSync(path.join(tmpdir(), "gateway-test-"));
   const scenarioPath = path.join(sourceDir, scenario);
   const children = [];
@@ -107,9 +121,9 @@ export async function startMission({ scenario = "config/scenarios/scenario-1-sho
     const token = randomBytes(24).toString("hex");
     const tokenFile = path.join(dir, "token");
     writeFileSync(tokenFile, token + "\n", { mode: 0o600 });
-    run("gateway", bins.gateway, ["--scenario", scenarioPath, "--listen", `127.0.0.1:${port}`, "--operator-token-file", tokenFile,
+    run("gateway", bins.gateway, ["--scenario", scenarioPath, "--listen", "127.0.0.1:0", "--operator-token-file", tokenFile,
                                   ...(record ? ["--history", recording] : [])]);
-    const url = `http://127.0.0.1:${port}/`;
+    const { url, port } = await gatewayUrlFromLog(path.join(dir, "gateway.log"));
     await waitFor(() => fetch(url + "api/status").then((r) => r.ok), 30000, "the gateway to serve /api/status");
     const mission = { url, port, token, dir, scenarioPath, stop, logs, children, recording, tokenFile };
     if (startSim) mission.sim = startSwarm(mission, realTimeFactor, run);

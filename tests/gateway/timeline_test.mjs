@@ -11,7 +11,7 @@
 import { spawn } from "node:child_process";
 import { openSync } from "node:fs";
 import path from "node:path";
-import { withMission, requireNpm, waitFor, check, cli, cliJson, sleep, bins } from "./harness.mjs";
+import { withMission, requireNpm, waitFor, check, cli, cliJson, sleep, bins, gatewayUrlFromLog } from "./harness.mjs";
 import { openBrowser } from "./browser.mjs";
 
 const { FoxgloveClient } = requireNpm("@foxglove/ws-protocol");
@@ -145,12 +145,12 @@ await withMission({ realTimeFactor: Number(process.env.GATEWAY_RTF ?? 20), recor
     check(recorder.exitCode === 0, `the recorder closed the file (exit ${recorder.exitCode})`);
 
     // ---- the recording alone ------------------------------------------------------------------
-    const port = mission.port + 1;
-    const log = openSync(path.join(mission.dir, "gateway-recording.log"), "w");
+    const logPath = path.join(mission.dir, "gateway-recording.log");
+    const log = openSync(logPath, "w");
     served = spawn(bins.gateway, ["--recording", mission.recording, "--scenario", mission.scenarioPath, "--listen",
-                                  `127.0.0.1:${port}`, "--operator-token-file", mission.tokenFile],
+                                  "127.0.0.1:0", "--operator-token-file", mission.tokenFile],
                    { stdio: ["ignore", log, log], detached: true });
-    const url = `http://127.0.0.1:${port}/`;
+    const { url, port } = await gatewayUrlFromLog(logPath, 20000);
     const range = await waitFor(() => fetch(url + "api/timeline").then((r) => r.ok && r.json()), 20000, "the recording's gateway");
     check(range.complete && !range.live && range.end_ns > range.start_ns, `the recording's timeline: ${range.start_s}-${range.end_s} s`);
     const refused = await fetch(url + "api/command/pause", { method: "POST", headers: { Authorization: `Bearer ${mission.token}` } });
