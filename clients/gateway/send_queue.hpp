@@ -3,9 +3,11 @@
 /// only its own queue: the producers (the twin's topic callbacks) never wait on it.
 ///
 /// Policy (in the spirit of foxglove_bridge's bounded per-client send buffer, plus coalescing):
-/// - A keyed frame (a coverage tile, a robot state, a source) replaces a queued frame of the same
-///   channel and key in place: the client gets the newest state once, at the older frame's place
-///   (counted as coalesced).
+/// - A keyed frame (a coverage tile, a robot state, a source, a mission's status) replaces a queued
+///   frame of the same channel and key in place: the client gets the newest state once, at the
+///   older frame's place (counted as coalesced). A status is a whole snapshot of the mission, so
+///   the newest supersedes one not yet sent: a client that keeps up gets every status the twin
+///   sent more than a send apart (--client-batch-ms), one that falls behind gets the newest.
 /// - When the queued bytes exceed max_bytes, the oldest droppable frames go, tiles first, then
 ///   robot states, then sources (counted per class). Status and control frames are never dropped.
 /// - When status and control frames alone exceed max_bytes, Push reports kOverflow: the client
@@ -37,7 +39,7 @@ struct OutFrame {
   FrameClass frame_class{FrameClass::kControl};
   /// Foxglove channel id of a message frame (ignored for control frames).
   std::uint32_t channel{0};
-  /// tile_id, robot_id or source_id: keyed frames with equal (channel, key) coalesce.
+  /// tile_id, robot_id, source_id or mission_id: keyed frames with equal (channel, key) coalesce.
   std::uint64_t key{0};
   /// Log time of a message frame, ns since the Unix epoch.
   std::uint64_t time_ns{0};
@@ -73,7 +75,7 @@ class SendQueue {
   std::size_t max_bytes() const { return max_bytes_; }
 
  private:
-  static bool Keyed(FrameClass c) { return c <= FrameClass::kSource; }
+  static bool Keyed(FrameClass c) { return c <= FrameClass::kStatus; }
   static std::size_t Cost(const OutFrame& f) { return (f.payload ? f.payload->size() : 0) + 32; }
   void EraseLocked(std::list<OutFrame>::iterator it);
 

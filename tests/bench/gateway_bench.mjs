@@ -14,6 +14,7 @@
 //       paced      the defaults (--client-batch-ms 20), clients alternating between the page
 //                  (the twin's topics and robot/states, all robots in one message twice a second)
 //                  and a Foxglove user (the twin's topics and every robot state, one frame each)
+//       pages      as paced, every client the page
 //  2. Ingest: an unpaced loadgen (8 robots, batches of 256) against the twin alone, and against the
 //     twin with the gateway and the first count's clients attached: samples/s the twin accepted.
 // Prints tables; never fails on a number.
@@ -21,14 +22,13 @@ import { spawn } from "node:child_process";
 import { mkdtempSync, readFileSync, openSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
 import path from "node:path";
+import { Worker } from "node:worker_threads";
 
 const sourceDir = path.resolve(path.dirname(new URL(import.meta.url).pathname), "../..");
 const binDir = process.env.SWARMTWIN_BINARY_DIR ?? path.join(sourceDir, "build");
 process.env.SWARMTWIN_SOURCE_DIR ??= sourceDir;
 process.env.SWARMTWIN_BINARY_DIR ??= binDir;
-const { requireNpm, sleep, waitFor, cli } = await import("../gateway/harness.mjs");
-const { FoxgloveClient } = requireNpm("@foxglove/ws-protocol");
-const WebSocket = requireNpm("ws");
+const { sleep, waitFor, cli } = await import("../gateway/harness.mjs");
 
 const duration = Number(process.env.SWARMTWIN_BENCH_DURATION ?? 10);
 const reps = Number(process.env.SWARMTWIN_BENCH_REPS ?? 1);
@@ -84,17 +84,15 @@ async function startTwin(tag) {
   return twin;
 }
 const configs = String(process.env.GATEWAY_BENCH_CONFIGS ?? "per-frame paced").trim().split(/[\s,]+/);
-if (configs.some((c) => c !== "per-frame" && c !== "paced")) {
-  console.error(`gateway_bench: GATEWAY_BENCH_CONFIGS must name per-frame and/or paced, got "${process.env.GATEWAY_BENCH_CONFIGS}"`);
+if (configs.some((c) => !["per-frame", "paced", "pages"].includes(c))) {
+  console.error(`gateway_bench: GATEWAY_BENCH_CONFIGS must name per-frame, paced or pages, got "${process.env.GATEWAY_BENCH_CONFIGS}"`);
   process.exit(2);
 }
-// What each kind of client subscribes to.
-const kinds = {
-  old: (topic) => topic.startsWith("swarmtwin/twin/") || topic === "swarmtwin/robot/state",
-  page: (topic) => topic.startsWith("swarmtwin/twin/") || topic === "swarmtwin/robot/states",
-  foxglove: (topic) => topic.startsWith("swarmtwin/twin/") || topic === "swarmtwin/robot/state",
-};
-const kindOf = (config, i) => (config === "per-frame" ? "old" : i % 2 === 0 ? "page" : "foxglove");
+// The clients' kinds (what each subscribes to: gateway_bench_clients.mjs): the per-frame
+// configuration's clients all subscribe as the page did before robot/states; the paced one's
+// alternate between the page and a Foxglove user.
+const kindOf = (config, i) => (config === "per-frame" ? "old" : config === "pages" || i % 2 === 0 ? "page" : "foxglove");
+const kWorkers = 4;
 
 async function startGateway(tag, config = "paced") {
   const gw = start(`${tag}-gateway`, bin.gateway, ["--scenario", scenario, "--listen", "127.0.0.1:8080",
@@ -102,32 +100,25 @@ async function startGateway(tag, config = "paced") {
   await waitFor(() => fetch("http://127.0.0.1:8080/api/status").then((r) => r.ok), 30000, "the gateway");
   return gw;
 }
+// n clients in up to kWorkers worker threads. Returns {ready, measure(), stop() -> {latencies, frames}}.
 function connectClients(n, config = "paced") {
-  const clients = [];
-  for (let i = 0; i < n; ++i) {
-    const wants = kinds[kindOf(config, i)];
-    const ws = new WebSocket("ws://127.0.0.1:8080/", [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
-    const client = new FoxgloveClient({ ws });
-    const c = { client, ws, latencies: [], frames: 0, statusSub: null, open: false };
-    client.on("open", () => { c.open = true; });
-    client.on("error", () => {});
-    client.on("advertise", (channels) => {
-      for (const ch of channels) {
-        if (!wants(ch.topic)) continue;
-        const sub = client.subscribe(ch.id);
-        if (ch.topic === "swarmtwin/twin/status") c.statusSub = sub;
-      }
-    });
-    client.on("message", ({ subscriptionId, timestamp }) => {
-      ++c.frames;
-      if (subscriptionId === c.statusSub && c.measure) {
-        const nowNs = BigInt(Math.round((performance.timeOrigin + performance.now()) * 1e6));
-        c.latencies.push(Number(nowNs - timestamp) / 1e6);
-      }
-    });
-    clients.push(c);
+  const workers = [];
+  for (let w = 0; w < Math.min(kWorkers, n); ++w) {
+    const kinds = [];
+    for (let i = w; i < n; i += kWorkers) kinds.push(kindOf(config, i));
+    workers.push(new Worker(new URL("./gateway_bench_clients.mjs", import.meta.url),
+                            { workerData: { url: "ws://127.0.0.1:8080/", kinds } }));
   }
-  return clients;
+  const ready = Promise.all(workers.map((w) => new Promise((resolve) => w.once("message", resolve))));
+  return {
+    ready,
+    measure: () => { for (const w of workers) w.postMessage("measure"); },
+    stop: async () => {
+      const results = await Promise.all(workers.map((w) => new Promise((resolve) => { w.once("message", resolve); w.postMessage("stop"); })));
+      await Promise.all(workers.map((w) => w.terminate()));
+      return { latencies: results.flatMap((r) => r.latencies), frames: results.reduce((a, r) => a + r.frames, 0) };
+    },
+  };
 }
 const pct = (xs, q) => { if (!xs.length) return NaN; const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.floor(q * s.length))]; };
 const fmt = (x, d = 1) => (Number.isFinite(x) ? x.toFixed(d) : "-");
@@ -137,28 +128,26 @@ async function loadRun(clientsWanted, config) {
   const twin = await startTwin(tag);
   const gw = await startGateway(tag, config);
   const clients = connectClients(clientsWanted, config);
-  await waitFor(() => clients.every((c) => c.open && c.statusSub !== null), 20000 + 100 * clientsWanted, "the clients to subscribe");
+  await Promise.race([clients.ready, sleep(20000 + 100 * clientsWanted).then(() => { throw new Error("the clients did not subscribe"); })]);
   await sleep(1000);
-  for (const c of clients) { c.measure = true; c.frames = 0; }
+  clients.measure();
   const cpu0 = cpuSeconds(gw.pid), twinCpu0 = cpuSeconds(twin.pid), clientsCpu0 = process.cpuUsage(), t0 = performance.now();
   const result = await runLoadgen(["--robots", "1000", "--batch", "10", "--rate", "20000", "--duration", String(duration),
                                    "--monitor-ms", "200", "--drain-timeout", "20"], (duration + 60) * 1000);
   const wall = (performance.now() - t0) / 1000;
   const cpu = cpuSeconds(gw.pid) - cpu0, twinCpu = cpuSeconds(twin.pid) - twinCpu0;
-  // The clients all run on this process's one JavaScript thread: at 100 % they, not the gateway,
-  // are what falls behind.
+  // The clients run in kWorkers threads of this process (process.cpuUsage counts them all).
   const clientsCpu = process.cpuUsage(clientsCpu0), clientsCpuS = (clientsCpu.user + clientsCpu.system) / 1e6;
   const metrics = await (await fetch("http://127.0.0.1:8080/metrics")).text();
   const dropped = [...metrics.matchAll(/^swarmtwin_gateway_frames_dropped_total\{[^}]*\} (\S+)$/gm)].reduce((a, m) => a + Number(m[1]), 0);
   const tilesIn = Number((metrics.match(/^swarmtwin_gateway_twin_messages_total\{topic="swarmtwin\/twin\/coverage_tile"\} (\S+)$/m) ?? [0, 0])[1]);
-  const latencies = clients.flatMap((c) => c.latencies);
-  for (const c of clients) c.client.close();
+  const { latencies, frames } = await clients.stop();
   await stop(gw);
   await stop(twin);
   return { clients: clientsWanted, config, wall, gatewayCpuPct: (100 * cpu) / wall, twinCpuPct: (100 * twinCpu) / wall,
            clientsCpuPct: (100 * clientsCpuS) / wall,
            statusFramesPerClient: clientsWanted ? latencies.length / clientsWanted : 0,
-           framesPerClient: clientsWanted ? clients.reduce((a, c) => a + c.frames, 0) / clientsWanted : 0,
+           framesPerClient: clientsWanted ? frames / clientsWanted : 0,
            p50: pct(latencies, 0.5), p99: pct(latencies, 0.99), max: pct(latencies, 1), dropped, tilesIn,
            accepted: result ? result.delivered : null, offered: result ? result.offered_rate : null };
 }
@@ -166,11 +155,11 @@ async function loadRun(clientsWanted, config) {
 async function ingestRun(withGateway) {
   const tag = `ingest${withGateway ? "gw" : "alone"}`;
   const twin = await startTwin(tag);
-  let gw = null, clients = [];
+  let gw = null, clients = null;
   if (withGateway) {
     gw = await startGateway(tag);
     clients = connectClients(nClients);
-    await waitFor(() => clients.every((c) => c.open && c.statusSub !== null), 20000, "the clients to subscribe");
+    await Promise.race([clients.ready, sleep(20000).then(() => { throw new Error("the clients did not subscribe"); })]);
   }
   const twinCpu0 = cpuSeconds(twin.pid), gwCpu0 = gw ? cpuSeconds(gw.pid) : 0, t0 = performance.now();
   const result = await runLoadgen(["--robots", "8", "--batch", "256", "--rate", "0", "--duration", String(duration),
@@ -179,7 +168,7 @@ async function ingestRun(withGateway) {
   const out = { withGateway, delivered: result ? result.delivered_rate : NaN, offered: result ? result.offered_rate : NaN,
                 complete: result ? result.complete : false, twinCpuPct: (100 * (cpuSeconds(twin.pid) - twinCpu0)) / wall,
                 gatewayCpuPct: gw ? (100 * (cpuSeconds(gw.pid) - gwCpu0)) / wall : 0 };
-  for (const c of clients) c.client.close();
+  if (clients) await clients.stop();
   await stop(gw);
   await stop(twin);
   return out;

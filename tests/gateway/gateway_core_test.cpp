@@ -90,7 +90,7 @@ TEST(SendQueue, DropsTilesFirstThenRobotsAndNeverStatus) {
   EXPECT_EQ(c.dropped[static_cast<int>(FrameClass::kTile)], 2u);
   EXPECT_EQ(c.dropped[static_cast<int>(FrameClass::kRobot)], 0u);
   EXPECT_LE(q.bytes(), 400u);
-  for (int i = 0; i < 3; ++i) q.Push({.frame_class = FrameClass::kStatus, .channel = 1, .payload = big});
+  for (std::uint64_t m = 1; m <= 3; ++m) q.Push({.frame_class = FrameClass::kStatus, .channel = 1, .key = m, .payload = big});
   EXPECT_EQ(q.counters().dropped[static_cast<int>(FrameClass::kStatus)], 0u);
   EXPECT_GE(q.counters().dropped[static_cast<int>(FrameClass::kRobot)], 1u);
 }
@@ -99,7 +99,20 @@ TEST(SendQueue, ReportsOverflowWhenStatusAloneExceedsTheBound) {
   SendQueue q(300);
   const auto big = std::make_shared<const std::string>(std::string(200, 'x'));
   EXPECT_EQ(q.Push({.frame_class = FrameClass::kStatus, .payload = big}), SendQueue::PushResult::kQueued);
-  EXPECT_EQ(q.Push({.frame_class = FrameClass::kStatus, .payload = big}), SendQueue::PushResult::kOverflow);
+  EXPECT_EQ(q.Push({.frame_class = FrameClass::kControl, .payload = big}), SendQueue::PushResult::kOverflow);
+}
+
+TEST(SendQueue, KeepsOnlyTheNewestUnsentStatusOfAMissionInItsPlace) {
+  SendQueue q(1 << 20);
+  auto text = [](const char* s) { return std::make_shared<const std::string>(s); };
+  q.Push({.frame_class = FrameClass::kStatus, .channel = 1, .key = 7, .payload = text("old")});
+  q.Push({.frame_class = FrameClass::kTile, .channel = 4, .key = 1, .payload = text("tile")});
+  EXPECT_EQ(q.Push({.frame_class = FrameClass::kStatus, .channel = 1, .key = 7, .payload = text("new")}),
+            SendQueue::PushResult::kCoalesced);
+  EXPECT_EQ(*q.Pop(std::chrono::milliseconds(0))->payload, "new");
+  EXPECT_EQ(*q.Pop(std::chrono::milliseconds(0))->payload, "tile");
+  q.Push({.frame_class = FrameClass::kStatus, .channel = 1, .key = 7, .payload = text("next")});
+  EXPECT_EQ(*q.Pop(std::chrono::milliseconds(0))->payload, "next") << "a status sent is never replaced";
 }
 
 TEST(SendQueue, RejectsAZeroBound) {
