@@ -93,10 +93,12 @@ if (configs.some((c) => !["per-frame", "paced", "pages"].includes(c))) {
 // alternate between the page and a Foxglove user.
 const kindOf = (config, i) => (config === "per-frame" ? "old" : config === "pages" || i % 2 === 0 ? "page" : "foxglove");
 const kWorkers = 4;
+// The paced configurations' --client-batch-ms (GATEWAY_BENCH_BATCH_MS, default the gateway's 20).
+const batchMs = String(Number(process.env.GATEWAY_BENCH_BATCH_MS ?? 20));
 
 async function startGateway(tag, config = "paced") {
   const gw = start(`${tag}-gateway`, bin.gateway, ["--scenario", scenario, "--listen", "127.0.0.1:8080",
-                                                  "--client-batch-ms", config === "per-frame" ? "0" : "20"]);
+                                                  "--client-batch-ms", config === "per-frame" ? "0" : batchMs]);
   await waitFor(() => fetch("http://127.0.0.1:8080/api/status").then((r) => r.ok), 30000, "the gateway");
   return gw;
 }
