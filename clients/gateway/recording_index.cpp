@@ -14,10 +14,10 @@ namespace {
 using nlohmann::json;
 using Kind = IndexedMessage::Kind;
 
-// What a kept message costs in memory, roughly: the JSON's text length twice (nodes and
-// strings) or the tile's cells, plus the entry.
-std::size_t CostOf(const IndexedMessage& m) {
-  return sizeof(IndexedMessage) + (m.kind == Kind::kTile ? m.tile.certainty.size() : 2 * m.json.dump().size());
+// What a kept message costs in memory, roughly: a JSON document takes about six times its CDR
+// bytes (nodes and strings; a robot state of 150 B is about 1 KB), a tile its cells; plus the entry.
+std::size_t CostOf(const IndexedMessage& m, std::size_t cdr_bytes) {
+  return sizeof(IndexedMessage) + (m.kind == Kind::kTile ? m.tile.certainty.size() : 6 * cdr_bytes);
 }
 }  // namespace
 
@@ -93,7 +93,7 @@ void RecordingIndex::RefreshLocked() {
         last_mission_s_ = std::max(last_mission_s_, m.kind == Kind::kStatus ? m.json.value("elapsed_s", 0.0) : clock);
         m.log_ns = last_log_ns_;
         m.mission_s = last_mission_s_;
-        added_bytes += CostOf(m);
+        added_bytes += CostOf(m, bytes.size());
         if (bytes_ + added_bytes > max_bytes_) {
           ThrowInvalidArgument(file_.string() + ": the timeline's messages need more than " +
                                std::to_string(max_bytes_ >> 20) +
@@ -162,9 +162,9 @@ json RecordingIndex::Picture(std::ptrdiff_t place, std::optional<std::ptrdiff_t>
   std::lock_guard lock(mutex_);
   json out{{"status", nullptr}, {"robots", json::array()}, {"sources", json::array()}, {"tiles", json::array()}};
   // The status is always the latest: it is what the page's figures show.
-  for (const std::size_t i : LatestLocked(place, -1)) {
-    if (messages_[i].kind == Kind::kStatus) out["status"] = messages_[i].json;
-  }
+  const auto status = std::upper_bound(statuses_.begin(), statuses_.end(), place,
+                                       [](std::ptrdiff_t p, std::size_t i) { return p < static_cast<std::ptrdiff_t>(i); });
+  if (status != statuses_.begin()) out["status"] = messages_[*std::prev(status)].json;
   for (const std::size_t i : LatestLocked(place, since.value_or(-1))) {
     const IndexedMessage& m = messages_[i];
     switch (m.kind) {

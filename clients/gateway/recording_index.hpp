@@ -12,7 +12,7 @@
 /// stopped). Both clocks are made non-decreasing in file order (a running maximum), so that a
 /// time names one place in the file.
 ///
-/// Memory: the kept messages' JSON and tiles stay in memory (about 0.3 KB per robot state and
+/// Memory: the kept messages' JSON and tiles stay in memory (about 1 KB per robot state and
 /// status, 0.3 KB per tile version); past max_bytes Refresh throws instead of growing.
 ///
 /// Threads: thread-safe (one mutex; Refresh may run while pictures are read).
