@@ -5,6 +5,7 @@ add_library(swarmtwin_cli_core STATIC
   heat_map.cpp heat_map.hpp
   history_twin.cpp history_twin.hpp
   inbox.hpp
+  operations.cpp operations.hpp
   replay.cpp replay.hpp
   report.cpp report.hpp
   sim_result.cpp sim_result.hpp

@@ -384,25 +384,6 @@ int RunMapShow(const GlobalOptions& options, const MapShowOptions& show) {
   return kExitOk;
 }
 
-int RunCommand(const GlobalOptions& options, const std::string& command) {
-  static const std::map<std::string, msg::CommandKind> kKinds{
-      {"start", msg::COMMAND_KIND_START}, {"pause", msg::COMMAND_KIND_PAUSE},
-      {"resume", msg::COMMAND_KIND_RESUME}, {"abort", msg::COMMAND_KIND_ABORT}};
-  const auto it = kKinds.find(command);
-  if (it == kKinds.end()) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "command '" + command + "' is not one of start, pause, resume, abort");
-  }
-  TwinClient twin(options.connect);
-  const msg::MissionStatus s = twin.Command(it->second);
-  if (options.json) {
-    PrintJson({{"command", command}, {"status", ToJson(s)}});
-  } else {
-    std::cout << command << ": applied; mission " << s.mission_id() << " is now " << PhaseName(s.phase()) << '\n';
-  }
-  return kExitOk;
-}
-
 namespace {
 std::string UtcNow() {
   const std::time_t now = std::time(nullptr);

@@ -43,8 +43,6 @@ struct MapShowOptions {
 };
 int RunMapShow(const GlobalOptions& options, const MapShowOptions& show);
 
-/// command is "start", "pause", "resume" or "abort" (CLI11 checks).
-int RunCommand(const GlobalOptions& options, const std::string& command);
 
 struct WatchOptions {
   bool until_complete{false};

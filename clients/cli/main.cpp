@@ -1,5 +1,6 @@
 // swarmtwin: the operator CLI of the swarmtwin digital twin. See clients/cli/README.md.
 #include "clients/cli/commands.hpp"
+#include "clients/cli/operations.hpp"
 #include "clients/cli/history_twin.hpp"
 #include "clients/cli/replay.hpp"
 #include "services/dds/shutdown.hpp"
@@ -169,7 +170,38 @@ int main(int argc, char** argv) {
   command->add_option("ACTION", action, "pause, resume, abort or start")
       ->required()
       ->check(CLI::IsMember({"pause", "resume", "abort", "start"}));
-  command->footer("\nExample: swarmtwin command pause; swarmtwin command resume");
+  CommandOptions command_how;
+  bool no_wait = false;
+  command->add_flag("--no-wait", no_wait, "return once the twin applied it, without waiting for the robots");
+  command->add_option("--as", command_how.user, "who commands, for the event log (default: $USER)");
+  command->footer("\nWaits until every live robot shows the command in its state (the twin verifies it), printing\n"
+                  "each stage: received, authorized, applied, acknowledged, complete; exit 1 if it failed or timed out.\n"
+                  "Example: swarmtwin command pause; swarmtwin command resume --no-wait");
+  auto* commands_cmd = app.add_subcommand("commands", "the latest commands and the stages of their verification");
+
+  EventsOptions events;
+  double events_since_s = 0;
+  std::string events_severity;
+  auto* events_cmd = app.add_subcommand("events", "the mission's events: phases, robots lost, sources, commands, alarms");
+  events_cmd->add_flag("--follow,-f", events.follow, "print new events as they come, until Ctrl-C or --timeout");
+  auto* since_option = events_cmd->add_option("--since", events_since_s, "only events at or after this mission time (s)")
+                           ->check(CLI::Range(0.0, 1e9));
+  auto* severity_option =
+      events_cmd->add_option("--severity", events_severity, "only events at least this severe: info, watch, warning, critical");
+  events_cmd->footer("\nExample: swarmtwin events --follow --severity warning");
+
+  auto* alarms_cmd = app.add_subcommand("alarms", "the mission's alarms; acknowledge or shelve one (operators)");
+  std::string alarm_action;
+  std::uint64_t alarm_id = 0;
+  std::string alarm_user;
+  for (const char* name : {"ack", "shelve", "unshelve"}) {
+    auto* sub = alarms_cmd->add_subcommand(name, std::string(name == std::string("ack") ? "acknowledge" : name) + " alarm ID");
+    sub->add_option("ID", alarm_id, "the alarm's id (swarmtwin alarms)")->required();
+    sub->add_option("--as", alarm_user, "who acts, for the event log (default: $USER)");
+    sub->callback([&alarm_action, name] { alarm_action = name; });
+  }
+  alarms_cmd->footer("\nAn alarm stays listed until its condition cleared and an operator acknowledged it.\n"
+                     "Example: swarmtwin alarms; swarmtwin alarms ack 3");
 
   ReportOptions report;
   auto* report_cmd = app.add_subcommand("report", "the mission report: report.json, coverage.ot, surface.svg and tables");
@@ -226,7 +258,8 @@ int main(int argc, char** argv) {
   global.connect.domain_id = domain;
   if (at_option->count() > 0 || recording_option->count() > 0) {
     // map show draws the live coverage tiles (a topic, not a query): the map at T is map export.
-    if (*watch_cmd || *command || *report_cmd || *replay_cmd || *recording_cmd || *map_show) {
+    if (*watch_cmd || *command || *report_cmd || *replay_cmd || *recording_cmd || *map_show || *events_cmd ||
+        *alarms_cmd || *commands_cmd) {
       std::cerr << "swarmtwin: --at and --recording apply to status, robots, sources, map export and coverage only "
                    "(the map at T: swarmtwin map export FILE.ot --at T)\n";
       return kExitBadArguments;
@@ -239,7 +272,9 @@ int main(int argc, char** argv) {
   if (!identity.empty()) setenv("SWARMTWIN_SECURITY_IDENTITY", identity.c_str(), 1);
 
   // watch stops cleanly on Ctrl-C; the signal mask must be set before DDS starts its threads.
-  if (*watch_cmd || *replay_cmd) ShutdownSignal::Install();
+  if (*watch_cmd || *replay_cmd || *events_cmd || *command) ShutdownSignal::Install();
+  if (since_option->count() > 0) events.since_s = events_since_s;
+  if (severity_option->count() > 0) events.severity = events_severity;
   if (from_option->count() > 0) replay.from_s = from_s;
   if (to_option->count() > 0) replay.to_s = to_s;
 
@@ -258,7 +293,12 @@ int main(int argc, char** argv) {
     if (*at) return RunCoverageAt(global, u, v);
     if (*region) return RunCoverageRegion(global, u0, u1, v0, v1);
     if (*least) return RunCoverageLeast(global, k, window_m);
-    if (*command) return RunCommand(global, action);
+    command_how.wait = !no_wait;
+    if (*command) return RunCommand(global, action, command_how);
+    if (*commands_cmd) return RunCommands(global);
+    if (*events_cmd) return RunEvents(global, events);
+    if (!alarm_action.empty()) return RunAlarmAction(global, alarm_action, alarm_id, alarm_user);
+    if (*alarms_cmd) return RunAlarms(global);
     if (*report_cmd) return RunReport(global, report);
     if (*replay_cmd) return RunReplay(global, replay);
     if (*recording_cmd) return RunRecordingInfo(global, recording_file);

@@ -5,6 +5,7 @@
 #include "services/wire/shard_status.hpp"
 
 #include <algorithm>
+#include <tuple>
 #include <cstdio>
 
 namespace swarmtwin::cli {
@@ -39,7 +40,26 @@ TwinClient::~TwinClient() {
 
 std::vector<std::vector<msg::QueryReply>> TwinClient::Ask(msg::QueryRequest request) {
   const std::string what = swarmtwin::dds::QueryKindName(request.kind());
-  if (options_.at_mission_time_s && request.kind() != msg::QUERY_KIND_COMMAND) {
+  auto shards = AskEveryShard(std::move(request));
+  for (const auto& replies : shards) {
+    if (replies.front().error_code() != 0) Refused(replies.front(), what);
+  }
+  return shards;
+}
+
+void TwinClient::Refused(const msg::QueryReply& first, const std::string& what) {
+  const int code = first.error_code();
+  const ErrorCode error = code >= 1 && code <= 5 ? static_cast<ErrorCode>(code) : ErrorCode::kInternal;
+  const std::string shard = first.shard_count() > 1 ? " (shard " + std::to_string(first.shard_index()) + ")" : "";
+  throw TwinRefused(error, "the twin" + shard + " refused the " + what + " query (" + ToString(error) +
+                               "): " + first.error_msg().to_string());
+}
+
+std::vector<std::vector<msg::QueryReply>> TwinClient::AskEveryShard(msg::QueryRequest request) {
+  const std::string what = swarmtwin::dds::QueryKindName(request.kind());
+  // Only reads of the model have a past: commands and the operations queries are of the present.
+  const bool model_read = request.kind() < msg::QUERY_KIND_COMMAND;
+  if (options_.at_mission_time_s && model_read) {
     request.at_time(true);
     request.at_mission_time_s(*options_.at_mission_time_s);
   }
@@ -62,17 +82,6 @@ std::vector<std::vector<msg::QueryReply>> TwinClient::Ask(msg::QueryRequest requ
                         : "no twin answered the " + what + " query on " + DescribeConnection(options_) +
                               " within " + budget +
                               " (is swarmtwin-twin running, on that domain and with that profile?)");
-  }
-  for (const auto& replies : shards) {
-    const msg::QueryReply& first = replies.front();
-    if (first.error_code() != 0) {
-      const int code = first.error_code();
-      const ErrorCode error = code >= 1 && code <= 5 ? static_cast<ErrorCode>(code) : ErrorCode::kInternal;
-      const std::string shard =
-          first.shard_count() > 1 ? " (shard " + std::to_string(first.shard_index()) + ")" : "";
-      throw TwinRefused(error, "the twin" + shard + " refused the " + what + " query (" + ToString(error) +
-                                   "): " + first.error_msg().to_string());
-    }
   }
   return shards;
 }
@@ -177,11 +186,81 @@ std::string TwinClient::MapExport() {
   return files.size() == 1 ? files.front() : MergeShardOt(files);
 }
 
-msg::MissionStatus TwinClient::Command(msg::CommandKind kind) {
+msg::MissionStatus TwinClient::Command(msg::CommandKind kind) { return Issue(kind, "").status; }
+
+TwinClient::Issued TwinClient::Issue(msg::CommandKind kind, const std::string& user) {
   msg::QueryRequest request;
   request.kind(msg::QUERY_KIND_COMMAND);
   request.command(kind);
-  return MergedStatusOf(Ask(request));
+  request.user(user.substr(0, 63));
+  const auto shards = Ask(request);
+  Issued out{.status = MergedStatusOf(shards), .progress = {}};
+  for (const auto& replies : shards) {
+    for (const auto& p : replies.front().commands()) out.progress.push_back(p);
+  }
+  return out;
+}
+
+std::vector<msg::CommandProgress> TwinClient::Commands(std::uint64_t command_id) {
+  msg::QueryRequest request;
+  request.kind(msg::QUERY_KIND_COMMANDS);
+  request.command_id(command_id);
+  std::vector<msg::CommandProgress> out;
+  for (const auto& replies : Ask(request)) {
+    for (const auto& p : replies.front().commands()) out.push_back(p);
+  }
+  return out;
+}
+
+std::vector<msg::MissionEvent> TwinClient::Events(const std::map<std::uint16_t, std::uint64_t>& after_seq) {
+  msg::QueryRequest request;
+  request.kind(msg::QUERY_KIND_EVENTS);
+  // One request for every shard: ask from the least seq any shard has, drop what a shard sent before.
+  std::uint64_t since = after_seq.empty() ? 0 : UINT64_MAX;
+  for (const auto& [shard, seq] : after_seq) since = std::min(since, seq);
+  request.since_seq(since);
+  std::vector<msg::MissionEvent> events;
+  for (const auto& replies : Ask(request)) {
+    const auto known = after_seq.find(replies.front().shard_index());
+    const std::uint64_t after = known == after_seq.end() ? 0 : known->second;
+    for (const auto& chunk : replies) {
+      for (const auto& event : chunk.events()) {
+        if (event.seq() > after) events.push_back(event);
+      }
+    }
+  }
+  std::stable_sort(events.begin(), events.end(), [](const auto& a, const auto& b) {
+    return std::make_tuple(a.wall_time_ns(), a.shard_index(), a.seq()) < std::make_tuple(b.wall_time_ns(), b.shard_index(), b.seq());
+  });
+  return events;
+}
+
+std::vector<msg::Alarm> TwinClient::Alarms() {
+  msg::QueryRequest request;
+  request.kind(msg::QUERY_KIND_ALARMS);
+  std::vector<msg::Alarm> alarms;
+  for (const auto& replies : Ask(request)) {
+    alarms.insert(alarms.end(), replies.front().alarms().begin(), replies.front().alarms().end());
+  }
+  std::sort(alarms.begin(), alarms.end(), [](const auto& a, const auto& b) { return a.alarm_id() < b.alarm_id(); });
+  return alarms;
+}
+
+msg::Alarm TwinClient::AlarmAction(std::uint64_t alarm_id, msg::AlarmAction action, const std::string& user) {
+  msg::QueryRequest request;
+  request.kind(msg::QUERY_KIND_ALARM_ACTION);
+  request.alarm_id(alarm_id);
+  request.alarm_action(action);
+  request.user(user);
+  // The shard that lists the alarm applies it; the others answer "not listed".
+  const auto shards = AskEveryShard(request);
+  for (const auto& replies : shards) {
+    if (replies.front().error_code() == 0 && !replies.front().alarms().empty()) return replies.front().alarms().front();
+  }
+  for (const auto& replies : shards) {
+    if (replies.front().error_code() != msg::ERROR_CODE_NOT_FOUND) Refused(replies.front(), "ALARM_ACTION");
+  }
+  Refused(shards.front().front(), "ALARM_ACTION");
 }
 
 }  // namespace swarmtwin::cli

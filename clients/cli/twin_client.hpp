@@ -8,6 +8,7 @@
 #include "services/dds/request_reply.hpp"
 
 #include <chrono>
+#include <map>
 #include <optional>
 #include <cstdint>
 #include <memory>
@@ -77,6 +78,24 @@ class TwinClient {
   std::string MapExport();
   /// Applies a command; returns the status after it.
   msg::MissionStatus Command(msg::CommandKind kind);
+  /// Applies a command as `user` (empty: the twin names the client); returns the status after it
+  /// and every shard's progress record of it (its id, the stages passed so far).
+  struct Issued {
+    msg::MissionStatus status;
+    std::vector<msg::CommandProgress> progress;
+  };
+  Issued Issue(msg::CommandKind kind, const std::string& user);
+  /// Every shard's progress of command `command_id` (0: every shard's latest commands, newest first).
+  std::vector<msg::CommandProgress> Commands(std::uint64_t command_id);
+  /// The events every shard keeps with seq > after_seq[shard] (0 for a shard not in the map),
+  /// ordered by wall time, then shard, then seq.
+  std::vector<msg::MissionEvent> Events(const std::map<std::uint16_t, std::uint64_t>& after_seq);
+  /// Every shard's listed alarms, by alarm id (a sharded twin's shards number them apart).
+  std::vector<msg::Alarm> Alarms();
+  /// Acknowledges, shelves or unshelves alarm `alarm_id` as `user`; returns the alarm after it.
+  /// @throws TwinRefused with the twin's reason (no such alarm, not an operator, ...) when no
+  /// shard applied it.
+  msg::Alarm AlarmAction(std::uint64_t alarm_id, msg::AlarmAction action, const std::string& user);
 
   swarmtwin::dds::Participant& participant() { return *participant_; }
   const ConnectOptions& options() const { return options_; }
@@ -88,6 +107,10 @@ class TwinClient {
   /// missing, when the twin did not answer in time; TwinRefused (the reply's code) with the
   /// twin's message for an error reply of any shard.
   std::vector<std::vector<msg::QueryReply>> Ask(msg::QueryRequest request);
+  /// Ask without turning error replies into exceptions.
+  std::vector<std::vector<msg::QueryReply>> AskEveryShard(msg::QueryRequest request);
+  /// @throws TwinRefused for the error reply `first`.
+  [[noreturn]] static void Refused(const msg::QueryReply& first, const std::string& what);
   static msg::MissionStatus MergedStatusOf(const std::vector<std::vector<msg::QueryReply>>& shards);
 
   ConnectOptions options_;

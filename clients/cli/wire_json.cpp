@@ -4,6 +4,7 @@
 #include "services/common/reject_reason.hpp"
 
 #include <cmath>
+#include <ctime>
 #include <cstdio>
 
 namespace swarmtwin::cli {
@@ -125,6 +126,114 @@ nlohmann::json ToJson(const msg::RegionCoverage& r) {
       {"mean_certainty", r.mean_certainty()},
       {"cells", r.cells()},
       {"area_m2", r.area_m2()},
+  };
+}
+
+std::string SeverityName(msg::Severity severity) {
+  switch (severity) {
+    case msg::SEVERITY_INFO: return "info";
+    case msg::SEVERITY_WATCH: return "watch";
+    case msg::SEVERITY_WARNING: return "warning";
+    case msg::SEVERITY_CRITICAL: return "critical";
+  }
+  return "unknown";
+}
+
+std::string IsoTime(std::int64_t wall_ns) {
+  const std::time_t seconds = static_cast<std::time_t>(wall_ns / 1'000'000'000);
+  std::tm utc{};
+  gmtime_r(&seconds, &utc);
+  char text[40];
+  const std::size_t n = std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%S", &utc);
+  std::snprintf(text + n, sizeof text - n, ".%03dZ", static_cast<int>((wall_ns / 1'000'000) % 1000));
+  return text;
+}
+
+nlohmann::json ToJson(const msg::MissionEvent& e) {
+  return {
+      {"seq", e.seq()},
+      {"shard", e.shard_index()},
+      {"mission_time_s", e.mission_time_s()},
+      {"wall_time", IsoTime(e.wall_time_ns())},
+      {"wall_time_ns", std::to_string(e.wall_time_ns())},
+      {"severity", SeverityName(e.severity())},
+      {"kind", e.kind().to_string()},
+      {"subject", e.subject()},
+      {"message", e.message().to_string()},
+  };
+}
+
+nlohmann::json ToJson(const msg::Alarm& a) {
+  return {
+      {"alarm_id", a.alarm_id()},
+      {"kind", a.kind().to_string()},
+      {"severity", SeverityName(a.severity())},
+      {"subject", a.subject()},
+      {"text", a.text().to_string()},
+      {"raised_mission_s", a.raised_mission_s()},
+      {"raised_wall_time", IsoTime(a.raised_wall_ns())},
+      {"active", a.active()},
+      {"cleared_mission_s", a.active() ? nlohmann::json(nullptr) : nlohmann::json(a.cleared_mission_s())},
+      {"acknowledged", a.acknowledged()},
+      {"acknowledged_by", a.acknowledged_by().to_string()},
+      {"shelved", a.shelved_until_ns() != 0},
+      {"shelved_until", a.shelved_until_ns() != 0 ? nlohmann::json(IsoTime(a.shelved_until_ns())) : nlohmann::json(nullptr)},
+  };
+}
+
+std::string CommandKindName(msg::CommandKind kind) {
+  switch (kind) {
+    case msg::COMMAND_KIND_START: return "start";
+    case msg::COMMAND_KIND_PAUSE: return "pause";
+    case msg::COMMAND_KIND_RESUME: return "resume";
+    case msg::COMMAND_KIND_ABORT: return "abort";
+  }
+  return "kind " + std::to_string(static_cast<int>(kind));
+}
+
+std::string OutcomeName(msg::CommandOutcome outcome) {
+  switch (outcome) {
+    case msg::COMMAND_OUTCOME_PENDING: return "pending";
+    case msg::COMMAND_OUTCOME_COMPLETE: return "complete";
+    case msg::COMMAND_OUTCOME_FAILED: return "failed";
+    case msg::COMMAND_OUTCOME_TIMED_OUT: return "timed_out";
+  }
+  return "unknown";
+}
+
+std::string StageName(msg::CommandStage stage) {
+  switch (stage) {
+    case msg::COMMAND_STAGE_RECEIVED: return "received";
+    case msg::COMMAND_STAGE_AUTHORIZED: return "authorized";
+    case msg::COMMAND_STAGE_APPLIED: return "applied";
+    case msg::COMMAND_STAGE_ACKNOWLEDGED: return "acknowledged";
+    case msg::COMMAND_STAGE_COMPLETE: return "complete";
+  }
+  return "unknown";
+}
+
+nlohmann::json ToJson(const msg::CommandProgress& p) {
+  nlohmann::json stages = nlohmann::json::array();
+  for (std::size_t i = 0; i < msg::COMMAND_STAGE_COUNT; ++i) {
+    if (p.stage_wall_ns()[i] == 0) continue;
+    stages.push_back({{"stage", StageName(static_cast<msg::CommandStage>(i))},
+                      {"wall_time", IsoTime(p.stage_wall_ns()[i])},
+                      {"wall_time_ns", std::to_string(p.stage_wall_ns()[i])},
+                      {"mission_time_s", p.stage_mission_s()[i]}});
+  }
+  const bool ended_badly = p.outcome() == msg::COMMAND_OUTCOME_FAILED || p.outcome() == msg::COMMAND_OUTCOME_TIMED_OUT;
+  return {
+      {"command_id", std::to_string(p.command_id())},
+      {"shard", p.shard_index()},
+      {"command", CommandKindName(p.kind())},
+      {"issued_by", p.issued_by().to_string()},
+      {"outcome", OutcomeName(p.outcome())},
+      {"stages", std::move(stages)},
+      {"failed_stage", ended_badly ? nlohmann::json(StageName(p.failed_stage())) : nlohmann::json(nullptr)},
+      {"reason", p.reason().to_string()},
+      {"robots_expected", p.robots_expected()},
+      {"robots_acknowledged", p.robots_acknowledged()},
+      {"waiting_for", p.waiting_for()},
   };
 }
 

@@ -28,6 +28,19 @@ nlohmann::json ToJson(const wire::MergedStatus& merged);
 nlohmann::json ToJson(const msg::RobotState& robot, bool lost);
 nlohmann::json ToJson(const msg::ConfirmedSource& source);
 nlohmann::json ToJson(const msg::RegionCoverage& region);
+/// Events and alarms. Wall times as ISO 8601 UTC ("2026-12-25T04:31:02.125Z") and as ns since the
+/// Unix epoch in a decimal string (a JavaScript number cannot hold them).
+nlohmann::json ToJson(const msg::MissionEvent& event);
+nlohmann::json ToJson(const msg::Alarm& alarm);
+/// A command's verification: "stages" lists the stages passed, each {"stage", "wall_time", "mission_time_s"}.
+nlohmann::json ToJson(const msg::CommandProgress& progress);
+std::string CommandKindName(msg::CommandKind kind);      ///< "start", "pause", "resume", "abort"
+std::string OutcomeName(msg::CommandOutcome outcome);    ///< "pending", "complete", "failed", "timed_out"
+std::string StageName(msg::CommandStage stage);          ///< "received", ..., "complete"
+/// "info", "watch", "warning", "critical".
+std::string SeverityName(msg::Severity severity);
+/// ISO 8601 UTC with milliseconds of a wall time in ns since the Unix epoch.
+std::string IsoTime(std::int64_t wall_ns);
 
 /// Seconds (mission times, which come off the wire) are printed in fixed point below this, else
 /// in scientific notation: a twin of any vendor may report 1e300, which "%.1f" prints in 302 digits.

@@ -8,6 +8,7 @@ import FoxgloveClient from "@foxglove/ws-protocol";
 import uPlot from "uplot";
 import { HeatMap, drawLegend } from "./heatmap.js";
 import { Surface3D } from "./scene3d.js";
+import { setupOperations } from "./operations.js";
 
 const $ = (id) => document.getElementById(id);
 const decoder = new TextDecoder();
@@ -50,6 +51,7 @@ async function main() {
     await goToTime(views, timeline.range.end_s);
   } else {
     connect(views);
+    setupOperations($("token"));
   }
   const redraw = () => {
     if (ui.dirty) { render(heatmap); ui.dirty = false; }

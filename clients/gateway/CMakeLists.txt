@@ -8,6 +8,7 @@ add_library(swarmtwin_gateway_core STATIC
   channels.cpp channels.hpp
   foxglove_scene.cpp foxglove_scene.hpp
   gateway_core.cpp gateway_core.hpp
+  operations_view.cpp operations_view.hpp
   send_queue.cpp send_queue.hpp)
 add_library(swarmtwin::gateway_core ALIAS swarmtwin_gateway_core)
 target_link_libraries(swarmtwin_gateway_core

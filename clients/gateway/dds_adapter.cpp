@@ -58,6 +58,16 @@ void DdsTwinAdapter::Attach(GatewayCore& core) {
       participant, [this, &core](const msg::CoverageTile& t, const auto& info) {
         if (const auto merged = view_.OnTile(t)) core.OnTile(ToTileData(*merged), SourceNs(info));
       });
+  events_ = std::make_unique<dds::Reader<msg::MissionEvent>>(
+      participant, [&core](const msg::MissionEvent& e, const auto&) { core.OnEvent(cli::ToJson(e)); });
+  alarms_ = std::make_unique<dds::Reader<msg::AlarmList>>(
+      participant, [&core](const msg::AlarmList& list, const auto&) {
+        json alarms = json::array();
+        for (const auto& a : list.alarms()) alarms.push_back(cli::ToJson(a));
+        core.OnAlarms(list.shard_index(), std::move(alarms), list.alarms_suppressed());
+      });
+  commands_ = std::make_unique<dds::Reader<msg::CommandProgress>>(
+      participant, [&core](const msg::CommandProgress& p, const auto&) { core.OnCommandProgress(cli::ToJson(p)); });
   {
     std::lock_guard lock(poll_mutex_);
     stop_ = false;
@@ -73,6 +83,9 @@ void DdsTwinAdapter::Detach() {
   poll_cv_.notify_all();
   if (poll_.joinable()) poll_.join();
   // Readers first: their callbacks use the core.
+  commands_.reset();
+  alarms_.reset();
+  events_.reset();
   tiles_.reset();
   sources_.reset();
   robots_.reset();
@@ -122,7 +135,17 @@ json DdsTwinAdapter::Command(const std::string& kind) {
   if (kind != "pause" && kind != "resume" && kind != "abort") {
     throw Error(ErrorCode::kInvalidArgument, "Command: \"" + kind + "\"; expected pause, resume or abort");
   }
-  return cli::ToJson(client_.Command(command));
+  return cli::ToJson(client_.Issue(command, "gateway operator").status);
+}
+
+json DdsTwinAdapter::AlarmAction(std::uint64_t alarm_id, const std::string& action, const std::string& user) {
+  const msg::AlarmAction wire = action == "ack"      ? msg::ALARM_ACTION_ACKNOWLEDGE
+                                : action == "shelve" ? msg::ALARM_ACTION_SHELVE
+                                                     : msg::ALARM_ACTION_UNSHELVE;
+  if (action != "ack" && action != "shelve" && action != "unshelve") {
+    throw Error(ErrorCode::kInvalidArgument, "AlarmAction: \"" + action + "\"; expected ack, shelve or unshelve");
+  }
+  return cli::ToJson(client_.AlarmAction(alarm_id, wire, user));
 }
 
 std::vector<TwinPort::Matched> DdsTwinAdapter::MatchedEndpoints() {
@@ -131,6 +154,9 @@ std::vector<TwinPort::Matched> DdsTwinAdapter::MatchedEndpoints() {
   if (robots_) out.push_back({"swarmtwin/robot/state", "reader", robots_->matched()});
   if (sources_) out.push_back({"swarmtwin/twin/source", "reader", sources_->matched()});
   if (tiles_) out.push_back({"swarmtwin/twin/coverage_tile", "reader", tiles_->matched()});
+  if (events_) out.push_back({"swarmtwin/twin/event", "reader", events_->matched()});
+  if (alarms_) out.push_back({"swarmtwin/twin/alarms", "reader", alarms_->matched()});
+  if (commands_) out.push_back({"swarmtwin/twin/command_progress", "reader", commands_->matched()});
   return out;
 }
 

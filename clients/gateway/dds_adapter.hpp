@@ -44,6 +44,7 @@ class DdsTwinAdapter final : public TwinPort {
   std::string MapExport() override;
   nlohmann::json Command(const std::string& kind) override;
   std::vector<Matched> MatchedEndpoints() override;
+  nlohmann::json AlarmAction(std::uint64_t alarm_id, const std::string& action, const std::string& user) override;
 
  private:
   void PollLost();
@@ -55,6 +56,9 @@ class DdsTwinAdapter final : public TwinPort {
   std::unique_ptr<dds::Reader<msg::RobotState>> robots_;
   std::unique_ptr<dds::Reader<msg::ConfirmedSource>> sources_;
   std::unique_ptr<dds::Reader<msg::CoverageTile>> tiles_;
+  std::unique_ptr<dds::Reader<msg::MissionEvent>> events_;
+  std::unique_ptr<dds::Reader<msg::AlarmList>> alarms_;
+  std::unique_ptr<dds::Reader<msg::CommandProgress>> commands_;
   std::mutex poll_mutex_;
   std::condition_variable poll_cv_;
   bool stop_{false};  // guarded by poll_mutex_

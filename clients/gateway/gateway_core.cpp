@@ -815,7 +815,7 @@ HttpResponse GatewayCore::StaticFile(const std::string& file) {
 
 HttpResponse GatewayCore::Api(const HttpRequest& request) {
   const std::string& path = request.path;
-  if (path.rfind("/api/command", 0) == 0) {
+  if (path == "/api/command" || path.rfind("/api/command/", 0) == 0) {
     const std::string kind = path.size() > 13 && path[12] == '/' ? path.substr(13) : "";
     if (request.method != "POST") {
       HttpResponse r = ErrorResponse(405, request.method + " " + path +
@@ -827,6 +827,7 @@ HttpResponse GatewayCore::Api(const HttpRequest& request) {
     }
     return Command(request, kind);
   }
+  if (path.rfind("/api/alarms/", 0) == 0) return AlarmAction(request);
   if (request.method != "GET" && request.method != "HEAD") {
     HttpResponse r = ErrorResponse(405, request.method + " " + path + ": REST reads are GET only");
     r.headers.emplace_back("Allow", "GET, HEAD");
@@ -846,6 +847,9 @@ HttpResponse GatewayCore::Api(const HttpRequest& request) {
     return ErrorResponse(HttpStatusFor(e), e.what());
   }
   if (path == "/api/timeline" || path == "/api/at") return Timeline(request);
+  if (path == "/api/events") return Events(request);
+  if (path == "/api/alarms") return JsonResponse(200, ops_.Alarms());
+  if (path == "/api/commands") return JsonResponse(200, ops_.Commands());
   if (path == "/api/scene") return JsonResponse(200, options_.scene);
   if (path == "/api/history") {
     std::lock_guard lock(mutex_);
@@ -857,7 +861,9 @@ HttpResponse GatewayCore::Api(const HttpRequest& request) {
   }
   return ErrorResponse(404, "no API resource " + path +
                                 "; expected /api/status, /api/robots, /api/sources, /api/map.ot, /api/scene, "
-                                "/api/history, /api/timeline, /api/at?t=T or POST /api/command/{pause,resume,abort}");
+                                "/api/history, /api/timeline, /api/at?t=T, /api/events, /api/alarms, /api/commands, "
+                                "POST /api/command/{pause,resume,abort} "
+                                "or POST /api/alarms/{id}/{ack,shelve,unshelve}");
 }
 
 namespace {
@@ -914,28 +920,117 @@ HttpResponse GatewayCore::Timeline(const HttpRequest& request) {
   }
 }
 
-HttpResponse GatewayCore::Command(const HttpRequest& request, const std::string& kind) {
-  auto count = [&](const char* result) {
-    const bool known = kind == "pause" || kind == "resume" || kind == "abort";
-    commands_->Add({{"command", known ? kind : "unknown"}, {"result", result}}).Increment();
-  };
+std::optional<HttpResponse> GatewayCore::RefuseUnauthorized(const HttpRequest& request,
+                                                            const std::function<void(const char*)>& count,
+                                                            const std::string& what) {
   if (!OriginAllowed(request)) {
     count("bad_origin");
-    return ErrorResponse(403, "origin " + request.Header("origin") +
-                                  " may not send commands; only this gateway's own page (or --allow-origin)");
+    return ErrorResponse(403, "origin " + request.Header("origin") + " may not send " + what +
+                                  "; only this gateway's own page (or --allow-origin)");
   }
   const std::string auth = request.Header("authorization");
   if (auth.empty()) {
     count("no_token");
-    HttpResponse r = ErrorResponse(401, "commands need Authorization: Bearer <operator token>");
+    HttpResponse r = ErrorResponse(401, what + " need Authorization: Bearer <operator token>");
     r.headers.emplace_back("WWW-Authenticate", "Bearer realm=\"swarmtwin\"");
     return r;
   }
   const std::string prefix = "Bearer ";
   if (auth.rfind(prefix, 0) != 0 || !ConstantTimeEqual(Trim(auth.substr(prefix.size())), options_.operator_token)) {
     count("bad_token");
-    return ErrorResponse(403, "the operator token does not match; commands refused");
+    return ErrorResponse(403, "the operator token does not match; " + what + " refused");
   }
+  return std::nullopt;
+}
+
+HttpResponse GatewayCore::Events(const HttpRequest& request) {
+  EventFilter filter;
+  if (const auto after = QueryValue(request.query, "after")) {
+    const auto value = ParseNumber(*after, true);
+    if (!value || *value < 0 || *value > 9e15) {
+      return ErrorResponse(400, "/api/events: after=\"" + after->substr(0, 32) +
+                                    "\"; expected the id of an event seen before (an integer >= 0)");
+    }
+    filter.after_id = static_cast<std::uint64_t>(*value);
+  }
+  if (const auto limit = QueryValue(request.query, "limit")) {
+    const auto value = ParseNumber(*limit, true);
+    if (!value || *value < 1 || *value > 2048) {
+      return ErrorResponse(400, "/api/events: limit=\"" + limit->substr(0, 32) + "\"; expected an integer in [1, 2048]");
+    }
+    filter.limit = static_cast<std::size_t>(*value);
+  }
+  if (const auto severity = QueryValue(request.query, "severity")) {
+    filter.least_severity = OperationsView::SeverityRank(*severity);
+    if (!filter.least_severity) {
+      return ErrorResponse(400, "/api/events: severity=\"" + severity->substr(0, 32) +
+                                    "\"; expected info, watch, warning or critical (the least severity shown)");
+    }
+  }
+  if (const auto kind = QueryValue(request.query, "kind")) {
+    const bool valid = !kind->empty() && kind->size() <= 32 &&
+                       std::all_of(kind->begin(), kind->end(), [](char c) { return std::islower(static_cast<unsigned char>(c)) || c == '_'; });
+    if (!valid) {
+      return ErrorResponse(400, "/api/events: kind=\"" + kind->substr(0, 32) +
+                                    "\"; expected an event kind such as robot_lost (lower case and _)");
+    }
+    filter.kind = *kind;
+  }
+  return JsonResponse(200, ops_.Events(filter));
+}
+
+HttpResponse GatewayCore::AlarmAction(const HttpRequest& request) {
+  // POST /api/alarms/{id}/{ack,shelve,unshelve}
+  const std::string rest = request.path.substr(std::string("/api/alarms/").size());
+  const auto slash = rest.find('/');
+  const std::string id_text = rest.substr(0, slash);
+  const std::string action = slash == std::string::npos ? "" : rest.substr(slash + 1);
+  const bool known = action == "ack" || action == "shelve" || action == "unshelve";
+  auto count = [&](const char* result) {
+    commands_->Add({{"command", known ? "alarm_" + action : "alarm_unknown"}, {"result", result}}).Increment();
+  };
+  if (request.method != "POST") {
+    HttpResponse r = ErrorResponse(405, request.method + " " + request.path +
+                                            ": alarm actions are POST /api/alarms/{id}/{ack,shelve,unshelve} with "
+                                            "Authorization: Bearer <operator token>");
+    r.headers.emplace_back("Allow", "POST");
+    count("wrong_method");
+    return r;
+  }
+  if (auto refusal = RefuseUnauthorized(request, count, "alarm actions")) return *refusal;
+  const auto id = ParseNumber(id_text, true);
+  if (!id || *id < 1 || !known) {
+    count("bad_request");
+    return ErrorResponse(404, "POST " + request.path.substr(0, 64) +
+                                  ": expected /api/alarms/{id}/{ack,shelve,unshelve} with an alarm id from /api/alarms");
+  }
+  std::string user = "gateway operator";
+  if (!request.body.empty()) {
+    const json body = json::parse(request.body, nullptr, false);
+    if (!body.is_object() || (body.contains("user") && (!body["user"].is_string() || body["user"].get<std::string>().empty() ||
+                                                        body["user"].get<std::string>().size() > 63))) {
+      count("bad_request");
+      return ErrorResponse(400, "POST " + request.path.substr(0, 64) +
+                                    ": the body must be a JSON object, {\"user\": \"<who acts, 1-63 characters>\"} or {}");
+    }
+    if (body.contains("user")) user = body["user"].get<std::string>();
+  }
+  try {
+    json alarm = Timed("ALARM_ACTION", [&] { return twin_.AlarmAction(static_cast<std::uint64_t>(*id), action, user); });
+    count("ok");
+    return JsonResponse(200, {{"action", action}, {"user", user}, {"alarm", std::move(alarm)}});
+  } catch (const Error& e) {
+    count("twin_error");
+    return ErrorResponse(HttpStatusFor(e), e.what());
+  }
+}
+
+HttpResponse GatewayCore::Command(const HttpRequest& request, const std::string& kind) {
+  auto count = [&](const char* result) {
+    const bool known = kind == "pause" || kind == "resume" || kind == "abort";
+    commands_->Add({{"command", known ? kind : "unknown"}, {"result", result}}).Increment();
+  };
+  if (auto refusal = RefuseUnauthorized(request, count, "commands")) return *refusal;
   if (kind != "pause" && kind != "resume" && kind != "abort") {
     count("unknown_command");
     return ErrorResponse(404, "unknown command \"" + kind + "\"; expected pause, resume or abort");
@@ -1087,6 +1182,22 @@ std::string GatewayCore::MetricsText() {
   auto queued = Family("swarmtwin_gateway_queued_bytes", "Bytes waiting in client send queues", MetricType::Gauge);
   AddSample(queued, static_cast<double>(queued_bytes));
   families.push_back(queued);
+
+  // The twin's alarms and events, from the topics (they need no query).
+  auto alarms = Family("swarmtwin_alarm_active", "Listed alarms whose condition holds, by kind and severity",
+                       MetricType::Gauge);
+  for (const auto& [pair, n] : ops_.ActiveAlarms()) {
+    AddSample(alarms, static_cast<double>(n), {{"kind", pair.first}, {"severity", pair.second}});
+  }
+  families.push_back(alarms);
+  const json listed = ops_.Alarms();
+  auto unacknowledged = Family("swarmtwin_alarms_unacknowledged", "Listed alarms no operator acknowledged yet",
+                               MetricType::Gauge);
+  AddSample(unacknowledged, listed["unacknowledged"].get<double>());
+  families.push_back(unacknowledged);
+  auto events = Family("swarmtwin_events_total", "Mission events the gateway heard, by severity", MetricType::Counter);
+  for (const auto& [severity, n] : ops_.EventCounts()) AddSample(events, static_cast<double>(n), {{"severity", severity}});
+  families.push_back(events);
 
   for (auto& f : registry_.Collect()) families.push_back(std::move(f));
   return prometheus::TextSerializer().Serialize(families);

@@ -13,6 +13,7 @@
 
 #include "clients/gateway/channels.hpp"
 #include "clients/gateway/foxglove_scene.hpp"
+#include "clients/gateway/operations_view.hpp"
 #include "clients/gateway/send_queue.hpp"
 
 #include <nlohmann/json.hpp>
@@ -58,6 +59,9 @@ class TwinPort {
     int count{0};
   };
   virtual std::vector<Matched> MatchedEndpoints() = 0;
+  /// Acknowledges ("ack"), shelves or unshelves alarm `alarm_id` as `user`; returns the alarm after
+  /// it (ToJson(msg::Alarm)). @throws swarmtwin::Error (kNotFound) for an alarm not listed.
+  virtual nlohmann::json AlarmAction(std::uint64_t alarm_id, const std::string& action, const std::string& user) = 0;
 };
 
 /// The mission's recording as a timeline, when the gateway has one (--history: the recording a
@@ -210,6 +214,12 @@ class GatewayCore {
   void OnRobotsLost(const std::map<std::uint32_t, bool>& lost);
   void OnSource(std::uint32_t source_id, const nlohmann::json& source, std::uint64_t time_ns = 0);
   void OnTile(const TileData& tile, std::uint64_t time_ns = 0);
+  /// The twin's events and alarms (OperationsView).
+  void OnEvent(nlohmann::json event) { ops_.OnEvent(std::move(event)); }
+  void OnAlarms(std::uint16_t shard, nlohmann::json alarms, std::uint64_t suppressed) {
+    ops_.OnAlarms(shard, std::move(alarms), suppressed);
+  }
+  void OnCommandProgress(nlohmann::json progress) { ops_.OnCommandProgress(std::move(progress)); }
   /// Forgets the cached picture (status, robots, sources, tiles, history): a playback seeked.
   void ResetPicture();
   /// Queues a PLAYBACK_STATE frame for every foxglove.sdk.v1 client (never dropped).
@@ -273,6 +283,11 @@ class GatewayCore {
   HttpResponse Api(const HttpRequest& request);
   HttpResponse Command(const HttpRequest& request, const std::string& kind);
   HttpResponse Timeline(const HttpRequest& request);
+  HttpResponse Events(const HttpRequest& request);
+  HttpResponse AlarmAction(const HttpRequest& request);
+  /// Whether the request carries the operator token (and an allowed origin); if not, the refusal.
+  std::optional<HttpResponse> RefuseUnauthorized(const HttpRequest& request, const std::function<void(const char*)>& count,
+                                                 const std::string& what);
   HttpResponse StaticFile(const std::string& path);
   template <typename F>
   auto Timed(const std::string& query, F&& call);
@@ -313,6 +328,7 @@ class GatewayCore {
   std::vector<HistoryPoint> history_;
   std::uint32_t history_mission_{0};
   SendQueueCounters closed_sessions_;  // queue counters of sessions already closed
+  OperationsView ops_;
 };
 
 }  // namespace swarmtwin::gateway

@@ -191,6 +191,12 @@ std::string RecordingPlayback::MapExport() {
               "--recording " + index_.file().string() + " --at T");
 }
 
+json RecordingPlayback::AlarmAction(std::uint64_t alarm_id, const std::string& action, const std::string&) {
+  throw Error(ErrorCode::kInvalidArgument, action.substr(0, 16) + " of alarm " + std::to_string(alarm_id) +
+                                               " refused: this gateway plays a recording; alarms are acknowledged on "
+                                               "the gateway of a live mission");
+}
+
 json RecordingPlayback::Command(const std::string& kind) {
   throw Error(ErrorCode::kInvalidArgument, "command " + kind.substr(0, 16) +
                                                " refused: this gateway plays a recording; commands go to the "

@@ -75,6 +75,8 @@ class RecordingPlayback final : public TwinPort, public PlaybackPort {
   /// @throws swarmtwin::Error (kInvalidArgument): there is no twin to command.
   nlohmann::json Command(const std::string& kind) override;
   std::vector<Matched> MatchedEndpoints() override { return {}; }
+  /// @throws swarmtwin::Error (kInvalidArgument): a recording's alarms are history.
+  nlohmann::json AlarmAction(std::uint64_t alarm_id, const std::string& action, const std::string& user) override;
 
  private:
   void Run();

@@ -15,6 +15,8 @@ constexpr std::int32_t kSampleHistoryPerRobot = 4096;  // batches a robot keeps 
 constexpr std::int32_t kKeepAllBound = 1024;
 // Commands a late-matched robot or twin replays, in order (pause, resume, ... end consistent).
 constexpr std::int32_t kCommandHistory = 64;
+// Events a late joiner gets (the IDL's EVENT_HISTORY); the twin keeps more for queries.
+constexpr std::int32_t kEventHistory = 256;
 
 template <typename Qos>
 void ApplyCommon(Qos& qos, const TopicQos& t) {
@@ -50,6 +52,9 @@ std::string_view TopicName(TopicId topic) {
     case TopicId::kCommand: return "swarmtwin/mission/command";
     case TopicId::kQueryRequest: return "swarmtwin/query/request";
     case TopicId::kQueryReply: return "swarmtwin/query/reply";
+    case TopicId::kEvent: return "swarmtwin/twin/event";
+    case TopicId::kAlarms: return "swarmtwin/twin/alarms";
+    case TopicId::kCommandProgress: return "swarmtwin/twin/command_progress";
   }
   SWARMTWIN_DEMAND(false);
 }
@@ -83,6 +88,13 @@ TopicQos QosOf(TopicId topic) {
     case TopicId::kQueryReply:
       return {.transient_local = false, .keep_all = true, .depth = kKeepAllBound, .max_instances = 1,
               .liveliness_lease_s = 0, .large_data = true};
+    case TopicId::kEvent:
+      return {.transient_local = true, .keep_all = false, .depth = kEventHistory, .max_instances = 1};
+    case TopicId::kAlarms:
+      return {.transient_local = true, .keep_all = false, .depth = 1, .max_instances = kKeyedInstances,
+              .liveliness_lease_s = 0, .large_data = true};
+    case TopicId::kCommandProgress:
+      return {.transient_local = true, .keep_all = false, .depth = kCommandHistory, .max_instances = 1};
   }
   SWARMTWIN_DEMAND(false);
 }

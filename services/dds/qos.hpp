@@ -21,12 +21,16 @@ enum class TopicId {
   kCommand,
   kQueryRequest,
   kQueryReply,
+  kEvent,
+  kAlarms,
+  kCommandProgress,
 };
 
-inline constexpr std::array<TopicId, 10> kAllTopics{
+inline constexpr std::array<TopicId, 13> kAllTopics{
     TopicId::kRobotState, TopicId::kSamples,      TopicId::kSourceReport, TopicId::kNiche,
     TopicId::kConfirmedSource, TopicId::kStatus,  TopicId::kCoverageTile, TopicId::kCommand,
-    TopicId::kQueryRequest, TopicId::kQueryReply};
+    TopicId::kQueryRequest, TopicId::kQueryReply, TopicId::kEvent,        TopicId::kAlarms,
+    TopicId::kCommandProgress};
 
 /// The topic's name on the wire, e.g. "swarmtwin/robot/state".
 std::string_view TopicName(TopicId topic);

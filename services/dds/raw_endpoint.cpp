@@ -28,6 +28,9 @@ fdds::TypeSupport RawTypeOf(TopicId topic) {
     case TopicId::kCommand: return Make<msg::MissionCommand>();
     case TopicId::kQueryRequest: return Make<msg::QueryRequest>();
     case TopicId::kQueryReply: return Make<msg::QueryReply>();
+    case TopicId::kEvent: return Make<msg::MissionEvent>();
+    case TopicId::kAlarms: return Make<msg::AlarmList>();
+    case TopicId::kCommandProgress: return Make<msg::CommandProgress>();
   }
   ThrowInvalidArgument("RawTypeOf: unknown topic id " + std::to_string(static_cast<int>(topic)));
 }

@@ -17,6 +17,10 @@ std::string QueryKindName(msg::QueryKind kind) {
     case msg::QUERY_KIND_LEAST_COVERED: return "LEAST_COVERED";
     case msg::QUERY_KIND_MAP_EXPORT: return "MAP_EXPORT";
     case msg::QUERY_KIND_COMMAND: return "COMMAND";
+    case msg::QUERY_KIND_EVENTS: return "EVENTS";
+    case msg::QUERY_KIND_ALARMS: return "ALARMS";
+    case msg::QUERY_KIND_ALARM_ACTION: return "ALARM_ACTION";
+    case msg::QUERY_KIND_COMMANDS: return "COMMANDS";
   }
   return "kind " + std::to_string(static_cast<int>(kind));
 }

@@ -32,6 +32,9 @@ SWARMTWIN_TOPIC_TRAITS(CoverageTile, kCoverageTile);
 SWARMTWIN_TOPIC_TRAITS(MissionCommand, kCommand);
 SWARMTWIN_TOPIC_TRAITS(QueryRequest, kQueryRequest);
 SWARMTWIN_TOPIC_TRAITS(QueryReply, kQueryReply);
+SWARMTWIN_TOPIC_TRAITS(MissionEvent, kEvent);
+SWARMTWIN_TOPIC_TRAITS(AlarmList, kAlarms);
+SWARMTWIN_TOPIC_TRAITS(CommandProgress, kCommandProgress);
 
 #undef SWARMTWIN_TOPIC_TRAITS
 

@@ -41,6 +41,9 @@ class FuzzTwin : public TwinPort {
     return Status();
   }
   std::vector<Matched> MatchedEndpoints() override { return {{"swarmtwin/twin/status", "reader", 1}}; }
+  json AlarmAction(std::uint64_t alarm_id, const std::string&, const std::string&) override {
+    throw Error(ErrorCode::kNotFound, "alarm " + std::to_string(alarm_id) + " is not listed; listed alarms: none");
+  }
 };
 
 // A recording's playback as the core sees it through its port: every request that reaches it

@@ -35,6 +35,12 @@ class FixedTwin : public TwinPort {
     return Check(status);
   }
   std::vector<Matched> MatchedEndpoints() override { return {{"swarmtwin/twin/status", "reader", 1}}; }
+  std::vector<std::string> alarm_actions;
+  json AlarmAction(std::uint64_t alarm_id, const std::string& action, const std::string& user) override {
+    if (alarm_id != 3) throw Error(ErrorCode::kNotFound, "alarm " + std::to_string(alarm_id) + " is not listed; listed alarms: 3");
+    alarm_actions.push_back(action + " " + std::to_string(alarm_id) + " by " + user);
+    return Check(json{{"alarm_id", alarm_id}, {"acknowledged", action == "ack"}});
+  }
 
  private:
   json Check(json value) {
@@ -65,7 +71,9 @@ json LastControl(Session& s) {
   return last;
 }
 
-HttpRequest Get(const std::string& path) { return {.method = "GET", .path = path}; }
+HttpRequest Get(const std::string& path, const std::string& query = {}) {
+  return {.method = "GET", .path = path, .query = query};
+}
 
 TEST(SendQueue, CoalescesFramesOfTheSameTile) {
   SendQueue q(1 << 20);
@@ -554,6 +562,97 @@ TEST(GatewayCore, CountsEachOpenClientsDroppedFrames) {
   EXPECT_EQ(metrics.find("swarmtwin_gateway_client_frames_dropped_total{class=\"tile\"," + client + "} 0\n"),
             std::string::npos) << "the slow client's own tiles were dropped";
   core.CloseSession(*s);
+}
+
+json Event(std::uint64_t seq, const std::string& severity, const std::string& kind, std::uint16_t shard = 0) {
+  return {{"seq", seq}, {"shard", shard}, {"mission_time_s", 1.0 * seq}, {"wall_time_ns", std::to_string(1000 + seq)},
+          {"severity", severity}, {"kind", kind}, {"subject", 0}, {"message", kind + " " + std::to_string(seq)}};
+}
+
+TEST(GatewayCore, ServesEventsNewestFirstFilteredAndOnceEach) {
+  FixedTwin twin;
+  GatewayCore core(Options(), twin);
+  core.OnEvent(Event(1, "info", "phase"));
+  core.OnEvent(Event(2, "critical", "robot_lost"));
+  core.OnEvent(Event(2, "critical", "robot_lost"));  // a replayed history: kept once
+  core.OnEvent(Event(1, "warning", "command_refused", 1));  // another shard's seq 1
+  const json all = json::parse(core.HandleHttp(Get("/api/events")).body);
+  ASSERT_EQ(all["events"].size(), 3U);
+  EXPECT_EQ(all["events"][0]["kind"], "command_refused");
+  EXPECT_EQ(all["events"][0]["id"], 3);
+  EXPECT_EQ(all["last_id"], 3);
+  const json severe = json::parse(core.HandleHttp(Get("/api/events", "severity=warning")).body);
+  EXPECT_EQ(severe["events"].size(), 2U);
+  const json lost = json::parse(core.HandleHttp(Get("/api/events", "kind=robot_lost")).body);
+  EXPECT_EQ(lost["events"].size(), 1U);
+  const json after = json::parse(core.HandleHttp(Get("/api/events", "after=2")).body);
+  ASSERT_EQ(after["events"].size(), 1U);
+  EXPECT_EQ(after["events"][0]["id"], 3);
+  for (const char* bad : {"after=-1", "limit=0", "limit=x", "severity=loud", "kind=Robot%20Lost"}) {
+    const HttpResponse r = core.HandleHttp(Get("/api/events", bad));
+    EXPECT_EQ(r.status, 400) << bad;
+    EXPECT_NE(json::parse(r.body)["error"].get<std::string>().find("expected"), std::string::npos) << bad;
+  }
+  const std::string metrics = core.MetricsText();
+  EXPECT_NE(metrics.find("swarmtwin_events_total{severity=\"critical\"} 1"), std::string::npos) << metrics;
+}
+
+TEST(GatewayCore, ListsAlarmsAndCountsTheActiveOnesForPrometheus) {
+  FixedTwin twin;
+  GatewayCore core(Options(), twin);
+  core.OnAlarms(0, json::array({{{"alarm_id", 3}, {"kind", "robot_lost"}, {"severity", "critical"}, {"active", true},
+                                 {"acknowledged", false}}}),
+                0);
+  const json listed = json::parse(core.HandleHttp(Get("/api/alarms")).body);
+  ASSERT_EQ(listed["alarms"].size(), 1U);
+  EXPECT_EQ(listed["alarms"][0]["shard"], 0);
+  EXPECT_EQ(listed["unacknowledged"], 1);
+  EXPECT_NE(core.MetricsText().find("swarmtwin_alarm_active{kind=\"robot_lost\",severity=\"critical\"} 1"),
+            std::string::npos);
+  core.OnAlarms(0, json::array(), 0);  // cleared and acknowledged: the series stays, at 0
+  EXPECT_NE(core.MetricsText().find("swarmtwin_alarm_active{kind=\"robot_lost\",severity=\"critical\"} 0"),
+            std::string::npos);
+}
+
+TEST(GatewayCore, ServesEachCommandsLatestProgressNewestFirst) {
+  FixedTwin twin;
+  GatewayCore core(Options(), twin);
+  core.OnCommandProgress({{"command_id", "5"}, {"shard", 0}, {"outcome", "pending"}});
+  core.OnCommandProgress({{"command_id", "6"}, {"shard", 0}, {"outcome", "pending"}});
+  core.OnCommandProgress({{"command_id", "5"}, {"shard", 0}, {"outcome", "complete"}});
+  const json body = json::parse(core.HandleHttp(Get("/api/commands")).body);
+  ASSERT_TRUE(body.is_object()) << body;
+  ASSERT_EQ(body["commands"].size(), 2U) << body;
+  EXPECT_EQ(body["commands"][0]["command_id"], "6");
+  EXPECT_EQ(body["commands"][1]["outcome"], "complete");
+}
+
+TEST(GatewayCore, AlarmActionsNeedPostAndTheOperatorTokenAndNameBadRequests) {
+  FixedTwin twin;
+  GatewayCore core(Options(), twin);
+  EXPECT_EQ(core.HandleHttp(Get("/api/alarms/3/ack")).status, 405);
+  HttpRequest post{.method = "POST", .path = "/api/alarms/3/ack", .headers = {{"host", "127.0.0.1:8080"}}};
+  EXPECT_EQ(core.HandleHttp(post).status, 401);
+  post.headers["authorization"] = "Bearer wrong";
+  EXPECT_EQ(core.HandleHttp(post).status, 403);
+  EXPECT_TRUE(twin.alarm_actions.empty());
+  post.headers["authorization"] = "Bearer " + Options().operator_token;
+  post.body = R"({"user": "alice"})";
+  const HttpResponse ok = core.HandleHttp(post);
+  EXPECT_EQ(ok.status, 200) << ok.body;
+  EXPECT_EQ(twin.alarm_actions, std::vector<std::string>{"ack 3 by alice"});
+  post.body = R"({"user": 7})";
+  EXPECT_EQ(core.HandleHttp(post).status, 400);
+  post.body.clear();
+  post.path = "/api/alarms/99/ack";
+  const HttpResponse missing = core.HandleHttp(post);
+  EXPECT_EQ(missing.status, 404);
+  EXPECT_EQ(json::parse(missing.body)["error"], "alarm 99 is not listed; listed alarms: 3");
+  post.path = "/api/alarms/3/silence";
+  EXPECT_EQ(core.HandleHttp(post).status, 404);
+  post.path = "/api/alarms/x/ack";
+  EXPECT_EQ(core.HandleHttp(post).status, 404);
+  EXPECT_EQ(twin.alarm_actions.size(), 1U);
 }
 
 }  // namespace

@@ -84,7 +84,8 @@ export async function gatewayUrlFromLog(logPath, timeoutMs = 30000) {
 /// chooses (--listen 127.0.0.1:0), so that runs never meet on a fixed one.
 /// Returns {url, port, token, dir, stop(), recording}.
 export async function startMission({ scenario = "config/scenarios/scenario-1-short.json", realTimeFactor = 0,
-                                     startSim = true, shards = 1, record = false } = {}) {
+                                     startSim = true, shards = 1, record = false, lease = 60,
+                                     twinArgs = [] } = {}) {
   const dir = mkdtempSync(path.join(tmpdir(), "gateway-test-"));
   const scenarioPath = path.join(sourceDir, scenario);
   const children = [];
@@ -108,7 +109,7 @@ export async function startMission({ scenario = "config/scenarios/scenario-1-sho
     for (let k = 0; k < shards; ++k) {
       const shard = shards > 1 ? ["--shard", `${k}/${shards}`] : [];
       run(shards > 1 ? `twin-${k}` : "twin", bins.twin, ["--scenario", scenarioPath, "--mission-id", "1", "--state-dir",
-          path.join(dir, `state-${k}`), "--lease", "60", ...shard]);
+          path.join(dir, `state-${k}`), "--lease", String(lease), ...shard, ...twinArgs]);
     }
     await waitFor(() => cli(["status", "--timeout", "2"]).then(() => true), 30000, "the twin to answer");
     const recording = record ? path.join(dir, "mission.mcap") : null;

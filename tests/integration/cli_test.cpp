@@ -504,14 +504,15 @@ TEST_F(CliAgainstTwin, WatchPrintsPlainLinesWhenPipedAndStopsAtTimeout) {
 }
 
 TEST_F(CliAgainstTwin, PauseAndResumeChangeThePhaseAndARepeatedPauseIsRefused) {
-  const auto [pause_code, pause_output] = Cli({"command", "pause"});
+  // --no-wait: this twin's robots are test writers that never act on a command.
+  const auto [pause_code, pause_output] = Cli({"command", "pause", "--no-wait"});
   ASSERT_EQ(pause_code, 0) << pause_output;
   EXPECT_NE(pause_output.find("is now PAUSED"), std::string::npos) << pause_output;
   const auto [again_code, again_output] = Cli({"command", "pause"});
   EXPECT_EQ(again_code, 1) << again_output;
   EXPECT_NE(again_output.find("the twin refused the COMMAND query"), std::string::npos) << again_output;
   EXPECT_NE(again_output.find("PAUSED"), std::string::npos) << again_output;
-  const json resumed = CliJson({"command", "resume"});
+  const json resumed = CliJson({"command", "resume", "--no-wait"});
   EXPECT_EQ(resumed.at("status").at("phase"), "RUNNING");
 }
 

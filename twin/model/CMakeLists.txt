@@ -12,7 +12,10 @@ target_link_libraries(swarmtwin_registry
 add_library(swarmtwin_twin_model
   twin_model.cpp twin_model.hpp
   coverage_tiles.cpp coverage_tiles.hpp
-  checkpoint.cpp checkpoint.hpp)
+  checkpoint.cpp checkpoint.hpp
+  command_tracker.cpp command_tracker.hpp
+  mission_events.cpp mission_events.hpp
+  operations.cpp operations.hpp)
 add_library(swarmtwin::twin_model ALIAS swarmtwin_twin_model)
 target_link_libraries(swarmtwin_twin_model
   PUBLIC swarmtwin::registry swarmtwin::coverage

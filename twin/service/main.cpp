@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
   bool shared_memory = false;
   std::string history_file;
   double seek_interval_s = 30.0;
+  OperationsParams operations;
+  double operations_period_s = 0.1;
   app.add_option("--scenario", scenario_path, "scenario JSON (surface, obstacles, coverage map, ground truth)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -59,6 +61,26 @@ int main(int argc, char** argv) {
   app.add_option("--seek-interval", seek_interval_s, "mission seconds between the history's seek points")
       ->check(CLI::Range(0.1, 1e6))
       ->capture_default_str();
+  app.add_option("--alarm-stuck", operations.stuck_s,
+                 "alarm: a robot that should move and moved under 2 cm in this many mission seconds is stuck")
+      ->check(CLI::Range(0.1, 1e6))
+      ->capture_default_str();
+  app.add_option("--alarm-stall", operations.stall_s,
+                 "alarm: coverage not rising for this many mission seconds while the mission runs")
+      ->check(CLI::Range(0.1, 1e6))
+      ->capture_default_str();
+  app.add_option("--alarm-rejections", operations.rejection_rate_per_s,
+                 "alarm: records rejected faster than this per second (over 10 s)")
+      ->check(CLI::Range(0.001, 1e9))
+      ->capture_default_str();
+  app.add_option("--operations-period", operations_period_s,
+                 "seconds between evaluations of events and alarms (a larger value costs less and tells later)")
+      ->check(CLI::Range(0.01, 1e6))
+      ->capture_default_str();
+  app.add_option("--command-timeout", operations.commands.acknowledge_timeout_s,
+                 "seconds the live robots have to show a command in their state before its verification times out")
+      ->check(CLI::Range(0.1, 3600.0))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -81,6 +103,8 @@ int main(int argc, char** argv) {
     options.checkpoint_period = std::chrono::milliseconds(static_cast<int64_t>(checkpoint_period_s * 1000));
     if (!history_file.empty()) options.history_file = history_file;
     options.history_seek_interval_s = seek_interval_s;
+    options.operations = operations;
+    options.operations_period = std::chrono::milliseconds(static_cast<int64_t>(operations_period_s * 1000));
 
     swarmtwin::dds::Participant participant(swarmtwin::dds::ParticipantOptions{
         .name = "swarmtwin-twin", .security_dir = security_dir, .identity = "twin", .shared_memory = shared_memory});

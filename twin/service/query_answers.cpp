@@ -151,11 +151,59 @@ std::vector<msg::QueryReply> AnswerRead(const msg::QueryRequest& request, std::m
       return Chunked(std::move(replies));
     }
     case msg::QUERY_KIND_COMMAND:
-      throw Error(ErrorCode::kInternal, kind + ": not a read (the service applies commands)");
+    case msg::QUERY_KIND_ALARM_ACTION:
+      throw Error(ErrorCode::kInternal, kind + ": not a read (the service applies it)");
+    case msg::QUERY_KIND_EVENTS:
+    case msg::QUERY_KIND_ALARMS:
+    case msg::QUERY_KIND_COMMANDS:
+      throw Error(ErrorCode::kInternal, kind + ": not a read of the model (AnswerOperations)");
   }
   throw Error(ErrorCode::kInvalidArgument,
               "query kind " + std::to_string(static_cast<int>(request.kind())) +
-                  " is unknown; valid kinds are 0 (STATUS) to 7 (COMMAND)");
+                  " is unknown; valid kinds are 0 (STATUS) to 11 (COMMANDS)");
+}
+
+std::vector<msg::QueryReply> AnswerOperations(const msg::QueryRequest& request, std::mutex& mutex,
+                                              const OperationsMonitor& monitor, MissionId mission, ShardId shard) {
+  std::vector<msg::QueryReply> replies;
+  if (request.kind() == msg::QUERY_KIND_ALARMS) {
+    msg::QueryReply reply = BaseReply(request);
+    std::lock_guard lock(mutex);
+    for (const Alarm& alarm : monitor.alarms()) reply.alarms().push_back(AlarmMsg(alarm));
+    return {reply};
+  }
+  if (request.kind() == msg::QUERY_KIND_COMMANDS) {
+    msg::QueryReply reply = BaseReply(request);
+    std::lock_guard lock(mutex);
+    if (request.command_id() != 0) {
+      const CommandProgress* p = monitor.commands().Find(request.command_id());
+      if (p == nullptr) {
+        throw Error(ErrorCode::kNotFound, "COMMANDS: command_id = " + std::to_string(request.command_id()) +
+                                              " is not among the twin's latest commands (swarmtwin commands lists them)");
+      }
+      reply.commands().push_back(CommandProgressMsg(*p, mission, shard));
+    } else {
+      for (const auto& p : monitor.commands().Recent(msg::COMMAND_HISTORY)) reply.commands().push_back(CommandProgressMsg(p, mission, shard));
+    }
+    return {reply};
+  }
+  if (request.kind() != msg::QUERY_KIND_EVENTS) {
+    throw Error(ErrorCode::kInternal, dds::QueryKindName(request.kind()) + ": not an operations read");
+  }
+  std::vector<MissionEvent> events;
+  {
+    std::lock_guard lock(mutex);
+    events = monitor.events().Since(request.since_seq(), monitor.events().capacity());
+  }
+  for (std::size_t i = 0; i < events.size(); i += msg::MAX_EVENTS_PER_REPLY) {
+    msg::QueryReply chunk = BaseReply(request);
+    for (std::size_t j = i; j < std::min(events.size(), i + msg::MAX_EVENTS_PER_REPLY); ++j) {
+      chunk.events().push_back(EventMsg(events[j], mission, shard));
+    }
+    replies.push_back(std::move(chunk));
+  }
+  if (replies.empty()) replies.push_back(BaseReply(request));
+  return Chunked(std::move(replies));
 }
 
 }  // namespace swarmtwin::twin

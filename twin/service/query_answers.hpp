@@ -25,4 +25,11 @@ msg::QueryReply ErrorReply(const msg::QueryRequest& request, ErrorCode code, con
 std::vector<msg::QueryReply> AnswerRead(const msg::QueryRequest& request, std::mutex& mutex,
                                         const TwinModel& model, const ServiceStatus& service);
 
+/// The replies to EVENTS (the kept events after since_seq, MAX_EVENTS_PER_REPLY per chunk) and
+/// ALARMS (the listed alarms) and COMMANDS (the latest commands' progress, newest first, or the one
+/// of command_id: kNotFound if it is not kept), read from `monitor` under `mutex`.
+/// @throws swarmtwin::Error (kInternal) for any other kind (a bug of the caller).
+std::vector<msg::QueryReply> AnswerOperations(const msg::QueryRequest& request, std::mutex& mutex,
+                                              const OperationsMonitor& monitor, MissionId mission, ShardId shard);
+
 }  // namespace swarmtwin::twin

@@ -103,4 +103,67 @@ msg::CoverageTile TileMsg(const CoverageTile& tile, const TileLayout& layout, Mi
   return out;
 }
 
+msg::MissionEvent EventMsg(const MissionEvent& event, MissionId mission, ShardId shard) {
+  msg::MissionEvent out;
+  out.mission_id(mission.value());
+  out.shard_index(static_cast<std::uint16_t>(shard.index));
+  out.seq(event.seq);
+  out.mission_time_s(event.mission_time_s);
+  out.wall_time_ns(event.wall_time_ns);
+  out.severity(static_cast<msg::Severity>(event.severity));
+  out.kind(event.kind);
+  out.subject(event.subject);
+  out.message(event.message);
+  return out;
+}
+
+msg::Alarm AlarmMsg(const Alarm& alarm) {
+  msg::Alarm out;
+  out.alarm_id(alarm.id);
+  out.kind(std::string(ToString(alarm.kind)));
+  out.severity(static_cast<msg::Severity>(alarm.severity));
+  out.subject(alarm.subject);
+  out.text(alarm.text);
+  out.raised_mission_s(alarm.raised_mission_s);
+  out.raised_wall_ns(alarm.raised_wall_ns);
+  out.active(alarm.active);
+  out.cleared_mission_s(alarm.cleared_mission_s.value_or(-1.0));
+  out.acknowledged(alarm.acknowledged);
+  out.acknowledged_by(alarm.acknowledged_by);
+  out.shelved_until_ns(alarm.shelved_until_ns);
+  return out;
+}
+
+msg::AlarmList AlarmListMsg(const OperationsMonitor& monitor, MissionId mission, ShardId shard) {
+  msg::AlarmList out;
+  out.mission_id(mission.value());
+  out.shard_index(static_cast<std::uint16_t>(shard.index));
+  out.version(monitor.alarms_version());
+  for (const Alarm& alarm : monitor.alarms()) out.alarms().push_back(AlarmMsg(alarm));
+  out.alarms_suppressed(monitor.alarms_suppressed());
+  return out;
+}
+
+msg::CommandProgress CommandProgressMsg(const CommandProgress& p, MissionId mission, ShardId shard) {
+  msg::CommandProgress out;
+  out.mission_id(mission.value());
+  out.shard_index(static_cast<std::uint16_t>(shard.index));
+  out.command_id(p.id);
+  out.kind(static_cast<msg::CommandKind>(p.kind));
+  out.issued_by(p.issued_by.substr(0, 63));
+  out.outcome(static_cast<msg::CommandOutcome>(p.outcome));
+  for (std::size_t i = 0; i < kCommandStageCount; ++i) {
+    out.stage_wall_ns()[i] = p.stage_wall_ns[i];
+    out.stage_mission_s()[i] = p.stage_mission_s[i];
+  }
+  out.failed_stage(static_cast<msg::CommandStage>(p.failed_stage));
+  out.reason(p.reason.substr(0, kMaxEventText));
+  out.robots_expected(static_cast<std::uint32_t>(p.expected.size()));
+  out.robots_acknowledged(static_cast<std::uint32_t>(p.expected.size() - p.waiting.size()));
+  for (std::size_t i = 0; i < std::min<std::size_t>(p.waiting.size(), msg::MAX_COMMAND_WAITING); ++i) {
+    out.waiting_for().push_back(static_cast<std::uint32_t>(p.waiting[i]));
+  }
+  return out;
+}
+
 }  // namespace swarmtwin::twin

@@ -5,6 +5,7 @@
 
 #include "services/dds/endpoint.hpp"
 #include "services/dds/topic_traits.hpp"
+#include "twin/model/operations.hpp"
 #include "twin/model/twin_model.hpp"
 #include "twin/service/checkpointer.hpp"
 
@@ -26,5 +27,9 @@ msg::MissionStatus StatusMsg(const MissionStatus& status, const ServiceStatus& s
 std::vector<msg::ConfirmedSource> SourcesMsg(const TwinModel& model);
 msg::RegionCoverage RegionMsg(const RegionCoverage& region);
 msg::CoverageTile TileMsg(const CoverageTile& tile, const TileLayout& layout, MissionId mission, ShardId shard);
+msg::MissionEvent EventMsg(const MissionEvent& event, MissionId mission, ShardId shard);
+msg::Alarm AlarmMsg(const Alarm& alarm);
+msg::AlarmList AlarmListMsg(const OperationsMonitor& monitor, MissionId mission, ShardId shard);
+msg::CommandProgress CommandProgressMsg(const CommandProgress& progress, MissionId mission, ShardId shard);
 
 }  // namespace swarmtwin::twin

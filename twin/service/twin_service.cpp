@@ -40,6 +40,13 @@ eprosima::fastdds::dds::DataReaderQos IngestQueueQos() {
   return qos;
 }
 
+// The shards of a sharded twin number their alarms apart, so that an operator's alarm id names
+// one alarm of the mission: shard K counts from K * 10^9 + 1.
+OperationsParams OfShard(OperationsParams params, const ShardId& shard) {
+  params.first_alarm_id = static_cast<std::uint64_t>(shard.index) * 1'000'000'000ULL + 1;
+  return params;
+}
+
 /// Logs the first few rejections of each record kind and reason, then one in every kEvery, so
 /// that a robot sending garbage cannot flood the log, and a flood of bad samples cannot hide the
 /// first bad state. Called under the model mutex.
@@ -76,7 +83,11 @@ class TwinService::Impl {
         source_writer_(participant),
         tile_writer_(participant),
         command_writer_(participant),
-        reply_writer_(participant) {
+        reply_writer_(participant),
+        event_writer_(participant),
+        alarm_writer_(participant),
+        progress_writer_(participant),
+        ops_(OfShard(options_.operations, model_.params().coverage.shard)) {
     if (options_.state_dir) {
       checkpointer_.emplace(*options_.state_dir,
                             CheckpointerParams{.period = options_.checkpoint_period}, Clock::now());
@@ -140,7 +151,31 @@ class TwinService::Impl {
     }
     std::optional<TwinModelSnapshot> snapshot;
     if (checkpointer_ && checkpointer_->Due(now, version)) snapshot = model_.Snapshot();
+    if (now - last_observed_ >= options_.operations_period) {
+      const MissionStatus picture = model_.status();
+      const std::vector<RobotView> robots = model_.robots();
+      ops_.Observe({picture, robots, model_.sources(), service.persistence.checkpoint_failures,
+                    service.persistence.last_error},
+                   now, WallNs());
+      last_observed_ = now;
+    }
+    const std::vector<MissionEvent> events = ops_.events().Since(event_seq_, ops_.events().capacity());
+    if (!events.empty()) event_seq_ = events.back().seq;
+    std::vector<msg::CommandProgress> progress;
+    for (const CommandProgress& p : ops_.commands().ChangedSince(command_version_)) {
+      progress.push_back(CommandProgressMsg(p, model_.params().mission_id, model_.params().coverage.shard));
+    }
+    command_version_ = ops_.commands().version();
+    std::optional<msg::AlarmList> alarms;
+    if (ops_.alarms_version() != alarms_version_) {
+      alarms = AlarmListMsg(ops_, model_.params().mission_id, model_.params().coverage.shard);
+      alarms_version_ = ops_.alarms_version();
+    }
     lock.unlock();
+
+    for (const auto& e : events) Send(event_writer_, EventMsg(e, model_.params().mission_id, model_.params().coverage.shard));
+    if (alarms) Send(alarm_writer_, *alarms);
+    for (const auto& p : progress) Send(progress_writer_, p);
 
     for (const auto& s : sources) Send(source_writer_, s);
     for (const auto& t : tiles) {
@@ -269,9 +304,10 @@ class TwinService::Impl {
         kBatchesPerPass);
     taken += request_reader_->TakeEach(
         [this](const msg::QueryRequest& request, const auto& info) {
-          if (request.kind() == msg::QUERY_KIND_COMMAND) {
+          if (request.kind() == msg::QUERY_KIND_COMMAND || request.kind() == msg::QUERY_KIND_ALARM_ACTION) {
             if (auto refusal = partitions_.CheckCommand(WriterOf(info))) {
               Admitted(refusal);
+              if (request.kind() == msg::QUERY_KIND_COMMAND) OnCommand(CommandOf(request), refusal->message);
               ++counters_.query_errors;
               reply_writer_.Write(OfThisShard(ErrorReply(request, ErrorCode::kInvalidArgument, refusal->message)));
               return;
@@ -329,11 +365,15 @@ class TwinService::Impl {
     if (result.ingest.rejection) log_.Log(RecordKind::kReport, *result.ingest.rejection);
   }
 
-  CommandResult OnCommand(const msg::MissionCommand& wire) {
+  // `refused`: why the writer may not command (then the model is not asked).
+  CommandResult OnCommand(const msg::MissionCommand& wire, const std::optional<std::string>& refused = std::nullopt) {
     ++counters_.commands;
     const MissionCommandRecord command = wire::FromMsg(wire);
     std::unique_lock lock(mutex_);
-    const CommandResult result = model_.Apply(command);
+    const CommandResult result =
+        refused ? CommandResult{.applied = false, .phase = model_.phase(), .message = *refused} : model_.Apply(command);
+    ops_.CommandHandled(command, wire.issued_by().to_string(), refused, result, model_.robots(), Clock::now(),
+                        model_.status().elapsed_s, WallNs());
     lock.unlock();
     if (!result.applied) ++counters_.commands_refused;
     std::fprintf(stderr, "swarmtwin-twin: command %d: %s\n", static_cast<int>(wire.kind()),
@@ -359,6 +399,11 @@ class TwinService::Impl {
     try {
       if (request.kind() == msg::QUERY_KIND_COMMAND) {
         replies = AnswerCommand(request);
+      } else if (request.kind() == msg::QUERY_KIND_ALARM_ACTION) {
+        replies = AnswerAlarmAction(request);
+      } else if (request.kind() == msg::QUERY_KIND_EVENTS || request.kind() == msg::QUERY_KIND_ALARMS ||
+                 request.kind() == msg::QUERY_KIND_COMMANDS) {
+        replies = AnswerOperations(request, mutex_, ops_, model_.params().mission_id, model_.params().coverage.shard);
       } else if (request.at_time()) {
         replies = AnswerAt(request);
       } else {
@@ -411,12 +456,20 @@ class TwinService::Impl {
     return AnswerRead(request, unshared, *model, Service());
   }
 
-  std::vector<msg::QueryReply> AnswerCommand(const msg::QueryRequest& request) {
+  // The command a COMMAND query asks for. Its id names it on every shard of a sharded twin and
+  // differs between clients: the client id in the high 32 bits, the request id in the low.
+  msg::MissionCommand CommandOf(const msg::QueryRequest& request) const {
     msg::MissionCommand command;
     command.mission_id(model_.params().mission_id.value());
-    command.command_id(request.request_id());
+    command.command_id((static_cast<std::uint64_t>(request.client_id()) << 32) | (request.request_id() & 0xffffffffULL));
     command.kind(request.command());
-    command.issued_by("query client " + std::to_string(request.client_id()));
+    const std::string user = request.user().to_string();
+    command.issued_by(user.empty() ? "query client " + std::to_string(request.client_id()) : user.substr(0, 63));
+    return command;
+  }
+
+  std::vector<msg::QueryReply> AnswerCommand(const msg::QueryRequest& request) {
+    const msg::MissionCommand command = CommandOf(request);
     const CommandResult result = OnCommand(command);
     if (!result.applied) {
       throw Error(ErrorCode::kInvalidArgument, dds::QueryKindName(request.kind()) + ": " + result.message);
@@ -426,7 +479,37 @@ class TwinService::Impl {
     msg::QueryReply reply = BaseReply(request);
     std::lock_guard lock(mutex_);
     reply.status(StatusMsg(model_.status(), Service()));
+    if (const CommandProgress* progress = ops_.commands().Find(command.command_id())) {
+      reply.commands().push_back(CommandProgressMsg(*progress, model_.params().mission_id, model_.params().coverage.shard));
+    }
     return {reply};
+  }
+
+  // An operator's acknowledgement or shelving (DrainQueries admitted only the operator role).
+  std::vector<msg::QueryReply> AnswerAlarmAction(const msg::QueryRequest& request) {
+    const auto action = static_cast<AlarmAction>(request.alarm_action());
+    if (request.alarm_action() > msg::ALARM_ACTION_UNSHELVE) {
+      throw Error(ErrorCode::kInvalidArgument,
+                  "ALARM_ACTION: alarm_action = " + std::to_string(static_cast<int>(request.alarm_action())) +
+                      " is unknown; valid: 0 (acknowledge), 1 (shelve), 2 (unshelve)");
+    }
+    std::string who = request.user().to_string();
+    if (who.empty()) who = "query client " + std::to_string(request.client_id());
+    msg::QueryReply reply = BaseReply(request);
+    {
+      std::lock_guard lock(mutex_);
+      const Alarm alarm = ops_.Act(request.alarm_id(), action, who, model_.status().elapsed_s, WallNs());
+      reply.alarms().push_back(AlarmMsg(alarm));
+    }
+    std::fprintf(stderr, "swarmtwin-twin: alarm %llu: %s by %s\n", static_cast<unsigned long long>(request.alarm_id()),
+                 std::string(ToString(action)).c_str(), who.c_str());
+    NotifyChanged();
+    return {reply};
+  }
+
+  static std::int64_t WallNs() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+        .count();
   }
 
   // Wakes RunUntilShutdown's publisher: the status topic then follows the ingest within
@@ -445,7 +528,7 @@ class TwinService::Impl {
   TwinServiceCounters counters_;
   dds::Participant& participant_;
   WriterPartitions partitions_;
-  mutable std::mutex mutex_;  // guards model_ and log_
+  mutable std::mutex mutex_;  // guards model_, ops_ and log_
   const Surface& surface_;
   TwinModel model_;
   // Time travel, on the query thread only (AnswerAt).
@@ -462,6 +545,10 @@ class TwinService::Impl {
   std::uint64_t tile_version_{0};
   Clock::time_point last_status_{};
   Clock::time_point last_tiles_{};
+  Clock::time_point last_observed_{};
+  std::uint64_t event_seq_{0};
+  std::uint64_t alarms_version_{0};
+  std::uint64_t command_version_{0};
 
   std::mutex change_mutex_;
   std::condition_variable change_cv_;
@@ -474,6 +561,10 @@ class TwinService::Impl {
   dds::Writer<msg::CoverageTile> tile_writer_;
   dds::Writer<msg::MissionCommand> command_writer_;
   dds::Writer<msg::QueryReply> reply_writer_;
+  dds::Writer<msg::MissionEvent> event_writer_;
+  dds::Writer<msg::AlarmList> alarm_writer_;
+  dds::Writer<msg::CommandProgress> progress_writer_;
+  OperationsMonitor ops_;  // guarded by mutex_
   dds::DataSignal ingest_signal_;
   dds::DataSignal query_signal_;
   std::unique_ptr<dds::Reader<msg::RobotState>> state_reader_;

@@ -14,6 +14,7 @@
 /// checkpoints are encoded and written outside it.
 
 #include "services/dds/endpoint.hpp"
+#include "twin/model/operations.hpp"
 #include "twin/model/twin_model.hpp"
 #include "twin/service/checkpointer.hpp"
 
@@ -44,6 +45,10 @@ struct TwinServiceOptions {
   /// queries are refused.
   std::optional<std::filesystem::path> history_file;
   double history_seek_interval_s{30.0};  ///< mission seconds between seek points
+  /// Events and alarms (twin/model/operations.hpp): evaluated at most every operations_period,
+  /// published on swarmtwin/twin/event and swarmtwin/twin/alarms.
+  OperationsParams operations;
+  std::chrono::milliseconds operations_period{std::chrono::milliseconds(100)};
 };
 
 /// Counts of what the adapter did (the model keeps the ingest counters).
