@@ -24,6 +24,7 @@ swarmtwin_add_unit_test(inchworm_body_test SOURCES world/inchworm_body_test.cpp 
 swarmtwin_add_unit_test(site_test SOURCES scenario/site_test.cpp LIBS swarmtwin::site)
 target_compile_definitions(site_test PRIVATE SWARMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+add_subdirectory(common)
 add_subdirectory(dds)
 
 swarmtwin_add_unit_test(in_process_transport_test SOURCES sim/in_process_transport_test.cpp
