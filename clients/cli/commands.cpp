@@ -8,6 +8,7 @@
 #include "clients/cli/text_table.hpp"
 #include "clients/cli/tile_check.hpp"
 #include "clients/cli/wire_json.hpp"
+#include "services/common/command_line.hpp"
 #include "services/common/reject_reason.hpp"
 #include "services/dds/endpoint.hpp"
 #include "services/sim/scenario.hpp"
@@ -33,12 +34,8 @@ using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
 int ExitCodeFor(const Error& error) {
-  if (error.code() == ErrorCode::kTimeout) return kExitNoTwin;
   if (dynamic_cast<const TwinRefused*>(&error) != nullptr) return kExitFailed;
-  if (error.code() == ErrorCode::kInvalidArgument || error.code() == ErrorCode::kNotFound) {
-    return kExitBadArguments;
-  }
-  return kExitFailed;
+  return swarmtwin::ExitCodeFor(error);
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& bytes) {

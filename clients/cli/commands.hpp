@@ -4,6 +4,7 @@
 /// (see ExitCodeFor).
 
 #include "clients/cli/twin_client.hpp"
+#include "services/common/exit_codes.hpp"
 
 #include <cstdint>
 #include <optional>
@@ -11,14 +12,8 @@
 
 namespace swarmtwin::cli {
 
-/// The CLI's exit codes (documented in --help).
-enum ExitCode : int {
-  kExitOk = 0,
-  kExitFailed = 1,       ///< the twin refused the request, the mission ABORTED, a file failed
-  kExitBadArguments = 2, ///< the command line (CLI11) or an input file named on it is wrong
-  kExitNoTwin = 3,       ///< no twin answered in time
-  kExitInterrupted = 130,
-};
+/// The CLI's name for kExitTimeout of the shared table (services/common/exit_codes.hpp, --help).
+inline constexpr ExitCode kExitNoTwin = kExitTimeout;
 
 /// kTimeout -> 3; TwinRefused -> 1; kInvalidArgument / kNotFound from local inputs -> 2; else 1.
 int ExitCodeFor(const Error& error);

@@ -3,6 +3,7 @@
 #include "clients/cli/operations.hpp"
 #include "clients/cli/history_twin.hpp"
 #include "clients/cli/replay.hpp"
+#include "services/common/command_line.hpp"
 #include "services/dds/shutdown.hpp"
 
 #include <CLI/CLI.hpp>
@@ -246,11 +247,7 @@ int main(int argc, char** argv) {
   auto* recording_cmd = app.add_subcommand("recording", "what a recording holds: chunks, messages per topic, metadata");
   recording_cmd->add_option("file", recording_file, "the recording (MCAP)")->required()->check(CLI::ExistingFile);
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kExitOk : kExitBadArguments;
-  }
+  if (const auto code = ParseCommandLine(app, argc, argv)) return *code;
 
   global.connect.timeout = std::chrono::milliseconds(static_cast<long long>(std::ceil(timeout_s * 1000.0)));
   global.timeout_given = timeout_option->count() > 0;

@@ -4,6 +4,7 @@
 #include "clients/gateway/playback.hpp"
 #include "clients/gateway/scene.hpp"
 #include "clients/gateway/web_server.hpp"
+#include "services/common/command_line.hpp"
 #include "services/dds/shutdown.hpp"
 
 #include <CLI/CLI.hpp>
@@ -121,7 +122,7 @@ int main(int argc, char** argv) {
   app.add_option("--max-timeline-mib", timeline_mib,
                  "memory bound of the timeline's index of a recording, MiB (default 2048)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 20));
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = ParseCommandLine(app, argc, argv)) return *code;
 
   ShutdownSignal::Install();
   try {
@@ -183,9 +184,9 @@ int main(int argc, char** argv) {
                  cli::DescribeConnection(connect) + (history_file.empty() ? "" : ", timeline " + history_file));
   } catch (const Error& e) {
     std::cerr << "swarmtwin-gateway: " << e.what() << std::endl;
-    return e.code() == ErrorCode::kInvalidArgument || e.code() == ErrorCode::kNotFound ? 2 : 1;
+    return ExitCodeFor(e);
   } catch (const std::exception& e) {
     std::cerr << "swarmtwin-gateway: " << e.what() << std::endl;
-    return 1;
+    return kExitFailed;
   }
 }

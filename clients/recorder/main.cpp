@@ -1,5 +1,6 @@
 // swarmtwin-recorder: records every swarmtwin topic of a mission to MCAP. See clients/recorder/README.md.
 #include "clients/recorder/recording.hpp"
+#include "services/common/command_line.hpp"
 #include "services/common/error.hpp"
 #include "services/dds/participant.hpp"
 #include "services/dds/raw_endpoint.hpp"
@@ -138,7 +139,7 @@ int main(int argc, char** argv) {
                  "DDS Security: the mission PKI (default: $SWARMTWIN_SECURITY_DIR; none: off)");
   app.add_option("--identity", identity, "the PKI identity to record as (a monitor can read every topic, write none)")
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = ParseCommandLine(app, argc, argv)) return *code;
 
   try {
     recorder::RecordingOptions options;
@@ -209,9 +210,9 @@ int main(int argc, char** argv) {
                  static_cast<unsigned long long>(c.lost - queue.dropped()),
                  static_cast<unsigned long long>(queue.dropped()), static_cast<unsigned long long>(middleware_lost),
                  recording.files().back().c_str());
-    return c.lost == 0 ? 0 : 3;
+    return c.lost == 0 ? kExitOk : kExitDataLost;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "swarmtwin-recorder: %s\n", e.what());
-    return 1;
+    return ExitCodeFor(e);
   }
 }

@@ -1,5 +1,7 @@
 #include "services/common/command_line.hpp"
 
+#include "services/common/error.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -35,6 +37,14 @@ std::vector<std::string> SubcommandNames(const CLI::App& app) {
 }
 
 }  // namespace
+
+int ExitCodeFor(const std::exception& error) {
+  const auto* e = dynamic_cast<const Error*>(&error);
+  if (e == nullptr) return kExitFailed;
+  if (e->code() == ErrorCode::kTimeout) return kExitTimeout;
+  if (e->code() == ErrorCode::kInvalidArgument || e->code() == ErrorCode::kNotFound) return kExitBadArguments;
+  return kExitFailed;
+}
 
 std::size_t EditDistance(std::string_view a, std::string_view b) {
   // Three rows of the dynamic programme: the swap of two adjacent characters looks two rows back.

@@ -6,6 +6,7 @@
 #include "services/common/exit_codes.hpp"
 
 #include <cstddef>
+#include <exception>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -16,6 +17,11 @@ class App;
 }  // namespace CLI
 
 namespace swarmtwin {
+
+/// The exit code for an exception that ended main(): for swarmtwin::Error, kExitTimeout for
+/// kTimeout and kExitBadArguments for kInvalidArgument and kNotFound (a value or a file the command
+/// line named is wrong); kExitFailed for every other error.
+int ExitCodeFor(const std::exception& error);
 
 /// Optimal string alignment distance (Damerau–Levenshtein without repeated edits of a substring):
 /// insertions, deletions, substitutions and swaps of two adjacent characters count one each.

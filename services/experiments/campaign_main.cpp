@@ -1,5 +1,6 @@
 // swarmtwin-campaign: the paper's experiments (§6, Fig. 6) as a campaign of in-process missions.
 // See services/experiments/README.md.
+#include "services/common/command_line.hpp"
 #include "services/common/error.hpp"
 #include "services/experiments/box_plot_svg.hpp"
 #include "services/experiments/campaign.hpp"
@@ -106,7 +107,7 @@ int Run(const Options& options) {
               result.wall_s, result.jobs, result.simulated_s, result.simulated_s / std::max(result.wall_s, 1e-9));
   std::printf("wrote %s/campaign.csv, campaign_summary.csv, campaign.json (and fig6.svg unless generated)\n", dir.c_str());
 
-  if (options.dds_check_sim.empty()) return 0;
+  if (options.dds_check_sim.empty()) return kExitOk;
   int mismatches = 0;
   std::printf("\nDDS check: swarmtwin-sim (robots over Fast DDS) vs in process, first seed of each scenario\n");
   for (std::size_t s = 0; s < result.scenarios.size(); ++s) {
@@ -122,7 +123,7 @@ int Run(const Options& options) {
     for (const std::string& d : check.differences) std::printf("    %s\n", d.c_str());
     if (!check.identical()) ++mismatches;
   }
-  return mismatches == 0 ? 0 : 3;
+  return mismatches == 0 ? kExitOk : kExitCheckFailed;
 }
 
 }  // namespace
@@ -177,28 +178,28 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--dds-check", options.dds_check_sim,
                  "path of swarmtwin-sim: rerun the first seed of each scenario over DDS and compare "
-                 "(exit 3 if different); run inside tests/isolated.sh")
+                 "(exit 5 if different); run inside tests/isolated.sh")
       ->check(CLI::ExistingFile);
   app.add_option("--dds-check-timeout", options.dds_check_timeout_s, "seconds per simulator run")
       ->check(CLI::Range(1.0, 86400.0))
       ->capture_default_str();
   app.add_flag("--quiet", options.quiet, "no line per finished trial");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = swarmtwin::ParseCommandLine(app, argc, argv)) return *code;
   if (options.scenarios.empty() && options.generate == 0) {
     std::fprintf(stderr, "swarmtwin-campaign: give --scenario FILE (repeatable) or --generate N\n");
-    return 2;
+    return swarmtwin::kExitBadArguments;
   }
   if (options.generate > 0 && app.count("--trials") == 0) options.campaign.trials = 1;
   if (!options.dds_check_sim.empty() && !options.strategies.empty()) {
     // The simulator reruns the scenario file as it is, with the file's own strategy.
     std::fprintf(stderr, "swarmtwin-campaign: --dds-check cannot be combined with --strategy; give a "
                          "scenario file whose controller.strategy is set instead\n");
-    return 2;
+    return swarmtwin::kExitBadArguments;
   }
   try {
     return swarmtwin::experiments::Run(options);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "swarmtwin-campaign: %s\n", e.what());
-    return 1;
+    return swarmtwin::ExitCodeFor(e);
   }
 }

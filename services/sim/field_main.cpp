@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "services/common/command_line.hpp"
 #include "services/common/error.hpp"
 #include "services/sim/scenario.hpp"
 #include "services/world/shell_field.hpp"
@@ -70,11 +71,11 @@ int main(int argc, char** argv) {
   app.add_option("--obstacles", options.obstacles,
                  "the surface's obstacles: rigid add-ons or not part of the structure")
       ->check(CLI::IsMember({"rigid", "none"}));
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = swarmtwin::ParseCommandLine(app, argc, argv)) return *code;
   try {
     return swarmtwin::Run(options);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "swarmtwin-field: %s\n", e.what());
-    return 1;
+    return swarmtwin::ExitCodeFor(e);
   }
 }

@@ -1,4 +1,5 @@
 // swarmtwin-sim: a simulated swarm running the paper's inspection algorithm over DDS.
+#include "services/common/command_line.hpp"
 #include "services/dds/security.hpp"
 #include "services/dds/shutdown.hpp"
 #include "services/sim/scenario.hpp"
@@ -162,11 +163,11 @@ int main(int argc, char** argv) {
   app.add_option("--security", options.security_dir,
                  "DDS Security: the mission PKI of scripts/make-pki (default: $SWARMTWIN_SECURITY_DIR; "
                  "none: security off); robot N uses its identity robot-N");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = swarmtwin::ParseCommandLine(app, argc, argv)) return *code;
   try {
     return swarmtwin::sim::Run(options);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "swarmtwin-sim: %s\n", e.what());
-    return 1;
+    return swarmtwin::ExitCodeFor(e);
   }
 }

@@ -12,6 +12,7 @@
 // interface other than loopback is up (start it through tests/isolated.sh, as scripts/bench does).
 // A benchmark never fails on a number: the exit code is non-zero only if a process could not run.
 #include "bench_stats.hpp"
+#include "services/common/command_line.hpp"
 #include "services/common/error.hpp"
 #include "services/dds/request_reply.hpp"
 #include "services/sim/scenario.hpp"
@@ -770,7 +771,7 @@ int main(int argc, char** argv) {
   app.add_option("--json", o.out_json, "also write every measurement to this JSON file");
   app.add_flag("--allow-host-network", o.allow_host_network,
                "run even though a non-loopback interface exists (the profiles are loopback-only)");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = swarmtwin::ParseCommandLine(app, argc, argv)) return *code;
   o.only.insert(only.begin(), only.end());
   try {
     return swarmtwin::bench::Run(o);

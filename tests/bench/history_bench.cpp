@@ -2,6 +2,7 @@
 // and bytes per sample, the offline replay into the twin model (samples/s), building the seek
 // points, and the model at T for T across the mission, with the seek points in memory and loaded
 // from the .seek file. Prints one JSON object on stdout.
+#include "services/common/command_line.hpp"
 #include "services/scenario/site.hpp"
 #include "twin/history/mission_history.hpp"
 
@@ -31,7 +32,7 @@ int main(int argc, char** argv) {
   app.add_option("--mission-id", mission_id)->capture_default_str();
   app.add_option("--seek-interval", seek_interval_s, "mission seconds between seek points")->capture_default_str();
   app.add_option("--points", points, "how many mission times T to ask for")->check(CLI::Range(1, 100))->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = ParseCommandLine(app, argc, argv)) return *code;
   try {
     const MissionSite site = LoadMissionSiteFile(scenario);
     const auto surface = BuildSurface(site);

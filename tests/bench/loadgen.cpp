@@ -11,6 +11,7 @@
 // (--expect-total), is done when the twin's count reaches it, and sends no probes (a count that
 // others raise too cannot time a write). Prints one JSON object on stdout.
 #include "bench_stats.hpp"
+#include "services/common/command_line.hpp"
 #include "services/common/error.hpp"
 #include "services/dds/endpoint.hpp"
 #include "services/dds/request_reply.hpp"
@@ -450,15 +451,15 @@ int main(int argc, char** argv) {
   app.add_option("--expect-total", o.expect_total,
                  "done when the receiver's count reaches this (several load generators, one twin); no probes")
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = swarmtwin::ParseCommandLine(app, argc, argv)) return *code;
   if (o.expect_total > 0 && o.probe_ms > 0) {
     std::fprintf(stderr, "swarmtwin-loadgen: --probe-ms cannot time writes with --expect-total (others raise the count)\n");
-    return 2;
+    return swarmtwin::kExitBadArguments;
   }
   if (o.samples_per_robot % static_cast<std::uint64_t>(o.batch) != 0) {
     std::fprintf(stderr, "swarmtwin-loadgen: --samples-per-robot %llu is not a multiple of --batch %d\n",
                  static_cast<unsigned long long>(o.samples_per_robot), o.batch);
-    return 2;
+    return swarmtwin::kExitBadArguments;
   }
   try {
     return swarmtwin::bench::Run(o);

@@ -3,6 +3,7 @@
 // takes the vibration sample batches and robot states and counts them — no validation, no map, no
 // registry. It answers the STATUS query with samples_accepted = samples taken, so swarmtwin-loadgen
 // measures it exactly as it measures the twin. Runs until SIGINT/SIGTERM.
+#include "services/common/command_line.hpp"
 #include "services/dds/endpoint.hpp"
 #include "services/dds/shutdown.hpp"
 
@@ -19,7 +20,7 @@ int main(int argc, char** argv) {
   std::uint32_t mission_id = 1;
   CLI::App app{"swarmtwin-raw-sink: takes and counts sample batches; answers STATUS queries"};
   app.add_option("--mission-id", mission_id, "mission id of the status it answers with")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = swarmtwin::ParseCommandLine(app, argc, argv)) return *code;
   try {
     sdds::Participant participant(sdds::ParticipantOptions{.name = "swarmtwin-raw-sink"});
     std::atomic<std::uint64_t> samples{0};

@@ -26,3 +26,9 @@ add_dependencies(foreign_writer_test swarmtwin-twin)
 swarmtwin_add_isolated_test(query_client_test LABEL integration TIMEOUT 120
   SOURCES query_client_test.cpp
   LIBS swarmtwin::dds swarmtwin::test_support)
+# Every program's command line as a real process: subcommand suggestions, the shared exit codes.
+swarmtwin_add_isolated_test(exit_codes_test LABEL integration TIMEOUT 120
+  SOURCES exit_codes_test.cpp
+  LIBS swarmtwin::common swarmtwin::test_support)
+add_dependencies(exit_codes_test swarmtwin_cli swarmtwin-twin swarmtwin-sim swarmtwin-gateway swarmtwin-recorder
+  swarmtwin-field swarmtwin_campaign)

@@ -10,6 +10,7 @@
 // times in seconds since --t0-ns (CLOCK_REALTIME, shared by every process of a run; default: the
 // process's start), matched_s null if the timeout came first. It then keeps its participants
 // until SIGINT/SIGTERM, so that the others can still match them. Exit status 0, or 3 on timeout.
+#include "services/common/command_line.hpp"
 #include "services/dds/endpoint.hpp"
 #include "services/dds/shutdown.hpp"
 
@@ -77,7 +78,7 @@ int main(int argc, char** argv) {
   app.add_option("--t0-ns", t0_ns, "start of the run, ns since the epoch (CLOCK_REALTIME)");
   app.add_option("--timeout", timeout_s, "seconds after t0 to give up")->check(CLI::Range(1.0, 3600.0));
   app.add_option("--name", name, "participant name prefix (shown by DDS tools)");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = swarmtwin::ParseCommandLine(app, argc, argv)) return *code;
   try {
     const bool writes = role != "twin";
     const bool reads = role != "robot";

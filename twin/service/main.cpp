@@ -1,4 +1,5 @@
 // swarmtwin-twin: the twin service of one mission. See twin/service/README.md.
+#include "services/common/command_line.hpp"
 #include "services/dds/shutdown.hpp"
 #include "services/scenario/site.hpp"
 #include "twin/service/twin_service.hpp"
@@ -81,7 +82,7 @@ int main(int argc, char** argv) {
                  "seconds the live robots have to show a command in their state before its verification times out")
       ->check(CLI::Range(0.1, 3600.0))
       ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = ParseCommandLine(app, argc, argv)) return *code;
 
   try {
     // The twin reads only the mission site of the scenario: it knows what robots report, never
@@ -119,9 +120,9 @@ int main(int argc, char** argv) {
     service.RunUntilShutdown();
     std::fprintf(stderr, "swarmtwin-twin: stopped (signal %d), coverage %.1f %%\n",
                  ShutdownSignal::signal_number(), 100.0 * service.status().coverage_fraction);
-    return 0;
+    return kExitOk;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "swarmtwin-twin: %s\n", e.what());
-    return 1;
+    return ExitCodeFor(e);
   }
 }

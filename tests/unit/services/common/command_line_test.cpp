@@ -1,6 +1,7 @@
 // The command line every swarmtwin program shares: subcommand suggestions, the usage exit code, and
 // the exit-code table of services/common/exit_codes.hpp, which README.md documents row by row.
 #include "services/common/command_line.hpp"
+#include "services/common/error.hpp"
 
 #include <CLI/CLI.hpp>
 #include <gtest/gtest.h>
@@ -70,6 +71,14 @@ TEST(UnknownSubcommandMessage, NamesTheTypedWordAndTheNearestSubcommand) {
 TEST(UnknownSubcommandMessage, ListsEverySubcommandWhenNoneIsNear) {
   EXPECT_EQ(UnknownSubcommandMessage("swarmtwin map", "bogus", {"export", "show"}),
             "swarmtwin map: 'bogus' is not a subcommand. The subcommands are: export, show");
+}
+
+TEST(ExitCodeFor, MapsErrorCodesToTheSharedTable) {
+  EXPECT_EQ(ExitCodeFor(Error(ErrorCode::kInvalidArgument, "x")), kExitBadArguments);
+  EXPECT_EQ(ExitCodeFor(Error(ErrorCode::kNotFound, "x")), kExitBadArguments);
+  EXPECT_EQ(ExitCodeFor(Error(ErrorCode::kTimeout, "x")), kExitTimeout);
+  EXPECT_EQ(ExitCodeFor(Error(ErrorCode::kMiddleware, "x")), kExitFailed);
+  EXPECT_EQ(ExitCodeFor(std::runtime_error("x")), kExitFailed);
 }
 
 namespace {
