@@ -176,7 +176,7 @@ try {
   check(stopped.code === 0, `the recorder stopped cleanly on SIGTERM (exit ${stopped.code}): ${logOf("recorder").slice(-400)}`);
   const fullStopped = await stop(full);
   const fullLog = logOf("recorder-full");
-  check(fullStopped.code === 3, `the full-disk recorder survived to SIGTERM and exits 3 for data lost (exit ${fullStopped.code})`);
+  check(fullStopped.code === 4, `the full-disk recorder survived to SIGTERM and exits 4 for data lost (exit ${fullStopped.code})`);
   check(/\b[1-9]\d* lost\b/.test(fullLog) && /No space left on device/.test(fullLog),
         `the full-disk recorder said what it lost and why: ${fullLog.slice(-600)}`);
   console.log(`recording: ${statSync(recording).size} bytes`);
