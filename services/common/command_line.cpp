@@ -125,8 +125,10 @@ std::optional<int> ParseCommandLine(CLI::App& app, int argc, const char* const* 
         return kExitBadArguments;
       }
       if (selected->get_require_subcommand_min() > 0) {
-        std::cerr << program << ": a subcommand is required: " << JoinComma(subcommands) << " (see '" << program
-                  << " --help')\n";
+        // CLI11 reports the missing subcommand before an unknown option; name both.
+        std::cerr << program << ": "
+                  << (unmatched.empty() ? "" : "'" + unmatched.front() + "' is not an option here; ")
+                  << "a subcommand is required: " << JoinComma(subcommands) << " (see '" << program << " --help')\n";
         return kExitBadArguments;
       }
     }

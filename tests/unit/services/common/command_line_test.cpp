@@ -138,6 +138,14 @@ TEST(ParseCommandLine, ListsTheSubcommandsWhenNoneIsGiven) {
   EXPECT_EQ(p.err, "swarmtwin: a subcommand is required: status, robots, map (see 'swarmtwin --help')\n");
 }
 
+TEST(ParseCommandLine, NamesAnUnknownOptionWhereASubcommandIsRequired) {
+  const Parsed p = Parse({"--bogus"});
+  EXPECT_EQ(p.code, kExitBadArguments);
+  EXPECT_EQ(p.err,
+            "swarmtwin: '--bogus' is not an option here; a subcommand is required: status, robots, map "
+            "(see 'swarmtwin --help')\n");
+}
+
 TEST(ParseCommandLine, NamesTheOptionOfAValueOutOfRange) {
   const Parsed p = Parse({"status", "--timeout", "-1"});
   EXPECT_EQ(p.code, kExitBadArguments);
