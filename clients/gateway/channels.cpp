@@ -160,13 +160,46 @@ std::optional<Channel> FindChannel(std::uint32_t id) {
   return std::nullopt;
 }
 
+const std::vector<CommandService>& CommandServices() {
+  static const std::vector<CommandService> services{{1, "/swarmtwin/mission/pause", "pause"},
+                                                    {2, "/swarmtwin/mission/resume", "resume"},
+                                                    {3, "/swarmtwin/mission/abort", "abort"}};
+  return services;
+}
+
+json AdvertiseServicesMessage() {
+  const json request_schema{
+      {"type", "object"},
+      {"properties",
+       {{"token", {{"type", "string"}, {"description", "the gateway's operator token"}}}}},
+      {"required", {"token"}}};
+  const json response_schema{
+      {"type", "object"},
+      {"properties",
+       {{"command", {{"type", "string"}}},
+        {"phase", {{"type", "string"}, {"description", "the mission's phase after the command"}}}}}};
+  json services = json::array();
+  for (const auto& s : CommandServices()) {
+    services.push_back({{"id", s.id},
+                        {"name", s.name},
+                        {"type", "swarmtwin.MissionCommand"},
+                        {"request", {{"encoding", "json"}, {"schemaName", "swarmtwin.MissionCommandRequest"},
+                                     {"schemaEncoding", "jsonschema"}, {"schema", request_schema.dump()}}},
+                        {"response", {{"encoding", "json"}, {"schemaName", "swarmtwin.MissionCommandResponse"},
+                                      {"schemaEncoding", "jsonschema"}, {"schema", response_schema.dump()}}}});
+  }
+  return {{"op", "advertiseServices"}, {"services", services}};
+}
+
 json ServerInfoMessage(const std::string& name, const std::string& session_id,
                        const std::vector<std::string>& capabilities,
                        std::optional<std::pair<std::uint64_t, std::uint64_t>> data_range) {
   json info{{"op", "serverInfo"},
             {"name", name},
             {"capabilities", capabilities},
-            {"supportedEncodings", json::array()},
+            {"supportedEncodings", std::find(capabilities.begin(), capabilities.end(), "services") != capabilities.end()
+                                       ? json::array({"json"})
+                                       : json::array()},
             {"metadata", {{"server", "swarmtwin-gateway"}}},
             {"sessionId", session_id}};
   if (data_range) {

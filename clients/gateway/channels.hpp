@@ -45,12 +45,23 @@ std::vector<Channel> FoxgloveChannels(const nlohmann::json& schemas);
 std::optional<Channel> FindChannel(std::uint32_t id);
 
 /// The protocol's "serverInfo" message with these optional capabilities ("time",
-/// "playbackControl"); with `data_range` (log time ns) also dataStartTime and dataEndTime.
+/// "playbackControl", "services": then supportedEncodings ["json"]); with `data_range` (log time
+/// ns) also dataStartTime and dataEndTime.
 nlohmann::json ServerInfoMessage(const std::string& name, const std::string& session_id,
                                  const std::vector<std::string>& capabilities = {},
                                  std::optional<std::pair<std::uint64_t, std::uint64_t>> data_range = std::nullopt);
 /// The protocol's "advertise" message for these channels (schemaEncoding "jsonschema").
 nlohmann::json AdvertiseMessage(const std::vector<Channel>& channels = Channels());
+/// The mission commands as Foxglove services (the protocol's "services" capability): pause,
+/// resume and abort, JSON request {"token": operator token} and JSON response {"command", "phase"}.
+struct CommandService {
+  std::uint32_t id;
+  std::string name;     ///< "/swarmtwin/mission/pause", ...
+  std::string command;  ///< "pause", ...
+};
+const std::vector<CommandService>& CommandServices();
+/// The protocol's "advertiseServices" message for CommandServices (schemas in JSON Schema).
+nlohmann::json AdvertiseServicesMessage();
 /// The protocol's "status" message; level 0 info, 1 warning, 2 error.
 nlohmann::json StatusMessage(int level, const std::string& message);
 

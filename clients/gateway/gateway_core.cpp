@@ -209,6 +209,39 @@ PlaybackRequest ParsePlaybackRequest(std::string_view bytes) {
   return request;
 }
 
+ServiceCallRequest ParseServiceCallRequest(std::string_view bytes) {
+  // opcode, service id u32, call id u32, encoding length u32, encoding, payload.
+  constexpr std::size_t kFixed = 1 + 4 + 4 + 4;
+  const std::string where = "service call request: ";
+  if (bytes.size() < kFixed || bytes[0] != '\x02') {
+    ThrowInvalidArgument(where + std::to_string(bytes.size()) + " bytes; expected opcode 0x02 and at least " +
+                         std::to_string(kFixed));
+  }
+  ServiceCallRequest request{.service_id = static_cast<std::uint32_t>(GetLe(bytes, 1, 4)),
+                             .call_id = static_cast<std::uint32_t>(GetLe(bytes, 5, 4))};
+  const std::uint64_t encoding_length = GetLe(bytes, 9, 4);
+  if (encoding_length > bytes.size() - kFixed) {
+    ThrowInvalidArgument(where + "an encoding of " + std::to_string(encoding_length) + " bytes with " +
+                         std::to_string(bytes.size() - kFixed) + " left; expected it within the message");
+  }
+  request.encoding = std::string(bytes.substr(kFixed, encoding_length));
+  if (request.encoding != "json") {
+    ThrowInvalidArgument(where + "encoding \"" + request.encoding.substr(0, 16) + "\"; expected \"json\"");
+  }
+  request.payload = std::string(bytes.substr(kFixed + encoding_length));
+  return request;
+}
+
+std::string ServiceCallResponseFrame(std::uint32_t service_id, std::uint32_t call_id, const std::string& payload) {
+  std::string frame(1, '\x03');
+  PutLe(frame, service_id, 4);
+  PutLe(frame, call_id, 4);
+  PutLe(frame, 4, 4);
+  frame += "json";
+  frame += payload;
+  return frame;
+}
+
 std::string GenerateToken() {
   std::ifstream random("/dev/urandom", std::ios::binary);
   unsigned char bytes[32];
@@ -532,11 +565,14 @@ std::shared_ptr<Session> GatewayCore::OpenSession(std::string_view subprotocol) 
       capabilities.push_back("playbackControl");
       range = options_.playback->TimeRange();  // outside mutex_: Control holds its lock and calls On*
     }
+  } else {
+    capabilities.push_back("services");  // the mission commands, for a live mission only
   }
   std::lock_guard lock(mutex_);
   auto session = std::make_shared<Session>(next_session_++, options_.client_queue_bytes, sdk);
   PushControl(*session, ServerInfoMessage(options_.server_name, std::to_string(session->id()), capabilities, range));
   PushControl(*session, AdvertiseMessage(channels_));
+  if (!options_.playback) PushControl(*session, AdvertiseServicesMessage());
   sessions_.push_back(session);
   connections_->Increment();
   clients_->Set(static_cast<double>(sessions_.size()));
@@ -703,6 +739,10 @@ bool GatewayCore::HandleClientBinary(Session& session, std::string_view bytes) {
                       std::to_string(options_.max_client_message_bytes) + " bytes; closing");
     return false;
   }
+  if (!bytes.empty() && bytes[0] == '\x02' && options_.playback == nullptr) {
+    CallService(session, bytes);
+    return true;
+  }
   const bool playback_request = !bytes.empty() && bytes[0] == '\x03';
   if (!playback_request || options_.playback == nullptr || !session.sdk()) {
     RefuseMessage(session, "binary",
@@ -710,7 +750,7 @@ bool GatewayCore::HandleClientBinary(Session& session, std::string_view bytes) {
                       (bytes.empty() ? std::string("none") : std::to_string(static_cast<unsigned char>(bytes[0]))) +
                       ") refused; this server takes " +
                       (options_.playback ? "only playback control requests (opcode 3) of foxglove.sdk.v1 clients"
-                                         : "no binary message (no clientPublish, services or playbackControl)"));
+                                         : "only service call requests (opcode 2; no clientPublish)"));
     return true;
   }
   PlaybackRequest request;
@@ -722,6 +762,49 @@ bool GatewayCore::HandleClientBinary(Session& session, std::string_view bytes) {
   }
   options_.playback->Control(request);  // it broadcasts the state it reached
   return true;
+}
+
+void GatewayCore::CallService(Session& session, std::string_view bytes) {
+  ServiceCallRequest call;
+  try {
+    call = ParseServiceCallRequest(bytes);
+  } catch (const Error& e) {
+    RefuseMessage(session, "service_call", e.what());
+    return;
+  }
+  const auto fail = [&](const char* result, const std::string& command, const std::string& message) {
+    commands_->Add({{"command", command}, {"result", result}}).Increment();
+    PushControl(session, {{"op", "serviceCallFailure"}, {"serviceId", call.service_id}, {"callId", call.call_id},
+                          {"message", message}});
+  };
+  const auto& services = CommandServices();
+  const auto service = std::find_if(services.begin(), services.end(), [&](const auto& s) { return s.id == call.service_id; });
+  if (service == services.end()) {
+    fail("unknown_command", "unknown",
+         "service " + std::to_string(call.service_id) + " is not advertised; expected 1 (pause), 2 (resume) or 3 (abort)");
+    return;
+  }
+  const json request = json::parse(call.payload, nullptr, false);
+  if (!request.is_object() || !request.contains("token") || !request["token"].is_string()) {
+    fail("no_token", service->command,
+         service->name + ": the request must be a JSON object with \"token\" (the operator token) as a string");
+    return;
+  }
+  if (!ConstantTimeEqual(Trim(request["token"].get<std::string>()), options_.operator_token)) {
+    fail("bad_token", service->command, service->name + ": the operator token does not match; command refused");
+    return;
+  }
+  try {
+    const json status = Timed("COMMAND", [&] { return twin_.Command(service->command); });
+    commands_->Add({{"command", service->command}, {"result", "ok"}}).Increment();
+    const json response{{"command", service->command}, {"phase", status.value("phase", std::string())}};
+    session.queue_.Push({.frame_class = FrameClass::kControl,
+                         .payload = std::make_shared<const std::string>(
+                             ServiceCallResponseFrame(call.service_id, call.call_id, response.dump())),
+                         .binary = true});
+  } catch (const Error& e) {
+    fail("twin_error", service->command, service->name + ": " + e.what());
+  }
 }
 
 void GatewayCore::ResetPicture() {

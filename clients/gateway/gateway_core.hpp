@@ -104,6 +104,19 @@ std::string TimeFrame(std::uint64_t time_ns);
 /// the speed (finite, 0 < speed <= 1000), the request id's length or UTF-8.
 PlaybackRequest ParsePlaybackRequest(std::string_view bytes);
 
+/// A SERVICE_CALL_REQUEST (client opcode 2): service id, call id, encoding, payload.
+struct ServiceCallRequest {
+  std::uint32_t service_id{0};
+  std::uint32_t call_id{0};
+  std::string encoding;
+  std::string payload;
+};
+/// @throws swarmtwin::Error (kInvalidArgument) naming what is wrong for a message too short, an
+/// encoding length past the end, or an encoding other than "json".
+ServiceCallRequest ParseServiceCallRequest(std::string_view bytes);
+/// The binary SERVICE_CALL_RESPONSE frame (server opcode 3) with a JSON payload.
+std::string ServiceCallResponseFrame(std::uint32_t service_id, std::uint32_t call_id, const std::string& payload);
+
 /// What the core asks of a recording's playback (only a gateway serving --recording has one).
 /// Control calls back into the core (BroadcastPlaybackState, ResetPicture, On*): the core calls
 /// it without its lock.
@@ -239,11 +252,14 @@ class GatewayCore {
   /// Handles one client text message (subscribe, unsubscribe). Bad input is answered with a
   /// status message and counted. Returns false if the connection should close.
   bool HandleClientText(Session& session, std::string_view text);
-  /// Binary client messages: a PLAYBACK_CONTROL_REQUEST of a foxglove.sdk.v1 client when the
-  /// gateway plays a recording (its answer, the PLAYBACK_STATE, goes to every such client);
-  /// anything else is refused (no clientPublish or services), answered and counted. Returns false
-  /// if the connection should close.
+  /// Binary client messages: a SERVICE_CALL_REQUEST for a live mission (CallService); a
+  /// PLAYBACK_CONTROL_REQUEST of a foxglove.sdk.v1 client when the gateway plays a recording (its
+  /// answer, the PLAYBACK_STATE, goes to every such client); anything else is refused (no
+  /// clientPublish), answered and counted. Returns false if the connection should close.
   bool HandleClientBinary(Session& session, std::string_view bytes);
+  /// A mission command as a Foxglove service call: the token in the request, the twin's answer
+  /// (or a serviceCallFailure naming why) to this session only. Blocks for the twin's reply.
+  void CallService(Session& session, std::string_view bytes);
   void CloseSession(Session& session);
   /// A frame went out to a client (counted for /metrics).
   void CountSent(std::size_t frames) { frames_sent_->Increment(static_cast<double>(frames)); }

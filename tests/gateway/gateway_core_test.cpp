@@ -143,13 +143,21 @@ TEST(MessageDataFrame, IsOpcodeSubscriptionTimeThenPayload) {
   EXPECT_EQ(f.substr(13), "{}");
 }
 
-TEST(GatewayCore, NewSessionGetsServerInfoThenAdvertise) {
+TEST(GatewayCore, NewSessionGetsServerInfoThenAdvertiseThenTheCommandServices) {
   FixedTwin twin;
   GatewayCore core(Options(), twin);
   auto s = core.OpenSession();
   const auto frames = Drain(*s);
-  ASSERT_EQ(frames.size(), 2u);
-  EXPECT_EQ(json::parse(*frames[0].payload)["op"], "serverInfo");
+  ASSERT_EQ(frames.size(), 3u);
+  const json info = json::parse(*frames[0].payload);
+  EXPECT_EQ(info["op"], "serverInfo");
+  EXPECT_EQ(info["capabilities"], json({"services"}));
+  EXPECT_EQ(info["supportedEncodings"], json({"json"}));
+  const json services = json::parse(*frames[2].payload);
+  EXPECT_EQ(services["op"], "advertiseServices");
+  ASSERT_EQ(services["services"].size(), 3u);
+  EXPECT_EQ(services["services"][0]["name"], "/swarmtwin/mission/pause");
+  EXPECT_NO_THROW(json::parse(services["services"][0]["request"]["schema"].get<std::string>()));
   const json advertise = json::parse(*frames[1].payload);
   EXPECT_EQ(advertise["op"], "advertise");
   ASSERT_EQ(advertise["channels"].size(), 5u);
@@ -485,8 +493,49 @@ TEST(GatewayCore, RefusesBinaryMessagesWithoutAPlayback) {
   auto s = core.OpenSession("foxglove.sdk.v1");
   Drain(*s);
   EXPECT_TRUE(core.HandleClientBinary(*s, PlaybackRequestBytes(0, 1.0f, std::nullopt, "")));
-  EXPECT_NE(LastControl(*s)["message"].get<std::string>().find("no clientPublish, services or playbackControl"),
+  EXPECT_NE(LastControl(*s)["message"].get<std::string>().find("only service call requests (opcode 2; no clientPublish)"),
             std::string::npos);
+  core.CloseSession(*s);
+}
+
+std::string ServiceCall(std::uint32_t service, std::uint32_t call, const std::string& encoding, const std::string& payload) {
+  std::string bytes(1, '\x02');
+  for (const std::uint32_t v : {service, call, static_cast<std::uint32_t>(encoding.size())}) {
+    for (int i = 0; i < 4; ++i) bytes.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+  }
+  return bytes + encoding + payload;
+}
+
+TEST(GatewayCore, CommandServicesNeedTheOperatorTokenAndAnswerTheCaller) {
+  FixedTwin twin;
+  GatewayCore core(Options(), twin);
+  auto s = core.OpenSession();
+  Drain(*s);
+  core.HandleClientBinary(*s, ServiceCall(1, 7, "json", R"({})"));
+  json failure = LastControl(*s);
+  EXPECT_EQ(failure["op"], "serviceCallFailure");
+  EXPECT_EQ(failure["callId"], 7);
+  EXPECT_NE(failure["message"].get<std::string>().find("\"token\""), std::string::npos) << failure;
+  core.HandleClientBinary(*s, ServiceCall(1, 8, "json", R"({"token": "wrong"})"));
+  EXPECT_NE(LastControl(*s)["message"].get<std::string>().find("does not match"), std::string::npos);
+  core.HandleClientBinary(*s, ServiceCall(9, 9, "json", R"({"token": "x"})"));
+  EXPECT_NE(LastControl(*s)["message"].get<std::string>().find("service 9 is not advertised"), std::string::npos);
+  core.HandleClientBinary(*s, ServiceCall(1, 10, "cdr", ""));
+  EXPECT_NE(LastControl(*s)["message"].get<std::string>().find("expected \"json\""), std::string::npos);
+  core.HandleClientBinary(*s, std::string("\x02\x01", 2));
+  EXPECT_NE(LastControl(*s)["message"].get<std::string>().find("at least 13"), std::string::npos);
+  EXPECT_TRUE(twin.commands.empty());
+
+  core.HandleClientBinary(*s, ServiceCall(1, 11, "json", R"({"token": ")" + Options().operator_token + R"("})"));
+  EXPECT_EQ(twin.commands, std::vector<std::string>{"pause"});
+  const auto frames = Drain(*s);
+  ASSERT_EQ(frames.size(), 1u);
+  ASSERT_TRUE(frames[0].binary);
+  const std::string& f = *frames[0].payload;
+  EXPECT_EQ(static_cast<unsigned char>(f[0]), 0x03);
+  EXPECT_EQ(static_cast<unsigned char>(f[5]), 11);  // the call id
+  EXPECT_EQ(f.substr(13, 4), "json");
+  EXPECT_EQ(json::parse(f.substr(17))["command"], "pause");
   core.CloseSession(*s);
 }
 

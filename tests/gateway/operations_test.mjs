@@ -5,9 +5,11 @@
 // robot_lost alarm naming robot 2; it shows in `swarmtwin alarms`, `swarmtwin events`,
 // /api/events, /api/alarms, /metrics (swarmtwin_alarm_active) and the page's panels; the
 // acknowledgement is refused without the operator token and recorded with it, naming who; an
-// unknown alarm id is refused naming the listed ones; the recording holds the event topic.
+// unknown alarm id is refused naming the listed ones; the recording holds the event topic. The
+// commands are Foxglove services too: @foxglove/ws-protocol's client calls resume without the
+// token (a serviceCallFailure) and with it (the response names the phase).
 import { execFile } from "node:child_process";
-import { withMission, cliJson, check, waitFor, bins } from "./harness.mjs";
+import { withMission, cliJson, check, waitFor, bins, requireNpm } from "./harness.mjs";
 import { openBrowser } from "./browser.mjs";
 
 // The CLI's exit code, stdout and stderr, whatever the code.
@@ -128,4 +130,29 @@ await withMission({ startSim: false, lease: 3, record: true }, 240000, async (mi
   const recording = JSON.parse((await run(["recording", mission.recording, "--json"])).stdout);
   check(recording.topics["swarmtwin/twin/event"] > 0 && recording.topics["swarmtwin/twin/alarms"] > 0,
         `the recording holds the events (${recording.topics["swarmtwin/twin/event"]}) and alarm lists (${recording.topics["swarmtwin/twin/alarms"]})`);
+
+  const { FoxgloveClient } = requireNpm("@foxglove/ws-protocol");
+  const WebSocket = requireNpm("ws");
+  const client = new FoxgloveClient({ ws: new WebSocket(`ws://127.0.0.1:${mission.port}/`, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]) });
+  const seen = { info: null, services: null, responses: [], failures: [] };
+  client.on("serverInfo", (info) => { seen.info = info; });
+  client.on("advertiseServices", (services) => { seen.services = services; });
+  client.on("serviceCallResponse", (r) => seen.responses.push(r));
+  client.on("serviceCallFailure", (f) => seen.failures.push(f));
+  await waitFor(() => seen.info && seen.services, 10000, "serverInfo and advertiseServices");
+  const resumeService = seen.services.find((s) => s.name === "/swarmtwin/mission/resume");
+  check(seen.info.capabilities.includes("services") && resumeService && resumeService.request.encoding === "json",
+        `the gateway advertises ${seen.services.map((s) => s.name).join(", ")} as services`);
+  const call = (callId, payload) => client.sendServiceCallRequest({ serviceId: resumeService.id, callId, encoding: "json",
+                                                                     data: new TextEncoder().encode(JSON.stringify(payload)) });
+  call(1, {});
+  await waitFor(() => seen.failures.length === 1, 10000, "a serviceCallFailure for the call without the token");
+  check(seen.failures[0].callId === 1 && /token/.test(seen.failures[0].message) && (await cliJson(["status"])).phase === "PAUSED",
+        `a resume call without the token fails ("${seen.failures[0].message}") and the mission stays PAUSED`);
+  call(2, { token: mission.token });
+  await waitFor(() => seen.responses.length === 1, 20000, "the resume call's response");
+  const answer = JSON.parse(new TextDecoder().decode(seen.responses[0].data));
+  check(seen.responses[0].callId === 2 && answer.command === "resume" && answer.phase === "RUNNING",
+        `with the token it answers ${JSON.stringify(answer)}`);
+  client.close();
 });
