@@ -237,6 +237,14 @@ void QuerySeeds() {
   Write("query", "command-pause", Cdr<msg::QueryRequestPubSubType>(command));
   command.command(msg::COMMAND_KIND_RESUME);
   Write("query", "command-resume", Cdr<msg::QueryRequestPubSubType>(command));
+  msg::QueryRequest events = Request(msg::QUERY_KIND_EVENTS);
+  events.since_seq(1);
+  Write("query", "events", Cdr<msg::QueryRequestPubSubType>(events));
+  Write("query", "alarms", Cdr<msg::QueryRequestPubSubType>(Request(msg::QUERY_KIND_ALARMS)));
+  msg::QueryRequest commands = Request(msg::QUERY_KIND_COMMANDS);
+  Write("query", "commands", Cdr<msg::QueryRequestPubSubType>(commands));
+  commands.command_id(12345);
+  Write("query", "commands-unknown-id", Cdr<msg::QueryRequestPubSubType>(commands));
   Write("query", "unknown-kind", Cdr<msg::QueryRequestPubSubType>(Request(static_cast<msg::QueryKind>(99))));
   Write("query", "truncated", Truncated(Cdr<msg::QueryRequestPubSubType>(at), 17));
 }

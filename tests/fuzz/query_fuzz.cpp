@@ -66,7 +66,30 @@ const TwinModel& Model() {
   return model;
 }
 
+// Events, alarms and commands as a twin with a lost robot and an applied pause holds them.
+const OperationsMonitor& Operations() {
+  static const OperationsMonitor monitor = [] {
+    OperationsMonitor m;
+    const MissionStatus status = Model().status();
+    std::vector<RobotView> robots = Model().robots();
+    for (auto& r : robots) r.lost = true;
+    m.Observe({status, robots, Model().sources(), 1, "disk full"}, fuzz::Now(), 1);
+    MissionCommandRecord pause;
+    pause.kind = MissionCommandKind::kPause;
+    pause.seq = 5;
+    m.CommandHandled(pause, "fuzz", std::nullopt, {.applied = true, .message = "RUNNING -> PAUSED"}, robots, fuzz::Now(),
+                     6.0, 2);
+    return m;
+  }();
+  return monitor;
+}
+
 std::vector<msg::QueryReply> Answer(const msg::QueryRequest& request) {
+  if (request.kind() == msg::QUERY_KIND_EVENTS || request.kind() == msg::QUERY_KIND_ALARMS ||
+      request.kind() == msg::QUERY_KIND_COMMANDS) {
+    static std::mutex mutex;
+    return twin::AnswerOperations(request, mutex, Operations(), fuzz::kMission, ShardId{});
+  }
   if (request.kind() != msg::QUERY_KIND_COMMAND) {
     static std::mutex mutex;
     return AnswerRead(request, mutex, Model(), twin::ServiceStatus{});
