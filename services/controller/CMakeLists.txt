@@ -1,6 +1,8 @@
 # The inspection algorithm (paper Algorithm 1): pure C++, no DDS, no JSON.
 add_library(swarmtwin_controller
   controller.cpp controller.hpp
+  cue.hpp
+  declaration_policy.cpp declaration_policy.hpp
   directed_walk.cpp directed_walk.hpp
   levy_walk.cpp levy_walk.hpp
   motion.cpp motion.hpp

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <utility>
@@ -47,34 +48,32 @@ bool IsWalkingState(ControlState state) {
 // walks to it by the planner (Strategy::kSweep).
 constexpr int kRejoinSteps = 20;
 constexpr double kRejoinDistanceM = 0.5;
-// SweepParams::split_peaks: the weaker of two sources, in cue amplitudes (k_sigma noise σ). The
-// true second sources of split peaks in the generated sets were 1.7-7 e-4 m/s²; the false ones
-// (a shadow or a flank reshaped) 1.1-1.4 e-4 m/s², at a cue of 1.0e-4.
-constexpr double kSplitWeakerCues = 1.5;
-// SweepParams::joint_fit: fits repeated from where a candidate's centre stopped at its limit.
-constexpr int kJointRefits = 2;
-// SweepParams::refine_declarations: refinements per declaration at most. Each moves a source by
-// more than refine_min_shift_m and within max_shift_m of where it was declared, so a couple
-// settle it; the bound keeps two robots' fits from answering each other without end.
-constexpr int kMaxRefinements = 3;
-// SweepParams::declare_fitted: a fitted source is declared only if this many robots have readings
-// within its 1σ ellipse (two, as a niche), and names at most kMaxFittedNiche of them (the
-// contract's MAX_NICHE_MEMBERS).
-constexpr std::size_t kMinFittedWitnesses = 2;
-constexpr std::size_t kMaxFittedNiche = 8;
-// ... and only if its amplitude stands this many cues above the background: twice a cue, as it is
-// declared without a climb. The false ones seen in the generated sets were 1.6-2.4e-4 m/s², most
-// below 1.9e-4, the true 2.9-7.3e-4, at a cue of 1.0e-4 (1.5 cues, the split's: 2 false more).
-constexpr double kFittedCues = 2.0;
-// The refinement's fit adds an extra source while chi2 per reading stays above this (and below
-// JointFitParams::adequate_chi2, 3, the fit explains the readings): a source with no peak of its
-// own stretched into one model with its neighbour leaves 2-3 per reading; a lone source's fit
-// leaves 1-1.5. The trials behind these rules: EXPERIMENTS.md §4, "The cases behind the
-// controller's rules".
-constexpr double kRefineGrowChi2 = 2.0;
-
 int StepsFor(double distance_m, double step_m) {
   return static_cast<int>(std::ceil(distance_m / step_m));
+}
+
+// The sweep explains readings by the declared sources' models (SweepParams::explain_declared);
+// the paper, and the sweep without them, takes readings as they are.
+std::unique_ptr<DeclarationPolicy> MakeDeclarationPolicy(const Surface& surface, const ControllerParams& params) {
+  if (params.strategy != Strategy::kSweep || !params.sweep.explain_declared) {
+    return std::make_unique<RawReadingsPolicy>();
+  }
+  const SweepParams& sweep = params.sweep;
+  DeclaredFieldPolicyParams policy;
+  policy.cue = params.cue;
+  policy.field = sweep.declared_field;
+  policy.refit_period_steps = sweep.refit_period_steps;
+  policy.declared_exclusion_m = sweep.declared_exclusion_m;
+  policy.flank_check = sweep.flank_check;
+  policy.flank_margin = sweep.flank_margin;
+  policy.joint_fit = sweep.joint_fit;
+  policy.joint_min_chi2_drop = sweep.joint_min_chi2_drop;
+  policy.joint = sweep.joint;
+  policy.split_peaks = sweep.split_peaks;
+  policy.refine_declarations = sweep.refine_declarations;
+  policy.refine_min_shift_m = sweep.refine_min_shift_m;
+  policy.declare_fitted = sweep.declare_fitted;
+  return std::make_unique<DeclaredFieldPolicy>(surface, policy, params.confirmation.bracket);
 }
 
 }  // namespace
@@ -116,7 +115,6 @@ Controller::Controller(RobotId id, const Surface& surface, ControllerParams para
       params_(std::move(params)),
       rng_(seed),
       niche_bracket_(params_.confirmation.bracket),
-      raw_bracket_(params_.confirmation.bracket),
       planner_(surface, params_.planner) {
   params_.Validate();
   if (params_.wait_for_start) {
@@ -124,13 +122,10 @@ Controller::Controller(RobotId id, const Surface& surface, ControllerParams para
     mode_ = ControlState::kPaused;
     reported_ = ControlState::kPaused;
   }
+  policy_ = MakeDeclarationPolicy(surface_, params_);
   if (params_.strategy == Strategy::kSweep) {
     params_.exclusion_radius_m = params_.sweep.exclusion_radius_m;
     sweeper_.emplace(id_, surface_, params_.sweep);
-    if (params_.sweep.explain_declared) {
-      declared_field_.emplace(surface_, params_.cue.background_mps2, params_.cue.noise_sigma_mps2,
-                              params_.sweep.declared_field);
-    }
     if (started_) {
       EnterSweep();
       reported_ = mode_;
@@ -161,14 +156,7 @@ ControllerOutput Controller::Step(const RobotObservation& observation, const Swa
   out.outbox.robot_id = id_;
   HandlePeerStates(inbox.states);
   HandleCommands(inbox.commands, out);
-  if (declared_field_) {
-    for (const Sample& sample : inbox.samples) declared_field_->Observe(sample);
-    declared_field_->Observe(Sample{id_, sample_seq_, time_s_, uv_S_, observation.amplitude_mps2});
-    if (++steps_since_refit_ >= params_.sweep.refit_period_steps) {
-      declared_field_->Refit();
-      steps_since_refit_ = 0;
-    }
-  }
+  policy_->Observe(inbox.samples, Sample{id_, sample_seq_, time_s_, uv_S_, observation.amplitude_mps2});
   HandleDeclarations(inbox.declarations, replica, out);
   if (IsActive()) {
     HandleSamples(inbox.samples);
@@ -354,7 +342,7 @@ void Controller::HandleSamples(const std::vector<Sample>& samples) {
       if (surface_.Distance(sample.uv_S, pbest_.uv_S) > kRejoinDistanceM) continue;
       partner_arrived_ = true;
     }
-    const double amplitude = Effective(sample.uv_S, sample.amplitude_mps2);
+    const double amplitude = policy_->Effective(sample.uv_S, sample.amplitude_mps2);
     if (!partner_best_) {
       partner_best_ = BestReading{sample.uv_S, amplitude};
     } else {
@@ -480,7 +468,7 @@ bool Controller::NearActiveNiche(const Uv& uv_S) const {
 }
 
 bool Controller::CueDetected(double amplitude_mps2) const {
-  const double margin_mps2 = declared_field_ ? declared_field_->Uncertainty(uv_S_) : 0.0;
+  const double margin_mps2 = policy_->CueMargin(uv_S_);
   return amplitude_mps2 > params_.cue.threshold_mps2() + margin_mps2 &&
          !NearDeclaredSource(uv_S_, amplitude_mps2) &&
          !NearActiveNiche(uv_S_) && !NearAbandonedPeak(uv_S_);
@@ -517,75 +505,22 @@ bool Controller::YieldsToOtherNiche() const {
 void Controller::AddNicheReading(const BestReading& reading) {
   niche_bracket_.Add(surface_, reading.uv_S, reading.amplitude_mps2);
   if (sweeper_) niche_readings_.push_back(reading);
-  if (declared_field_ && params_.sweep.flank_check) {
-    raw_bracket_.Add(surface_, reading.uv_S, reading.amplitude_mps2 + declared_field_->Explained(reading.uv_S));
-  }
+  policy_->AddNicheReading(reading.uv_S, reading.amplitude_mps2);
 }
 
-bool Controller::ConfirmationHolds() const {
+NichePeak Controller::CurrentPeak() const {
+  return NichePeak{niche_id_, *niche_bracket_.best_uv_S(), niche_bracket_.best_mps2(), revisit_niche_};
+}
+
+bool Controller::ConfirmationHolds() {
   if (!initiator_ || !partner_ || !partner_best_) return false;
   return surface_.Distance(pbest_.uv_S, partner_best_->uv_S) <= params_.confirmation.radius_m &&
-         niche_bracket_.Complete(surface_) && NotADeclaredFlank();
-}
-
-bool Controller::NotADeclaredFlank() const {
-  if (declared_field_ && params_.sweep.joint_fit) return JointFitNeedsSource();
-  if (!declared_field_ || !params_.sweep.flank_check) return true;
-  // Where the declared sources explain little, the unexplained peak is the field's own.
-  const double explained_mps2 = declared_field_->Explained(*niche_bracket_.best_uv_S());
-  if (explained_mps2 <= params_.sweep.declared_field.floor_sigmas * params_.cue.noise_sigma_mps2) return true;
-  // A second source with a peak of its own is a peak of the raw readings too; a flank that a
-  // misfit model leaves unexplained is not (its raw readings rise towards the declared source).
-  if (raw_bracket_.Complete(surface_)) return true;
-  // Two sources whose fields merge into one maximum: only a residual well above what the
-  // models' misfit could leave counts.
-  return niche_bracket_.best_mps2() >=
-         params_.cue.threshold_mps2() + params_.sweep.flank_margin * explained_mps2;
-}
-
-bool Controller::JointFitNeedsSource() const {
-  const Uv& peak_S = *niche_bracket_.best_uv_S();
-  if (joint_verdict_ && joint_verdict_->niche_id == niche_id_ && joint_verdict_->peak_uv_S == peak_S) {
-    return joint_verdict_->needs_source;
-  }
-  const JointFitParams& joint = params_.sweep.joint;
-  const auto at_limit = [&](const CandidateFit& f) { return f.shift_m >= 0.95 * joint.max_shift_m; };
-  CandidateFit fit = declared_field_->FitCandidate(peak_S, niche_bracket_.best_mps2(), joint);
-  // A centre held at the limit of its shift is pulled elsewhere: the niche's peak is not the
-  // source's own, but a misplaced neighbour's model may have pushed it off (a neighbour declared
-  // between two sources). The fit is repeated from where it stopped, up to kJointRefits times;
-  // a source found that way must also explain the readings (chi2 per reading adequate).
-  bool refitted = false;
-  for (int refit = 0; refit < kJointRefits && fit.declared_nearby > 0 && at_limit(fit); ++refit) {
-    fit = declared_field_->FitCandidate(fit.candidate.uv_S, fit.candidate.amplitude_mps2, joint);
-    refitted = true;
-  }
-  JointVerdict verdict{niche_id_, peak_S, true, std::nullopt};
-  if (fit.declared_nearby > 0) {
-    // A revisit's climb starts on a declared source's flank by construction, as a refit's
-    // candidate ends up beside one: where the joint fit leaves much unexplained (an obstacle's
-    // shadow under a declared source's model), the chi2 drop alone declared false sources there.
-    const bool adequate = !(refitted || revisit_niche_) ||
-                          fit.chi2_with <= joint.adequate_chi2 * static_cast<double>(fit.readings);
-    verdict.needs_source = fit.chi2_without - fit.chi2_with >= params_.sweep.joint_min_chi2_drop &&
-                           !at_limit(fit) && adequate &&
-                           fit.nearest_other_m >= params_.sweep.declared_exclusion_m;
-    // A centre behind an obstacle from the niche's peak was fitted to other readings than the
-    // niche's (the fit leaves out the readings in a centre's shadow): the niche's peak is the
-    // better place: refitted round a box, such a centre came to rest 1.3 m from a peak 0.26 m
-    // from its source.
-    if (verdict.needs_source && surface_.Contains(fit.candidate.uv_S) &&
-        surface_.ObstaclesCrossed(peak_S, fit.candidate.uv_S) == 0) {
-      verdict.fitted_uv_S = fit.candidate.uv_S;
-    }
-  }
-  joint_verdict_ = verdict;
-  return verdict.needs_source;
+         niche_bracket_.Complete(surface_) && policy_->NeedsSource(CurrentPeak());
 }
 
 void Controller::UpdateMode(const RobotObservation& observation, const CoverageMap& replica,
                             ControllerOutput& out) {
-  const double amplitude = Effective(observation.uv_S, observation.amplitude_mps2);
+  const double amplitude = policy_->Effective(observation.uv_S, observation.amplitude_mps2);
   switch (mode_) {
     case ControlState::kRandomWalk:
     case ControlState::kDirectedWalk:
@@ -794,11 +729,9 @@ void Controller::EnterDirectedWalk(const CoverageMap& replica) {
 }
 
 bool Controller::StartRevisit() {
-  if (!declared_field_ || !params_.sweep.revisit ||
-      revisited_S_.size() >= static_cast<std::size_t>(params_.sweep.max_revisits)) {
+  if (!params_.sweep.revisit || revisited_S_.size() >= static_cast<std::size_t>(params_.sweep.max_revisits)) {
     return false;
   }
-  declared_field_->Refit();
   const auto revisited = [&](const Uv& uv_S) {
     return std::any_of(revisited_S_.begin(), revisited_S_.end(), [&](const Uv& before_S) {
       return surface_.Distance(uv_S, before_S) <= params_.sweep.revisit_radius_m;
@@ -806,8 +739,7 @@ bool Controller::StartRevisit() {
   };
   std::optional<Uv> nearest_S;
   double nearest_m = std::numeric_limits<double>::infinity();
-  for (const auto& [uv_S, unexplained_mps2] :
-       declared_field_->UnexplainedCues(params_.cue.threshold_mps2())) {
+  for (const auto& [uv_S, unexplained_mps2] : policy_->UnexplainedCues(params_.cue.threshold_mps2())) {
     if (NearDeclaredSource(uv_S, unexplained_mps2) || NearActiveNiche(uv_S) || NearAbandonedPeak(uv_S) ||
         revisited(uv_S)) {
       continue;
@@ -856,7 +788,7 @@ void Controller::EnterPso(const BestReading& start, bool initiator, ControllerOu
   if (!initiator) return;  // a recruit keeps its niche
   initiator_ = true;
   niche_bracket_.Reset();
-  raw_bracket_.Reset();
+  policy_->BeginNiche();
   niche_readings_.clear();
   AddNicheReading(start);
   niche_id_ = (static_cast<std::uint64_t>(id_.value()) << 32) | ++niche_counter_;
@@ -899,14 +831,8 @@ void Controller::Declare(const CoverageMap& replica, ControllerOutput& out) {
   declaration.robot_id = id_;
   declaration.seq = declaration_seq_++;
   declaration.mission_time_s = time_s_;
-  declaration.uv_S = *niche_bracket_.best_uv_S();
-  if (sweeper_) declaration.uv_S = PeakCentroid();
-  // SweepParams::joint_fit: where the joint fit needed a source, at its fitted centre.
-  if (params_.sweep.joint_fit && joint_verdict_ && joint_verdict_->niche_id == niche_id_ &&
-      joint_verdict_->fitted_uv_S) {
-    declaration.uv_S = *joint_verdict_->fitted_uv_S;
-  }
-  if (const std::optional<Uv> split_S = SplitSource()) declaration.uv_S = *split_S;
+  const Uv proposed_S = sweeper_ ? PeakCentroid() : *niche_bracket_.best_uv_S();
+  declaration.uv_S = policy_->DeclaredPosition(CurrentPeak(), proposed_S);
   declaration.peak_mps2 = niche_bracket_.best_mps2();
   declaration.niche_members = {id_, *partner_};
   seen_declarations_.insert({declaration.robot_id, declaration.seq});
@@ -916,127 +842,19 @@ void Controller::Declare(const CoverageMap& replica, ControllerOutput& out) {
   EnterDirectedWalk(replica);
 }
 
-std::optional<Uv> Controller::SplitSource() const {
-  if (!declared_field_ || !params_.sweep.split_peaks) return std::nullopt;
-  const Uv& peak_S = *niche_bracket_.best_uv_S();
-  const PeakSplit split = declared_field_->SplitPeak(peak_S, niche_bracket_.best_mps2(), params_.sweep.joint);
-  // Two sources must explain the readings (chi2 per reading adequate), and the weaker stand
-  // clear of the cue threshold: a pair that only reshapes an obstacle's shadow or a declared
-  // source's misfit flank leaves much unexplained or makes a weak second source.
-  const double readings = static_cast<double>(split.readings);
-  const bool two = split.chi2_one - split.chi2_two >= params_.sweep.joint_min_chi2_drop &&
-                   split.chi2_two <= params_.sweep.joint.adequate_chi2 * readings &&
-                   surface_.Distance(split.stronger.uv_S, split.weaker.uv_S) >= params_.sweep.declared_exclusion_m &&
-                   split.weaker.amplitude_mps2 >= kSplitWeakerCues * params_.cue.k_sigma * params_.cue.noise_sigma_mps2 &&
-                   surface_.Contains(split.stronger.uv_S) && surface_.Contains(split.weaker.uv_S);
-  if (!two) return std::nullopt;
-  // The one of the two nearer the niche's peak: the other is left unexplained, a cue of its own.
-  return surface_.Distance(peak_S, split.stronger.uv_S) <= surface_.Distance(peak_S, split.weaker.uv_S)
-             ? split.stronger.uv_S
-             : split.weaker.uv_S;
-}
-
-double Controller::Effective(const Uv& uv_S, double amplitude_mps2) const {
-  return declared_field_ ? declared_field_->Unexplained(uv_S, amplitude_mps2) : amplitude_mps2;
-}
-
 void Controller::AddKnownSource(const SourceDeclaration& declaration) {
   known_sources_.push_back(declaration);
-  if (declared_field_) {
-    declared_field_->AddSource(declaration);
-    declared_field_->Refit();
-  }
+  policy_->AddSource(declaration);
 }
 
 void Controller::RefineDeclarations(ControllerOutput& out) {
   refine_due_ = false;
-  if (!declared_field_ || !params_.sweep.refine_declarations) return;
-  declared_field_->Refit();
-  // The declared models stay where the sources were declared, and each fit starts from there: a
-  // refinement made while a neighbour is undeclared may have stretched towards it, and a model
-  // moved there explained the neighbour away, which was then never declared. Such a refinement is
-  // corrected by the next, once the neighbour is declared.
-  std::vector<ExtraSource> extras;
-  for (std::size_t k = 0; k < known_sources_.size(); ++k) {
-    const SourceDeclaration& known = known_sources_[k];
-    if (known.robot_id != id_) continue;
-    const auto published = published_.try_emplace(known.seq, Published{known.uv_S, 0}).first;
-    if (published->second.refinements >= kMaxRefinements) continue;
-    JointFitParams joint = params_.sweep.joint;
-    joint.adequate_chi2 = std::min(joint.adequate_chi2, kRefineGrowChi2);
-    const SourceRefinement fit = declared_field_->RefineSource(k, joint);
-    const Uv& refined_S = fit.uv_S;
-    // Only a fit that explains the readings moves a source: one that leaves them unexplained may
-    // have an undeclared neighbour too close for an extra source of its own, and have stretched
-    // the declared one towards it. Without this check, one declaration in the 700 generated
-    // scenarios came out false that is right with it (and one the other way round).
-    const bool adequate = fit.chi2 <= params_.sweep.joint.adequate_chi2 * static_cast<double>(fit.readings);
-    if (adequate && params_.sweep.declare_fitted) {
-      for (const ExtraSource& extra : fit.extras) {
-        if (NearestKnownSource(extra.model.uv_S) == k) extras.push_back(extra);
-      }
-    }
-    // An extra source nearer to where this one was declared than its refined centre has taken its
-    // place in the fit and would push it off its source: the refinement is not published.
-    const bool swapped = std::any_of(fit.extras.begin(), fit.extras.end(), [&](const ExtraSource& extra) {
-      return surface_.Distance(extra.model.uv_S, known.uv_S) < fit.shift_m;
-    });
-    if (!adequate || swapped || !surface_.Contains(refined_S) ||
-        surface_.Distance(refined_S, published->second.uv_S) <= params_.sweep.refine_min_shift_m) {
-      continue;
-    }
-    SourceDeclaration refinement = known;
-    refinement.seq = declaration_seq_++;
-    refinement.mission_time_s = time_s_;
-    refinement.uv_S = refined_S;
-    refinement.refines_seq = known.seq;
-    published->second = Published{refined_S, published->second.refinements + 1};
-    seen_declarations_.insert({id_, refinement.seq});
-    out.outbox.declarations.push_back(refinement);
-  }
-  for (const ExtraSource& extra : extras) {
-    if (!FitNeedsSource(extra)) continue;
-    SourceDeclaration declaration;
-    declaration.robot_id = id_;
-    declaration.seq = declaration_seq_++;
-    declaration.mission_time_s = time_s_;
-    declaration.uv_S = extra.model.uv_S;
-    declaration.peak_mps2 = extra.peak_mps2;
-    // The robots that sensed its core stand in for a niche's members (so the twin's fusion
-    // takes it as agreed, SourceRegistry rule 2a): the declarer first, then at most
-    // kMaxFittedNiche - 1 of the others.
-    declaration.niche_members = {id_};
-    for (const RobotId& witness : extra.witnesses) {
-      if (witness != id_ && declaration.niche_members.size() < kMaxFittedNiche) {
-        declaration.niche_members.push_back(witness);
-      }
-    }
+  for (const SourceDeclaration& declaration : policy_->Refine(id_, time_s_, declaration_seq_)) {
     seen_declarations_.insert({id_, declaration.seq});
-    AddKnownSource(declaration);
-    published_.try_emplace(declaration.seq, Published{declaration.uv_S, 0});
+    // A new source the refinements' fits needed (the policy has added it already).
+    if (!declaration.refines_seq) known_sources_.push_back(declaration);
     out.outbox.declarations.push_back(declaration);
   }
-}
-
-std::size_t Controller::NearestKnownSource(const Uv& uv_S) const {
-  std::size_t nearest = 0;
-  for (std::size_t k = 1; k < known_sources_.size(); ++k) {
-    if (surface_.Distance(known_sources_[k].uv_S, uv_S) < surface_.Distance(known_sources_[nearest].uv_S, uv_S)) {
-      nearest = k;
-    }
-  }
-  return nearest;
-}
-
-bool Controller::FitNeedsSource(const ExtraSource& extra) const {
-  const Uv& uv_S = extra.model.uv_S;
-  const bool clear = std::none_of(known_sources_.begin(), known_sources_.end(), [&](const SourceDeclaration& known) {
-    return surface_.Distance(known.uv_S, uv_S) < params_.sweep.declared_exclusion_m;
-  });
-  return clear && extra.nearest_other_m >= params_.sweep.declared_exclusion_m && !extra.at_limit &&
-         extra.chi2_drop >= params_.sweep.joint_min_chi2_drop &&
-         extra.model.amplitude_mps2 >= kFittedCues * params_.cue.k_sigma * params_.cue.noise_sigma_mps2 &&
-         extra.witnesses.size() >= kMinFittedWitnesses && surface_.Contains(uv_S) && surface_.IsInspectable(uv_S);
 }
 
 Uv Controller::PeakCentroid() const {

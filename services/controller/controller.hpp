@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <random>
 #include <set>
@@ -17,6 +18,8 @@
 
 #include "services/common/control_state.hpp"
 #include "services/common/id.hpp"
+#include "services/controller/cue.hpp"
+#include "services/controller/declaration_policy.hpp"
 #include "services/controller/directed_walk.hpp"
 #include "services/controller/levy_walk.hpp"
 #include "services/controller/motion.hpp"
@@ -31,19 +34,6 @@
 #include "services/messages/swarm_messages.hpp"
 
 namespace swarmtwin {
-
-/// Cue detection: a reading above background + k_sigma · noise is a cue. The robot is calibrated
-/// with the endemic background and its own sensor noise (the scenario loader copies them from the
-/// field and sensor). k_sigma = 20 puts the threshold at 1.2e-4 m/s² for the paper-sized field: a
-/// source (5e-4 m/s² peak) is picked up within ~1.8 σ of it (≈0.6 m around, ≈1.3 m along the
-/// cylinder), close enough that PSO climbs it in a few dozen steps, and a false cue from noise
-/// alone is a 20 σ event.
-struct CueParams {
-  double background_mps2{2e-5};
-  double noise_sigma_mps2{5e-6};
-  double k_sigma{20.0};
-  double threshold_mps2() const { return background_mps2 + k_sigma * noise_sigma_mps2; }
-};
 
 /// Niche formation. Replies arrive one step after a request (lockstep), so a request that has no
 /// reply after recruit_retry_steps is dropped and the next nearest free neighbour is asked.
@@ -171,13 +161,10 @@ class Controller {
   /// after niche.max_pso_steps.
   bool NearAbandonedPeak(const Uv& uv_S) const;
   bool OnDeclaredFlank(const Uv& uv_S) const;
-  bool ConfirmationHolds() const;
-  /// SweepParams::flank_check: the niche's peak is not a declared source's misfit flank.
-  bool NotADeclaredFlank() const;
-  /// SweepParams::joint_fit: the joint fit around the niche's peak needs a source there.
-  bool JointFitNeedsSource() const;
-  /// A reading of the niche (own or partner's, minus the declared models) for the confirmation
-  /// (and, under flank_check, with the models added back for raw_bracket_).
+  /// The niche's bracket and both bests agree, and the declaration policy needs a source there.
+  bool ConfirmationHolds();
+  NichePeak CurrentPeak() const;
+  /// A reading of the niche (own or partner's, as the policy's Effective) for the confirmation.
   void AddNicheReading(const BestReading& reading);
   bool YieldsToOtherNiche() const;
 
@@ -203,20 +190,9 @@ class Controller {
                  ControllerOutput& out);
   void StartWalkSegment();
   static void TrackBest(BestReading& best, const Uv& uv_S, double amplitude_mps2);
-  /// The reading the algorithm works with: the raw one, or (explain_declared) what the declared
-  /// sources' models leave of it.
-  double Effective(const Uv& uv_S, double amplitude_mps2) const;
-  /// SweepParams::split_peaks: where the niche's peak is two sources merged into one maximum,
-  /// the centre of the one nearer the peak.
-  std::optional<Uv> SplitSource() const;
   void AddKnownSource(const SourceDeclaration& declaration);
-  /// SweepParams::refine_declarations: declares again, where the readings now put them, the
-  /// sources this robot declared (at most kMaxRefinements times each).
+  /// Publishes what the declaration policy refines once the walk is done.
   void RefineDeclarations(ControllerOutput& out);
-  /// Whether an undeclared source of a refinement's fit is to be declared (SweepParams::declare_fitted).
-  bool FitNeedsSource(const ExtraSource& extra) const;
-  /// Index in known_sources_ of the declaration nearest to uv_S (known_sources_ not empty).
-  std::size_t NearestKnownSource(const Uv& uv_S) const;
 
   RobotId id_;
   const Surface& surface_;
@@ -247,15 +223,11 @@ class Controller {
   std::map<RobotId, PeerState> peers_;
   std::vector<SourceDeclaration> known_sources_;
   std::set<std::pair<RobotId, std::uint64_t>> seen_declarations_;
-  // SweepParams::refine_declarations: the sweep is done (not aborted), a refinement is due, and
-  // where each own declaration (by seq) was last published and how often refined.
+  // The sweep is done (not aborted), and the declaration policy's refinement is due.
   bool sweep_finished_{false};
   bool refine_due_{false};
-  struct Published {
-    Uv uv_S;
-    int refinements{0};
-  };
-  std::map<std::uint64_t, Published> published_;
+  // Judges readings against the declared sources and decides where to declare.
+  std::unique_ptr<DeclarationPolicy> policy_;
 
   // RW: the current walk as a heading and a budget of gait steps.
   double walk_heading_rad_{0.0};
@@ -271,17 +243,6 @@ class Controller {
   std::optional<BestReading> partner_best_;
   bool partner_arrived_{false};  // the initiator's recruit has come to the niche's best (HandleSamples)
   PeakBracket niche_bracket_;
-  // SweepParams::flank_check: the niche's raw readings (not minus the declared models).
-  PeakBracket raw_bracket_;
-  // SweepParams::joint_fit: the verdict on the niche's current peak (ConfirmationHolds is asked
-  // every PSO step; the fit is redone only when the niche or its peak changes).
-  struct JointVerdict {
-    std::uint64_t niche_id{0};
-    Uv peak_uv_S{0.0, 0.0};
-    bool needs_source{true};
-    std::optional<Uv> fitted_uv_S;  // where the fit puts the source, if one is needed
-  };
-  mutable std::optional<JointVerdict> joint_verdict_;
   WavefrontPlanner planner_;
   std::uint64_t niche_id_{0};
   bool initiator_{false};
@@ -297,9 +258,6 @@ class Controller {
   std::vector<BestReading> niche_readings_;  // the niche's readings, for PeakCentroid
   std::optional<BestReading> cue_track_;  // the lane's best reading while following a cue
   int cue_track_steps_{0};
-  // SweepParams::explain_declared: the declared sources' models, and steps since the last fit.
-  std::optional<DeclaredField> declared_field_;
-  int steps_since_refit_{0};
   // SweepParams::revisit: walking to an unexplained cue, and the cues walked to so far.
   bool revisiting_{false};
   std::vector<Uv> revisited_S_;

@@ -43,6 +43,8 @@ swarmtwin_add_unit_test(shell_obstacle_test SOURCES world/shell_obstacle_test.cp
   LIBS swarmtwin::world)
 swarmtwin_add_unit_test(sweep_test SOURCES controller/sweep_test.cpp LIBS swarmtwin::controller)
 swarmtwin_add_unit_test(declared_field_test SOURCES controller/declared_field_test.cpp LIBS swarmtwin::controller)
+swarmtwin_add_unit_test(declaration_policy_test SOURCES controller/declaration_policy_test.cpp
+  LIBS swarmtwin::controller)
 
 swarmtwin_add_unit_test(wire_test SOURCES wire/wire_test.cpp LIBS swarmtwin::wire)
 # The merge tests write pruned and stale trees with OctoMap itself.
