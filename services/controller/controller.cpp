@@ -11,6 +11,8 @@
 #include <utility>
 
 #include "services/common/error.hpp"
+#include "services/controller/paper_walk.hpp"
+#include "services/controller/sweep_walk.hpp"
 
 namespace swarmtwin {
 namespace {
@@ -43,13 +45,21 @@ bool IsWalkingState(ControlState state) {
   return state == ControlState::kRandomWalk || state == ControlState::kDirectedWalk;
 }
 
-// A recruit that is still farther than kRejoinDistanceM (twice the confirmation radius) from
-// the niche's best after kRejoinSteps of PSO (a minute; a free robot covers 1 m in 20 steps)
-// walks to it by the planner (Strategy::kSweep).
+// A recruit still farther than NicheRules::rejoin_distance_m from the niche's best after
+// kRejoinSteps of PSO (a minute; a free robot covers 1 m in 20 steps) walks to it by the planner.
 constexpr int kRejoinSteps = 20;
-constexpr double kRejoinDistanceM = 0.5;
-int StepsFor(double distance_m, double step_m) {
-  return static_cast<int>(std::ceil(distance_m / step_m));
+
+// The paper's walk, or the sweep's (which walks as the paper's once its plan is exhausted).
+std::unique_ptr<WalkBehaviour> MakeWalk(RobotId id, const Surface& surface, const ControllerParams& params,
+                                        GoalWalk& goal, std::mt19937_64& rng) {
+  const PaperWalkParams paper{params.motion, params.levy, params.directed_walk};
+  if (params.strategy == Strategy::kSweep) {
+    return std::make_unique<SweepWalk>(id, surface, params.sweep, params.cue.noise_sigma_mps2, paper, goal, rng);
+  }
+  NicheRules rules;
+  rules.exclusion_radius_m = params.exclusion_radius_m;
+  rules.declared_exclusion_m = params.exclusion_radius_m;
+  return std::make_unique<PaperWalk>(surface, paper, rules, goal, rng);
 }
 
 // The sweep explains readings by the declared sources' models (SweepParams::explain_declared);
@@ -114,8 +124,8 @@ Controller::Controller(RobotId id, const Surface& surface, ControllerParams para
       surface_(surface),
       params_(std::move(params)),
       rng_(seed),
-      niche_bracket_(params_.confirmation.bracket),
-      planner_(surface, params_.planner) {
+      goal_walk_(surface, params_.planner),
+      niche_bracket_(params_.confirmation.bracket) {
   params_.Validate();
   if (params_.wait_for_start) {
     started_ = false;
@@ -123,13 +133,11 @@ Controller::Controller(RobotId id, const Surface& surface, ControllerParams para
     reported_ = ControlState::kPaused;
   }
   policy_ = MakeDeclarationPolicy(surface_, params_);
-  if (params_.strategy == Strategy::kSweep) {
-    params_.exclusion_radius_m = params_.sweep.exclusion_radius_m;
-    sweeper_.emplace(id_, surface_, params_.sweep);
-    if (started_) {
-      EnterSweep();
-      reported_ = mode_;
-    }
+  walk_ = MakeWalk(id_, surface_, params_, goal_walk_, rng_);
+  params_.exclusion_radius_m = walk_->rules().exclusion_radius_m;
+  if (started_) {
+    mode_ = walk_->Start();
+    reported_ = mode_;
   }
   last_mode_ = mode_;
 }
@@ -163,18 +171,24 @@ ControllerOutput Controller::Step(const RobotObservation& observation, const Swa
     HandleNicheMessages(inbox.niche_messages, out);
   }
   if (IsActive() && replica.covered_fraction() >= params_.coverage_threshold) {
-    if (!sweeper_) {
-      LeaveNiche(out);
-      mode_ = ControlState::kDone;
-    } else if (sweeper_->exhausted() && !partner_ && mode_ != ControlState::kPso &&
-               mode_ != ControlState::kNicheApproach && !revisiting_) {
-      // The sweep finishes its plan, any localisation in progress and its revisits before it
-      // stops: past the threshold, the rest of the lanes cost little and may hold a source.
-      if (!StartRevisit()) {
+    const auto excluded = [this](const Uv& uv_S, double amplitude_mps2) {
+      return NearDeclaredSource(uv_S, amplitude_mps2) || NearActiveNiche(uv_S) || NearAbandonedPeak(uv_S);
+    };
+    switch (walk_->AtCoverageThreshold(Localising(), uv_S_, *policy_, params_.cue.threshold_mps2(), excluded)) {
+      case WalkBehaviour::AtThreshold::kStop:
+        LeaveNiche(out);
         mode_ = ControlState::kDone;
-        sweep_finished_ = true;
+        break;
+      case WalkBehaviour::AtThreshold::kKeepGoing:
+        break;
+      case WalkBehaviour::AtThreshold::kRevisit:
+        mode_ = ControlState::kDirectedWalk;
+        break;
+      case WalkBehaviour::AtThreshold::kFinished:
+        mode_ = ControlState::kDone;
+        walk_finished_ = true;
         refine_due_ = true;
-      }
+        break;
     }
   }
   if (refine_due_ && mode_ == ControlState::kDone) RefineDeclarations(out);
@@ -183,27 +197,17 @@ ControllerOutput Controller::Step(const RobotObservation& observation, const Swa
   bool ca_active = false;
   if (IsActive()) {
     UpdateMode(observation, replica, out);
-    std::vector<Uv> peers_uv_S;
-    if (!sweeper_) {
-      // The sweep replaces the repulsion between robots by right of way (below).
-      peers_uv_S.reserve(peers_.size());
-      for (const auto& [peer_id, peer] : peers_) peers_uv_S.push_back(peer.uv_S);
-    }
-    const RepulsionSum repulsion = TotalRepulsion(surface_, uv_S_, peers_uv_S, params_.collision);
+    const RepulsionSum repulsion =
+        TotalRepulsion(surface_, uv_S_, walk_->PeersToRepel(peers_), params_.collision);
     ca_active = repulsion.active_terms > 0;
     Uv velocity_S = ModeVelocity(ca_active);
-    if (sweeper_) {
-      // Right of way acts on the behaviour's step and the walls' and obstacles' repulsion comes
-      // after it: turned the other way round, keeping to the right beside an obstacle turned the
-      // repulsion's step back into the obstacle, and the body stood pressed against it (199
-      // ticks in a generated scenario).
-      const RightOfWayOutcome way =
-          ApplyRightOfWay(surface_, uv_S_, velocity_S, NearbyForRightOfWay(), waited_steps_,
-                          params_.sweep.right_of_way);
-      velocity_S = way.velocity_S;
-      waited_steps_ = way.waited ? waited_steps_ + 1 : 0;
-      ca_active = ca_active || way.acted;
-    }
+    // Right of way (the sweep's) acts on the behaviour's step and the walls' and obstacles'
+    // repulsion comes after it: turned the other way round, keeping to the right beside an
+    // obstacle turned the repulsion's step back into the obstacle, and the body stood pressed
+    // against it.
+    const GiveWayOutcome way = walk_->GiveWay(id_, uv_S_, velocity_S, Localising(), peers_);
+    velocity_S = way.velocity_S;
+    ca_active = ca_active || way.acted;
     if (repulsion.active_terms > 0) velocity_S += repulsion.velocity_S;
     if (ca_active) {
       reported_ = ControlState::kCollisionAvoidance;
@@ -241,6 +245,10 @@ void Controller::AccountTime(double time_s) {
 
 bool Controller::IsActive() const {
   return mode_ != ControlState::kPaused && mode_ != ControlState::kDone;
+}
+
+bool Controller::Localising() const {
+  return partner_.has_value() || mode_ == ControlState::kPso || mode_ == ControlState::kNicheApproach;
 }
 
 bool Controller::IsFree() const { return IsWalkingState(mode_) && !partner_ && !pending_recruit_; }
@@ -293,7 +301,7 @@ void Controller::HandleDeclarations(const std::vector<SourceDeclaration>& declar
     // The declared models stay where the sources were declared (RefineDeclarations).
     if (declaration.refines_seq) continue;
     // A robot that is done refits its declarations once a new one may change their fits.
-    refine_due_ = refine_due_ || sweep_finished_;
+    refine_due_ = refine_due_ || walk_finished_;
     AddKnownSource(declaration);
     if (!IsActive()) continue;
     const bool member =
@@ -311,7 +319,7 @@ void Controller::HandleDeclarations(const std::vector<SourceDeclaration>& declar
         (mode_ == ControlState::kPso && !stronger &&
          surface_.Distance(pbest_.uv_S, declaration.uv_S) <= params_.exclusion_radius_m) ||
         (mode_ == ControlState::kNicheApproach &&
-         surface_.Distance(goal_uv_S_, declaration.uv_S) <= params_.exclusion_radius_m);
+         surface_.Distance(goal_walk_.goal_uv_S, declaration.uv_S) <= params_.exclusion_radius_m);
     if (localising_it) {
       // Someone else declared the peak we were climbing: it is not found twice.
       LeaveNiche(out);
@@ -331,15 +339,11 @@ void Controller::HandleSamples(const std::vector<Sample>& samples) {
   for (const Sample& sample : samples) {
     if (sample.robot_id != *partner_) continue;
     if (initiator_ && surface_.Distance(sample.uv_S, pbest_.uv_S) > params_.exclusion_radius_m) continue;
-    if (sweeper_ && initiator_ && !partner_arrived_) {
-      // The sweep's recruit's readings are the niche's from where it begins its climb, within
-      // kRejoinDistanceM of the niche's best. Those of its walk here may lie on a neighbour's
-      // flank within the niche's 1.5 m radius: one stronger than anything on this peak stayed
-      // the niche's best, 0.86 m from the initiator's, and the niche never confirmed it: a 900 s
-      // niche, abandoned and formed again three times over. The paper mode keeps them: its
-      // recruit climbs from the first cue within 1 m, and leaving them out there (until the
-      // recruit's first PSO state) lost two sources of Scenario I in 100 seeds.
-      if (surface_.Distance(sample.uv_S, pbest_.uv_S) > kRejoinDistanceM) continue;
+    const std::optional<double>& rejoin_m = walk_->rules().rejoin_distance_m;
+    if (rejoin_m && initiator_ && !partner_arrived_) {
+      // The recruit's readings are the niche's from where it rejoins it (NicheRules): those of
+      // its walk here may lie on a neighbour's flank.
+      if (surface_.Distance(sample.uv_S, pbest_.uv_S) > *rejoin_m) continue;
       partner_arrived_ = true;
     }
     const double amplitude = policy_->Effective(sample.uv_S, sample.amplitude_mps2);
@@ -427,8 +431,7 @@ void Controller::HandleNicheMessages(const std::vector<NicheMessage>& messages,
 }
 
 bool Controller::NearDeclaredSource(const Uv& uv_S, double amplitude_mps2) const {
-  const double radius_m =
-      sweeper_ ? params_.sweep.declared_exclusion_m : params_.exclusion_radius_m;
+  const double radius_m = walk_->rules().declared_exclusion_m;
   // A reading clearly stronger than a declared source's peak is not that source's field: the
   // declaration was a weaker peak (a shell's side lobe) and the stronger one is still to find.
   const double margin_mps2 = 3.0 * params_.cue.noise_sigma_mps2;
@@ -445,7 +448,7 @@ bool Controller::OnDeclaredFlank(const Uv& uv_S) const {
   // A lane crossing a known source's cue region has its best reading level with the source along
   // the lane (the field falls off from the source), a second source's lane best lies level with
   // that source instead.
-  if (!sweeper_ || params_.sweep.flank_band_m <= 0.0) return false;
+  if (params_.strategy != Strategy::kSweep || params_.sweep.flank_band_m <= 0.0) return false;
   for (const SourceDeclaration& source : known_sources_) {
     const Uv d_S = surface_.Displacement(source.uv_S, uv_S);
     if (d_S.norm() <= params_.exclusion_radius_m && std::abs(d_S.y()) < params_.sweep.flank_band_m) {
@@ -476,7 +479,7 @@ bool Controller::CueDetected(double amplitude_mps2) const {
 
 bool Controller::NearAbandonedPeak(const Uv& uv_S) const {
   return std::any_of(abandoned_S_.begin(), abandoned_S_.end(), [&](const Uv& peak_S) {
-    return surface_.Distance(uv_S, peak_S) <= params_.sweep.declared_exclusion_m;
+    return surface_.Distance(uv_S, peak_S) <= walk_->rules().declared_exclusion_m;
   });
 }
 
@@ -504,7 +507,7 @@ bool Controller::YieldsToOtherNiche() const {
 
 void Controller::AddNicheReading(const BestReading& reading) {
   niche_bracket_.Add(surface_, reading.uv_S, reading.amplitude_mps2);
-  if (sweeper_) niche_readings_.push_back(reading);
+  if (walk_->rules().peak_band_sigmas) niche_readings_.push_back(reading);
   policy_->AddNicheReading(reading.uv_S, reading.amplitude_mps2);
 }
 
@@ -523,52 +526,26 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
   const double amplitude = policy_->Effective(observation.uv_S, observation.amplitude_mps2);
   switch (mode_) {
     case ControlState::kRandomWalk:
-    case ControlState::kDirectedWalk:
-      if (sweeping_ && (cue_track_ || CueDetected(amplitude))) {
-        // The sweep keeps to its lane while the cue rises (a line search along the lane), and
-        // starts PSO from the lane's best reading once it falls clearly below it, or after
-        // track_steps: the lane point nearest the peak is a better start than the cue's edge.
-        if (!cue_track_ || amplitude > cue_track_->amplitude_mps2) {
-          cue_track_ = BestReading{uv_S_, amplitude};
-        }
-        ++cue_track_steps_;
-        const double falling_mps2 = params_.sweep.cue_fall_sigmas * params_.cue.noise_sigma_mps2;
-        if (amplitude < cue_track_->amplitude_mps2 - falling_mps2 ||
-            cue_track_steps_ >= params_.sweep.track_steps) {
-          const BestReading start = *cue_track_;
-          cue_track_.reset();
-          cue_track_steps_ = 0;
-          if (!NearDeclaredSource(start.uv_S, start.amplitude_mps2) && !OnDeclaredFlank(start.uv_S) &&
-              !NearActiveNiche(start.uv_S) && !NearAbandonedPeak(start.uv_S)) {
-            EnterPso(start, /*initiator=*/true, out);
-            break;
-          }
-        }
-        sweep_aim_S_ = sweeper_->Aim(uv_S_, peers_, replica);
-        if (!sweep_aim_S_) EnterDirectedWalk(replica);
-      } else if (CueDetected(amplitude)) {
-        EnterPso(BestReading{uv_S_, amplitude}, /*initiator=*/true, out);
-      } else if (mode_ == ControlState::kDirectedWalk && sweeping_) {
-        sweep_aim_S_ = sweeper_->Aim(uv_S_, peers_, replica);
-        if (!sweep_aim_S_) EnterDirectedWalk(replica);  // exhausted: the paper's DW from now on
-      } else if (mode_ == ControlState::kDirectedWalk &&
-                 (surface_.Distance(uv_S_, goal_uv_S_) <= params_.directed_walk.arrival_radius_m ||
-                  goal_steps_left_ <= 0)) {
-        EnterRandomWalk();
-      }
+    case ControlState::kDirectedWalk: {
+      const auto excluded = [this](const Uv& uv_S, double amplitude_mps2) {
+        return NearDeclaredSource(uv_S, amplitude_mps2) || OnDeclaredFlank(uv_S) || NearActiveNiche(uv_S) ||
+               NearAbandonedPeak(uv_S);
+      };
+      const WalkBehaviour::Decision decision =
+          walk_->Walk(mode_, uv_S_, amplitude, CueDetected(amplitude), excluded, peers_, replica);
+      mode_ = decision.mode;
+      if (decision.climb_from) EnterPso(*decision.climb_from, /*initiator=*/true, out);
       break;
+    }
     case ControlState::kNicheApproach: {
       // Only the cue of the niche's own peak counts: on its way a recruit may cross another
       // source's cue, which it must not start climbing.
-      const double to_target_m = surface_.Distance(uv_S_, goal_uv_S_);
-      // Under the sweep the exclusion radius (1.5 m) reaches a close neighbour's cue region: a
-      // recruit that began its climb there made a niche of two peaks, each member on its own,
-      // that never confirmed either. It begins within kRejoinDistanceM of the target instead.
-      const double cue_radius_m = sweeper_ ? kRejoinDistanceM : params_.exclusion_radius_m;
+      const double to_target_m = surface_.Distance(uv_S_, goal_walk_.goal_uv_S);
+      const double cue_radius_m = walk_->rules().rejoin_distance_m.value_or(params_.exclusion_radius_m);
       if ((CueDetected(amplitude) && to_target_m <= cue_radius_m) ||
           to_target_m <= params_.niche.approach_arrival_radius_m) {
         EnterPso(BestReading{uv_S_, amplitude}, /*initiator=*/false, out);
-      } else if (goal_steps_left_ <= 0) {
+      } else if (goal_walk_.steps_left <= 0) {
         LeaveNiche(out);
         EnterRandomWalk();
       }
@@ -587,7 +564,7 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
         break;
       }
       if (pso_steps_ > params_.niche.max_pso_steps || (initiator_ && YieldsToOtherNiche())) {
-        if (sweeper_ && pso_steps_ > params_.niche.max_pso_steps) {
+        if (walk_->rules().avoids_abandoned_peaks && pso_steps_ > params_.niche.max_pso_steps) {
           abandoned_S_.push_back(pbest_.uv_S);
         }
         LeaveNiche(out);
@@ -598,9 +575,10 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
         Declare(replica, out);
         break;
       }
-      if (sweeper_ && !initiator_ && partner_best_ && pso_steps_ >= kRejoinSteps &&
+      const std::optional<double>& rejoin_m = walk_->rules().rejoin_distance_m;
+      if (rejoin_m && !initiator_ && partner_best_ && pso_steps_ >= kRejoinSteps &&
           partner_best_->amplitude_mps2 > pbest_.amplitude_mps2 &&
-          surface_.Distance(uv_S_, partner_best_->uv_S) > kRejoinDistanceM) {
+          surface_.Distance(uv_S_, partner_best_->uv_S) > *rejoin_m) {
         // A minute into its climb the recruit is still far from the niche's best: PSO's pull and
         // an obstacle's repulsion balance (a recruit stood 1.3 m from the initiator's peak behind
         // a box for 900 s, and the source was never confirmed). It walks there by the planner.
@@ -624,26 +602,11 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
 Uv Controller::ModeVelocity(bool ca_active) {
   const double step_m = params_.motion.max_step_m;
   switch (mode_) {
-    case ControlState::kRandomWalk: {
-      // A new walk when the current one is used up, after a CA episode (the old heading led
-      // into the wall, obstacle or robot), and when CA has cancelled the walk's last step (the
-      // heading points into a corner or wall whose repulsion balances it: without a new
-      // heading the robot stood still until the walk's budget ran out, up to 80 steps).
-      const bool cancelled = last_ca_ && ca_active && last_uv_S_ &&
-                             surface_.Distance(*last_uv_S_, uv_S_) < 0.1 * step_m;
-      if (walk_steps_left_ <= 0 || (last_ca_ && !ca_active) || cancelled) StartWalkSegment();
-      --walk_steps_left_;
-      return step_m * HeadingVector(walk_heading_rad_);
-    }
+    case ControlState::kRandomWalk:
     case ControlState::kDirectedWalk:
-    case ControlState::kNicheApproach: {
-      if (mode_ == ControlState::kDirectedWalk && sweeping_ && sweep_aim_S_) {
-        return LimitLength(surface_.Displacement(uv_S_, *sweep_aim_S_), step_m);
-      }
-      --goal_steps_left_;
-      const Uv aim_S = planner_.NextWaypoint(uv_S_).value_or(goal_uv_S_);
-      return LimitLength(surface_.Displacement(uv_S_, aim_S), step_m);
-    }
+      return walk_->Velocity(mode_, uv_S_, heading_rad_, AvoidanceHistory{ca_active, last_ca_, last_uv_S_});
+    case ControlState::kNicheApproach:
+      return goal_walk_.Step(surface_, uv_S_, step_m);
     case ControlState::kPso: {
       const Uv v_prev_S = (last_mode_ == ControlState::kPso && last_uv_S_)
                               ? surface_.Displacement(*last_uv_S_, uv_S_)
@@ -655,18 +618,7 @@ Uv Controller::ModeVelocity(bool ca_active) {
                                   surface_.Displacement(uv_S_, gbest.uv_S), rng_);
       velocity_S = LimitLength(velocity_S, step_m);
       if (velocity_S.norm() < params_.pso.min_step_m) {
-        // Exploration step in a uniformly random direction (the body turns towards it by at most
-        // max_turn_rad per step): keeping the current heading would explore only along one line.
-        if (sweeper_) {
-          // The sweep's PSO explores within the steering limit, so that every exploration step
-          // moves the robot (a direction behind it costs up to four steps of turning in place).
-          std::uniform_real_distribution<double> turn(-params_.motion.max_turn_rad,
-                                                      params_.motion.max_turn_rad);
-          velocity_S = params_.pso.min_step_m * HeadingVector(heading_rad_ + turn(rng_));
-        } else {
-          std::uniform_real_distribution<double> direction(-std::numbers::pi, std::numbers::pi);
-          velocity_S = params_.pso.min_step_m * HeadingVector(direction(rng_));
-        }
+        velocity_S = walk_->ExplorationStep(heading_rad_, params_.pso.min_step_m, rng_);
       }
       return velocity_S;
     }
@@ -675,114 +627,21 @@ Uv Controller::ModeVelocity(bool ca_active) {
   }
 }
 
-void Controller::StartWalkSegment() {
-  std::uniform_real_distribution<double> heading(0.0, 2.0 * std::numbers::pi);
-  walk_heading_rad_ = heading(rng_);
-  const double length_m = SampleLevyLength(params_.levy, rng_);
-  const double turn_rad = std::abs(WrapAngle(walk_heading_rad_ - heading_rad_));
-  walk_steps_left_ = StepsFor(length_m, params_.motion.max_step_m) +
-                     StepsFor(turn_rad, params_.motion.max_turn_rad);
-}
+void Controller::EnterRandomWalk() { mode_ = walk_->Wander(); }
 
-bool Controller::EnterSweep() {
-  if (!sweeper_ || sweeper_->exhausted()) return false;
-  mode_ = ControlState::kDirectedWalk;
-  sweeping_ = true;
-  sweep_aim_S_.reset();
-  cue_track_.reset();  // a cue followed before a niche or PSO is stale
-  cue_track_steps_ = 0;
-  return true;
-}
-
-std::vector<NearbyRobot> Controller::NearbyForRightOfWay() const {
-  const auto localising = [](ControlState state, bool in_niche) {
-    return in_niche || state == ControlState::kPso || state == ControlState::kNicheApproach;
-  };
-  const bool own = localising(mode_, partner_.has_value());
-  std::vector<NearbyRobot> robots;
-  for (const auto& [peer_id, peer] : peers_) {
-    if (surface_.Distance(uv_S_, peer.uv_S) >= params_.sweep.right_of_way.distance_m) continue;
-    const bool theirs = localising(peer.control_state, peer.niche_partner.has_value());
-    robots.push_back(NearbyRobot{peer.uv_S, (theirs && !own) || (theirs == own && peer_id < id_)});
-  }
-  return robots;
-}
-
-void Controller::EnterRandomWalk() {
-  revisiting_ = false;
-  if (EnterSweep()) return;
-  sweeping_ = false;
-  mode_ = ControlState::kRandomWalk;
-  walk_steps_left_ = 0;
-}
-
-void Controller::EnterDirectedWalk(const CoverageMap& replica) {
-  revisiting_ = false;
-  if (EnterSweep()) return;
-  sweeping_ = false;
-  const std::optional<Uv> goal_S = ChooseDirectedWalkGoal(replica, params_.directed_walk, rng_);
-  if (!goal_S) {
-    EnterRandomWalk();
-    return;
-  }
-  WalkTo(*goal_S);
-}
-
-bool Controller::StartRevisit() {
-  if (!params_.sweep.revisit || revisited_S_.size() >= static_cast<std::size_t>(params_.sweep.max_revisits)) {
-    return false;
-  }
-  const auto revisited = [&](const Uv& uv_S) {
-    return std::any_of(revisited_S_.begin(), revisited_S_.end(), [&](const Uv& before_S) {
-      return surface_.Distance(uv_S, before_S) <= params_.sweep.revisit_radius_m;
-    });
-  };
-  std::optional<Uv> nearest_S;
-  double nearest_m = std::numeric_limits<double>::infinity();
-  for (const auto& [uv_S, unexplained_mps2] : policy_->UnexplainedCues(params_.cue.threshold_mps2())) {
-    if (NearDeclaredSource(uv_S, unexplained_mps2) || NearActiveNiche(uv_S) || NearAbandonedPeak(uv_S) ||
-        revisited(uv_S)) {
-      continue;
-    }
-    const double distance_m = surface_.Distance(uv_S_, uv_S);
-    if (distance_m < nearest_m) {
-      nearest_m = distance_m;
-      nearest_S = uv_S;
-    }
-  }
-  if (!nearest_S) return false;
-  revisited_S_.push_back(*nearest_S);
-  sweeping_ = false;
-  WalkTo(*nearest_S);
-  revisiting_ = true;
-  return true;
-}
-
-void Controller::WalkTo(const Uv& goal_uv_S) {
-  mode_ = ControlState::kDirectedWalk;
-  goal_uv_S_ = goal_uv_S;
-  planner_.SetGoal(goal_uv_S_);
-  const double length_m = planner_.PathLength(uv_S_).value_or(surface_.Distance(uv_S_, goal_uv_S_));
-  goal_steps_left_ = static_cast<int>(std::ceil(params_.directed_walk.timeout_factor *
-                                                StepsFor(length_m, params_.motion.max_step_m))) +
-                     10;
-}
+void Controller::EnterDirectedWalk(const CoverageMap& replica) { mode_ = walk_->Redirect(uv_S_, replica); }
 
 void Controller::EnterNicheApproach(const Uv& target_uv_S) {
-  revisiting_ = false;
+  walk_->BeginApproach();
   mode_ = ControlState::kNicheApproach;
-  goal_uv_S_ = target_uv_S;
-  goal_steps_left_ = params_.niche.approach_timeout_steps;
-  planner_.SetGoal(goal_uv_S_);
+  goal_walk_.SetGoal(target_uv_S);
+  goal_walk_.steps_left = params_.niche.approach_timeout_steps;
 }
 
 void Controller::EnterPso(const BestReading& start, bool initiator, ControllerOutput& out) {
-  if (initiator) revisit_niche_ = revisiting_;
-  revisiting_ = false;
+  const bool on_revisit = walk_->BeginClimb();
+  if (initiator) revisit_niche_ = on_revisit;
   mode_ = ControlState::kPso;
-  sweeping_ = false;
-  cue_track_.reset();
-  cue_track_steps_ = 0;
   pbest_ = start;
   pso_steps_ = 0;
   if (!initiator) return;  // a recruit keeps its niche
@@ -797,11 +656,11 @@ void Controller::EnterPso(const BestReading& start, bool initiator, ControllerOu
   partner_arrived_ = false;
   declined_.clear();
   pending_recruit_.reset();
-  if (sweeper_ && params_.sweep.recruit_delay_steps > 0) {
+  if (walk_->rules().recruit_delay_steps > 0) {
     // Recruit once the climb has gone on for a while (the PSO step's counter reaches the retry
     // count after the delay): a start on a declared source's flank is abandoned before anyone
     // leaves its lane for it.
-    recruit_wait_steps_ = params_.niche.recruit_retry_steps - params_.sweep.recruit_delay_steps;
+    recruit_wait_steps_ = params_.niche.recruit_retry_steps - walk_->rules().recruit_delay_steps;
     return;
   }
   Recruit(out);
@@ -831,7 +690,7 @@ void Controller::Declare(const CoverageMap& replica, ControllerOutput& out) {
   declaration.robot_id = id_;
   declaration.seq = declaration_seq_++;
   declaration.mission_time_s = time_s_;
-  const Uv proposed_S = sweeper_ ? PeakCentroid() : *niche_bracket_.best_uv_S();
+  const Uv proposed_S = walk_->rules().peak_band_sigmas ? PeakCentroid() : *niche_bracket_.best_uv_S();
   declaration.uv_S = policy_->DeclaredPosition(CurrentPeak(), proposed_S);
   declaration.peak_mps2 = niche_bracket_.best_mps2();
   declaration.niche_members = {id_, *partner_};
@@ -864,7 +723,7 @@ Uv Controller::PeakCentroid() const {
   // is a steadier estimate.
   const Uv& best_S = *niche_bracket_.best_uv_S();
   const double floor_mps2 =
-      niche_bracket_.best_mps2() - params_.sweep.peak_band_sigmas * params_.cue.noise_sigma_mps2;
+      niche_bracket_.best_mps2() - *walk_->rules().peak_band_sigmas * params_.cue.noise_sigma_mps2;
   Uv sum_S = Uv::Zero();
   int count = 0;
   for (const BestReading& reading : niche_readings_) {

@@ -4,6 +4,13 @@
 /// directed walk (DW) to the least covered area, collision avoidance (CA) by potential fields,
 /// termination at the coverage threshold, operator pause/resume/abort.
 ///
+/// The controller owns the source search (cue, PSO, niche, confirmation) and composes two parts
+/// chosen once at construction: a walk behaviour per Strategy for the walking states and
+/// collision avoidance (services/controller/walk_behaviour.hpp: PaperWalk, SweepWalk), and a
+/// declaration policy that judges readings against the declared sources and decides whether and
+/// where to declare (services/controller/declaration_policy.hpp). Neither knows the other's
+/// parameters.
+///
 /// The controller sees only what a real robot has: its own pose and reading, the messages of the
 /// swarm (SwarmInbox) and its coverage replica. It is stepped once per gait cycle and returns the
 /// step to execute and the messages to publish. Thread-compatible, not thread-safe.
@@ -29,6 +36,7 @@
 #include "services/controller/pso.hpp"
 #include "services/controller/strategy.hpp"
 #include "services/controller/sweep.hpp"
+#include "services/controller/walk_behaviour.hpp"
 #include "services/coverage/coverage_map.hpp"
 #include "services/geometry/surface.hpp"
 #include "services/messages/swarm_messages.hpp"
@@ -107,12 +115,6 @@ struct ControllerOutput {
   SwarmOutbox outbox;     ///< what to publish this step
 };
 
-/// A best reading.
-struct BestReading {
-  Uv uv_S{0.0, 0.0};
-  double amplitude_mps2{0.0};
-};
-
 class Controller {
  public:
   /// @throws swarmtwin::Error (kInvalidArgument) if params.Validate() throws.
@@ -151,14 +153,16 @@ class Controller {
   Uv ModeVelocity(bool ca_active);
 
   bool IsActive() const;
+  /// In a niche, climbing, or approaching a niche.
+  bool Localising() const;
   bool IsFree() const;
   bool CueDetected(double amplitude_mps2) const;
   /// Within exclusion_radius_m of a declared source whose peak is not clearly (3 noise sigmas)
   /// below amplitude_mps2.
   bool NearDeclaredSource(const Uv& uv_S, double amplitude_mps2) const;
   bool NearActiveNiche(const Uv& uv_S) const;
-  /// Strategy::kSweep: within sweep.declared_exclusion_m of the best of a niche it abandoned
-  /// after niche.max_pso_steps.
+  /// Within NicheRules::declared_exclusion_m of the best of a niche it abandoned after
+  /// niche.max_pso_steps (NicheRules::avoids_abandoned_peaks).
   bool NearAbandonedPeak(const Uv& uv_S) const;
   bool OnDeclaredFlank(const Uv& uv_S) const;
   /// The niche's bracket and both bests agree, and the declaration policy needs a source there.
@@ -168,16 +172,10 @@ class Controller {
   void AddNicheReading(const BestReading& reading);
   bool YieldsToOtherNiche() const;
 
+  /// The walk's Wander and Redirect.
   void EnterRandomWalk();
   void EnterDirectedWalk(const CoverageMap& replica);
-  /// Directed walk to goal_uv_S by the planner.
-  void WalkTo(const Uv& goal_uv_S);
-  /// SweepParams::revisit: walks to the nearest unexplained cue not yet revisited. Returns whether
-  /// there was one.
-  bool StartRevisit();
-  /// Strategy::kSweep: back to sweeping, unless the sweep is exhausted. Returns whether it did.
-  bool EnterSweep();
-  std::vector<NearbyRobot> NearbyForRightOfWay() const;
+  /// The centroid of the niche's readings near its best (NicheRules::peak_band_sigmas).
   Uv PeakCentroid() const;
   /// A recruit walks to target_uv_S by the planner (its niche's cue, or the niche's best).
   void EnterNicheApproach(const Uv& target_uv_S);
@@ -188,7 +186,6 @@ class Controller {
   void ClearNiche();
   void SendNiche(NicheMessageKind kind, RobotId to, std::uint64_t niche_id, const Uv& target_uv_S,
                  ControllerOutput& out);
-  void StartWalkSegment();
   static void TrackBest(BestReading& best, const Uv& uv_S, double amplitude_mps2);
   void AddKnownSource(const SourceDeclaration& declaration);
   /// Publishes what the declaration policy refines once the walk is done.
@@ -223,18 +220,17 @@ class Controller {
   std::map<RobotId, PeerState> peers_;
   std::vector<SourceDeclaration> known_sources_;
   std::set<std::pair<RobotId, std::uint64_t>> seen_declarations_;
-  // The sweep is done (not aborted), and the declaration policy's refinement is due.
-  bool sweep_finished_{false};
+  // The walk is done (not aborted), and the declaration policy's refinement is due.
+  bool walk_finished_{false};
   bool refine_due_{false};
   // Judges readings against the declared sources and decides where to declare.
   std::unique_ptr<DeclarationPolicy> policy_;
 
-  // RW: the current walk as a heading and a budget of gait steps.
-  double walk_heading_rad_{0.0};
-  int walk_steps_left_{0};
-  // DW and niche approach: a goal and a budget of gait steps.
-  Uv goal_uv_S_{0.0, 0.0};
-  int goal_steps_left_{0};
+  // The niche approach's goal, shared with the walk's directed walks (as is the planner).
+  GoalWalk goal_walk_;
+  // How the robot walks between localisations (constructed after goal_walk_ and rng_, which it
+  // holds by reference).
+  std::unique_ptr<WalkBehaviour> walk_;
 
   // PSO and niche.
   BestReading pbest_;
@@ -243,24 +239,14 @@ class Controller {
   std::optional<BestReading> partner_best_;
   bool partner_arrived_{false};  // the initiator's recruit has come to the niche's best (HandleSamples)
   PeakBracket niche_bracket_;
-  WavefrontPlanner planner_;
   std::uint64_t niche_id_{0};
   bool initiator_{false};
   std::optional<RobotId> pending_recruit_;
   int recruit_wait_steps_{0};
   std::set<RobotId> declined_;
 
-  // Strategy::kSweep.
-  std::optional<Sweeper> sweeper_;
-  bool sweeping_{false};
-  std::optional<Uv> sweep_aim_S_;
-  int waited_steps_{0};
+  // NicheRules::peak_band_sigmas, avoids_abandoned_peaks, and the revisits' joint fit.
   std::vector<BestReading> niche_readings_;  // the niche's readings, for PeakCentroid
-  std::optional<BestReading> cue_track_;  // the lane's best reading while following a cue
-  int cue_track_steps_{0};
-  // SweepParams::revisit: walking to an unexplained cue, and the cues walked to so far.
-  bool revisiting_{false};
-  std::vector<Uv> revisited_S_;
   bool revisit_niche_{false};  // the niche it initiates began on a revisit
   std::vector<Uv> abandoned_S_;  // the bests of the niches it abandoned (NearAbandonedPeak)
 };

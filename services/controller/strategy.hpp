@@ -3,7 +3,8 @@
 /// in a scenario file): the paper's Lévy random walk + directed walk with potential-field
 /// collision avoidance, or the coverage-efficient sweep of shares of a boustrophedon plan with
 /// right-of-way rules between robots (services/controller/sweep.hpp). Source search (cue, PSO,
-/// niching, confirmation) is the paper's in both.
+/// niching, confirmation) is the paper's in both, with the changes a walk's NicheRules name. Each
+/// strategy is a WalkBehaviour (services/controller/paper_walk.hpp, sweep_walk.hpp).
 
 #include <optional>
 #include <string_view>

@@ -45,6 +45,8 @@ swarmtwin_add_unit_test(sweep_test SOURCES controller/sweep_test.cpp LIBS swarmt
 swarmtwin_add_unit_test(declared_field_test SOURCES controller/declared_field_test.cpp LIBS swarmtwin::controller)
 swarmtwin_add_unit_test(declaration_policy_test SOURCES controller/declaration_policy_test.cpp
   LIBS swarmtwin::controller)
+swarmtwin_add_unit_test(paper_walk_test SOURCES controller/paper_walk_test.cpp LIBS swarmtwin::controller)
+swarmtwin_add_unit_test(sweep_walk_test SOURCES controller/sweep_walk_test.cpp LIBS swarmtwin::controller)
 
 swarmtwin_add_unit_test(wire_test SOURCES wire/wire_test.cpp LIBS swarmtwin::wire)
 # The merge tests write pruned and stale trees with OctoMap itself.
