@@ -170,56 +170,11 @@ ControllerOutput Controller::Step(const RobotObservation& observation, const Swa
     HandleSamples(inbox.samples);
     HandleNicheMessages(inbox.niche_messages, out);
   }
-  if (IsActive() && replica.covered_fraction() >= params_.coverage_threshold) {
-    const auto excluded = [this](const Uv& uv_S, double amplitude_mps2) {
-      return NearDeclaredSource(uv_S, amplitude_mps2) || NearActiveNiche(uv_S) || NearAbandonedPeak(uv_S);
-    };
-    switch (walk_->AtCoverageThreshold(Localising(), uv_S_, *policy_, params_.cue.threshold_mps2(), excluded)) {
-      case WalkBehaviour::AtThreshold::kStop:
-        LeaveNiche(out);
-        mode_ = ControlState::kDone;
-        break;
-      case WalkBehaviour::AtThreshold::kKeepGoing:
-        break;
-      case WalkBehaviour::AtThreshold::kRevisit:
-        mode_ = ControlState::kDirectedWalk;
-        break;
-      case WalkBehaviour::AtThreshold::kFinished:
-        mode_ = ControlState::kDone;
-        walk_finished_ = true;
-        refine_due_ = true;
-        break;
-    }
-  }
+  if (IsActive() && replica.covered_fraction() >= params_.coverage_threshold) ReachedCoverageThreshold(out);
   if (refine_due_ && mode_ == ControlState::kDone) RefineDeclarations(out);
 
-  reported_ = mode_;
-  bool ca_active = false;
-  if (IsActive()) {
-    UpdateMode(observation, replica, out);
-    const RepulsionSum repulsion =
-        TotalRepulsion(surface_, uv_S_, walk_->PeersToRepel(peers_), params_.collision);
-    ca_active = repulsion.active_terms > 0;
-    Uv velocity_S = ModeVelocity(ca_active);
-    // Right of way (the sweep's) acts on the behaviour's step and the walls' and obstacles'
-    // repulsion comes after it: turned the other way round, keeping to the right beside an
-    // obstacle turned the repulsion's step back into the obstacle, and the body stood pressed
-    // against it.
-    const GiveWayOutcome way = walk_->GiveWay(id_, uv_S_, velocity_S, Localising(), peers_);
-    velocity_S = way.velocity_S;
-    ca_active = ca_active || way.acted;
-    if (repulsion.active_terms > 0) velocity_S += repulsion.velocity_S;
-    if (ca_active) {
-      reported_ = ControlState::kCollisionAvoidance;
-    } else {
-      reported_ = mode_;
-    }
-    out.command = CommandForVelocity(heading_rad_, velocity_S, params_.motion);
-    out.outbox.samples.push_back(
-        Sample{id_, sample_seq_++, time_s_, uv_S_, observation.amplitude_mps2});
-  } else {
-    reported_ = mode_;
-  }
+  const bool ca_active = IsActive() && Move(observation, replica, out);
+  reported_ = ca_active ? ControlState::kCollisionAvoidance : mode_;
 
   PeerState state;
   state.robot_id = id_;
@@ -236,6 +191,44 @@ ControllerOutput Controller::Step(const RobotObservation& observation, const Swa
   last_ca_ = ca_active;
   last_uv_S_ = uv_S_;
   return out;
+}
+
+void Controller::ReachedCoverageThreshold(ControllerOutput& out) {
+  const auto excluded = [this](const Uv& uv_S, double amplitude_mps2) {
+    return NearDeclaredSource(uv_S, amplitude_mps2) || NearActiveNiche(uv_S) || NearAbandonedPeak(uv_S);
+  };
+  switch (walk_->AtCoverageThreshold(Localising(), uv_S_, *policy_, params_.cue.threshold_mps2(), excluded)) {
+    case WalkBehaviour::AtThreshold::kStop:
+      LeaveNiche(out);
+      mode_ = ControlState::kDone;
+      break;
+    case WalkBehaviour::AtThreshold::kKeepGoing:
+      break;
+    case WalkBehaviour::AtThreshold::kRevisit:
+      mode_ = ControlState::kDirectedWalk;
+      break;
+    case WalkBehaviour::AtThreshold::kFinished:
+      mode_ = ControlState::kDone;
+      walk_finished_ = true;
+      refine_due_ = true;
+      break;
+  }
+}
+
+bool Controller::Move(const RobotObservation& observation, const CoverageMap& replica, ControllerOutput& out) {
+  UpdateMode(observation, replica, out);
+  const RepulsionSum repulsion = TotalRepulsion(surface_, uv_S_, walk_->PeersToRepel(peers_), params_.collision);
+  Uv velocity_S = ModeVelocity(repulsion.active_terms > 0);
+  // Right of way (the sweep's) acts on the behaviour's step and the walls' and obstacles'
+  // repulsion comes after it: turned the other way round, keeping to the right beside an
+  // obstacle turned the repulsion's step back into the obstacle, and the body stood pressed
+  // against it.
+  const GiveWayOutcome way = walk_->GiveWay(id_, uv_S_, velocity_S, Localising(), peers_);
+  velocity_S = way.velocity_S;
+  if (repulsion.active_terms > 0) velocity_S += repulsion.velocity_S;
+  out.command = CommandForVelocity(heading_rad_, velocity_S, params_.motion);
+  out.outbox.samples.push_back(Sample{id_, sample_seq_++, time_s_, uv_S_, observation.amplitude_mps2});
+  return repulsion.active_terms > 0 || way.acted;
 }
 
 void Controller::AccountTime(double time_s) {

@@ -151,6 +151,10 @@ class Controller {
   void UpdateMode(const RobotObservation& observation, const CoverageMap& replica,
                   ControllerOutput& out);
   Uv ModeVelocity(bool ca_active);
+  /// What the walk says once the replica's coverage reaches the threshold.
+  void ReachedCoverageThreshold(ControllerOutput& out);
+  /// The step's behaviour, motion command and sample; returns whether CA acted.
+  bool Move(const RobotObservation& observation, const CoverageMap& replica, ControllerOutput& out);
 
   bool IsActive() const;
   /// In a niche, climbing, or approaching a niche.
