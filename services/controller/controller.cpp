@@ -74,8 +74,6 @@ std::unique_ptr<DeclarationPolicy> MakeDeclarationPolicy(const Surface& surface,
   policy.field = sweep.declared_field;
   policy.refit_period_steps = sweep.refit_period_steps;
   policy.declared_exclusion_m = sweep.declared_exclusion_m;
-  policy.flank_check = sweep.flank_check;
-  policy.flank_margin = sweep.flank_margin;
   policy.joint_fit = sweep.joint_fit;
   policy.joint_min_chi2_drop = sweep.joint_min_chi2_drop;
   policy.joint = sweep.joint;
@@ -83,7 +81,7 @@ std::unique_ptr<DeclarationPolicy> MakeDeclarationPolicy(const Surface& surface,
   policy.refine_declarations = sweep.refine_declarations;
   policy.refine_min_shift_m = sweep.refine_min_shift_m;
   policy.declare_fitted = sweep.declare_fitted;
-  return std::make_unique<DeclaredFieldPolicy>(surface, policy, params.confirmation.bracket);
+  return std::make_unique<DeclaredFieldPolicy>(surface, policy);
 }
 
 }  // namespace
@@ -437,20 +435,6 @@ bool Controller::NearDeclaredSource(const Uv& uv_S, double amplitude_mps2) const
   return false;
 }
 
-bool Controller::OnDeclaredFlank(const Uv& uv_S) const {
-  // A lane crossing a known source's cue region has its best reading level with the source along
-  // the lane (the field falls off from the source), a second source's lane best lies level with
-  // that source instead.
-  if (params_.strategy != Strategy::kSweep || params_.sweep.flank_band_m <= 0.0) return false;
-  for (const SourceDeclaration& source : known_sources_) {
-    const Uv d_S = surface_.Displacement(source.uv_S, uv_S);
-    if (d_S.norm() <= params_.exclusion_radius_m && std::abs(d_S.y()) < params_.sweep.flank_band_m) {
-      return true;
-    }
-  }
-  return false;
-}
-
 bool Controller::NearActiveNiche(const Uv& uv_S) const {
   for (const auto& [peer_id, peer] : peers_) {
     if (partner_ && peer_id == *partner_) continue;
@@ -501,7 +485,6 @@ bool Controller::YieldsToOtherNiche() const {
 void Controller::AddNicheReading(const BestReading& reading) {
   niche_bracket_.Add(surface_, reading.uv_S, reading.amplitude_mps2);
   if (walk_->rules().peak_band_sigmas) niche_readings_.push_back(reading);
-  policy_->AddNicheReading(reading.uv_S, reading.amplitude_mps2);
 }
 
 NichePeak Controller::CurrentPeak() const {
@@ -521,8 +504,7 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
     case ControlState::kRandomWalk:
     case ControlState::kDirectedWalk: {
       const auto excluded = [this](const Uv& uv_S, double amplitude_mps2) {
-        return NearDeclaredSource(uv_S, amplitude_mps2) || OnDeclaredFlank(uv_S) || NearActiveNiche(uv_S) ||
-               NearAbandonedPeak(uv_S);
+        return NearDeclaredSource(uv_S, amplitude_mps2) || NearActiveNiche(uv_S) || NearAbandonedPeak(uv_S);
       };
       const WalkBehaviour::Decision decision =
           walk_->Walk(mode_, uv_S_, amplitude, CueDetected(amplitude), excluded, peers_, replica);
@@ -640,7 +622,6 @@ void Controller::EnterPso(const BestReading& start, bool initiator, ControllerOu
   if (!initiator) return;  // a recruit keeps its niche
   initiator_ = true;
   niche_bracket_.Reset();
-  policy_->BeginNiche();
   niche_readings_.clear();
   AddNicheReading(start);
   niche_id_ = (static_cast<std::uint64_t>(id_.value()) << 32) | ++niche_counter_;

@@ -168,7 +168,6 @@ class Controller {
   /// Within NicheRules::declared_exclusion_m of the best of a niche it abandoned after
   /// niche.max_pso_steps (NicheRules::avoids_abandoned_peaks).
   bool NearAbandonedPeak(const Uv& uv_S) const;
-  bool OnDeclaredFlank(const Uv& uv_S) const;
   /// The niche's bracket and both bests agree, and the declaration policy needs a source there.
   bool ConfirmationHolds();
   NichePeak CurrentPeak() const;

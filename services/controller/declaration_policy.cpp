@@ -34,12 +34,10 @@ constexpr double kRefineGrowChi2 = 2.0;
 
 }  // namespace
 
-DeclaredFieldPolicy::DeclaredFieldPolicy(const Surface& surface, const DeclaredFieldPolicyParams& params,
-                                         const PeakBracketParams& bracket)
+DeclaredFieldPolicy::DeclaredFieldPolicy(const Surface& surface, const DeclaredFieldPolicyParams& params)
     : surface_(surface),
       params_(params),
-      field_(surface, params.cue.background_mps2, params.cue.noise_sigma_mps2, params.field),
-      raw_bracket_(bracket) {}
+      field_(surface, params.cue.background_mps2, params.cue.noise_sigma_mps2, params.field) {}
 
 void DeclaredFieldPolicy::Observe(const std::vector<Sample>& inbox_samples, const Sample& own) {
   for (const Sample& sample : inbox_samples) field_.Observe(sample);
@@ -67,28 +65,8 @@ std::vector<std::pair<Uv, double>> DeclaredFieldPolicy::UnexplainedCues(double t
   return field_.UnexplainedCues(threshold_mps2);
 }
 
-void DeclaredFieldPolicy::BeginNiche() { raw_bracket_.Reset(); }
-
-void DeclaredFieldPolicy::AddNicheReading(const Uv& uv_S, double effective_mps2) {
-  if (params_.flank_check) raw_bracket_.Add(surface_, uv_S, effective_mps2 + field_.Explained(uv_S));
-}
-
 bool DeclaredFieldPolicy::NeedsSource(const NichePeak& peak) {
-  if (params_.joint_fit) return JointFitNeedsSource(peak);
-  if (params_.flank_check) return NotADeclaredFlank(peak);
-  return true;
-}
-
-bool DeclaredFieldPolicy::NotADeclaredFlank(const NichePeak& peak) const {
-  // Where the declared sources explain little, the unexplained peak is the field's own.
-  const double explained_mps2 = field_.Explained(peak.peak_uv_S);
-  if (explained_mps2 <= params_.field.floor_sigmas * params_.cue.noise_sigma_mps2) return true;
-  // A second source with a peak of its own is a peak of the raw readings too; a flank that a
-  // misfit model leaves unexplained is not (its raw readings rise towards the declared source).
-  if (raw_bracket_.Complete(surface_)) return true;
-  // Two sources whose fields merge into one maximum: only a residual well above what the
-  // models' misfit could leave counts.
-  return peak.peak_mps2 >= params_.cue.threshold_mps2() + params_.flank_margin * explained_mps2;
+  return !params_.joint_fit || JointFitNeedsSource(peak);
 }
 
 bool DeclaredFieldPolicy::JointFitNeedsSource(const NichePeak& peak) {

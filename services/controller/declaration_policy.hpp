@@ -5,8 +5,8 @@
 /// - RawReadingsPolicy (the paper, and the sweep with `sweep.explain_declared` false): readings
 ///   are taken as they are, every confirmed niche is a source, declared where the niche put it.
 /// - DeclaredFieldPolicy (the sweep's default): readings are taken minus what the declared
-///   sources' fitted models explain (services/controller/declared_field.hpp), and the flank,
-///   joint-fit, split, refine and declare-fitted rules decide whether and where to declare.
+///   sources' fitted models explain (services/controller/declared_field.hpp), and the joint-fit,
+///   split, refine and declare-fitted rules decide whether and where to declare.
 ///
 /// Positions are surface (u, v) metres, amplitudes m/s². The policy sees only what a robot has:
 /// the swarm's readings and declarations. Thread-compatible, not thread-safe.
@@ -20,7 +20,6 @@
 #include "services/common/id.hpp"
 #include "services/controller/cue.hpp"
 #include "services/controller/declared_field.hpp"
-#include "services/controller/peak_bracket.hpp"
 #include "services/geometry/surface.hpp"
 #include "services/messages/swarm_messages.hpp"
 
@@ -51,10 +50,6 @@ class DeclarationPolicy {
   /// (position, unexplained amplitude); empty where the policy keeps no readings.
   virtual std::vector<std::pair<Uv, double>> UnexplainedCues(double threshold_mps2) = 0;
 
-  /// A niche begins (its initiator's first PSO step): forget the last niche's readings.
-  virtual void BeginNiche() = 0;
-  /// An Effective reading of the niche (its initiator's or its recruit's).
-  virtual void AddNicheReading(const Uv& uv_S, double effective_mps2) = 0;
   /// Asked once the niche's bracket is complete and both members agree: is the niche's peak a
   /// source of its own, not what declared sources explain?
   virtual bool NeedsSource(const NichePeak& peak) = 0;
@@ -74,8 +69,6 @@ class RawReadingsPolicy final : public DeclarationPolicy {
   double Effective(const Uv&, double amplitude_mps2) const override { return amplitude_mps2; }
   double CueMargin(const Uv&) const override { return 0.0; }
   std::vector<std::pair<Uv, double>> UnexplainedCues(double) override { return {}; }
-  void BeginNiche() override {}
-  void AddNicheReading(const Uv&, double) override {}
   bool NeedsSource(const NichePeak&) override { return true; }
   Uv DeclaredPosition(const NichePeak&, const Uv& proposed_uv_S) const override { return proposed_uv_S; }
   std::vector<SourceDeclaration> Refine(RobotId, double, std::uint64_t&) override { return {}; }
@@ -90,9 +83,6 @@ struct DeclaredFieldPolicyParams {
   int refit_period_steps{10};
   /// No two declared sources closer than this (m).
   double declared_exclusion_m{0.5};
-  /// A niche's peak where the models explain much must be a peak of the raw readings too.
-  bool flank_check{false};
-  double flank_margin{1.0};
   /// A niche's peak beside declared sources is declared only if their joint fit needs it.
   bool joint_fit{true};
   double joint_min_chi2_drop{1000.0};
@@ -112,16 +102,13 @@ class DeclaredFieldPolicy final : public DeclarationPolicy {
  public:
   /// surface must outlive the policy. @throws swarmtwin::Error (kInvalidArgument) if
   /// params.field.Validate() throws.
-  DeclaredFieldPolicy(const Surface& surface, const DeclaredFieldPolicyParams& params,
-                      const PeakBracketParams& bracket);
+  DeclaredFieldPolicy(const Surface& surface, const DeclaredFieldPolicyParams& params);
 
   void Observe(const std::vector<Sample>& inbox_samples, const Sample& own) override;
   void AddSource(const SourceDeclaration& declaration) override;
   double Effective(const Uv& uv_S, double amplitude_mps2) const override;
   double CueMargin(const Uv& uv_S) const override;
   std::vector<std::pair<Uv, double>> UnexplainedCues(double threshold_mps2) override;
-  void BeginNiche() override;
-  void AddNicheReading(const Uv& uv_S, double effective_mps2) override;
   bool NeedsSource(const NichePeak& peak) override;
   Uv DeclaredPosition(const NichePeak& peak, const Uv& proposed_uv_S) const override;
   std::vector<SourceDeclaration> Refine(RobotId self, double time_s, std::uint64_t& next_seq) override;
@@ -129,8 +116,6 @@ class DeclaredFieldPolicy final : public DeclarationPolicy {
   const DeclaredField& field() const { return field_; }
 
  private:
-  /// flank_check: the niche's peak is not a declared source's misfit flank.
-  bool NotADeclaredFlank(const NichePeak& peak) const;
   /// joint_fit: the joint fit around the niche's peak needs a source there.
   bool JointFitNeedsSource(const NichePeak& peak);
   /// split_peaks: where the niche's peak is two sources merged into one maximum, the centre of
@@ -146,8 +131,6 @@ class DeclaredFieldPolicy final : public DeclarationPolicy {
   DeclaredField field_;
   int steps_since_refit_{0};
   std::vector<SourceDeclaration> declared_;  // in AddSource order, as field_'s sources
-  // flank_check: the niche's raw readings (its Effective readings plus what the models explain).
-  PeakBracket raw_bracket_;
   // joint_fit: the verdict on the niche's current peak (NeedsSource is asked every PSO step; the
   // fit is redone only when the niche or its peak changes).
   struct JointVerdict {

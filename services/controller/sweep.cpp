@@ -71,10 +71,8 @@ void SweepParams::Validate() const {
   RequirePositive(exclusion_radius_m, "SweepParams::exclusion_radius_m");
   RequirePositive(declared_exclusion_m, "SweepParams::declared_exclusion_m");
   RequireAtLeast(recruit_delay_steps, 0, "SweepParams::recruit_delay_steps");
-  RequireNonNegative(flank_band_m, "SweepParams::flank_band_m");
   RequirePositive(peak_band_sigmas, "SweepParams::peak_band_sigmas");
   declared_field.Validate();
-  RequireNonNegative(flank_margin, "SweepParams::flank_margin");
   RequireNonNegative(joint_min_chi2_drop, "SweepParams::joint_min_chi2_drop");
   RequirePositive(joint.max_shift_m, "JointFitParams::max_shift_m");
   RequirePositive(joint.adequate_chi2, "JointFitParams::adequate_chi2");

@@ -74,11 +74,6 @@ struct SweepParams {
   /// is explained away, so a cue this close to it is a second source's. (1.5 m, the exclusion
   /// radius, without explain_declared.)
   double declared_exclusion_m{0.5};
-  /// > 0: a lane's best reading within exclusion_radius_m of a declared source starts PSO unless
-  /// it lies within this distance of the source along the lane (v): the lane best of a known
-  /// source's flank is level with it, a second source's is not. Use with a declared_exclusion_m
-  /// below the distance of close sources. 0: off.
-  double flank_band_m{0.0};
   /// The initiator of a niche recruits after this many PSO steps (0: at once, as the paper).
   int recruit_delay_steps{0};
   /// The declared position is the centroid of the niche's readings within this many noise σ of
@@ -93,14 +88,7 @@ struct SweepParams {
   /// 0.007-0.015 (EXPERIMENTS.md §4).
   bool explain_declared{true};
   DeclaredFieldParams declared_field;
-  /// With explain_declared: a peak where the declared models explain more than the fit's floor is
-  /// declared only if the niche's raw readings bracket a peak too, or if its unexplained peak
-  /// stands flank_margin x the explained amplitude above the cue threshold. A model that
-  /// under-fits a declared source's far flank leaves an unexplained peak there, which the raw
-  /// readings show to be a slope towards that source.
-  bool flank_check{false};
-  double flank_margin{1.0};
-  /// With explain_declared (replacing flank_check's rules): a peak with a declared source within
+  /// With explain_declared: a peak with a declared source within
   /// 2 x declared_field.radius_m is declared only if the joint fit of the readings around it
   /// (DeclaredField::FitCandidate) needs a source there: one that lowers chi2 by at least
   /// joint_min_chi2_drop (1000: a second source's drop is 10^4-10^6, a misfit's 1-100), whose

@@ -226,8 +226,8 @@ void ParseController(const Object& root, Scenario& scenario) {
     const Object sweep(*sweep_item, controller.PathOf("sweep"),
                        {"lane_spacing_m", "side_clearance_m", "end_clearance_m",
                         "right_of_way_distance_m", "max_wait_steps", "exclusion_radius_m",
-                        "declared_exclusion_m", "recruit_delay_steps", "flank_band_m",
-                        "explain_declared", "model_uncertainty", "flank_check", "flank_margin", "joint_fit",
+                        "declared_exclusion_m", "recruit_delay_steps",
+                        "explain_declared", "model_uncertainty", "joint_fit",
                         "joint_min_chi2_drop", "joint_max_shift_m", "revisit", "max_revisits", "split_peaks",
                         "refine_declarations", "refine_min_shift_m", "declare_fitted"});
     SweepParams& w = params.sweep;
@@ -244,10 +244,7 @@ void ParseController(const Object& root, Scenario& scenario) {
         sweep.Number("declared_exclusion_m", w.declared_exclusion_m, Positive(100.0));
     w.recruit_delay_steps = static_cast<int>(
         sweep.Integer("recruit_delay_steps", w.recruit_delay_steps, 0, 1000000));
-    w.flank_band_m = sweep.Number("flank_band_m", w.flank_band_m, Closed(0.0, 100.0));
     w.explain_declared = sweep.Bool("explain_declared", w.explain_declared);
-    w.flank_check = sweep.Bool("flank_check", w.flank_check);
-    w.flank_margin = sweep.Number("flank_margin", w.flank_margin, Closed(0.0, 100.0));
     w.joint_fit = sweep.Bool("joint_fit", w.joint_fit);
     w.joint_min_chi2_drop = sweep.Number("joint_min_chi2_drop", w.joint_min_chi2_drop, Closed(0.0, 1e12));
     w.joint.max_shift_m = sweep.Number("joint_max_shift_m", w.joint.max_shift_m, Positive(100.0));

@@ -68,7 +68,7 @@ DeclaredFieldPolicyParams Params() {
 DeclaredFieldPolicy PolicyWith(const Surface& surface, const std::vector<TrueSource>& truth, std::uint64_t seed,
                                const std::vector<SourceDeclaration>& declared,
                                const DeclaredFieldPolicyParams& params = Params()) {
-  DeclaredFieldPolicy policy(surface, params, PeakBracketParams{});
+  DeclaredFieldPolicy policy(surface, params);
   const std::vector<Sample> readings = Readings(truth, seed);
   policy.Observe(std::vector<Sample>(readings.begin(), readings.end() - 1), readings.back());
   for (const SourceDeclaration& d : declared) policy.AddSource(d);
@@ -113,7 +113,7 @@ TEST(DeclaredFieldPolicy, RefitsTheModelsOncePerRefitPeriod) {
   const std::vector<TrueSource> truth{{Uv(2.0, 2.0), 5e-4, 0.3, 0.9}};
   DeclaredFieldPolicyParams params = Params();
   params.refit_period_steps = 3;
-  DeclaredFieldPolicy policy(surface, params, PeakBracketParams{});
+  DeclaredFieldPolicy policy(surface, params);
   policy.AddSource(DeclaredBy(2, 0, Uv(2.0, 2.0), FieldAt(truth, Uv(2.0, 2.0))));
   const Uv flank(2.0, 3.0);  // the prior's σv (0.7 m) is narrower than the truth's (0.9 m)
   const double prior_explained = FieldAt(truth, flank) - policy.Effective(flank, FieldAt(truth, flank));
@@ -253,7 +253,7 @@ TEST(DeclaredFieldPolicy, RejectsInvalidFieldParamsNamingTheField) {
   DeclaredFieldPolicyParams params = Params();
   params.field.radius_m = 0.0;
   try {
-    DeclaredFieldPolicy policy(surface, params, PeakBracketParams{});
+    DeclaredFieldPolicy policy(surface, params);
     FAIL() << "expected an error";
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(), "DeclaredFieldParams::radius_m: expected a finite number > 0, got 0");

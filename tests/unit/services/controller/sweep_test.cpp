@@ -147,17 +147,6 @@ TEST(SweepParamsTest, ValidateNamesTheField) {
   }
 }
 
-TEST(SweepParamsTest, RejectsANegativeFlankMargin) {
-  SweepParams params;
-  params.flank_margin = -0.5;
-  try {
-    params.Validate();
-    FAIL() << "expected an Error";
-  } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "SweepParams::flank_margin: expected a finite number >= 0, got -0.5");
-  }
-}
-
 TEST(SweepParamsTest, RejectsAJointFitWithNoRoomToShiftNamingTheField) {
   SweepParams params;
   params.joint.max_shift_m = 0.0;

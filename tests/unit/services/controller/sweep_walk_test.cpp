@@ -21,8 +21,6 @@ class CuesPolicy final : public DeclarationPolicy {
   double Effective(const Uv&, double amplitude_mps2) const override { return amplitude_mps2; }
   double CueMargin(const Uv&) const override { return 0.0; }
   std::vector<std::pair<Uv, double>> UnexplainedCues(double) override { return cues_; }
-  void BeginNiche() override {}
-  void AddNicheReading(const Uv&, double) override {}
   bool NeedsSource(const NichePeak&) override { return true; }
   Uv DeclaredPosition(const NichePeak&, const Uv& proposed_uv_S) const override { return proposed_uv_S; }
   std::vector<SourceDeclaration> Refine(RobotId, double, std::uint64_t&) override { return {}; }

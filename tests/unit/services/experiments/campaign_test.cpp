@@ -121,9 +121,8 @@ TEST(RunCampaign, GivesTheSameCsvForOneWorkerAndTwo) {
 
 // A generated scenario (EXPERIMENTS.md section 4), its one trial, with the declared sources
 // explained away without the joint fit, the split and the refinement (the campaign's
-// sweep-explain variant) and `check` ({"flank_check": true}, {"joint_fit": true},
-// {"split_peaks": true}, {"refine_declarations": true}: the last three the sweep's defaults) on
-// top.
+// sweep-explain variant) and `check` ({"joint_fit": true}, {"split_peaks": true},
+// {"refine_declarations": true}: the sweep's defaults) on top.
 TrialMetrics ExplainedTrial(std::uint64_t generator_seed, int index, const nlohmann::json& check) {
   nlohmann::json document = GenerateScenarioJson(generator_seed, index);
   nlohmann::json sweep = {
@@ -144,25 +143,9 @@ TrialMetrics SweepTrial(std::uint64_t generator_seed, int index) {
                         {{"joint_fit", true}, {"split_peaks", true}, {"refine_declarations", true}});
 }
 
-TEST(FlankCheck, RefusesTheFlankOfADeclaredSourceThatItsModelUnderFits) {
-  // gen-11-54: without the check a peak of the unexplained readings on source 2's far flank,
-  // 1.5 m from it along v and farther from the others, is declared (1.2e-4 m/s²); its raw
-  // readings rise towards the declared source.
-  const TrialMetrics unchecked = ExplainedTrial(11, 54, {{"flank_check", false}});
-  EXPECT_EQ(unchecked.unmatched_declarations, 1);
-  EXPECT_TRUE(unchecked.all_sources_found());
-  const TrialMetrics checked = ExplainedTrial(11, 54, {{"flank_check", true}});
-  EXPECT_EQ(checked.unmatched_declarations, 0);
-  EXPECT_TRUE(checked.all_sources_found());
-}
-
-TEST(JointFit, FindsTheSourceBesideADeclaredOneThatTheFlankCheckRefuses) {
+TEST(JointFit, FindsTheSourceBesideADeclaredOneOnTheFlankOfItsModel) {
   // gen-1-90: source 1 lies 0.87 m from source 2, on the flank of its model once source 2 is
-  // declared (at 465 s). With the flank check alone source 1 is never declared; the joint fit
-  // needs a source there.
-  const TrialMetrics flank = ExplainedTrial(1, 90, {{"flank_check", true}});
-  ASSERT_EQ(flank.sources.size(), 5u);
-  EXPECT_FALSE(flank.sources[0].found);
+  // declared (at 465 s); the joint fit needs a source there.
   const TrialMetrics joint = ExplainedTrial(1, 90, {{"joint_fit", true}});
   EXPECT_TRUE(joint.all_sources_found());
   EXPECT_EQ(joint.unmatched_declarations, 0);

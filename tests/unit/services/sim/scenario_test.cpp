@@ -101,12 +101,11 @@ TEST(ScenarioTest, StrategyDefaultsToThePapersAndAcceptsTheSweep) {
 TEST(ScenarioTest, UnknownStrategyNamesThePathAndTheValidNames) {
   EXPECT_EQ(ErrorOf(R"({"name": "x", "controller": {"strategy": "spiral"}})"),
             "/controller/strategy: expected one of \"paper\", \"sweep\", got \"spiral\"");
-  const Scenario checked = ParseScenarioText(
-      R"({"name": "x", "controller": {"sweep": {"flank_check": true, "flank_margin": 0.5}}})", "");
-  EXPECT_TRUE(checked.config.controller.sweep.flank_check);
-  EXPECT_EQ(checked.config.controller.sweep.flank_margin, 0.5);
-  EXPECT_EQ(ErrorOf(R"({"name": "x", "controller": {"sweep": {"flank_margin": -1}}})"),
-            "/controller/sweep/flank_margin: expected a number in [0, 100], got -1");
+  // The flank check was measured and replaced by the joint fit (EXPERIMENTS.md §4): its keys are
+  // gone.
+  EXPECT_EQ(ErrorOf(R"({"name": "x", "controller": {"sweep": {"flank_check": true}}})")
+                .rfind("/controller/sweep/flank_check: unknown key", 0),
+            0u);
   const Scenario joint = ParseScenarioText(
       R"({"name": "x", "controller": {"sweep": {"joint_fit": true, "joint_min_chi2_drop": 500, "joint_max_shift_m": 0.4}}})",
       "");
