@@ -326,7 +326,7 @@ void Controller::HandleSamples(const std::vector<Sample>& samples) {
   // are the niche's own, wherever its climb leads: a recruit that measured them against its own
   // best lost them once the initiator had climbed more than the radius away from it, and then
   // stayed on its own weaker best for the rest of the niche's life, so that the two bests never
-  // met and the source went unconfirmed (a source beside a wall in a generated scenario).
+  // met and the source went unconfirmed.
   for (const Sample& sample : samples) {
     if (sample.robot_id != *partner_) continue;
     if (initiator_ && surface_.Distance(sample.uv_S, pbest_.uv_S) > params_.exclusion_radius_m) continue;
@@ -393,7 +393,10 @@ void Controller::HandleNicheMessages(const std::vector<NicheMessage>& messages,
         break;
     }
   }
-  if (requests.empty()) return;
+  if (!requests.empty()) AnswerNicheRequests(requests, out);
+}
+
+void Controller::AnswerNicheRequests(const std::vector<const NicheMessage*>& requests, ControllerOutput& out) {
   // Accept the nearest requester if free (ties: lower id, the inbox order); decline the others.
   const NicheMessage* chosen = nullptr;
   if (IsFree()) {
@@ -502,75 +505,83 @@ void Controller::UpdateMode(const RobotObservation& observation, const CoverageM
   const double amplitude = policy_->Effective(observation.uv_S, observation.amplitude_mps2);
   switch (mode_) {
     case ControlState::kRandomWalk:
-    case ControlState::kDirectedWalk: {
-      const auto excluded = [this](const Uv& uv_S, double amplitude_mps2) {
-        return NearDeclaredSource(uv_S, amplitude_mps2) || NearActiveNiche(uv_S) || NearAbandonedPeak(uv_S);
-      };
-      const WalkBehaviour::Decision decision =
-          walk_->Walk(mode_, uv_S_, amplitude, CueDetected(amplitude), excluded, peers_, replica);
-      mode_ = decision.mode;
-      if (decision.climb_from) EnterPso(*decision.climb_from, /*initiator=*/true, out);
+    case ControlState::kDirectedWalk:
+      WalkStep(amplitude, replica, out);
       break;
-    }
-    case ControlState::kNicheApproach: {
-      // Only the cue of the niche's own peak counts: on its way a recruit may cross another
-      // source's cue, which it must not start climbing.
-      const double to_target_m = surface_.Distance(uv_S_, goal_walk_.goal_uv_S);
-      const double cue_radius_m = walk_->rules().rejoin_distance_m.value_or(params_.exclusion_radius_m);
-      if ((CueDetected(amplitude) && to_target_m <= cue_radius_m) ||
-          to_target_m <= params_.niche.approach_arrival_radius_m) {
-        EnterPso(BestReading{uv_S_, amplitude}, /*initiator=*/false, out);
-      } else if (goal_walk_.steps_left <= 0) {
-        LeaveNiche(out);
-        EnterRandomWalk();
-      }
+    case ControlState::kNicheApproach:
+      ApproachStep(amplitude, out);
       break;
-    }
-    case ControlState::kPso: {
-      TrackBest(pbest_, uv_S_, amplitude);
-      if (initiator_) AddNicheReading(BestReading{uv_S_, amplitude});
-      ++pso_steps_;
-      if (NearDeclaredSource(pbest_.uv_S, pbest_.amplitude_mps2) ||
-          (initiator_ && NearAbandonedPeak(pbest_.uv_S))) {
-        // Climbing a peak that is already declared, or one whose niche it abandoned (from a start
-        // beyond its radius): re-initialise as after a declaration.
-        LeaveNiche(out);
-        EnterDirectedWalk(replica);
-        break;
-      }
-      if (pso_steps_ > params_.niche.max_pso_steps || (initiator_ && YieldsToOtherNiche())) {
-        if (walk_->rules().avoids_abandoned_peaks && pso_steps_ > params_.niche.max_pso_steps) {
-          abandoned_S_.push_back(pbest_.uv_S);
-        }
-        LeaveNiche(out);
-        EnterRandomWalk();
-        break;
-      }
-      if (ConfirmationHolds()) {
-        Declare(replica, out);
-        break;
-      }
-      const std::optional<double>& rejoin_m = walk_->rules().rejoin_distance_m;
-      if (rejoin_m && !initiator_ && partner_best_ && pso_steps_ >= kRejoinSteps &&
-          partner_best_->amplitude_mps2 > pbest_.amplitude_mps2 &&
-          surface_.Distance(uv_S_, partner_best_->uv_S) > *rejoin_m) {
-        // A minute into its climb the recruit is still far from the niche's best: PSO's pull and
-        // an obstacle's repulsion balance (a recruit stood 1.3 m from the initiator's peak behind
-        // a box for 900 s, and the source was never confirmed). It walks there by the planner.
-        EnterNicheApproach(partner_best_->uv_S);
-        break;
-      }
-      if (initiator_ && !partner_) {
-        ++recruit_wait_steps_;
-        if (recruit_wait_steps_ >= params_.niche.recruit_retry_steps) {
-          pending_recruit_.reset();
-          Recruit(out);
-        }
-      }
+    case ControlState::kPso:
+      ClimbStep(amplitude, replica, out);
       break;
-    }
     default:
       break;
+  }
+}
+
+void Controller::WalkStep(double amplitude, const CoverageMap& replica, ControllerOutput& out) {
+  const auto excluded = [this](const Uv& uv_S, double amplitude_mps2) {
+    return NearDeclaredSource(uv_S, amplitude_mps2) || NearActiveNiche(uv_S) || NearAbandonedPeak(uv_S);
+  };
+  const WalkBehaviour::Decision decision =
+      walk_->Walk(mode_, uv_S_, amplitude, CueDetected(amplitude), excluded, peers_, replica);
+  mode_ = decision.mode;
+  if (decision.climb_from) EnterPso(*decision.climb_from, /*initiator=*/true, out);
+}
+
+void Controller::ApproachStep(double amplitude, ControllerOutput& out) {
+  // Only the cue of the niche's own peak counts: on its way a recruit may cross another
+  // source's cue, which it must not start climbing.
+  const double to_target_m = surface_.Distance(uv_S_, goal_walk_.goal_uv_S);
+  const double cue_radius_m = walk_->rules().rejoin_distance_m.value_or(params_.exclusion_radius_m);
+  if ((CueDetected(amplitude) && to_target_m <= cue_radius_m) ||
+      to_target_m <= params_.niche.approach_arrival_radius_m) {
+    EnterPso(BestReading{uv_S_, amplitude}, /*initiator=*/false, out);
+  } else if (goal_walk_.steps_left <= 0) {
+    LeaveNiche(out);
+    EnterRandomWalk();
+  }
+}
+
+void Controller::ClimbStep(double amplitude, const CoverageMap& replica, ControllerOutput& out) {
+  TrackBest(pbest_, uv_S_, amplitude);
+  if (initiator_) AddNicheReading(BestReading{uv_S_, amplitude});
+  ++pso_steps_;
+  if (NearDeclaredSource(pbest_.uv_S, pbest_.amplitude_mps2) || (initiator_ && NearAbandonedPeak(pbest_.uv_S))) {
+    // Climbing a peak that is already declared, or one whose niche it abandoned (from a start
+    // beyond its radius): re-initialise as after a declaration.
+    LeaveNiche(out);
+    EnterDirectedWalk(replica);
+    return;
+  }
+  if (pso_steps_ > params_.niche.max_pso_steps || (initiator_ && YieldsToOtherNiche())) {
+    if (walk_->rules().avoids_abandoned_peaks && pso_steps_ > params_.niche.max_pso_steps) {
+      abandoned_S_.push_back(pbest_.uv_S);
+    }
+    LeaveNiche(out);
+    EnterRandomWalk();
+    return;
+  }
+  if (ConfirmationHolds()) {
+    Declare(replica, out);
+    return;
+  }
+  const std::optional<double>& rejoin_m = walk_->rules().rejoin_distance_m;
+  if (rejoin_m && !initiator_ && partner_best_ && pso_steps_ >= kRejoinSteps &&
+      partner_best_->amplitude_mps2 > pbest_.amplitude_mps2 &&
+      surface_.Distance(uv_S_, partner_best_->uv_S) > *rejoin_m) {
+    // A minute into its climb the recruit is still far from the niche's best: PSO's pull and
+    // an obstacle's repulsion balance (a recruit stood behind a box for the niche's whole life,
+    // and the source was never confirmed). It walks there by the planner.
+    EnterNicheApproach(partner_best_->uv_S);
+    return;
+  }
+  if (initiator_ && !partner_) {
+    ++recruit_wait_steps_;
+    if (recruit_wait_steps_ >= params_.niche.recruit_retry_steps) {
+      pending_recruit_.reset();
+      Recruit(out);
+    }
   }
 }
 

@@ -148,8 +148,14 @@ class Controller {
                           const CoverageMap& replica, ControllerOutput& out);
   void HandleSamples(const std::vector<Sample>& samples);
   void HandleNicheMessages(const std::vector<NicheMessage>& messages, ControllerOutput& out);
+  /// Accepts the nearest request if free, declines the others.
+  void AnswerNicheRequests(const std::vector<const NicheMessage*>& requests, ControllerOutput& out);
   void UpdateMode(const RobotObservation& observation, const CoverageMap& replica,
                   ControllerOutput& out);
+  /// UpdateMode in a walking state, in a niche approach, and in PSO; amplitude as Effective.
+  void WalkStep(double amplitude, const CoverageMap& replica, ControllerOutput& out);
+  void ApproachStep(double amplitude, ControllerOutput& out);
+  void ClimbStep(double amplitude, const CoverageMap& replica, ControllerOutput& out);
   Uv ModeVelocity(bool ca_active);
   /// What the walk says once the replica's coverage reaches the threshold.
   void ReachedCoverageThreshold(ControllerOutput& out);

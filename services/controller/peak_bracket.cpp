@@ -81,7 +81,7 @@ bool PeakBracket::Blocked(const Surface& surface, int sector) const {
                                                          Uv(std::cos(angle), std::sin(angle)));
   // Only the patch's walls block a sector. An obstacle does not: it shadows the field behind
   // it, and next to its corner the shadow's edge makes a real local maximum of the sensed field
-  // (seed 34 of Scenario II declared one, 1.4e-4 m/s² at the circumferential ridge's corner).
+  // (one was declared, 1.4e-4 m/s² at a ridge's corner, when an obstacle blocked a sector).
   // A sector towards an obstacle must hold a lower reading taken beside the obstacle.
   if (!surface.Contains(probe_S)) return true;
   return surface.WallDistance(probe_S) < params_.blocked_clearance_m;

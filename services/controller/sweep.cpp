@@ -105,7 +105,7 @@ RightOfWayOutcome ApplyRightOfWay(const Surface& surface, const Uv& uv_S, const 
     // Head-on, nothing is left of the step: keep to the right (both robots do, so they pass).
     if (slide_S.norm() < 0.3 * speed) slide_S = speed * Uv(e_S.y(), -e_S.x());
     // A wall or obstacle on that side: pass on the other. Sliding into it, the body stood still
-    // beside a robot parked at a wall until that one moved (39 ticks in Scenario I).
+    // beside a robot parked at a wall until that one moved.
     if (TowardsBoundary(surface, uv_S, slide_S, params.distance_m)) slide_S = -slide_S;
     outcome.velocity_S = slide_S;
     outcome.acted = true;

@@ -13,7 +13,7 @@ namespace {
 // A recruit that PSO's pull and an obstacle's repulsion hold away from the niche's best (behind
 // a box, for the niche's whole life) walks there by the planner. The paper's niche keeps every
 // reading of its recruit: its recruit climbs from the first cue within 1 m, and leaving them out
-// there (until the recruit's first PSO state) lost two sources of Scenario I in 100 seeds.
+// there (until the recruit's first PSO state) lost sources of Scenario I.
 constexpr double kRejoinDistanceM = 0.5;
 
 }  // namespace
