@@ -360,6 +360,63 @@ TEST_F(ControllerTest, SweepFollowsTheCueAlongItsLaneBeforePso) {
   EXPECT_EQ(controller.pbest().uv_S, Uv(0.12, 0.6));  // PSO starts from the lane's best reading
 }
 
+// A niche of robot 1 (initiator, climbing from pbest_uv) and robot 2 (accepted), formed by
+// `steps` at times 0, 3, 6, ... and then one step with the given samples of robot 2.
+double NicheBestAfterPartnerSamples(Controller& controller, CoverageMap& replica,
+                                    const std::vector<RobotObservation>& steps, const std::vector<Sample>& samples) {
+  SwarmInbox inbox;
+  inbox.states = {Peer(2, steps.front().uv_S + Uv(0.4, 0.0), ControlState::kDirectedWalk)};
+  std::optional<NicheMessage> request;
+  for (const RobotObservation& step : steps) {
+    const ControllerOutput out = controller.Step(step, inbox, replica);
+    inbox = {};
+    if (!Requests(out).empty()) request = Requests(out).front();
+  }
+  EXPECT_EQ(controller.mode(), ControlState::kPso);
+  if (!request) {
+    ADD_FAILURE() << "no niche request";
+    return 0.0;
+  }
+  const double t = steps.back().time_s;
+  inbox.niche_messages = {NicheMessage{NicheMessageKind::kAccept, RobotId(2), RobotId(1), request->niche_id, 0,
+                                       request->target_uv_S, t}};
+  controller.Step(At(t + 3.0, controller.pbest().uv_S, kCue), inbox, replica);
+  EXPECT_EQ(controller.niche_partner(), RobotId(2));
+  SwarmInbox with_samples;
+  with_samples.samples = samples;
+  controller.Step(At(t + 6.0, controller.pbest().uv_S, kCue), with_samples, replica);
+  return controller.niche_bracket().best_mps2();
+}
+
+TEST_F(ControllerTest, PaperInitiatorTakesItsRecruitsReadingsWithinTheNicheRadius) {
+  Controller controller(RobotId(1), surface_, ControllerParams{}, 1);
+  // 0.8 m from the niche's best, within the paper's 1 m niche radius.
+  const double best = NicheBestAfterPartnerSamples(controller, replica_, {At(0.0, Uv(2.0, 2.0), kQuiet), At(3.0, Uv(2.0, 2.0), kCue)},
+                                                   {Sample{RobotId(2), 0, 6.0, Uv(2.0, 2.8), 5.0 * kCue}});
+  EXPECT_EQ(best, 5.0 * kCue);
+}
+
+TEST_F(ControllerTest, SweepInitiatorTakesItsRecruitsReadingsOnlyOnceItRejoinsTheNiche) {
+  const std::vector<RobotObservation> lane{At(0.0, Uv(0.12, 0.5), kQuiet), At(3.0, Uv(0.12, 0.55), kCue),
+                                           At(6.0, Uv(0.12, 0.6), 2.0 * kCue), At(9.0, Uv(0.12, 0.65), kCue)};
+  {
+    Controller controller(RobotId(1), surface_, SweepParamsForTest(), 1);
+    // 0.8 m from the niche's best: within the sweep's niche radius (1.5 m), beyond its rejoin
+    // distance (0.5 m): a reading of the recruit's walk here, perhaps on a neighbour's flank.
+    const double best = NicheBestAfterPartnerSamples(controller, replica_, lane,
+                                                     {Sample{RobotId(2), 0, 12.0, Uv(0.12, 1.4), 5.0 * kCue}});
+    EXPECT_EQ(best, 2.0 * kCue);
+  }
+  {
+    Controller controller(RobotId(1), surface_, SweepParamsForTest(), 1);
+    // Within 0.5 m: the recruit has rejoined, and its readings are the niche's from now on.
+    const double best = NicheBestAfterPartnerSamples(controller, replica_, lane,
+                                                     {Sample{RobotId(2), 0, 12.0, Uv(0.12, 0.9), 3.0 * kCue},
+                                                      Sample{RobotId(2), 1, 12.0, Uv(0.12, 1.4), 5.0 * kCue}});
+    EXPECT_EQ(best, 5.0 * kCue);
+  }
+}
+
 TEST_F(ControllerTest, SweepClimbsNoPeakAgainWhoseNicheItAbandoned) {
   ControllerParams params = SweepParamsForTest();
   params.niche.max_pso_steps = 5;
