@@ -97,12 +97,12 @@ await withMission({ realTimeFactor: Number(process.env.GATEWAY_RTF ?? 20), recor
 
     // A pause: the recording then holds a steady twin, which `status --at T` must match.
     await waitFor(async () => (await cliJson(["status"])).coverage_fraction > 0.25, 120000, "a quarter of the map covered");
-    await cli(["command", "pause", "--timeout", "10"]);
+    await cli(["command", "pause", "--no-wait", "--timeout", "10"]);
     await waitFor(async () => (await cliJson(["robots"])).every((r) => r.state === "PAUSED"), 20000, "every robot PAUSED");
     const paused = await settled(3);
     const t = Math.max(...(await cliJson(["robots"])).map((r) => r.mission_time_s));
     await sleep(1500);  // statuses of the paused twin into the recording (flushed every 0.2 s)
-    await cli(["command", "resume", "--timeout", "10"]);
+    await cli(["command", "resume", "--no-wait", "--timeout", "10"]);
     await waitFor(async () => (await cliJson(["status"])).covered_cells > paused.covered_cells, 60000, "coverage to rise again");
 
     const past = await scrub(page, t);

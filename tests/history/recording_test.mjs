@@ -153,14 +153,14 @@ try {
     await waitFor(async () => (await cliJson(["status"])).coverage_fraction > fraction, 120000, `${fraction} of the map covered`);
     // SIGKILL one recorder mid-mission.
     if (fraction === 0.3) await stop(killed, "SIGKILL");
-    check((await exec(bins.cli, ["command", "pause", "--timeout", "10"])).code === 0, `paused at coverage > ${fraction}`);
+    check((await exec(bins.cli, ["command", "pause", "--no-wait", "--timeout", "10"])).code === 0, `paused at coverage > ${fraction}`);
     await waitFor(async () => (await cliJson(["robots"])).every((r) => r.state === "PAUSED"), 20000, "every robot PAUSED");
     const status = await settled(3);
     const robots = await cliJson(["robots"]);
     const ot = path.join(dir, `live-${fraction}.ot`);
     check((await exec(bins.cli, ["map", "export", ot, "--timeout", "10"])).code === 0, "the paused twin's map exported");
     pauses.push({ t: Math.max(...robots.map((r) => r.mission_time_s)), status, robots, sources: await cliJson(["sources"]), ot });
-    check((await exec(bins.cli, ["command", "resume", "--timeout", "10"])).code === 0, "resumed");
+    check((await exec(bins.cli, ["command", "resume", "--no-wait", "--timeout", "10"])).code === 0, "resumed");
   }
   await waitFor(() => existsSync(path.join(dir, "sim-result.json")), 180000, "the mission to end");
   const live = await settled();

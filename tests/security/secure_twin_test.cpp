@@ -361,7 +361,8 @@ TEST_F(SecureTwinTest, ATamperedGovernanceStopsTheParticipantWithAnErrorNamingTh
   const auto [code, output] = TwinWithTampered(
       *pki_, dir_, "governance.p7s", "<allow_unauthenticated_participants>false",
       "<allow_unauthenticated_participants>true");
-  EXPECT_EQ(code, 1) << output;
+  // A bad file of the PKI named on the command line (--security DIR): exit 2 (README, Exit codes).
+  EXPECT_EQ(code, 2) << output;
   EXPECT_NE(output.find("tampered/governance.p7s: its signature does not verify against the permissions CA"),
             std::string::npos)
       << output;
@@ -370,7 +371,7 @@ TEST_F(SecureTwinTest, ATamperedGovernanceStopsTheParticipantWithAnErrorNamingTh
 TEST_F(SecureTwinTest, ATamperedPermissionsFileStopsTheParticipantWithAnErrorNamingTheFile) {
   const auto [code, output] = TwinWithTampered(*pki_, dir_, "twin/permissions.p7s",
                                                "<partition>robot/*</partition>", "<partition>*</partition>");
-  EXPECT_EQ(code, 1) << output;
+  EXPECT_EQ(code, 2) << output;
   EXPECT_NE(output.find("tampered/twin/permissions.p7s: its signature does not verify"), std::string::npos)
       << output;
 }
