@@ -23,10 +23,8 @@ work=$(mktemp -d /tmp/operations-bench.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 ticks=$(getconf CLK_TCK)
 
-json_field() { python3 -c 'import json,sys
-d=json.loads([l for l in open(sys.argv[1]) if l.startswith("{")][-1])
-for k in sys.argv[2].split("."): d=d.get(k) if isinstance(d,dict) else None
-print("-" if d is None else (f"{d:.1f}" if isinstance(d,float) else d))' "$1" "$2"; }
+# shellcheck source=tests/bench/loadgen_json.sh
+. "$repo/tests/bench/loadgen_json.sh"
 
 # run PERIOD TAG LOADGEN_ARGS...: one fresh twin and one loadgen run; prints "LOG CPU_SECONDS".
 run() {

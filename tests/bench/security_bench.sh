@@ -29,10 +29,8 @@ for p in sign encrypt; do
   "$repo/scripts/make-pki" "$work/pki-$p" --robots 1-16 --protection "$p" >/dev/null
 done
 
-json_field() { python3 -c 'import json,sys
-d=json.loads([l for l in open(sys.argv[1]) if l.startswith("{")][-1])
-for k in sys.argv[2].split("."): d=d.get(k) if isinstance(d,dict) else None
-print("-" if d is None else (f"{d:.1f}" if isinstance(d,float) else d))' "$1" "$2"; }
+# shellcheck source=tests/bench/loadgen_json.sh
+. "$repo/tests/bench/loadgen_json.sh"
 
 # run_ingest MODE TAG LOADGEN_ARGS...: one fresh twin and one loadgen run; prints the loadgen log.
 run_ingest() {
