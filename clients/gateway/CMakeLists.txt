@@ -9,7 +9,8 @@ add_library(swarmtwin_gateway_core STATIC
   foxglove_scene.cpp foxglove_scene.hpp
   gateway_core.cpp gateway_core.hpp
   operations_view.cpp operations_view.hpp
-  send_queue.cpp send_queue.hpp)
+  send_queue.cpp send_queue.hpp
+  telemetry_api.cpp telemetry_api.hpp)
 add_library(swarmtwin::gateway_core ALIAS swarmtwin_gateway_core)
 target_link_libraries(swarmtwin_gateway_core
   PUBLIC swarmtwin::common nlohmann_json::nlohmann_json prometheus-cpp::core
@@ -30,4 +31,5 @@ target_link_libraries(swarmtwin_gateway
 add_executable(swarmtwin-gateway main.cpp)
 target_link_libraries(swarmtwin-gateway PRIVATE swarmtwin::gateway CLI11::CLI11 swarmtwin::warnings)
 target_compile_definitions(swarmtwin-gateway PRIVATE
-  SWARMTWIN_DASHBOARD_DIR="${PROJECT_SOURCE_DIR}/clients/dashboard")
+  SWARMTWIN_DASHBOARD_DIR="${PROJECT_SOURCE_DIR}/clients/dashboard"
+  SWARMTWIN_OPENMCT_DIR="${PROJECT_SOURCE_DIR}/clients/openmct")

@@ -1,5 +1,7 @@
 #include "clients/gateway/gateway_core.hpp"
 
+#include "clients/gateway/telemetry_api.hpp"
+
 #include "services/common/error.hpp"
 
 #include <prometheus/metric_family.h>
@@ -24,7 +26,8 @@ using Clock = std::chrono::steady_clock;
 constexpr std::size_t kMaxHistoryPoints = 4096;
 // The npm folders the page may load from, below node_modules (nothing else there is served).
 const std::vector<std::string> kVendorPrefixes{"three/build/", "three/examples/jsm/", "uplot/dist/",
-                                               "@foxglove/ws-protocol/dist/esm/src/", "eventemitter3/"};
+                                               "@foxglove/ws-protocol/dist/esm/src/", "eventemitter3/",
+                                               "openmct/dist/"};
 
 std::uint64_t NowNs() {
   return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -55,6 +58,9 @@ std::string ContentType(const std::string& path) {
   if (ext == ".css") return "text/css; charset=utf-8";
   if (ext == ".png") return "image/png";
   if (ext == ".svg") return "image/svg+xml";
+  if (ext == ".jpg") return "image/jpeg";
+  if (ext == ".woff") return "font/woff";  // Open MCT's symbol font
+  if (ext == ".ttf") return "font/ttf";
   if (ext == ".json" || ext == ".map") return "application/json";
   return "";
 }
@@ -326,6 +332,7 @@ GatewayCore::GatewayCore(GatewayOptions options, TwinPort& twin) : options_(std:
                         .Help("Messages received from the twin's topics, by topic")
                         .Register(registry_);
   for (const auto& c : Channels()) twin_messages_->Add({{"topic", c.topic}});
+  telemetry_ = std::make_unique<TelemetryApi>(options_.telemetry, registry_);
 }
 
 std::optional<Channel> GatewayCore::ChannelById(std::uint32_t id) const {
@@ -860,6 +867,11 @@ HttpResponse GatewayCore::HandleHttp(const HttpRequest& request) {
       const std::string rel = path.substr(5);
       response = SafeRelativePath(rel) ? StaticFile(options_.dashboard_dir + "/" + rel)
                                        : ErrorResponse(404, "no file " + path);
+    } else if (path == "/openmct") {
+      response = {.status = 301, .content_type = "text/plain", .body = "see /openmct/\n", .headers = {{"Location", "/openmct/"}}};
+    } else if (path.rfind("/openmct/", 0) == 0) {
+      const std::string rel = path.size() > 9 ? path.substr(9) : "index.html";
+      response = SafeRelativePath(rel) ? StaticFile(options_.openmct_dir + "/" + rel) : ErrorResponse(404, "no file " + path);
     } else if (path.rfind("/vendor/", 0) == 0) {
       const std::string rel = path.substr(8);
       const bool listed = std::any_of(kVendorPrefixes.begin(), kVendorPrefixes.end(),
@@ -931,6 +943,7 @@ HttpResponse GatewayCore::Api(const HttpRequest& request) {
   }
   if (path == "/api/timeline" || path == "/api/at") return Timeline(request);
   if (path == "/api/events") return Events(request);
+  if (path == "/api/telemetry") return telemetry_->Handle(request);
   if (path == "/api/alarms") return JsonResponse(200, ops_.Alarms());
   if (path == "/api/commands") return JsonResponse(200, ops_.Commands());
   if (path == "/api/scene") return JsonResponse(200, options_.scene);

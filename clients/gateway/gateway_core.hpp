@@ -36,6 +36,9 @@
 
 namespace swarmtwin::gateway {
 
+class TelemetryApi;     // telemetry_api.hpp: Open MCT's historical telemetry (/api/telemetry)
+class TelemetrySource;
+
 /// What the core asks of the twin. Every call may block (a DDS query) and may throw
 /// swarmtwin::Error: kTimeout when no twin answered, kInvalidArgument .. kInternal as the twin's
 /// refusal (TwinRefused in the adapter maps to the twin's own code).
@@ -150,7 +153,9 @@ struct HttpResponse {
 struct GatewayOptions {
   /// The page's own files (index.html, *.js, *.css): clients/dashboard.
   std::string dashboard_dir;
-  /// The npm packages the page imports (three, uplot, @foxglove/ws-protocol, eventemitter3).
+  /// The Open MCT plugin's files (index.html, *.js), served at /openmct/: clients/openmct.
+  std::string openmct_dir;
+  /// The npm packages the pages import (three, uplot, @foxglove/ws-protocol, eventemitter3, openmct).
   std::string node_modules_dir;
   /// The operator token commands need (Authorization: Bearer <token>); never empty.
   std::string operator_token;
@@ -176,6 +181,8 @@ struct GatewayOptions {
   TimelinePort* timeline{nullptr};
   /// Foxglove's playback control (null: none); must outlive the core.
   PlaybackPort* playback{nullptr};
+  /// The recording's points for /api/telemetry (null: none); must outlive the core.
+  TelemetrySource* telemetry{nullptr};
 };
 
 /// One WebSocket client. Created by GatewayCore::OpenSession; the web server's sender thread
@@ -345,6 +352,7 @@ class GatewayCore {
   std::uint32_t history_mission_{0};
   SendQueueCounters closed_sessions_;  // queue counters of sessions already closed
   OperationsView ops_;
+  std::unique_ptr<TelemetryApi> telemetry_;  // after registry_, which it registers in
 };
 
 }  // namespace swarmtwin::gateway

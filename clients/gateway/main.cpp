@@ -60,6 +60,7 @@ int Serve(const ServeOptions& serve, const GatewayOptions& options, TwinPort& tw
   const std::string ws = "ws" + server.url().substr(4);
   std::cout << "swarmtwin-gateway: dashboard " << server.url() << "  (Foxglove: " << ws << ", metrics: " << server.url()
             << "metrics) on " << what << std::endl;
+  std::cout << "swarmtwin-gateway: Open MCT " << server.url() << "openmct/" << std::endl;
   if (serve.token_generated) std::cout << "swarmtwin-gateway: operator token " << options.operator_token << std::endl;
   while (!ShutdownSignal::WaitFor(std::chrono::seconds(1))) {
   }
@@ -76,6 +77,7 @@ int main(int argc, char** argv) {
   std::string token_file;
   std::vector<std::string> origins;
   std::string dashboard_dir = SWARMTWIN_DASHBOARD_DIR;
+  std::string openmct_dir = SWARMTWIN_OPENMCT_DIR;
   std::size_t queue_bytes = 4u << 20;
   int threads = 512;
   int batch_ms = 20;
@@ -96,6 +98,7 @@ int main(int argc, char** argv) {
   app.add_option("--allow-origin", origins,
                  "another web origin that may open a WebSocket or send commands (e.g. https://app.foxglove.dev)");
   app.add_option("--dashboard-dir", dashboard_dir, "the page's files and its node_modules (default: the source tree's)");
+  app.add_option("--openmct-dir", openmct_dir, "the Open MCT plugin's files, served at /openmct/ (default: the source tree's)");
   app.add_option("--client-queue-bytes", queue_bytes, "per-client send queue bound in bytes (default 4 MiB)")
       ->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30));
   app.add_option("--threads", threads,
@@ -129,6 +132,7 @@ int main(int argc, char** argv) {
     GatewayOptions options;
     options.dashboard_dir = dashboard_dir;
     options.node_modules_dir = dashboard_dir + "/node_modules";
+    options.openmct_dir = openmct_dir;
     options.allowed_origins = origins;
     options.client_queue_bytes = queue_bytes;
     options.robot_states_period = std::chrono::milliseconds(robot_states_ms);
@@ -162,6 +166,7 @@ int main(int argc, char** argv) {
       if (!recording_file.empty()) index->Refresh();
       timeline = std::make_unique<RecordingTimeline>(*index, recording_file.empty());
       options.timeline = timeline.get();
+      options.telemetry = timeline.get();
     }
     const ServeOptions serve{listen, threads, std::chrono::milliseconds(batch_ms), generated};
     if (!recording_file.empty()) {

@@ -54,6 +54,34 @@ json RecordingTimeline::At(double t_s, std::optional<std::int64_t> since) {
   return out;
 }
 
+namespace {
+IndexedMessage::Kind KindOf(const TelemetryKey& key) {
+  return key.subject == TelemetryKey::Subject::kMission ? IndexedMessage::Kind::kStatus : IndexedMessage::Kind::kRobot;
+}
+
+std::optional<TelemetryPoint> PointOf(const TelemetryKey& key, const IndexedMessage& m) {
+  const auto value = TelemetryValue(key, m.json);
+  if (!value) return std::nullopt;
+  return TelemetryPoint{.utc_ms = static_cast<double>(m.log_ns) / 1e6, .value = *value, .mission_s = m.mission_s};
+}
+}  // namespace
+
+std::size_t RecordingTimeline::Points(const TelemetryKey& key, std::uint64_t start_ns, std::uint64_t end_ns,
+                                      std::size_t max, std::vector<TelemetryPoint>* out) {
+  MaybeRefresh();
+  return index_.ForEachOfKeyInLogRange(KindOf(key), key.robot_id, start_ns, end_ns, max, [&](const IndexedMessage& m) {
+    if (const auto p = PointOf(key, m)) out->push_back(*p);
+  });
+}
+
+std::optional<TelemetryPoint> RecordingTimeline::Latest(const TelemetryKey& key, std::uint64_t end_ns) {
+  MaybeRefresh();
+  std::optional<TelemetryPoint> point;
+  index_.LatestOfKeyAtLogTime(KindOf(key), key.robot_id, end_ns,
+                              [&](const IndexedMessage& m) { point = PointOf(key, m); });
+  return point;
+}
+
 // --------------------------------------------------------------------------------------------
 // RecordingPlayback
 

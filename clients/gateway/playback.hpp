@@ -17,6 +17,7 @@
 
 #include "clients/gateway/gateway_core.hpp"
 #include "clients/gateway/recording_index.hpp"
+#include "clients/gateway/telemetry_api.hpp"
 
 #include <chrono>
 #include <condition_variable>
@@ -25,12 +26,17 @@
 
 namespace swarmtwin::gateway {
 
-class RecordingTimeline final : public TimelinePort {
+/// Also Open MCT's historical telemetry (/api/telemetry): the statuses' and robot states' points
+/// by log time.
+class RecordingTimeline final : public TimelinePort, public TelemetrySource {
  public:
   /// `live`: a live twin is served beside the recording (--history). The index must outlive this.
   RecordingTimeline(RecordingIndex& index, bool live) : index_(index), live_(live) {}
   nlohmann::json Range() override;
   nlohmann::json At(double t_s, std::optional<std::int64_t> since) override;
+  std::size_t Points(const TelemetryKey& key, std::uint64_t start_ns, std::uint64_t end_ns, std::size_t max,
+                     std::vector<TelemetryPoint>* out) override;
+  std::optional<TelemetryPoint> Latest(const TelemetryKey& key, std::uint64_t end_ns) override;
 
  private:
   /// Re-indexes a growing recording at most once a second. A failure (the file not there yet, a

@@ -209,4 +209,36 @@ void RecordingIndex::ForEachLatest(std::ptrdiff_t place, const std::function<voi
   for (const std::size_t i : LatestLocked(place, -1)) visit(messages_[i]);
 }
 
+std::size_t RecordingIndex::ForEachOfKeyInLogRange(Kind kind, std::uint32_t key, std::uint64_t start_ns,
+                                                   std::uint64_t end_ns, std::size_t max,
+                                                   const std::function<void(const IndexedMessage&)>& visit) const {
+  std::lock_guard lock(mutex_);
+  const auto found = by_key_.find({kind, key});
+  if (found == by_key_.end() || start_ns > end_ns) return 0;
+  const auto& indices = found->second;
+  // A key's log times are non-decreasing (the running maximum of RefreshLocked), so both ends
+  // are binary searches.
+  const auto first = std::lower_bound(indices.begin(), indices.end(), start_ns,
+                                      [&](std::size_t i, std::uint64_t t) { return messages_[i].log_ns < t; });
+  const auto last = std::upper_bound(first, indices.end(), end_ns,
+                                     [&](std::uint64_t t, std::size_t i) { return t < messages_[i].log_ns; });
+  const auto count = static_cast<std::size_t>(last - first);
+  const auto visited = std::min(count, max);
+  for (auto it = first; it != first + static_cast<std::ptrdiff_t>(visited); ++it) visit(messages_[*it]);
+  return count;
+}
+
+bool RecordingIndex::LatestOfKeyAtLogTime(Kind kind, std::uint32_t key, std::uint64_t end_ns,
+                                          const std::function<void(const IndexedMessage&)>& visit) const {
+  std::lock_guard lock(mutex_);
+  const auto found = by_key_.find({kind, key});
+  if (found == by_key_.end()) return false;
+  const auto& indices = found->second;
+  const auto after = std::upper_bound(indices.begin(), indices.end(), end_ns,
+                                      [&](std::uint64_t t, std::size_t i) { return t < messages_[i].log_ns; });
+  if (after == indices.begin()) return false;
+  visit(messages_[*std::prev(after)]);
+  return true;
+}
+
 }  // namespace swarmtwin::gateway

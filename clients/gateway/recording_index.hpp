@@ -89,6 +89,19 @@ class RecordingIndex {
   /// The latest message of each (status; robot, source, tile by id) at or before `place`.
   void ForEachLatest(std::ptrdiff_t place, const std::function<void(const IndexedMessage&)>& visit) const;
 
+  /// Historical telemetry: the kept messages of one kind and key (the statuses: kStatus, 0; a
+  /// robot's states: kRobot, its id) whose log time lies in [start_ns, end_ns], in file order,
+  /// at most `max` of them (the visitor is not called for the rest). Returns how many lie in the
+  /// range (which may exceed max), found by binary search on the key's log times without visiting
+  /// them. Under the index's lock: the visitor must not call back into the index.
+  std::size_t ForEachOfKeyInLogRange(IndexedMessage::Kind kind, std::uint32_t key, std::uint64_t start_ns,
+                                     std::uint64_t end_ns, std::size_t max,
+                                     const std::function<void(const IndexedMessage&)>& visit) const;
+  /// The last message of that kind and key with log time at or before end_ns, if any (Open MCT's
+  /// "latest" request: a LAD table's value at the end of the time conductor's range).
+  bool LatestOfKeyAtLogTime(IndexedMessage::Kind kind, std::uint32_t key, std::uint64_t end_ns,
+                            const std::function<void(const IndexedMessage&)>& visit) const;
+
  private:
   void RefreshLocked();
   /// The latest message of each key at or before place, optionally only those after since.

@@ -4,7 +4,8 @@
 cd "$(dirname "$0")/../.." || exit 2
 core="clients/gateway/gateway_core.hpp clients/gateway/gateway_core.cpp clients/gateway/channels.hpp
       clients/gateway/channels.cpp clients/gateway/send_queue.hpp clients/gateway/send_queue.cpp
-      clients/gateway/foxglove_scene.hpp clients/gateway/foxglove_scene.cpp"
+      clients/gateway/foxglove_scene.hpp clients/gateway/foxglove_scene.cpp
+      clients/gateway/telemetry_api.hpp clients/gateway/telemetry_api.cpp"
 found=$(grep -nE '#include *[<"](fastdds|fastrtps|fastcdr|dds/|services/dds/|clients/cli/|civetweb)' $core)
 if [ -n "$found" ]; then
   echo "the gateway core includes DDS, CLI or civetweb headers:"
