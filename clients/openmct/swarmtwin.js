@@ -373,6 +373,9 @@ export function SwarmtwinPlugin({ baseUrl = window.location.origin } = {}) {
       },
       acknowledgeFault: (fault, { comment = "" } = {}) => alarmAction(fault, "ack", comment),
       shelveFault: (fault, { shelved = true, comment = "" } = {}) => alarmAction(fault, shelved ? "shelve" : "unshelve", comment),
+      // The twin shelves for its own time (the scenario's alarm parameter shelve_s), not one the
+      // operator picks: the only choice offered says so.
+      getShelveDurations: () => [{ name: "the twin's shelve time (shelve_s, default 10 minutes)", value: null }],
     });
 
     // --- the operator token, entered in the status bar, kept for this tab only

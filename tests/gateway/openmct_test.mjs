@@ -166,6 +166,17 @@ await withMission({ startSim: false, lease: 3, record: true }, 280000, async (mi
     check(acked.acknowledged_by === "Open MCT operator", `swarmtwin alarms lists it acknowledged by '${acked.acknowledged_by}'`);
     await page.waitForFunction(() => document.querySelector('[role="listitem"].c-fault-mgmt__list.is-acknowledged'), null, { timeout: 10000 });
     check(true, "Open MCT shows the fault acknowledged");
+    await page.evaluate(() => { window.swarmtwinLastAlarmAction = undefined; });
+    await item.locator('input[type="checkbox"]').check();
+    await page.click('button[aria-label="Shelve selected faults"]');
+    await page.click('button[aria-label="Save"]');
+    const shelveAction = await page.waitForFunction(() => window.swarmtwinLastAlarmAction, null, { timeout: 10000 }).then((h) => h.jsonValue());
+    const shelved = await waitFor(async () => (await cliJson(["alarms"])).find((a) => a.alarm_id === alarm.alarm_id && a.shelved),
+                                  10000, "the alarm to be shelved");
+    check(shelveAction.action === "shelve" && shelveAction.status === 200 && shelved.shelved_until,
+          `shelved from Open MCT with the token: swarmtwin alarms lists it shelved until ${shelved.shelved_until}`);
+    await item.waitFor({ state: "detached", timeout: 10000 });
+    check(true, "and Open MCT's standard view no longer lists it (its Shelved filter does)");
 
     // --- the limit: robots_lost > 0 is critical in the LAD
     await gotoObject("mission.lad");
