@@ -100,7 +100,7 @@ function eventsObject(location) {
         { key: "utc", source: "utc", name: "Time", format: "utc", hints: { domain: 1 } },
         { key: "severity", name: "Severity", format: "string", hints: { range: 1 } },
         { key: "kind", name: "Kind", format: "string", hints: { range: 2 } },
-        { key: "subject", name: "Subject", hints: { range: 3 } },
+        { key: "subject", name: "Subject", format: "string", hints: { range: 3 } },  // all strings: a table, not a plot
         { key: "message", name: "Message", format: "string", hints: { range: 4 } },
         { key: "mission_s", name: "Mission time", unit: "s", hints: {} },
       ],

@@ -8,6 +8,7 @@
 // - Robot 2 SIGKILLed: the robot_lost alarm is in Open MCT's fault management; acknowledging it
 //   from Open MCT without the operator token is refused (401) and changes nothing; with the token
 //   entered in the status bar it is acknowledged; the LAD shows robots_lost past its limit.
+// - The twin's event log is an Open MCT telemetry table (robot_lost, alarm_acknowledged).
 // - Benchmark: Open MCT's historical request for the whole mission's coverage, timed in the page.
 import { readFileSync } from "node:fs";
 import { execFile } from "node:child_process";
@@ -178,6 +179,17 @@ await withMission({ startSim: false, lease: 3, record: true }, 280000, async (mi
     await item.waitFor({ state: "detached", timeout: 10000 });
     check(true, "and Open MCT's standard view no longer lists it (its Shelved filter does)");
 
+    // --- the event log as an Open MCT telemetry table
+    await gotoObject("mission.events");  // its default view: every value is a string
+    await page.waitForSelector('[aria-label="kind table cell robot_lost"]', { timeout: 20000 }).catch(async (e) => {
+      await page.screenshot({ path: `${process.env.GATEWAY_ARTIFACT_DIR || "/tmp"}/openmct-events.png` });
+      console.error(problems.join("\n"));
+      console.error((await page.evaluate(() => document.querySelector(".c-telemetry-table")?.outerHTML))?.slice(0, 3000));
+      throw e;
+    });
+    await page.waitForSelector('[aria-label="kind table cell alarm_acknowledged"]', { timeout: 20000 });
+    check(true, "the Events table lists robot 2's robot_lost and the acknowledgement");
+
     // --- the limit: robots_lost > 0 is critical in the LAD
     await gotoObject("mission.lad");
     const lost = await page.waitForFunction(() => {
@@ -200,9 +212,10 @@ await withMission({ startSim: false, lease: 3, record: true }, 280000, async (mi
                 `mission_s=${whole.end_s.toFixed(1)}`);
     check(bench.count > 0 && bench.ms < 1000, `Open MCT's history request for the whole mission's coverage: ${bench.count} points in ${bench.ms.toFixed(1)} ms`);
 
-    // The refused acknowledgement's 401 is expected; so is a worker's load cut short by the next page load.
+    // The refused acknowledgement's 401 is expected; so are requests in flight (a poll, a worker's
+    // script) that the next page load cuts short.
     const unexpected = problems.filter((p) => !p.includes("status of 401") && !p.includes("refused (401)") &&
-                                              !/Worker\.js net::ERR_ABORTED/.test(p));
+                                              !/^request failed: .* net::ERR_ABORTED$/.test(p));
     check(unexpected.length === 0, `no page errors${unexpected.length ? ": " + unexpected.join("; ") : ""}`);
   } finally {
     await browser.close();
