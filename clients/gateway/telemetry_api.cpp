@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace swarmtwin::gateway {
@@ -12,8 +13,9 @@ namespace swarmtwin::gateway {
 namespace {
 using nlohmann::json;
 
-// Open MCT's times are JavaScript numbers: whole ms below 2^53 are exact.
-constexpr std::uint64_t kMaxMs = (1ull << 53) - 1;
+// Open MCT's times are JavaScript numbers (whole ms below 2^53 are exact); the recording's are ns
+// in 64 bits: a time in ms is valid up to the last ms whose ns fit (the year 2554).
+constexpr std::uint64_t kMaxMs = std::numeric_limits<std::uint64_t>::max() / 1000000 - 1;
 
 template <std::size_t N>
 std::string Listed(const std::array<std::string_view, N>& names) {
@@ -134,7 +136,7 @@ HttpResponse TelemetryApi::Handle(const HttpRequest& request) {
   const auto end = end_text ? WholeMs(*end_text) : std::nullopt;
   if (!start || !end) {
     return Refuse(400, "bad_range", "/api/telemetry: start=" + Quoted(start_text) + ", end=" + Quoted(end_text) +
-                                        "; expected whole ms since the Unix epoch in [0, 2^53), e.g. start=" +
+                                        "; expected whole ms since the Unix epoch in [0, " + std::to_string(kMaxMs) + "], e.g. start=" +
                                         "1767000000000&end=1767000600000");
   }
   if (*start > *end) {

@@ -14,7 +14,7 @@
 ///
 /// Bounds (each refusal is a 400 naming the value and what is valid, counted in
 /// swarmtwin_gateway_telemetry_requests_total{result}): start and end whole ms in
-/// [0, 2^53) with start <= end, end - start at most kMaxRangeMs, and at most kMaxPoints points
+/// [0, 18446744073708] (their ns fit 64 bits) with start <= end, end - start at most kMaxRangeMs, and at most kMaxPoints points
 /// in the answer (a narrower range is asked for). Without a recording: 404 naming --history.
 ///
 /// Threads: Handle is called from the web server's threads; it holds no state of its own beyond

@@ -125,7 +125,7 @@ TEST(TelemetryApi, RefusesBadInputWith400NamingTheValueAndCountsIt) {
       {"key=mission.phase&start=-5&end=2", "start=\"-5\"", "bad_range"},
       {"key=mission.phase&end=2", "start=(missing)", "bad_range"},
       {"key=mission.phase&start=1.5&end=2", "start=\"1.5\"", "bad_range"},
-      {"key=mission.phase&start=9007199254740992&end=9007199254740993", "[0, 2^53)", "bad_range"},
+      {"key=mission.phase&start=0&end=18446744073709", "in [0, 18446744073708]", "bad_range"},
       {"key=mission.phase&start=2000&end=1000", "start=2000 is after end=1000; expected start <= end", "reversed_range"},
       {"key=mission.phase&start=0&end=2678400001", "the range 2678400001 ms is longer than 2678400000 ms (31 days)",
        "range_too_long"},
