@@ -8,26 +8,15 @@
 #include <random>
 
 #include "services/common/error.hpp"
+#include "tests/unit/services/controller/synthetic_field.hpp"
 
 namespace swarmtwin {
 namespace {
 
-constexpr double kBackground = 2e-5;
-constexpr double kNoise = 5e-6;
-
-struct TrueSource {
-  Uv uv_S;
-  double peak, sigma_u, sigma_v;
-};
-
-double FieldAt(const std::vector<TrueSource>& sources, const Uv& uv) {
-  double sum = kBackground;
-  for (const auto& s : sources) {
-    const Uv d = uv - s.uv_S;
-    sum += s.peak * std::exp(-d.x() * d.x() / (2 * s.sigma_u * s.sigma_u) - d.y() * d.y() / (2 * s.sigma_v * s.sigma_v));
-  }
-  return sum;
-}
+using test::FieldAt;
+using test::kBackground;
+using test::kNoise;
+using test::TrueSource;
 
 // Noisy readings on a 5 cm grid over the 4 m x 4 m patch, as sweeping robots take them: robot 1
 // on odd lanes, robot 3 on even ones.

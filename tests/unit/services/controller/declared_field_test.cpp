@@ -9,26 +9,15 @@
 #include <random>
 
 #include "services/common/error.hpp"
+#include "tests/unit/services/controller/synthetic_field.hpp"
 
 namespace swarmtwin {
 namespace {
 
-constexpr double kBackground = 2e-5;
-constexpr double kNoise = 5e-6;
-
-struct TrueSource {
-  Uv uv_S;
-  double peak, sigma_u, sigma_v;
-};
-
-double FieldAt(const std::vector<TrueSource>& sources, const Uv& uv) {
-  double sum = kBackground;
-  for (const auto& s : sources) {
-    const Uv d = uv - s.uv_S;
-    sum += s.peak * std::exp(-d.x() * d.x() / (2 * s.sigma_u * s.sigma_u) - d.y() * d.y() / (2 * s.sigma_v * s.sigma_v));
-  }
-  return sum;
-}
+using test::FieldAt;
+using test::kBackground;
+using test::kNoise;
+using test::TrueSource;
 
 // As FieldAt, each source's part multiplied by 0.3 (the simulator's default obstacle
 // transmission) for every obstacle of `surface` between it and uv.
