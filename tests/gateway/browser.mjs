@@ -21,7 +21,24 @@ export async function openBrowser() {
   const problems = [];
   page.on("pageerror", (e) => problems.push(`page error: ${e.message}`));
   page.on("console", (m) => { if (m.type() === "error") problems.push(`console error: ${m.text()}`); });
-  page.on("requestfailed", (r) => problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
+  // A request still in flight when the page navigates (a poll, a worker's script) fails with
+  // net::ERR_ABORTED: the navigation cut it short, not the page. Each request is stamped with the
+  // main frame's navigation count when issued, and whether a navigation was under way; an abort of a
+  // request an older document issued is not a problem. Any other failure is.
+  let navigations = 0;
+  let navigating = false;
+  const issued = new WeakMap();
+  page.on("request", (r) => {
+    if (r.isNavigationRequest() && r.frame() === page.mainFrame()) { ++navigations; navigating = true; }
+    issued.set(r, { navigations, navigating });
+  });
+  page.on("framenavigated", (frame) => { if (frame === page.mainFrame()) navigating = false; });
+  page.on("requestfailed", (r) => {
+    const stamp = issued.get(r);
+    const cutShort = r.failure()?.errorText === "net::ERR_ABORTED" && stamp &&
+                     (stamp.navigations < navigations || stamp.navigating);
+    if (!cutShort) problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`);
+  });
   const close = async () => { await context.close(); rmSync(profile, { recursive: true, force: true }); };
   return { context, page, problems, close };
 }

@@ -212,10 +212,11 @@ await withMission({ startSim: false, lease: 3, record: true }, 280000, async (mi
                 `mission_s=${whole.end_s.toFixed(1)}`);
     check(bench.count > 0 && bench.ms < 1000, `Open MCT's history request for the whole mission's coverage: ${bench.count} points in ${bench.ms.toFixed(1)} ms`);
 
-    // The refused acknowledgement's 401 is expected; so are requests in flight (a poll, a worker's
-    // script) that the next page load cuts short.
+    // The refused acknowledgement's 401 is expected. So is one aborted request per page load for
+    // Open MCT's search worker: it is a SharedWorker, whose script the worker fetches itself, and
+    // Chromium reports the page's own request for it as aborted.
     const unexpected = problems.filter((p) => !p.includes("status of 401") && !p.includes("refused (401)") &&
-                                              !/^request failed: .* net::ERR_ABORTED$/.test(p));
+                                              !/^request failed: \S+\/inMemorySearchWorker\.js net::ERR_ABORTED$/.test(p));
     check(unexpected.length === 0, `no page errors${unexpected.length ? ": " + unexpected.join("; ") : ""}`);
   } finally {
     await browser.close();
