@@ -112,8 +112,22 @@ TEST_F(DeadRobotTest, RestartedRobotRejoinsOnceAndItsSamplesCount) {
       "the restarted robot 3 to be alive again");
   const double rejoin_s = std::chrono::duration<double>(Clock::now() - rejoined_at).count();
   EXPECT_EQ(back.robots_alive() + back.robots_lost(), static_cast<std::uint32_t>(kRobots));
-  std::this_thread::sleep_for(3s);
-  const auto later = test::QueryStatus(client_);
+  // Until the new incarnation reports 30 samples sent: enough that duplicates, had its samples
+  // been taken for its predecessor's, would show.
+  const auto deadline = Clock::now() + 30s;
+  std::uint64_t victim_sent = 0;
+  while (victim_sent < 30 && Clock::now() < deadline) {
+    for (const auto& reply : test::Ask(client_, msg::QUERY_KIND_ROBOTS)) {
+      for (const auto& robot : reply.robots()) {
+        if (robot.robot_id() == kVictim) victim_sent = robot.samples_sent();
+      }
+    }
+    if (victim_sent < 30) std::this_thread::sleep_for(100ms);
+  }
+  ASSERT_GE(victim_sent, 30u) << "the restarted robot 3 reported " << victim_sent << " samples sent in 30 s";
+  const auto later = test::WaitForStatus(
+      client_, [&](const auto& s) { return s.samples_accepted() >= before.samples_accepted() + victim_sent; }, 30s,
+      "the twin to accept the restarted robot's samples");
   std::printf("| robot 3 restarted | alive again after %.2f s | samples duplicate since the restart: %llu, accepted %llu |\n",
               rejoin_s, static_cast<unsigned long long>(later.samples_duplicate() - before.samples_duplicate()),
               static_cast<unsigned long long>(later.samples_accepted() - before.samples_accepted()));

@@ -7,8 +7,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <array>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -128,6 +130,23 @@ msg::MissionStatus WaitForStatus(dds::QueryClient& client,
                                  std::chrono::milliseconds timeout, const std::string& what) {
   return WaitForStatusWith([&]() -> dds::QueryClient& { return client; }, condition, timeout, what,
                            [](auto) { return std::string(); });
+}
+
+msg::MissionStatus WaitForSettledStatus(dds::QueryClient& client, std::chrono::milliseconds quiet,
+                                        std::chrono::milliseconds timeout, const std::string& what) {
+  std::optional<std::array<std::uint64_t, 3>> counts;
+  auto moved_at = std::chrono::steady_clock::now();
+  return WaitForStatus(
+      client,
+      [&](const msg::MissionStatus& s) {
+        const std::array<std::uint64_t, 3> now{s.samples_accepted(), s.samples_duplicate(), s.sample_gaps()};
+        if (counts != now) {
+          counts = now;
+          moved_at = std::chrono::steady_clock::now();
+        }
+        return std::chrono::steady_clock::now() - moved_at >= quiet;
+      },
+      timeout, what + " (sample counts unchanged for " + std::to_string(quiet.count()) + " ms)");
 }
 
 msg::MissionStatus WaitForStatus(dds::Participant& participant, std::unique_ptr<dds::QueryClient>& client,

@@ -47,6 +47,12 @@ msg::MissionStatus WaitForStatus(dds::QueryClient& client,
                                  const std::function<bool(const msg::MissionStatus&)>& condition,
                                  std::chrono::milliseconds timeout, const std::string& what);
 
+/// The twin's status once its sample counts (accepted, duplicate, gaps) have not moved for `quiet`:
+/// the wait for "everything that will arrive has arrived" when what will arrive is not known.
+/// @throws std::runtime_error as WaitForStatus when they keep moving past `timeout`.
+msg::MissionStatus WaitForSettledStatus(dds::QueryClient& client, std::chrono::milliseconds quiet,
+                                        std::chrono::milliseconds timeout, const std::string& what);
+
 /// The same for a long wait under loss: after `silence` without a reply, `client` is replaced by
 /// a fresh client on `participant`. A long-lived client once went unanswered for 300 s while the
 /// twin ran on (RELIABILITY.md, "What was found" 3); the timeout's message counts the fresh

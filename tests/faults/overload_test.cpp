@@ -5,8 +5,10 @@
 // 8 robots x 256 batches x 256 samples x ~80 bytes (VibrationSample in memory) = 42 MB of queue,
 // on top of the twin's resident size at rest; the test allows 64 MB of growth. A second test
 // throttles the twin to a third of its speed (SIGSTOP 200 ms / SIGCONT 100 ms), so that the same
-// publisher is three times above what it can take: the queue still bounds its memory, and what
-// the writers' histories (4096 batches per robot) could no longer hold is a counted gap.
+// unpaced publisher is about three times above what it can take. It writes exactly what the
+// writers' histories hold (4096 batches of 256 per robot), so the backlog waits in them and
+// nothing may be lost: every sample is accepted, with no gap, and the queue still bounds the
+// twin's memory. What a history can no longer hold is partition_test's "past the history" case.
 #include "tests/faults/fault_support.hpp"
 #include "tests/support/twin_client.hpp"
 
@@ -15,8 +17,8 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
-#include <thread>
 #include <sstream>
+#include <thread>
 
 #include <signal.h>
 
@@ -78,7 +80,9 @@ TEST(OverloadTest, UnpacedPublisherForTenSecondsKeepsMemoryBoundedLosesNothingAn
   EXPECT_EQ(twin.WaitExit(30s), 0) << twin.Output();
 }
 
-TEST(OverloadTest, TwinThrottledToAThirdStaysBoundedAndCountsWhatTheWritersDropped) {
+TEST(OverloadTest, TwinThrottledToAThirdStaysBoundedAndAcceptsEverySampleTheWritersHeld) {
+  // The writers' history (QosOf(kSamples): kSampleHistoryPerRobot batches per robot) times the batch.
+  constexpr std::uint64_t kSamplesPerRobot = 4096u * 256u;
   const std::string dir = test::MakeTempDir("overload-throttled");
   test::ChildProcess twin({test::kTwinExecutable, "--scenario", kScenario, "--lease", "600"}, dir + "/twin.log");
   sdds::Participant participant;
@@ -97,34 +101,43 @@ TEST(OverloadTest, TwinThrottledToAThirdStaysBoundedAndCountsWhatTheWritersDropp
     }
     ::kill(twin.pid(), SIGCONT);
   });
+  // The load generator stays until the twin acknowledged every sample: its writers' histories are
+  // where the backlog waits, and they go with the process.
   test::ChildProcess loadgen({test::kLoadgenExecutable, "--scenario", kScenario, "--robots", "8", "--batch", "256",
-                              "--rate", "0", "--duration", "10", "--wait", "30", "--monitor-ms", "1000",
-                              "--drain-timeout", "0", "--ack-timeout", "60"},
+                              "--rate", "0", "--samples-per-robot", std::to_string(kSamplesPerRobot),
+                              "--duration", "60", "--wait", "30", "--monitor-ms", "200", "--drain-timeout", "0",
+                              "--ack-timeout", "120"},
                              dir + "/loadgen.log");
-  const auto code = loadgen.WaitExit(10s + 30s);
+  const auto code = loadgen.WaitExit(240s);
   throttling = false;
   throttle.join();
-  // Unthrottled: the twin takes what is left in its queue and the writers' histories.
-  const auto code_after = code ? code : loadgen.WaitExit(120s);
-  ASSERT_EQ(code_after, 0) << loadgen.Output();
-  std::uint64_t sent = 0;
+  ASSERT_EQ(code, 0) << loadgen.Output();
+  nlohmann::json result;
   std::istringstream lines(loadgen.Output());
   for (std::string line; std::getline(lines, line);) {
-    if (line.starts_with("{")) sent = nlohmann::json::parse(line).at("sent_samples").get<std::uint64_t>();
+    if (line.starts_with("{")) result = nlohmann::json::parse(line);
   }
-  std::this_thread::sleep_for(2s);
-  const auto end = test::QueryStatus(client, 10s);
-  const std::uint64_t not_delivered = sent - end.samples_accepted();
-  EXPECT_LT(peak_kb - rest_kb, 64u * 1024u) << "the twin grew by " << (peak_kb - rest_kb) << " kB";
+  ASSERT_FALSE(result.is_null()) << loadgen.Output();
+  const std::uint64_t sent = result.at("sent_samples").get<std::uint64_t>();
+  EXPECT_EQ(sent, 8u * kSamplesPerRobot);
+  EXPECT_TRUE(result.at("acknowledged").get<bool>()) << result.dump();
+  // Unthrottled: the twin takes what still waits in its queue.
+  const auto end = test::WaitForStatus(
+      client, [&](const auto& s) { return s.samples_accepted() >= sent || s.sample_gaps() > 0; }, 60s,
+      "the twin to accept all " + std::to_string(sent) + " samples");
+  EXPECT_EQ(end.samples_accepted(), sent);
+  EXPECT_EQ(end.sample_gaps(), 0u);
   EXPECT_EQ(end.samples_rejected(), 0u);
-  if (not_delivered > 0) {
-    EXPECT_GE(end.sample_gaps(), 1u) << not_delivered << " samples missing without a counted gap";
-  }
-  std::printf("| overload 3x the throttled twin: unpaced 8 robots x 256 for 10 s | sent %llu, accepted %llu, not delivered %llu, gap events %llu | RSS rest %llu kB, peak %llu kB (+%llu kB) |\n",
-              static_cast<unsigned long long>(sent), static_cast<unsigned long long>(end.samples_accepted()),
-              static_cast<unsigned long long>(not_delivered), static_cast<unsigned long long>(end.sample_gaps()),
-              static_cast<unsigned long long>(rest_kb), static_cast<unsigned long long>(peak_kb),
-              static_cast<unsigned long long>(peak_kb - rest_kb));
+  EXPECT_LT(peak_kb - rest_kb, 64u * 1024u) << "the twin grew by " << (peak_kb - rest_kb) << " kB";
+  // It was overloaded: when publishing ended, a backlog was still waiting.
+  const double backlog = result.at("backlog_at_publish_end").get<double>();
+  EXPECT_GT(backlog, 0.0) << "the throttled twin kept up; the test overloaded nothing: " << result.dump();
+  std::printf("| overload of the throttled twin: unpaced 8 robots x 256, %llu samples (the writers' histories) | offered %.0f S/s for %.2f s, backlog at the end of publishing %.0f | accepted %llu, gap events %llu | RSS rest %llu kB, peak %llu kB (+%llu kB) |\n",
+              static_cast<unsigned long long>(sent), result.at("offered_rate").get<double>(),
+              result.at("publish_s").get<double>(), backlog,
+              static_cast<unsigned long long>(end.samples_accepted()),
+              static_cast<unsigned long long>(end.sample_gaps()), static_cast<unsigned long long>(rest_kb),
+              static_cast<unsigned long long>(peak_kb), static_cast<unsigned long long>(peak_kb - rest_kb));
   twin.Signal(SIGTERM);
   EXPECT_EQ(twin.WaitExit(30s), 0) << twin.Output();
 }

@@ -161,8 +161,7 @@ TEST_F(PartitionTest, PartitionLongerThanTheWritersHistoryIsACountedGap) {
   }
   ASSERT_FALSE(result.is_null()) << loadgen.Output();
   const std::uint64_t sent = result.at("sent_samples").get<std::uint64_t>();
-  std::this_thread::sleep_for(2s);
-  const auto end = test::QueryStatus(client);
+  const auto end = test::WaitForSettledStatus(client, 1s, 30s, "the twin to take what the writer still had");
   const std::uint64_t lost = sent - end.samples_accepted();
   EXPECT_GT(lost, 0u) << "the partition was meant to outlast the writer's history";
   EXPECT_GE(end.sample_gaps(), 1u) << "samples the twin never got were not counted as a gap";
@@ -217,10 +216,25 @@ TEST_F(PartitionTest, OneRobotCutOffFromEveryoneDeliversItsSamplesAfterTheHeal) 
       client, [&](const auto& s) { return s.covered_cells() >= merged.covered_cells(); }, 60s,
       "the twin to hold the " + std::to_string(merged.covered_cells()) + " covered cells of the robots' replicas");
   EXPECT_EQ(end.sample_gaps(), 0u);
+  // Every sample the robots report having sent: each robot's last state counts what it wrote.
+  std::uint64_t reported = 0;
+  int robots_heard = 0;
+  for (const auto& reply : test::Ask(client, msg::QUERY_KIND_ROBOTS)) {
+    for (const auto& robot : reply.robots()) {
+      reported += robot.samples_sent();
+      ++robots_heard;
+    }
+  }
+  ASSERT_EQ(robots_heard, kRobots);
+  const auto held = test::WaitForStatus(
+      client, [&](const auto& s) { return s.samples_accepted() >= reported; }, 30s,
+      "the twin to hold the " + std::to_string(reported) + " samples the robots report having sent");
+  EXPECT_EQ(held.samples_accepted(), reported);
   const auto map = test::MapFromOt(*surface_, scenario_.config.coverage, test::ExportMap(client, 30s));
   EXPECT_EQ(test::DifferingCells(map, merged, 1e-6), 0u);
-  std::printf("| robot 2 of 4 cut off from everyone | %.0f s of mission time (%.2f s wall) | twin: %llu samples accepted, gaps %llu, map = max of the 4 replicas (%zu covered cells) |\n",
-              partition_s, cut_s, static_cast<unsigned long long>(end.samples_accepted()),
+  std::printf("| robot 2 of 4 cut off from everyone | %.0f s of mission time (%.2f s wall) | twin: %llu samples accepted of %llu the robots sent, gaps %llu, map = max of the 4 replicas (%zu covered cells) |\n",
+              partition_s, cut_s, static_cast<unsigned long long>(held.samples_accepted()),
+              static_cast<unsigned long long>(reported),
               static_cast<unsigned long long>(end.sample_gaps()), merged.covered_cells());
   (void)before;
   twin.Signal(SIGTERM);

@@ -1,7 +1,7 @@
 // The dashboard page in a real headless Chromium while a short mission runs (twin + simulator +
 // gateway over real Fast DDS in this test's private network namespace): the page reaches phase
 // COMPLETE, shows coverage >= threshold and the CLI's numbers of sources and robots, its WebGL
-// canvas drew the surface, its 2D heat map is pixel for pixel the tiles of `swarmtwin map show`,
+// canvas drew the surface, its rendered 2D heat map is pixel for pixel the tiles of `swarmtwin map show`,
 // and a screenshot is saved as a test artefact. With GATEWAY_SHARDS=M the twin is sharded by
 // region into M processes: the page shows one mission (the gateway merges the shards' statuses
 // and tiles, the CLI its queries' answers and the tiles it reads) and says how many shards. At the
@@ -62,23 +62,53 @@ await withMission({ scenario, realTimeFactor: rtf, shards }, 280000, async (miss
       return painted / (d.length / 4);
     });
     check(heat > 0.5, `the 2D heat map is painted (${(100 * heat).toFixed(0)} % of its canvas)`);
-    // Pixel for pixel the tiles the CLI reads (the twin publishes changed tiles every 250 ms).
+    // Pixel for pixel the tiles the CLI reads (the twin publishes changed tiles every 250 ms), read
+    // from the rendered 2D canvas, each cell's colour from the colour map the gateway publishes
+    // (/api/scene), not from the page's own palette or in-memory raster.
     await page.waitForTimeout(1000);
     const raster = await cliJson(["map", "show"]);
-    const differing = await page.evaluate((r) => {
-      // The CLI trims trailing rows and columns without a cell: there the page shows no cell.
-      const h = window.swarmtwinDashboard.ui.heatmap;
-      if (h.pixelsU < r.nu || h.pixelsV < r.nv) return `page raster ${h.pixelsU}x${h.pixelsV}, CLI ${r.nu}x${r.nv}`;
-      let n = 0;
+    const colourMap = (await (await fetch(mission.url + "api/scene")).json()).colour_map;
+    const drawn = await page.evaluate(async ({ r, colours }) => {
+      const dash = window.swarmtwinDashboard;
+      dash.ui.dirty = true;  // one more render, then read it before anything else can draw
+      await new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done)));
+      const h = dash.ui.heatmap, canvas = document.getElementById("heatmap");
+      if (h.pixelsU < r.nu || h.pixelsV < r.nv) return { error: `page raster ${h.pixelsU}x${h.pixelsV}, CLI ${r.nu}x${r.nv}` };
+      const scale = Math.min(canvas.width / h.uLength, canvas.height / h.vLength);
+      const cellPx = h.cellM * scale;
+      if (cellPx < 3) return { error: `a cell is ${cellPx.toFixed(2)} px on the canvas: too small to read its centre` };
+      const pixels = canvas.getContext("2d").getImageData(0, 0, canvas.width, canvas.height).data;
+      // What is drawn over the cells: the frame, obstacle outlines, true-source crosses, sources and
+      // robots (with their heading line); cells whose centre is near one are not compared.
+      const w = h.uLength * scale, ht = h.vLength * scale;
+      const marks = (h.scene.true_sources ?? []).map((t) => [t.uv, 10])
+        .concat([...dash.state.sources.values()].map((x) => [x.uv, 9]), [...dash.state.robots.values()].map((x) => [x.uv, 16]));
+      const nearEdge = (x, y, x0, y0, x1, y1) => x >= x0 - 3 && x <= x1 + 3 && y >= y0 - 3 && y <= y1 + 3 &&
+        (Math.abs(x - x0) <= 3 || Math.abs(x - x1) <= 3 || Math.abs(y - y0) <= 3 || Math.abs(y - y1) <= 3);
+      const hex = (c) => [1, 3, 5].map((k) => parseInt(c.slice(k, k + 2), 16));
+      let compared = 0, cells = 0;
+      const differ = [];
       for (let v = 0; v < h.pixelsV; ++v) for (let u = 0; u < h.pixelsU; ++u) {
         const value = u < r.nu && v < r.nv ? r.values[v * r.nu + u] : null;
-        const rgb = value === null ? h.noCell : h.levels[Math.round(value * 250)];
-        const at = ((h.pixelsV - 1 - v) * h.pixelsU + u) * 4;
-        if (h.image.data[at] !== rgb[0] || h.image.data[at + 1] !== rgb[1] || h.image.data[at + 2] !== rgb[2]) ++n;
+        if (value !== null) ++cells;
+        const x = (u + 0.5) * cellPx, y = (h.pixelsV - 1 - v + 0.5) * cellPx;
+        if (nearEdge(x, y, 0, 0, w, ht)) continue;
+        if ((h.scene.obstacles ?? []).some((o) => nearEdge(x, y, o.u_min_m * scale, ht - o.v_max_m * scale,
+                                                           o.u_max_m * scale, ht - o.v_min_m * scale))) continue;
+        if (marks.some(([uv, radius]) => Math.hypot(uv[0] * scale - x, ht - uv[1] * scale - y) <= radius)) continue;
+        const want = hex(value === null ? colours.no_cell_colour : colours.levels[Math.round(value * 250)]);
+        const at = (Math.floor(y) * canvas.width + Math.floor(x)) * 4;
+        const got = [pixels[at], pixels[at + 1], pixels[at + 2]];
+        if (value !== null) ++compared;
+        if (got.some((c, k) => c !== want[k])) differ.push(`(${u},${v}) ${got} != ${want}`);
       }
-      return n;
-    }, raster);
-    check(differing === 0, `the heat map equals swarmtwin map show pixel for pixel (${differing} differ)`);
+      return { compared, cells, differ: differ.length, examples: differ.slice(0, 3), cellPx };
+    }, { r: raster, colours: colourMap });
+    if (drawn.error) fail(drawn.error);
+    check(drawn.compared >= 0.8 * drawn.cells,
+          `the rendered heat map's cells were read: ${drawn.compared} of ${drawn.cells} (${drawn.cellPx.toFixed(1)} px each; the rest lie under marks)`);
+    const differing = drawn.differ;
+    check(differing === 0, `the rendered heat map equals swarmtwin map show pixel for pixel (${differing} differ${differing ? ": " + drawn.examples.join("; ") : ""})`);
     if (shards > 1) {
       const shown = await page.evaluate(() => ({ hidden: document.getElementById("shards").hidden,
         text: document.getElementById("shards").textContent, missing: document.getElementById("shards").dataset.missing }));
