@@ -37,15 +37,24 @@ namespace fs = std::filesystem;
 
 fs::path g_root;
 
-void Write(const std::string& harness, const std::string& name, const Bytes& bytes) {
-  const fs::path dir = g_root / harness;
+void WriteFile(const fs::path& dir, const std::string& file, const Bytes& bytes) {
   fs::create_directories(dir);
-  std::ofstream out(dir / ("seed-" + name), std::ios::binary | std::ios::trunc);
+  std::ofstream out(dir / file, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   if (!out) {
-    std::fprintf(stderr, "make_seeds: cannot write %s\n", (dir / name).c_str());
+    std::fprintf(stderr, "make_seeds: cannot write %s\n", (dir / file).c_str());
     std::exit(1);
   }
+}
+
+void Write(const std::string& harness, const std::string& name, const Bytes& bytes) {
+  WriteFile(g_root / harness, "seed-" + name, bytes);
+}
+
+/// A regression input (tests/fuzz/regressions/HARNESS/NAME, beside the corpus root), written by
+/// the real encoder so that a format change cannot leave it stopped before the code it once broke.
+void WriteRegression(const std::string& harness, const std::string& name, const Bytes& bytes) {
+  WriteFile(g_root.parent_path() / "regressions" / harness, name, bytes);
 }
 
 Bytes Of(const std::string& s) { return Bytes(s.begin(), s.end()); }
@@ -335,6 +344,10 @@ void CheckpointSeeds() {
   TwinModelParams other = fuzz::ModelParams();
   other.mission_id = MissionId(8);
   Write("checkpoint", "other-mission", moded(1, EncodeCheckpoint(TwinModel(fuzz::Surface(), other).Snapshot())));
+  // Once restored: a negative mission time (checkpoint_test keeps it reaching TwinModel::Restore).
+  TwinModelSnapshot negative = model.Snapshot();
+  negative.elapsed_s = -5.0;
+  WriteRegression("checkpoint", "negative-elapsed-time-fixed-crc", moded(1, EncodeCheckpoint(negative)));
 }
 }  // namespace
 
@@ -385,7 +398,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: %s CORPUS_ROOT (tests/fuzz/corpus)\n", argv[0]);
     return 2;
   }
-  g_root = argv[1];
+  g_root = fs::path(argv[1]).lexically_normal();
+  if (!g_root.has_filename()) g_root = g_root.parent_path();  // "tests/fuzz/corpus/"
   IngestSeeds();
   QuerySeeds();
   OtSeeds();

@@ -1,6 +1,7 @@
 #include "twin/model/checkpoint.hpp"
 
 #include "services/common/error.hpp"
+#include "tests/fuzz/fixtures.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -357,6 +358,28 @@ TEST_F(CheckpointTest, RestoreRefusesANegativeMissionTimeAndChangesNothing) {
     EXPECT_THAT(e.what(), HasSubstr("a mission time is negative or not finite (elapsed_s -5"));
   }
   EXPECT_EQ(model.version(), version);
+}
+
+TEST_F(CheckpointTest, TheFuzzRegressionInputOfANegativeMissionTimeStillReachesRestore) {
+  // tests/fuzz/regressions/checkpoint/: one mode byte (bit 0: the harness fixes the CRC), then the
+  // file. fuzz_make_seeds writes it with EncodeCheckpoint; after a format change, rerun it.
+  std::ifstream in(SWARMTWIN_SOURCE_DIR "/tests/fuzz/regressions/checkpoint/negative-elapsed-time-fixed-crc",
+                   std::ios::binary);
+  ASSERT_TRUE(in) << "the regression input is missing";
+  const std::vector<std::uint8_t> input{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  ASSERT_GT(input.size(), 5u);
+  ASSERT_EQ(input[0] & 1, 1) << "the harness must fix its CRC";
+  const std::vector<std::uint8_t> file(input.begin() + 1, input.end());
+  TwinModelSnapshot snapshot;
+  ASSERT_NO_THROW(snapshot = DecodeCheckpoint(file, "regression"))
+      << "the decoder refuses it before Restore: rerun fuzz_make_seeds tests/fuzz/corpus";
+  TwinModel model(fuzz::Surface(), fuzz::ModelParams());  // the harness's twin
+  try {
+    model.Restore(snapshot);
+    ADD_FAILURE() << "a negative mission time was restored";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("a mission time is negative or not finite (elapsed_s -5"));
+  }
 }
 
 TEST_F(CheckpointTest, LoadFromAnEmptyFolderLoadsNothing) {
