@@ -15,6 +15,11 @@ swarmtwin_add_isolated_test(secure_mission_test LABEL security TIMEOUT 600
   LIBS swarmtwin::test_twin_client swarmtwin::test_support nlohmann_json::nlohmann_json)
 add_dependencies(secure_mission_test swarmtwin-twin swarmtwin-sim)
 
+swarmtwin_add_isolated_test(secure_shards_test LABEL security TIMEOUT 600
+  SOURCES secure_shards_test.cpp pki.hpp
+  LIBS swarmtwin::test_twin_client swarmtwin::test_support swarmtwin::scenario nlohmann_json::nlohmann_json)
+add_dependencies(secure_shards_test swarmtwin-twin swarmtwin-sim swarmtwin_cli swarmtwin-gateway)
+
 if(SWARMTWIN_BUILD_INTEROP)
   swarmtwin_add_isolated_test(cyclone_secure_test LABEL security TIMEOUT 300
     SOURCES cyclone_secure_test.cpp pki.hpp
