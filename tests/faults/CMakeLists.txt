@@ -38,6 +38,11 @@ swarmtwin_add_isolated_test(fault_overload_test LABEL faults TIMEOUT 600
   LIBS swarmtwin_test_faults)
 add_dependencies(fault_overload_test swarmtwin-twin swarmtwin_bench_loadgen)
 
+swarmtwin_add_isolated_test(fault_restart_loop_test LABEL faults TIMEOUT 900
+  SOURCES restart_loop_test.cpp
+  LIBS swarmtwin_test_faults swarmtwin::scenario)
+add_dependencies(fault_restart_loop_test swarmtwin-twin swarmtwin-sim swarmtwin-gateway)
+
 if(TARGET swarmtwin_cyclone_client)
   swarmtwin_add_isolated_test(fault_cyclone_loss_test LABEL faults TIMEOUT 300
     SOURCES cyclone_loss_test.cpp

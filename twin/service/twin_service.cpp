@@ -200,9 +200,11 @@ class TwinService::Impl {
     }
   }
 
-  /// Writes a checkpoint now, whatever the period (on shutdown).
+  /// Writes a checkpoint now, whatever the period (on shutdown, and after an applied command).
+  /// Serialized with Publish's periodic write (the same order of locks: publishing, then model).
   void CheckpointNow() {
     if (!checkpointer_) return;
+    std::lock_guard publishing(publish_mutex_);
     std::unique_lock lock(mutex_);
     const std::uint64_t version = model_.version();
     const TwinModelSnapshot snapshot = model_.Snapshot();
@@ -378,6 +380,12 @@ class TwinService::Impl {
     if (!result.applied) ++counters_.commands_refused;
     std::fprintf(stderr, "swarmtwin-twin: command %d: %s\n", static_cast<int>(wire.kind()),
                  result.message.c_str());
+    // An applied command changes the mission's phase, and nothing brings that back to a twin
+    // restarted from an older checkpoint: samples and states return from the robots' writer
+    // histories, the phase does not. A twin SIGKILLed within a checkpoint period of a resume came
+    // back PAUSED while its robots ran, and refused the next pause (fault_restart_loop_test).
+    // Commands are rare; each applied one is checkpointed at once.
+    if (result.applied) CheckpointNow();
     NotifyChanged();
     return result;
   }
