@@ -6,7 +6,7 @@ add_library(swarmtwin_dds
   endpoint.cpp endpoint.hpp
   middleware_log.cpp middleware_log.hpp
   loss_injection.cpp loss_injection.hpp
-  participant.cpp participant.hpp
+  participant.cpp participant.hpp participant_slot.cpp participant_slot.hpp
   partitions.cpp partitions.hpp
   qos.cpp qos.hpp
   raw_endpoint.cpp raw_endpoint.hpp

@@ -49,6 +49,41 @@ void DropSharedMemory(fdds::DomainParticipantQos& qos) {
   }
 }
 
+bool HasSharedMemory(const fdds::DomainParticipantQos& qos) {
+  if (qos.transport().use_builtin_transports) return true;
+  return std::any_of(qos.transport().user_transports.begin(), qos.transport().user_transports.end(), [](const auto& d) {
+    return std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(d) != nullptr;
+  });
+}
+
+// The slots unicast discovery probes: the UDP transport's maxInitialPeersRange (4 for the built-in).
+int ProbedSlots(const fdds::DomainParticipantQos& qos) {
+  std::uint32_t slots = 4;
+  for (const auto& d : qos.transport().user_transports) {
+    if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(d)) slots = d->maxInitialPeersRange;
+  }
+  return static_cast<int>(slots);
+}
+
+// A participant with shared memory takes a slot no crashed process held within its lease
+// (services/dds/participant_slot.hpp); without shared memory, or when none is free, Fast DDS
+// chooses as before.
+std::optional<SlotLease> LeaseSlot(int domain_id, fdds::DomainParticipantQos& qos) {
+  if (!HasSharedMemory(qos) || qos.wire_protocol().participant_id >= 0) return std::nullopt;
+  const auto& port = qos.wire_protocol().port;
+  const SlotPorts ports{.port_base = static_cast<int>(port.portBase),
+                        .domain_gain = static_cast<int>(port.domainIDGain),
+                        .participant_gain = static_cast<int>(port.participantIDGain),
+                        .metatraffic_unicast_offset = static_cast<int>(port.offsetd1),
+                        .user_unicast_offset = static_cast<int>(port.offsetd3)};
+  // The peers' lease on the dead participant, and a margin for their lease checks.
+  const auto lease = std::chrono::seconds(qos.wire_protocol().builtin.discovery_config.leaseDuration.seconds) +
+                     std::chrono::seconds(5);
+  auto slot = SlotLease::Acquire(domain_id, ProbedSlots(qos), lease, ports);
+  if (slot) qos.wire_protocol().participant_id = slot->slot();
+  return slot;
+}
+
 std::string SecureProfileFile() {
   if (const char* env = std::getenv("SWARMTWIN_DDS_PROFILE"); env != nullptr && *env != '\0') {
     return env;
@@ -105,9 +140,15 @@ Participant::Participant(const ParticipantOptions& options) {
   if (security_files) ApplySecurity(*security_files, qos);
   if (!options.shared_memory) DropSharedMemory(qos);
   if (const auto loss = LossFromEnvironment()) ApplyLossInjection(*loss, domain_id_, qos);
-  participant_ = CheckCreated(factory->create_participant(domain_id_, qos, &writers_,
-                                                          fdds::StatusMask::none()),
-                              "create_participant(domain " + std::to_string(domain_id_) + ")");
+  slot_ = LeaseSlot(domain_id_, qos);
+  participant_ = factory->create_participant(domain_id_, qos, &writers_, fdds::StatusMask::none());
+  if (participant_ == nullptr && slot_) {
+    // The slot's ports were taken between the check and the bind: let Fast DDS choose.
+    slot_.reset();
+    qos.wire_protocol().participant_id = -1;
+    participant_ = factory->create_participant(domain_id_, qos, &writers_, fdds::StatusMask::none());
+  }
+  participant_ = CheckCreated(participant_, "create_participant(domain " + std::to_string(domain_id_) + ")");
   // A query client's reply reader filters on its client id (services/dds/reply_filter.hpp).
   CheckDds(participant_->register_content_filter_factory(kReplyFilterClass, &ReplyFilterFactory()),
            std::string("register_content_filter_factory(") + kReplyFilterClass + ")");

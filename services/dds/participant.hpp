@@ -8,11 +8,13 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "services/dds/participant_slot.hpp"
 #include "services/dds/qos.hpp"
 #include "services/dds/writer_directory.hpp"
 
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 
 namespace swarmtwin::dds {
@@ -90,6 +92,7 @@ class Participant {
   int domain_id_{0};
   bool secure_{false};
   std::string identity_partition_;
+  std::optional<SlotLease> slot_;  // with shared memory: the slot it holds; outlives the participant
   WriterDirectory writers_;  // the participant's listener: outlives it
   eprosima::fastdds::dds::DomainParticipant* participant_{nullptr};
   eprosima::fastdds::dds::Publisher* publisher_{nullptr};

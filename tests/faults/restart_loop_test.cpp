@@ -29,7 +29,7 @@
 #include <algorithm>
 #include <csignal>
 #include <cstdio>
-#include <regex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -147,18 +147,11 @@ TEST_F(RestartLoop, EveryKindOfProcessRestartedAfterSigkillRejoinsAndTheTwinHold
   std::vector<int> incarnation(kRobots + 1, 0);
   for (int id = 1; id <= kRobots; ++id) robots.push_back(StartRobot(id, "0"));
   auto gateway = StartGateway("127.0.0.1:0", "gateway-0.log");
-  // Its port, which every restart takes again: the system chose it from the first one's log.
-  std::smatch found;
-  std::string log;
-  ASSERT_TRUE(test::WaitUntil(
-      [&] {
-        log = test::ReadFileBytes(dir_ + "/gateway-0.log");
-        return std::regex_search(log, found, std::regex("dashboard http://127\\.0\\.0\\.1:([0-9]+)/"));
-      },
-      20s))
-      << log;
-  const std::string port = found[1];
-  url_ = "http://127.0.0.1:" + port + "/";
+  // Its port, which every restart takes again: the system chose it for the first one.
+  url_ = test::WaitForGatewayUrl(dir_ + "/gateway-0.log", 20s);
+  ASSERT_FALSE(url_.empty()) << gateway->Output();
+  const std::string port = url_.substr(std::string("http://127.0.0.1:").size(),
+                                       url_.size() - std::string("http://127.0.0.1:").size() - 1);
   sdds::Participant participant;
   sdds::QueryClient client(participant);
   test::WaitForStatus(

@@ -12,8 +12,6 @@
 #include <nlohmann/json.hpp>
 
 #include <csignal>
-#include <optional>
-#include <regex>
 
 namespace test = swarmtwin::test;
 using namespace std::chrono_literals;
@@ -91,16 +89,8 @@ TEST(SecureShards, TwoSecureShardsAreOneMissionToTheCliAndTheGatewayAndEqualTheR
             0u);
 
   // The gateway, as operator-1: the same merged status and map.
-  std::smatch url;
-  std::string log;
-  ASSERT_TRUE(test::WaitUntil(
-      [&] {
-        log = test::ReadFile(dir + "/gateway.log");
-        return std::regex_search(log, url, std::regex("dashboard (http://127\\.0\\.0\\.1:[0-9]+/)"));
-      },
-      20s))
-      << log;
-  const std::string base = url[1];
+  const std::string base = test::WaitForGatewayUrl(dir + "/gateway.log", 20s);
+  ASSERT_FALSE(base.empty()) << test::ReadFile(dir + "/gateway.log");
   ASSERT_EQ(HttpGet(base + "api/status", dir + "/gateway-status.json"), 0);
   const auto gateway_status = nlohmann::json::parse(test::ReadFile(dir + "/gateway-status.json"), nullptr, false);
   ASSERT_TRUE(gateway_status.is_object()) << test::ReadFile(dir + "/gateway-status.json");

@@ -8,6 +8,8 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -88,6 +90,21 @@ std::pair<int, std::string> RunCommand(std::vector<std::string> argv,
     return {-1, child.Output()};
   }
   return {*code, child.Output()};
+}
+
+std::string WaitForGatewayUrl(const std::string& log_path, std::chrono::milliseconds timeout) {
+  const std::regex dashboard("dashboard (http://127\\.0\\.0\\.1:[0-9]+/)");
+  std::string url;
+  WaitUntil(
+      [&] {
+        std::ifstream in(log_path);
+        const std::string log{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+        std::smatch found;
+        if (std::regex_search(log, found, dashboard)) url = found[1];
+        return !url.empty();
+      },
+      timeout);
+  return url;
 }
 
 std::string MakeTempDir(const std::string& prefix) {

@@ -43,6 +43,10 @@ bool WaitUntil(const std::function<bool()>& condition, std::chrono::milliseconds
 std::pair<int, std::string> RunCommand(std::vector<std::string> argv,
                                        std::chrono::milliseconds timeout);
 
+/// The dashboard URL (http://127.0.0.1:PORT/) a swarmtwin-gateway started with --listen
+/// 127.0.0.1:0 writes to its log, once it is there; "" after timeout.
+std::string WaitForGatewayUrl(const std::string& log_path, std::chrono::milliseconds timeout);
+
 /// A fresh empty directory under $TMPDIR for one test.
 std::string MakeTempDir(const std::string& prefix);
 
