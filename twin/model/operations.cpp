@@ -32,6 +32,7 @@ OperationsParams Validated(OperationsParams params) {
   RequirePositive("rejection_window_s", params.rejection_window_s);
   RequirePositive("rejection_event_interval_s", params.rejection_event_interval_s);
   RequirePositive("shelve_s", params.shelve_s);
+  RequirePositive("shard_grace_s", params.shard_grace_s);
   return params;
 }
 
@@ -66,6 +67,7 @@ std::string_view ToString(AlarmKind kind) {
     case AlarmKind::kCoverageStalled: return "coverage_stalled";
     case AlarmKind::kRejectionRate: return "rejection_rate";
     case AlarmKind::kCheckpointFailing: return "checkpoint_failing";
+    case AlarmKind::kShardNotHeard: return "shard_not_heard";
   }
   return "unknown";
 }
@@ -77,6 +79,7 @@ Severity SeverityOf(AlarmKind kind) {
     case AlarmKind::kCoverageStalled: return Severity::kWatch;
     case AlarmKind::kRejectionRate: return Severity::kWarning;
     case AlarmKind::kCheckpointFailing: return Severity::kCritical;
+    case AlarmKind::kShardNotHeard: return Severity::kCritical;
   }
   return Severity::kCritical;
 }
@@ -116,6 +119,7 @@ void OperationsMonitor::Observe(const OperationsInput& input, SteadyTime now, st
   ObservePersistence(input);
   ObserveRejections(input.status, now);
   ObserveCoverage(input.status);
+  ObserveShard(input.watched, now);
   for (const CommandProgress& p : commands_.Observe(input.robots, now, mission_s_, wall_ns)) CommandFinished(p);
   // Shelving ends by itself.
   for (auto& [id, alarm] : alarms_) {
@@ -247,6 +251,25 @@ void OperationsMonitor::ObserveCoverage(const MissionStatus& status) {
   Condition(AlarmKind::kCoverageStalled, 0, status.phase == MissionPhase::kRunning && flat_s >= params_.stall_s,
             "coverage not rising: " + FormatNumber(100.0 * status.coverage_fraction) + " % for " + FormatNumber(flat_s) +
                 " s of mission time");
+}
+
+void OperationsMonitor::ObserveShard(const std::optional<WatchedShard>& watched, SteadyTime now) {
+  if (!watched) return;
+  if (!shard_watched_since_) shard_watched_since_ = now;
+  const bool missing = watched->heard ? !watched->alive : now - *shard_watched_since_ >= Seconds(params_.shard_grace_s);
+  const std::uint64_t subject = static_cast<std::uint64_t>(watched->index);
+  const std::string name = "shard " + std::to_string(watched->index) + " of " + std::to_string(watched->count);
+  const std::string why = watched->heard ? "its status writer is not alive (its process or host stopped)"
+                                         : "no status of it within " + FormatNumber(params_.shard_grace_s) +
+                                               " s of this shard's start";
+  if (missing && !shard_missing_) {
+    Emit(Severity::kCritical, "shard_missing", subject,
+         name + " missing: " + why + "; its cells are not in the mission's totals");
+  } else if (!missing && shard_missing_) {
+    Emit(Severity::kInfo, "shard_back", subject, name + " back: its status is heard again");
+  }
+  shard_missing_ = missing;
+  Condition(AlarmKind::kShardNotHeard, subject, missing, name + " not heard: " + why);
 }
 
 void OperationsMonitor::Condition(AlarmKind kind, std::uint64_t subject, bool holds, const std::string& text) {

@@ -3,8 +3,8 @@
 /// twin model already knows. The twin service calls Observe with the model's picture after every
 /// change and at least once a second; Observe compares it with the previous picture and appends
 /// events (phase changes, the threshold, robots lost / back / restarted, sources confirmed /
-/// refined, checkpoints failing / recovered, bursts of rejected records) and evaluates the alarm
-/// conditions. Commands and operators' alarm actions are reported by the service as they happen.
+/// refined, checkpoints failing / recovered, bursts of rejected records, the watched shard of a
+/// sharded twin missing / back) and evaluates the alarm conditions. Commands and operators' alarm actions are reported by the service as they happen.
 ///
 /// Alarms (Yamcs's model): a condition raises an alarm with a severity and a text; the alarm stays
 /// listed until its condition has cleared AND an operator has acknowledged it, so a robot lost for
@@ -42,8 +42,9 @@ enum class AlarmKind : int {
   kCoverageStalled = 2,   ///< watch: coverage not rising while the mission runs
   kRejectionRate = 3,     ///< warning: records rejected faster than a rate
   kCheckpointFailing = 4, ///< critical: the latest checkpoint write failed
+  kShardNotHeard = 5,     ///< critical: the shard this shard watches is not alive (WatchedShard)
 };
-inline constexpr std::size_t kAlarmKindCount = 5;
+inline constexpr std::size_t kAlarmKindCount = 6;
 std::string_view ToString(AlarmKind kind);  ///< "robot_lost", "robot_stuck", ...
 Severity SeverityOf(AlarmKind kind);
 
@@ -58,6 +59,7 @@ struct OperationsParams {
   double rejection_window_s{10.0};
   double rejection_event_interval_s{10.0};  ///< at most one "records_rejected" event per reason per interval
   double shelve_s{600.0};               ///< how long a shelved alarm stays shelved
+  double shard_grace_s{10.0};           ///< wall seconds a watched shard may take to be heard first
   std::uint64_t first_alarm_id{1};      ///< ids count up from it (shards of a twin number apart)
   CommandTrackerParams commands;
 };
@@ -66,7 +68,7 @@ struct Alarm {
   std::uint64_t id{0};
   AlarmKind kind{AlarmKind::kRobotLost};
   Severity severity{Severity::kCritical};
-  std::uint64_t subject{0};             ///< the robot id for robot alarms, else 0
+  std::uint64_t subject{0};             ///< the robot id for robot alarms, the shard index for shard_not_heard, else 0
   std::string text;                     ///< what is wrong, in a sentence
   double raised_mission_s{0.0};
   std::int64_t raised_wall_ns{0};
@@ -80,13 +82,33 @@ struct Alarm {
 enum class AlarmAction : int { kAcknowledge = 0, kShelve = 1, kUnshelve = 2 };
 std::string_view ToString(AlarmAction action);  ///< "acknowledge", "shelve", "unshelve"
 
-/// What the operations monitor looks at, besides the model (the service's persistence health).
+/// What one shard of a twin sharded by region (K of M) sees of the one other shard it watches.
+/// Who watches whom is the service's choice, not the monitor's: twin/service has shard K watch
+/// (K+1) mod M, so that every shard is watched by exactly one other and its missing / back events
+/// and its shard_not_heard alarm appear once in the mission's merged view, raised by a shard that
+/// is up while it is down. (Two neighbours down at once: the second is not reported until the
+/// first is back; the merged status still names both missing.)
+///
+/// The monitor's rule: a shard heard before is missing while its status writer is not alive; a
+/// shard never heard is missing once OperationsParams::shard_grace_s passed since the monitor
+/// first watched it (a twin starting beside its shards must not report them missing while they
+/// start and discover each other).
+struct WatchedShard {
+  int index{0};       ///< the watched shard, 0..count-1
+  int count{1};       ///< M
+  bool heard{false};  ///< a status of it arrived since this shard started
+  bool alive{false};  ///< its status writer is alive now (false if never heard)
+};
+
+/// What the operations monitor looks at, besides the model (the service's persistence health;
+/// of a sharded twin, the shard it watches).
 struct OperationsInput {
   const MissionStatus& status;
   const std::vector<RobotView>& robots;
   const std::vector<ConfirmedSource>& sources;
   std::uint64_t checkpoint_failures{0};
   std::string_view persistence_error;  ///< empty once a checkpoint succeeds
+  std::optional<WatchedShard> watched{};  ///< none: a twin that is not sharded
 };
 
 class OperationsMonitor {
@@ -142,6 +164,7 @@ class OperationsMonitor {
   void ObservePersistence(const OperationsInput& input);
   void ObserveRejections(const MissionStatus& status, SteadyTime now);
   void ObserveCoverage(const MissionStatus& status);
+  void ObserveShard(const std::optional<WatchedShard>& watched, SteadyTime now);
   /// Raises (if `holds` and no alarm is listed for the key) or clears (if it does not hold).
   void Condition(AlarmKind kind, std::uint64_t subject, bool holds, const std::string& text);
   void CloseFinished();
@@ -166,6 +189,8 @@ class OperationsMonitor {
   std::deque<std::pair<SteadyTime, std::uint64_t>> rejected_window_;  // (time, total rejected)
   double coverage_best_{0.0};
   double coverage_rose_at_s_{0.0};
+  std::optional<SteadyTime> shard_watched_since_;  // the first Observe with a watched shard
+  bool shard_missing_{false};
 
   std::map<std::uint64_t, Alarm> alarms_;      // listed, by id
   std::map<AlarmKey, std::uint64_t> open_;     // condition + subject -> its listed alarm

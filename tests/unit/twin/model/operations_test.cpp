@@ -32,12 +32,13 @@ struct Picture {
   std::vector<ConfirmedSource> sources;
   std::uint64_t checkpoint_failures{0};
   std::string persistence_error;
+  std::optional<WatchedShard> watched;
 
   Picture() {
     status.phase = MissionPhase::kRunning;
     status.completion_coverage = 0.8;
   }
-  OperationsInput input() const { return {status, robots, sources, checkpoint_failures, persistence_error}; }
+  OperationsInput input() const { return {status, robots, sources, checkpoint_failures, persistence_error, watched}; }
 };
 
 std::vector<std::string> Kinds(const OperationsMonitor& monitor) {
@@ -346,6 +347,111 @@ TEST(OperationsMonitorTest, AnAlarmStormIsBoundedAndCounted) {
   EXPECT_EQ(monitor.alarms_suppressed(), 7U);
 }
 
+std::vector<MissionEvent> EventsOfKind(const OperationsMonitor& monitor, const std::string& kind) {
+  std::vector<MissionEvent> out;
+  for (const auto& e : monitor.events().Since(0, 1000)) {
+    if (e.kind == kind) out.push_back(e);
+  }
+  return out;
+}
+
+TEST(OperationsMonitorTest, AWatchedShardWhoseWriterDiesIsMissingOnceAndBackOnceWithOneCriticalAlarm) {
+  OperationsMonitor monitor;
+  Picture p;
+  p.watched = WatchedShard{.index = 1, .count = 2, .heard = true, .alive = true};
+  monitor.Observe(p.input(), kT0, kWall0);
+  EXPECT_TRUE(monitor.alarms().empty());
+
+  p.watched->alive = false;
+  for (int i = 0; i < 3; ++i) monitor.Observe(p.input(), kT0 + std::chrono::seconds(i), kWall0);
+  const auto missing = EventsOfKind(monitor, "shard_missing");
+  ASSERT_EQ(missing.size(), 1U);
+  EXPECT_EQ(missing.front().severity, Severity::kCritical);
+  EXPECT_EQ(missing.front().subject, 1U);
+  EXPECT_THAT(missing.front().message, HasSubstr("shard 1 of 2 missing: its status writer is not alive"));
+  ASSERT_EQ(monitor.alarms().size(), 1U);
+  const Alarm alarm = monitor.alarms().front();
+  EXPECT_EQ(alarm.kind, AlarmKind::kShardNotHeard);
+  EXPECT_EQ(ToString(alarm.kind), "shard_not_heard");
+  EXPECT_EQ(alarm.severity, Severity::kCritical);
+  EXPECT_EQ(alarm.subject, 1U);
+  EXPECT_THAT(alarm.text, HasSubstr("shard 1 of 2 not heard"));
+  EXPECT_EQ(monitor.active_count(AlarmKind::kShardNotHeard), 1U);
+
+  // Its restarted process writes again: back, and the alarm clears (listed until acknowledged).
+  p.watched->alive = true;
+  monitor.Observe(p.input(), kT0 + std::chrono::seconds(5), kWall0);
+  monitor.Observe(p.input(), kT0 + std::chrono::seconds(6), kWall0);
+  const auto back = EventsOfKind(monitor, "shard_back");
+  ASSERT_EQ(back.size(), 1U);
+  EXPECT_EQ(back.front().subject, 1U);
+  EXPECT_EQ(back.front().severity, Severity::kInfo);
+  EXPECT_EQ(EventsOfKind(monitor, "shard_missing").size(), 1U);
+  ASSERT_EQ(monitor.alarms().size(), 1U);
+  EXPECT_FALSE(monitor.alarms().front().active);
+  EXPECT_EQ(monitor.active_count(AlarmKind::kShardNotHeard), 0U);
+  monitor.Act(alarm.id, AlarmAction::kAcknowledge, "alice", 6, kWall0);
+  EXPECT_TRUE(monitor.alarms().empty());
+}
+
+TEST(OperationsMonitorTest, AWatchedShardNeverHeardIsMissingOnlyAfterTheGraceTime) {
+  OperationsParams params;
+  params.shard_grace_s = 10.0;
+  OperationsMonitor monitor(params);
+  Picture p;
+  p.watched = WatchedShard{.index = 0, .count = 3, .heard = false, .alive = false};
+  monitor.Observe(p.input(), kT0, kWall0);
+  monitor.Observe(p.input(), kT0 + std::chrono::milliseconds(9900), kWall0);
+  EXPECT_FALSE(HasEvent(monitor, "shard_missing"));
+  EXPECT_TRUE(monitor.alarms().empty());
+  monitor.Observe(p.input(), kT0 + std::chrono::seconds(10), kWall0);
+  const auto missing = EventsOfKind(monitor, "shard_missing");
+  ASSERT_EQ(missing.size(), 1U);
+  EXPECT_EQ(missing.front().subject, 0U);
+  EXPECT_THAT(missing.front().message, HasSubstr("shard 0 of 3 missing: no status of it within 10 s"));
+  EXPECT_EQ(monitor.active_count(AlarmKind::kShardNotHeard), 1U);
+}
+
+TEST(OperationsMonitorTest, AWatchedShardHeardWithinTheGraceTimeIsNotNews) {
+  OperationsMonitor monitor;
+  Picture p;
+  p.watched = WatchedShard{.index = 1, .count = 2, .heard = false, .alive = false};
+  monitor.Observe(p.input(), kT0, kWall0);
+  p.watched = WatchedShard{.index = 1, .count = 2, .heard = true, .alive = true};
+  monitor.Observe(p.input(), kT0 + std::chrono::seconds(2), kWall0);
+  monitor.Observe(p.input(), kT0 + std::chrono::seconds(60), kWall0);
+  EXPECT_FALSE(HasEvent(monitor, "shard_missing"));
+  EXPECT_FALSE(HasEvent(monitor, "shard_back"));
+  EXPECT_TRUE(monitor.alarms().empty());
+}
+
+TEST(OperationsMonitorTest, ATwinThatIsNotShardedWatchesNoShard) {
+  OperationsMonitor monitor;
+  Picture p;
+  monitor.Observe(p.input(), kT0, kWall0);
+  monitor.Observe(p.input(), kT0 + std::chrono::hours(1), kWall0);
+  EXPECT_FALSE(HasEvent(monitor, "shard_missing"));
+  EXPECT_EQ(monitor.active_count(AlarmKind::kShardNotHeard), 0U);
+}
+
+TEST(OperationsMonitorTest, AShardGoneTwiceRaisesASecondAlarmWithANewId) {
+  OperationsMonitor monitor(OperationsParams{.first_alarm_id = 1'000'000'001});
+  Picture p;
+  p.watched = WatchedShard{.index = 0, .count = 2, .heard = true, .alive = true};
+  std::vector<std::uint64_t> ids;
+  for (int round = 0; round < 2; ++round) {
+    p.watched->alive = false;
+    monitor.Observe(p.input(), kT0, kWall0);
+    ids.push_back(monitor.alarms().back().id);
+    p.watched->alive = true;
+    monitor.Observe(p.input(), kT0, kWall0);
+    monitor.Act(ids.back(), AlarmAction::kAcknowledge, "bob", 1, kWall0);
+  }
+  EXPECT_EQ(ids, (std::vector<std::uint64_t>{1'000'000'001, 1'000'000'002}));
+  EXPECT_EQ(EventsOfKind(monitor, "shard_missing").size(), 2U);
+  EXPECT_EQ(EventsOfKind(monitor, "shard_back").size(), 2U);
+}
+
 TEST(OperationsMonitorTest, RefusesAParameterOutOfRangeNamingIt) {
   OperationsParams params;
   params.stall_s = -1;
@@ -354,6 +460,14 @@ TEST(OperationsMonitorTest, RefusesAParameterOutOfRangeNamingIt) {
     FAIL() << "expected an error";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("OperationsParams.stall_s = -1 is not valid; expected a finite number > 0"));
+  }
+  params = {};
+  params.shard_grace_s = 0;
+  try {
+    OperationsMonitor monitor(params);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("OperationsParams.shard_grace_s = 0 is not valid; expected a finite number > 0"));
   }
 }
 
