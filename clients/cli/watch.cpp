@@ -58,7 +58,7 @@ std::string StatesText(const msg::MissionStatus& s, bool spaced) {
   return out;
 }
 
-// What a sharded twin's merged view lacks: shards never heard, shards silent ("" if nothing).
+// What a sharded twin's merged view lacks: shards never heard or gone, shards silent ("" if nothing).
 std::string Warning(const wire::MergedStatus& merged) {
   std::string out = wire::DescribeMissing(merged);
   const std::string silent = wire::DescribeSilent(merged);
@@ -112,7 +112,9 @@ int RunWatch(const GlobalOptions& options, const WatchOptions& watch) {
   participant_options.domain_id = options.connect.domain_id;
   participant_options.name = "swarmtwin-cli-watch";
   swarmtwin::dds::Participant participant(participant_options);
-  Inbox<msg::MissionStatus> status_inbox(participant);
+  // Read, not taken: each shard's writer liveliness shows on the instance it wrote
+  // (services/wire/shard_status.hpp), so that a shard whose process is gone is named missing.
+  wire::StatusTopicReader status_reader(participant);
   Inbox<msg::ConfirmedSource> source_inbox(participant);
 
   wire::ShardStatusBoard board;  // a sharded twin: one status per shard, merged
@@ -153,16 +155,22 @@ int RunWatch(const GlobalOptions& options, const WatchOptions& watch) {
   };
 
   while (true) {
-    for (auto& s : status_inbox.WaitAndTake(std::chrono::milliseconds(100))) {
-      if (!status) first_status_at = Clock::now();
+    for (const auto& instance : status_reader.Read(std::chrono::milliseconds(100))) {
       try {
-        merged = board.Update(s);
+        if (instance.fresh) {
+          if (!status) first_status_at = Clock::now();
+          merged = board.Update(instance.status);
+          status = merged->status;
+          changed = true;
+        }
+        if (board.SetAlive(instance.status, instance.alive)) {
+          merged = board.Current();
+          status = merged->status;
+          changed = true;
+        }
       } catch (const Error& e) {
         std::cerr << "swarmtwin: watch: status ignored: " << e.what() << "\n";
-        continue;
       }
-      status = merged->status;
-      changed = true;
     }
     // A shard (or the twin) that stopped sends nothing: its silence shows on the clock.
     if (const auto now_view = board.Current(); merged && now_view && now_view->silent_shards != merged->silent_shards) {

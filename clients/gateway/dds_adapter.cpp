@@ -9,6 +9,8 @@ namespace swarmtwin::gateway {
 namespace {
 using nlohmann::json;
 constexpr auto kLostPollPeriod = std::chrono::seconds(1);
+// The status thread reads at least this often: a writer's liveliness running out wakes nothing.
+constexpr auto kStatusReadPeriod = std::chrono::milliseconds(100);
 
 // The writer's source timestamp, ns since the Unix epoch (0 if the writer sent none).
 std::uint64_t SourceNs(const eprosima::fastdds::dds::SampleInfo& info) {
@@ -38,14 +40,7 @@ DdsTwinAdapter::~DdsTwinAdapter() { Detach(); }
 void DdsTwinAdapter::Attach(GatewayCore& core) {
   core_ = &core;
   auto& participant = client_.participant();
-  status_ = std::make_unique<dds::Reader<msg::MissionStatus>>(
-      participant, [this, &core](const msg::MissionStatus& s, const auto& info) {
-        try {
-          core.OnStatus(cli::ToJson(view_.OnStatus(s)), SourceNs(info));
-        } catch (const Error& e) {
-          std::fprintf(stderr, "swarmtwin-gateway: status ignored: %s\n", e.what());
-        }
-      });
+  status_ = std::make_unique<wire::StatusTopicReader>(participant);
   robots_ = std::make_unique<dds::Reader<msg::RobotState>>(
       participant, [&core](const msg::RobotState& r, const auto& info) {
         core.OnRobot(r.robot_id(), cli::ToJson(r, false), SourceNs(info));
@@ -73,6 +68,25 @@ void DdsTwinAdapter::Attach(GatewayCore& core) {
     stop_ = false;
   }
   poll_ = std::thread([this] { PollLost(); });
+  status_stop_ = false;
+  status_thread_ = std::thread([this] { FollowStatus(); });
+}
+
+void DdsTwinAdapter::FollowStatus() {
+  while (!status_stop_) {
+    try {
+      for (const auto& instance : status_->Read(kStatusReadPeriod)) {
+        try {
+          if (instance.fresh) core_->OnStatus(cli::ToJson(view_.OnStatus(instance.status)), instance.source_ns);
+          if (const auto merged = view_.OnAlive(instance.status, instance.alive)) core_->OnStatus(cli::ToJson(*merged), 0);
+        } catch (const Error& e) {
+          std::fprintf(stderr, "swarmtwin-gateway: status ignored: %s\n", e.what());
+        }
+      }
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "swarmtwin-gateway: reading the status topic: %s\n", e.what());
+    }
+  }
 }
 
 void DdsTwinAdapter::Detach() {
@@ -82,6 +96,8 @@ void DdsTwinAdapter::Detach() {
   }
   poll_cv_.notify_all();
   if (poll_.joinable()) poll_.join();
+  status_stop_ = true;
+  if (status_thread_.joinable()) status_thread_.join();
   // Readers first: their callbacks use the core.
   commands_.reset();
   alarms_.reset();
@@ -111,7 +127,15 @@ void DdsTwinAdapter::PollLost() {
   }
 }
 
-json DdsTwinAdapter::Status() { return cli::ToJson(client_.Status()); }
+json DdsTwinAdapter::Status() {
+  // A sharded twin with a shard missing (its status writer not alive, shard_view.hpp) cannot
+  // answer a whole STATUS query: that would wait out the timeout for a shard that is gone and
+  // fail. The status topic's view answers at once instead, naming it in shards_missing.
+  if (auto merged = view_.Current(); merged && merged->status.shard_count() > 1 && !merged->missing_shards.empty()) {
+    return cli::ToJson(*merged);
+  }
+  return cli::ToJson(client_.Status());
+}
 
 json DdsTwinAdapter::Robots() {
   const auto list = client_.RobotList();

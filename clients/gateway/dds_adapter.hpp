@@ -6,8 +6,12 @@
 /// client. It holds no mission state of its own.
 ///
 /// Threads: the readers' callbacks run on Fast DDS threads and only call GatewayCore::On*
-/// (which never wait); one thread of its own asks the twin for the robots' LOST flags once per
-/// second, and re-sends the status when a shard (or the twin) falls silent or is heard again. TwinPort calls come from the web server's threads (QueryClient is thread-safe).
+/// (which never wait). The status topic is read by a thread of its own (wire::StatusTopicReader,
+/// at least every 100 ms), which follows each shard's writer liveliness and re-sends the merged
+/// status when a shard goes missing or is merged again. One more thread asks the twin for the
+/// robots' LOST flags once per second, and re-sends the status when a shard (or the twin) falls
+/// silent or is heard again. TwinPort calls come from the web server's threads (QueryClient is
+/// thread-safe).
 
 #include "clients/cli/twin_client.hpp"
 #include "clients/gateway/gateway_core.hpp"
@@ -48,11 +52,12 @@ class DdsTwinAdapter final : public TwinPort {
 
  private:
   void PollLost();
+  void FollowStatus();
 
   cli::TwinClient client_;
   ShardView view_;
   GatewayCore* core_{nullptr};
-  std::unique_ptr<dds::Reader<msg::MissionStatus>> status_;
+  std::unique_ptr<wire::StatusTopicReader> status_;
   std::unique_ptr<dds::Reader<msg::RobotState>> robots_;
   std::unique_ptr<dds::Reader<msg::ConfirmedSource>> sources_;
   std::unique_ptr<dds::Reader<msg::CoverageTile>> tiles_;
@@ -62,7 +67,9 @@ class DdsTwinAdapter final : public TwinPort {
   std::mutex poll_mutex_;
   std::condition_variable poll_cv_;
   bool stop_{false};  // guarded by poll_mutex_
+  std::atomic<bool> status_stop_{false};
   std::thread poll_;
+  std::thread status_thread_;
 };
 
 }  // namespace swarmtwin::gateway

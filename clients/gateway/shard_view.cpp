@@ -17,6 +17,19 @@ std::optional<wire::MergedStatus> ShardView::OnClock() {
   return merged;
 }
 
+std::optional<wire::MergedStatus> ShardView::OnAlive(const msg::MissionStatus& status, bool alive) {
+  std::lock_guard lock(mutex_);
+  if (!statuses_.SetAlive(status, alive)) return std::nullopt;
+  std::optional<wire::MergedStatus> merged = statuses_.Current();
+  if (merged) silent_ = merged->silent_shards;
+  return merged;
+}
+
+std::optional<wire::MergedStatus> ShardView::Current() {
+  std::lock_guard lock(mutex_);
+  return statuses_.Current();
+}
+
 std::optional<msg::CoverageTile> ShardView::OnTile(const msg::CoverageTile& tile) {
   std::lock_guard lock(mutex_);
   return tiles_.Update(tile);

@@ -8,6 +8,9 @@ tests:
       # robot 4 LOST from minute 1 to minute 3, then heard again
       - series: 'swarmtwin_alarm_active{kind="robot_lost",severity="critical"}'
         values: '0 0 0 0 1x8 0x8'
+      # shard 1 of a sharded twin not heard from 5m15s to 6m (its watcher, shard 0, raised it)
+      - series: 'swarmtwin_alarm_active{kind="shard_not_heard",severity="critical"}'
+        values: '0x20 1x3 0x4'
       - series: 'swarmtwin_alarm_active{kind="robot_stuck",severity="warning"}'
         values: '0x4 1x8 0x4'
       - series: 'swarmtwin_alarms_unacknowledged'
@@ -24,8 +27,18 @@ tests:
           - exp_labels: {severity: critical, kind: robot_lost}
             exp_annotations:
               summary: "swarmtwin: 1 critical robot_lost alarm(s) active"
-              description: "The twin raised a critical alarm (robot lost, checkpoints failing). Acknowledge it with `swarmtwin alarms ack ID` or on the dashboard."
+              description: "The twin raised a critical alarm (robot lost, checkpoints failing, a shard of a sharded twin not heard). Acknowledge it with `swarmtwin alarms ack ID` or on the dashboard."
       - eval_time: 4m
+        alertname: SwarmtwinCriticalAlarm
+        exp_alerts: []
+      - eval_time: 330s
+        alertname: SwarmtwinCriticalAlarm
+        exp_alerts:
+          - exp_labels: {severity: critical, kind: shard_not_heard}
+            exp_annotations:
+              summary: "swarmtwin: 1 critical shard_not_heard alarm(s) active"
+              description: "The twin raised a critical alarm (robot lost, checkpoints failing, a shard of a sharded twin not heard). Acknowledge it with `swarmtwin alarms ack ID` or on the dashboard."
+      - eval_time: 7m
         alertname: SwarmtwinCriticalAlarm
         exp_alerts: []
       # a warning pages only after holding a minute

@@ -13,7 +13,7 @@ groups:
           severity: critical
         annotations:
           summary: "swarmtwin: {{ $value }} critical {{ $labels.kind }} alarm(s) active"
-          description: "The twin raised a critical alarm (robot lost, checkpoints failing). Acknowledge it with `swarmtwin alarms ack ID` or on the dashboard."
+          description: "The twin raised a critical alarm (robot lost, checkpoints failing, a shard of a sharded twin not heard). Acknowledge it with `swarmtwin alarms ack ID` or on the dashboard."
       - alert: SwarmtwinWarningAlarm
         expr: sum by (kind) (swarmtwin_alarm_active{severity="warning"}) > 0
         for: 1m

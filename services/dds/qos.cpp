@@ -15,6 +15,8 @@ constexpr std::int32_t kSampleHistoryPerRobot = 4096;  // batches a robot keeps 
 constexpr std::int32_t kKeepAllBound = 1024;
 // Commands a late-matched robot or twin replays, in order (pause, resume, ... end consistent).
 constexpr std::int32_t kCommandHistory = 64;
+// The status writers' liveliness lease (a multiple of 4: the announcement period is a quarter).
+constexpr std::int32_t kStatusLeaseS = 4;
 // Events a late joiner gets (the IDL's EVENT_HISTORY); the twin keeps more for queries.
 constexpr std::int32_t kEventHistory = 256;
 
@@ -75,8 +77,13 @@ TopicQos QosOf(TopicId topic) {
       return {.transient_local = true, .keep_all = false, .depth = 1,
               .max_instances = kKeyedInstances};
     case TopicId::kStatus:
+      // The writer's liveliness is how readers tell a shard whose process is gone
+      // (services/wire/shard_status.hpp): MANUAL_BY_TOPIC (see WriterQos), 4 s, four of the
+      // twin's 1 s status keepalives, well under the participant lease (10 s in the loopback
+      // profile). Readers of every vendor may leave liveliness at its default (AUTOMATIC,
+      // infinite), which this offer satisfies.
       return {.transient_local = true, .keep_all = false, .depth = 1,
-              .max_instances = kKeyedInstances};
+              .max_instances = kKeyedInstances, .liveliness_lease_s = kStatusLeaseS};
     case TopicId::kCoverageTile:
       return {.transient_local = true, .keep_all = false, .depth = 1,
               .max_instances = kKeyedInstances};
@@ -104,7 +111,13 @@ fdds::DataWriterQos WriterQos(TopicId topic) {
   fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
   ApplyCommon(qos, t);
   if (t.liveliness_lease_s > 0) {
-    qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+    // Status is MANUAL_BY_TOPIC, asserted by every write: Fast DDS 2.9.1 renews every AUTOMATIC
+    // writer a reader knows whenever any participant's liveliness message arrives
+    // (WLPListener::onNewCacheChangeAdded asserts by kind, not by sender), so a killed shard's
+    // AUTOMATIC writer stayed alive as long as its peers did, until the participant lease
+    // unmatched it (measured: 10 s, the lease, instead of 4 s). A write is asserted per writer.
+    qos.liveliness().kind =
+        topic == TopicId::kStatus ? fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS : fdds::AUTOMATIC_LIVELINESS_QOS;
     qos.liveliness().lease_duration = eprosima::fastrtps::Duration_t(t.liveliness_lease_s, 0);
     qos.liveliness().announcement_period =
         eprosima::fastrtps::Duration_t(t.liveliness_lease_s / 4, 0);

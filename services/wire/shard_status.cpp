@@ -2,6 +2,8 @@
 
 #include "services/common/error.hpp"
 #include "services/common/format.hpp"
+#include "services/dds/check.hpp"
+#include "services/dds/endpoint.hpp"
 
 #include <algorithm>
 #include <set>
@@ -143,15 +145,84 @@ MergedStatus ShardStatusBoard::Update(const msg::MissionStatus& status, Clock::t
 
 std::optional<MergedStatus> ShardStatusBoard::Current(Clock::time_point now) const {
   if (shards_.empty()) return std::nullopt;
+  // A shard whose writer is gone leaves the merge, unless none is alive (see the header).
+  const bool any_alive = std::any_of(shards_.begin(), shards_.end(), [](const Held& h) { return h.alive; });
   std::vector<msg::MissionStatus> statuses;
-  for (const Held& h : shards_) statuses.push_back(h.status);
+  for (const Held& h : shards_) {
+    if (h.alive || !any_alive) statuses.push_back(h.status);
+  }
   MergedStatus merged = MergeShardStatuses(statuses);
   for (const Held& h : shards_) {
-    if (now - h.heard > silent_after_) merged.silent_shards.push_back(h.status.shard_index());
+    if ((h.alive || !any_alive) && now - h.heard > silent_after_) merged.silent_shards.push_back(h.status.shard_index());
   }
   std::sort(merged.silent_shards.begin(), merged.silent_shards.end());
   return merged;
 }
+
+bool ShardStatusBoard::SetAlive(const msg::MissionStatus& status, bool alive) {
+  if (shards_.empty() || shards_.front().status.mission_id() != status.mission_id() ||
+      CountOf(shards_.front().status) != CountOf(status)) {
+    return false;
+  }
+  for (Held& h : shards_) {
+    if (h.status.shard_index() != status.shard_index()) continue;
+    if (h.alive == alive) return false;
+    h.alive = alive;
+    return true;
+  }
+  return false;
+}
+
+namespace {
+// The status topic's reader QoS, requesting the writers' own liveliness: Fast DDS 2.9.1 tells a
+// reader that a writer lost its liveliness only if the reader requested exactly the writer's kind
+// and lease (WLP::sub_liveliness_changed compares both); with the default (infinite) request the
+// instance turned NOT_ALIVE only once the participant lease (10 s in the loopback profile)
+// unmatched the writer. Only these readers ask for it: a writer offering no lease (another
+// vendor's) still matches every other status reader (idl/README.md).
+eprosima::fastdds::dds::DataReaderQos LivelinessFollowingQos() {
+  auto qos = dds::ReaderQos(dds::TopicId::kStatus);
+  qos.liveliness().kind = dds::WriterQos(dds::TopicId::kStatus).liveliness().kind;
+  qos.liveliness().lease_duration = eprosima::fastrtps::Duration_t(dds::QosOf(dds::TopicId::kStatus).liveliness_lease_s, 0);
+  return qos;
+}
+}  // namespace
+
+struct StatusTopicReader::Impl {
+  explicit Impl(dds::Participant& participant) : reader(participant, LivelinessFollowingQos(), signal) {}
+  dds::DataSignal signal;  // before the reader, whose listener wakes it
+  dds::Reader<msg::MissionStatus> reader;
+};
+
+StatusTopicReader::StatusTopicReader(dds::Participant& participant) : impl_(std::make_unique<Impl>(participant)) {}
+
+StatusTopicReader::~StatusTopicReader() = default;
+
+std::vector<StatusTopicReader::Instance> StatusTopicReader::Read(std::chrono::milliseconds wait) {
+  namespace fdds = eprosima::fastdds::dds;
+  if (wait.count() > 0) impl_->signal.Wait(wait);
+  fdds::LoanableSequence<msg::MissionStatus> samples;
+  fdds::SampleInfoSeq infos;
+  const auto code = impl_->reader.get()->read(samples, infos, fdds::LENGTH_UNLIMITED, fdds::ANY_SAMPLE_STATE,
+                                              fdds::ANY_VIEW_STATE, fdds::ANY_INSTANCE_STATE);
+  std::vector<Instance> out;
+  if (code == eprosima::fastrtps::types::ReturnCode_t::RETCODE_NO_DATA) return out;
+  dds::CheckDds(code, "read(swarmtwin/twin/status)");
+  for (fdds::LoanableCollection::size_type i = 0; i < infos.length(); ++i) {
+    const fdds::SampleInfo& info = infos[i];
+    if (!info.valid_data) continue;
+    const auto& t = info.source_timestamp;
+    out.push_back({.status = samples[i],
+                   .alive = info.instance_state == fdds::ALIVE_INSTANCE_STATE,
+                   .fresh = info.sample_state == fdds::NOT_READ_SAMPLE_STATE,
+                   .source_ns = t.seconds() > 0 ? static_cast<std::uint64_t>(t.seconds()) * 1'000'000'000ULL + t.nanosec()
+                                                : 0});
+  }
+  impl_->reader.get()->return_loan(samples, infos);
+  return out;
+}
+
+int StatusTopicReader::matched() const { return impl_->reader.matched(); }
 
 std::optional<msg::CoverageTile> ShardTileBoard::Update(const msg::CoverageTile& tile) {
   auto& shards = tiles_[{tile.mission_id(), tile.tile_id()}];
@@ -199,9 +270,9 @@ std::string DescribeMissing(const MergedStatus& merged) {
   if (merged.missing_shards.empty()) return "";
   std::string list;
   for (const int k : merged.missing_shards) list += (list.empty() ? "" : ", ") + std::to_string(k);
-  return std::string(merged.missing_shards.size() == 1 ? "shard " : "shards ") + list + " of " +
-         std::to_string(merged.status.shard_count()) + (merged.missing_shards.size() == 1 ? " has" : " have") +
-         " not answered";
+  const bool one = merged.missing_shards.size() == 1;
+  return std::string(one ? "shard " : "shards ") + list + " of " + std::to_string(merged.status.shard_count()) +
+         (one ? " is missing: its" : " are missing: their") + " cells are not counted";
 }
 
 std::string DescribeSilent(const MergedStatus& merged, std::chrono::milliseconds silent_after) {

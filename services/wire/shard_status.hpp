@@ -19,12 +19,17 @@
 ///   crossed the threshold); -1 below the threshold.
 /// The result has shard_index 0 and shard_count M. Pure function, thread-safe.
 ///
-/// A shard that stops (killed, its host gone) is told apart from one never heard: the board
-/// below keeps its last status, so its cells stay counted as last reported (coverage is
-/// grow-only, so that is a lower bound and the operators' view loses no cell), and names it
-/// silent once no status of it arrived for silent_after. Silence is judged by arrival time, not
-/// by the writer's DDS liveliness, so it works for any vendor's twin and takes seconds, not the
-/// participant lease.
+/// A shard that stops (killed, its host gone) is followed by its status writer's DDS liveliness
+/// (StatusTopicReader below: the status topic's writers offer a MANUAL_BY_TOPIC lease of 4 s,
+/// renewed by every status, at least one a second; services/dds/qos.cpp): once its writer is not
+/// alive, the board leaves it out of the merge and names it missing, as a shard never heard, so
+/// that the mission view shows no numbers that nobody keeps any more; when it writes again
+/// (restarted from its checkpoints) it is merged again. A shard held without liveliness (its
+/// writer offers none, or SetAlive is never called) that sent no status for silent_after is
+/// silent instead: its cells stay counted as last reported (coverage is grow-only, so that is a
+/// lower bound). With no shard alive at all (an unsharded twin that stopped, or every shard) there
+/// is no better view than the last one: the board then merges the last statuses and judges
+/// silence by arrival only.
 
 #include "query.h"  // generated from idl/query.idl (and twin.idl)
 #include "twin.h"
@@ -32,16 +37,22 @@
 #include <chrono>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+namespace swarmtwin::dds {
+class Participant;
+}
+
 namespace swarmtwin::wire {
 
 struct MergedStatus {
   msg::MissionStatus status;
-  /// Shards of 0..M-1 with no status among the inputs: their cells are missing from the totals.
+  /// Shards of 0..M-1 with no status among the inputs (never heard, or, on a ShardStatusBoard,
+  /// their status writer not alive): their cells are missing from the totals.
   std::vector<int> missing_shards;
   /// Shards held whose last status is older than the board's silent_after (ShardStatusBoard only;
   /// MergeShardStatuses leaves it empty): their cells are counted as they last reported them.
@@ -53,8 +64,9 @@ struct MergedStatus {
 /// shard counts, or a shard_index not below its shard_count, naming the values.
 MergedStatus MergeShardStatuses(const std::vector<msg::MissionStatus>& shards);
 
-/// The latest status of every shard of one mission as they arrive on the status topic, merged.
-/// A status of another mission, or with another shard_count than the ones held (a twin
+/// The latest status of every shard of one mission as they arrive on the status topic, merged,
+/// with whether each shard's status writer is alive (SetAlive; a shard is alive when its status
+/// arrives). A status of another mission, or with another shard_count than the ones held (a twin
 /// re-sharded), starts afresh. Thread-compatible.
 class ShardStatusBoard {
  public:
@@ -72,14 +84,59 @@ class ShardStatusBoard {
   MergedStatus Update(const msg::MissionStatus& status, Clock::time_point now = Clock::now());
   /// The merged view as of now (which shards are silent by then); nullopt before any status.
   std::optional<MergedStatus> Current(Clock::time_point now = Clock::now()) const;
+  /// Whether the writer of `status`'s shard is alive now (StatusTopicReader::Instance::alive).
+  /// Returns true if that changed the liveliness of a shard held; false for a shard not held
+  /// (of another mission, or never updated) or no change.
+  bool SetAlive(const msg::MissionStatus& status, bool alive);
 
  private:
   struct Held {
     msg::MissionStatus status;
     Clock::time_point heard;
+    bool alive{true};
   };
   std::chrono::milliseconds silent_after_;
   std::vector<Held> shards_;  // one per shard_index heard
+};
+
+/// The status topic read as a sharded twin's readers need it: every instance's (mission, shard)
+/// latest status with whether its writer is alive. Fast DDS 2.9.1 marks an instance
+/// NOT_ALIVE_NO_WRITERS when its writer's liveliness lease runs out (or the writer is unmatched),
+/// but sends no sample for that: the state is seen only on a sample still held. So this reader
+/// reads, never takes: with KEEP_LAST 1 per instance it holds each shard's latest status, and
+/// every Read returns all of them with their instance state (a few per mission; the topic's
+/// 4096-instance limit bounds the rest). It requests the status writers' MANUAL_BY_TOPIC 4 s lease
+/// (Fast DDS reports liveliness only to readers asking for the writer's own), so a status writer
+/// that offers none or a longer one (another vendor's twin) does not match it. The gateway, `swarmtwin watch` and the twin's shards
+/// (which watch each other, twin/service) use it. Thread-safe (a Fast DDS reader is); one thread
+/// should call Read, as "fresh" is relative to the previous call.
+class StatusTopicReader {
+ public:
+  struct Instance {
+    msg::MissionStatus status;
+    bool alive{true};          ///< ALIVE_INSTANCE_STATE: a writer of this instance is alive
+    bool fresh{false};         ///< not returned by an earlier Read
+    std::uint64_t source_ns{0};  ///< the writer's timestamp, ns since the Unix epoch; 0 if none
+  };
+  /// A reader of swarmtwin/twin/status with its QoS of idl/README.md on `participant`, which must
+  /// outlive it.
+  /// @throws swarmtwin::Error (kMiddleware) if the reader cannot be created.
+  explicit StatusTopicReader(dds::Participant& participant);
+  ~StatusTopicReader();
+  StatusTopicReader(const StatusTopicReader&) = delete;
+  StatusTopicReader& operator=(const StatusTopicReader&) = delete;
+
+  /// Waits up to `wait` for a new status (not at all for 0), then returns every instance held,
+  /// fresh or not. A writer's liveliness running out wakes nothing: a caller that follows it
+  /// calls Read at least as often as it wants to notice (e.g. every 100 ms).
+  /// @throws swarmtwin::Error (kMiddleware) if the middleware refuses the read.
+  std::vector<Instance> Read(std::chrono::milliseconds wait);
+  /// Status writers matched now.
+  int matched() const;
+
+ private:
+  struct Impl;  // the dds::Reader and the signal that wakes Read
+  std::unique_ptr<Impl> impl_;
 };
 
 /// The latest version of every tile from every shard, merged pixel by pixel: a shard writes the
@@ -102,7 +159,8 @@ class ShardTileBoard {
 /// @throws swarmtwin::Error (kInvalidArgument) for no part.
 msg::RegionCoverage MergeRegionCoverage(const std::vector<msg::RegionCoverage>& parts);
 
-/// "shards 1, 3 of 4 have not answered" (for a client's error or warning), "" if none is missing.
+/// "shards 1, 3 of 4 are missing: their cells are not counted" (for a client's warning), "" if none
+/// is missing.
 std::string DescribeMissing(const MergedStatus& merged);
 /// "shard 1 of 2 is silent (no status for more than 5 s): its cells are counted as last
 /// reported"; for an unsharded twin "the twin is silent (...)"; "" if none is silent.

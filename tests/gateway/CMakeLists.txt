@@ -7,7 +7,9 @@
 #                              /metrics + REST vs the CLI, the Foxglove protocol with @foxglove/ws-protocol's
 #                              client, the page in headless Chromium, pause with and without the token,
 #                              events and alarms of a mission with a robot SIGKILLed (operations),
-#                              Open MCT with the plugin (clients/openmct) in headless Chromium (openmct)
+#                              Open MCT with the plugin (clients/openmct) in headless Chromium (openmct),
+#                              a sharded twin's shard SIGKILLed and restarted: missing, its event and
+#                              alarm, merged again (shards)
 add_executable(gateway_core_test gateway_core_test.cpp)
 target_link_libraries(gateway_core_test PRIVATE swarmtwin::gateway_core GTest::gtest GTest::gtest_main
   swarmtwin::warnings)
@@ -34,7 +36,7 @@ find_program(SWARMTWIN_NODE node)
 if(NOT SWARMTWIN_NODE)
   set(SWARMTWIN_NODE node)  # the tests then fail, naming the missing program
 endif()
-foreach(test metrics_rest foxglove_protocol page_browser page_pause timeline operations openmct)
+foreach(test metrics_rest foxglove_protocol page_browser page_pause timeline operations openmct shards)
   add_test(NAME gateway_${test}_test
     COMMAND ${SWARMTWIN_ISOLATED} ${SWARMTWIN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/${test}_test.mjs)
   set_tests_properties(gateway_${test}_test PROPERTIES LABELS gateway TIMEOUT 300 RUN_SERIAL TRUE

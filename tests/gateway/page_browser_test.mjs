@@ -5,7 +5,8 @@
 // and a screenshot is saved as a test artefact. With GATEWAY_SHARDS=M the twin is sharded by
 // region into M processes: the page shows one mission (the gateway merges the shards' statuses
 // and tiles, the CLI its queries' answers and the tiles it reads) and says how many shards. At the
-// end the twin (or a shard) is killed: the page names it silent and keeps its cells.
+// end the twin (or a shard) is killed: an unsharded twin is named silent and keeps its figures; a
+// shard, whose status writer's liveliness runs out, is named missing and its cells leave the totals.
 import path from "node:path";
 import { withMission, cliJson, check, fail } from "./harness.mjs";
 import { openBrowser, webglCoverage } from "./browser.mjs";
@@ -120,19 +121,27 @@ await withMission({ scenario, realTimeFactor: rtf, shards }, 280000, async (miss
     console.log(`screenshot: ${shot}`);
     check(problems.length === 0, `no page errors, console errors or failed requests${problems.length ? ": " + problems.join("; ") : ""}`);
     // The twin (of a sharded twin, its last shard) stops: no status arrives from it any more.
-    // Within the 5 s silence window and the gateway's 1 s poll the page names it silent, and
-    // keeps its cells: the coverage stays as it was.
+    // An unsharded twin: within the 5 s silence window and the gateway's 1 s poll the page names
+    // it silent and keeps its figures. A shard: within its writer's 4 s liveliness lease and the
+    // gateway's 100 ms status read the page names it missing, and its cells leave the totals.
     const before = await page.evaluate(() => Number(document.getElementById("coverage").dataset.value));
     const victim = mission.children.find((c) => c.name === (shards > 1 ? `twin-${shards - 1}` : "twin"));
     process.kill(-victim.pid, "SIGKILL");
-    await page.waitForFunction(() => document.getElementById("shards").dataset.silent === "1", null, { timeout: 20000 });
-    const silent = await page.evaluate(() => ({ hidden: document.getElementById("shards").hidden,
+    const marker = shards > 1 ? "missing" : "silent";
+    await page.waitForFunction((m) => document.getElementById("shards").dataset[m] === "1", marker, { timeout: 20000 });
+    const stopped = await page.evaluate(() => ({ hidden: document.getElementById("shards").hidden,
       text: document.getElementById("shards").textContent,
       coverage: Number(document.getElementById("coverage").dataset.value) }));
-    const expected = shards > 1 ? `${shards} shards, ${shards - 1} silent (no status for more than 5 s): cells as last reported`
+    const expected = shards > 1 ? `${shards} shards, ${shards - 1} not heard: their cells are not counted`
       : "the twin is silent (no status for more than 5 s): figures as last reported";
-    check(!silent.hidden && silent.text === expected, `a stopped twin: the page shows "${silent.text}"`);
-    check(silent.coverage === before, `its cells stay counted (coverage ${silent.coverage}, was ${before})`);
+    check(!stopped.hidden && stopped.text === expected, `a stopped twin: the page shows "${stopped.text}"`);
+    if (shards > 1) {
+      const status = await (await fetch(mission.url + "api/status")).json();
+      check(status.shards_missing?.join() === String(shards - 1),
+            `/api/status names shard ${shards - 1} missing: shards_missing ${JSON.stringify(status.shards_missing)}`);
+    } else {
+      check(stopped.coverage === before, `its figures stay (coverage ${stopped.coverage}, was ${before})`);
+    }
   } finally {
     await browser.close();
   }

@@ -259,7 +259,8 @@ void OperationsMonitor::ObserveShard(const std::optional<WatchedShard>& watched,
   const bool missing = watched->heard ? !watched->alive : now - *shard_watched_since_ >= Seconds(params_.shard_grace_s);
   const std::uint64_t subject = static_cast<std::uint64_t>(watched->index);
   const std::string name = "shard " + std::to_string(watched->index) + " of " + std::to_string(watched->count);
-  const std::string why = watched->heard ? "its status writer is not alive (its process or host stopped)"
+  const std::string why = watched->heard ? "its status writer is not alive (its process or host stopped, or it "
+                                           "wrote no status within its lease)"
                                          : "no status of it within " + FormatNumber(params_.shard_grace_s) +
                                                " s of this shard's start";
   if (missing && !shard_missing_) {

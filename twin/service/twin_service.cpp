@@ -3,6 +3,7 @@
 #include "services/dds/middleware_log.hpp"
 #include "services/dds/request_reply.hpp"
 #include "services/dds/shutdown.hpp"
+#include "services/wire/shard_status.hpp"
 #include "services/wire/twin_wire.hpp"
 #include "twin/history/mission_history.hpp"
 #include "twin/service/query_answers.hpp"
@@ -12,6 +13,7 @@
 
 #include <array>
 #include <cstdio>
+#include <limits>
 #include <mutex>
 #include <thread>
 
@@ -94,6 +96,15 @@ class TwinService::Impl {
       if (options_.restore) Restore();
     }
     dds::CountMiddlewareDrops();
+    // Each shard of a sharded twin watches its successor on the status topic (Watched()). A
+    // secure twin whose permissions do not let it read that topic serves on without watching.
+    if (model_.params().coverage.shard.count > 1) {
+      try {
+        peers_ = std::make_unique<wire::StatusTopicReader>(participant);
+      } catch (const Error& e) {
+        std::fprintf(stderr, "swarmtwin-twin: not watching the other shards (no shard_not_heard alarm): %s\n", e.what());
+      }
+    }
     // Readers, then the threads that take from them: both use everything above.
     state_reader_ = std::make_unique<dds::Reader<msg::RobotState>>(
         participant, dds::ReaderQos(dds::TopicId::kRobotState), ingest_signal_);
@@ -124,6 +135,9 @@ class TwinService::Impl {
   void Publish(Clock::time_point now) {
     std::lock_guard publishing(publish_mutex_);
     const ServiceStatus service = Service();
+    // Read outside the model's lock: it asks the middleware.
+    const std::optional<WatchedShard> watched =
+        now - last_observed_ >= options_.operations_period ? Watched() : std::nullopt;
     std::unique_lock lock(mutex_);
     model_.Tick(now);
     const std::uint64_t version = model_.version();
@@ -155,7 +169,7 @@ class TwinService::Impl {
       const MissionStatus picture = model_.status();
       const std::vector<RobotView> robots = model_.robots();
       ops_.Observe({picture, robots, model_.sources(), service.persistence.checkpoint_failures,
-                    service.persistence.last_error},
+                    service.persistence.last_error, watched},
                    now, WallNs());
       last_observed_ = now;
     }
@@ -185,6 +199,35 @@ class TwinService::Impl {
       if (Send(status_writer_, *status)) ++counters_.status_published;
     }
     if (snapshot) checkpointer_->Write(*snapshot, version, now);
+  }
+
+  // Who raises a shard's missing / back events and its shard_not_heard alarm: its predecessor.
+  // Shard K watches (K+1) mod M only, so that each shard is watched by exactly one other and every
+  // event and alarm about it appears once in the merged view (each shard publishes its own), raised
+  // by a shard that is up while it is down; the alternatives, every shard watching every other
+  // (M-1 copies of each) or the lowest live shard reporting (a shard starting before it discovered
+  // the others would report them all), do not. A shard is alive while its status writer's DDS
+  // liveliness holds (services/wire/shard_status.hpp); the judgement is the model's.
+  // Publish's thread only (publish_mutex_).
+  std::optional<WatchedShard> Watched() {
+    if (!peers_) return std::nullopt;
+    const ShardId& shard = model_.params().coverage.shard;
+    WatchedShard watched{.index = (shard.index + 1) % shard.count, .count = shard.count};
+    try {
+      for (const auto& instance : peers_->Read(std::chrono::milliseconds(0))) {
+        const msg::MissionStatus& s = instance.status;
+        if (s.mission_id() != model_.params().mission_id.value() || s.shard_count() != shard.count ||
+            s.shard_index() != watched.index) {
+          continue;
+        }
+        watched.heard = true;
+        watched.alive = instance.alive;
+      }
+    } catch (const Error& e) {
+      std::fprintf(stderr, "swarmtwin-twin: reading the other shards' status: %s\n", e.what());
+      return std::nullopt;
+    }
+    return watched;
   }
 
   // A sample the middleware refuses (a resource limit) is counted, and the first refusal logged;
@@ -555,7 +598,9 @@ class TwinService::Impl {
   Clock::time_point last_tiles_{};
   Clock::time_point last_observed_{};
   std::uint64_t event_seq_{0};
-  std::uint64_t alarms_version_{0};
+  // None published yet: the first Publish sends the list even if empty, so that a restarted
+  // shard replaces the list its killed process left in late readers and dashboards.
+  std::uint64_t alarms_version_{std::numeric_limits<std::uint64_t>::max()};
   std::uint64_t command_version_{0};
 
   std::mutex change_mutex_;
@@ -573,6 +618,7 @@ class TwinService::Impl {
   dds::Writer<msg::AlarmList> alarm_writer_;
   dds::Writer<msg::CommandProgress> progress_writer_;
   OperationsMonitor ops_;  // guarded by mutex_
+  std::unique_ptr<wire::StatusTopicReader> peers_;  // a sharded twin's only; Publish's thread
   dds::DataSignal ingest_signal_;
   dds::DataSignal query_signal_;
   std::unique_ptr<dds::Reader<msg::RobotState>> state_reader_;

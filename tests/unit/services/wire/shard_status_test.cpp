@@ -64,7 +64,7 @@ TEST(MergeShardStatuses, ListsTheShardsNotHeardAndIsNotCompleteWithoutThem) {
   auto a = Shard(0, 3, 4.0, 4.0);
   const MergedStatus merged = MergeShardStatuses({a});
   EXPECT_EQ(merged.missing_shards, (std::vector<int>{1, 2}));
-  EXPECT_EQ(DescribeMissing(merged), "shards 1, 2 of 3 have not answered");
+  EXPECT_EQ(DescribeMissing(merged), "shards 1, 2 of 3 are missing: their cells are not counted");
   EXPECT_NE(merged.status.phase(), msg::MISSION_PHASE_COMPLETE);
 }
 
@@ -117,6 +117,57 @@ TEST(ShardStatusBoard, NamesAShardThatStoppedSilentAndKeepsCountingItsLastCells)
   EXPECT_EQ(board.Update(Shard(0, 2, 2.0, 4.0), t0 + 13s).silent_shards, (std::vector<int>{1}));
   EXPECT_TRUE(board.Update(Shard(1, 2, 3.5, 4.0), t0 + 13s).silent_shards.empty());
   EXPECT_EQ(DescribeSilent(*board.Current(t0 + 13s), 5s), "");
+}
+
+TEST(ShardStatusBoard, LeavesAShardWhoseWriterIsNotAliveOutOfTheTotalsAndMergesItAgainWhenItWrites) {
+  using namespace std::chrono_literals;
+  ShardStatusBoard board(5s);
+  const auto t0 = ShardStatusBoard::Clock::time_point{} + 100s;
+  board.Update(Shard(0, 2, 1.0, 4.0), t0);
+  board.Update(Shard(1, 2, 3.0, 4.0), t0);
+  // Shard 1's writer loses its liveliness: it is missing, its last 3 m² are not counted.
+  EXPECT_TRUE(board.SetAlive(Shard(1, 2, 3.0, 4.0), false));
+  EXPECT_FALSE(board.SetAlive(Shard(1, 2, 3.0, 4.0), false));  // no change
+  const MergedStatus down = *board.Current(t0 + 1s);
+  EXPECT_EQ(down.missing_shards, (std::vector<int>{1}));
+  EXPECT_TRUE(down.silent_shards.empty());
+  EXPECT_DOUBLE_EQ(down.status.covered_area_m2(), 1.0);
+  EXPECT_DOUBLE_EQ(down.status.total_area_m2(), 4.0);
+  EXPECT_NE(down.status.phase(), msg::MISSION_PHASE_COMPLETE);
+  EXPECT_EQ(DescribeMissing(down), "shard 1 of 2 is missing: its cells are not counted");
+  // Long gone, it is still missing, never silent.
+  EXPECT_EQ(board.Update(Shard(0, 2, 1.5, 4.0), t0 + 60s).missing_shards, (std::vector<int>{1}));
+  EXPECT_TRUE(board.Current(t0 + 60s)->silent_shards.empty());
+  // Restarted, it writes again: merged again.
+  const MergedStatus back = board.Update(Shard(1, 2, 3.5, 4.0), t0 + 61s);
+  EXPECT_TRUE(back.missing_shards.empty());
+  EXPECT_DOUBLE_EQ(back.status.covered_area_m2(), 5.0);
+  EXPECT_FALSE(board.SetAlive(Shard(1, 2, 3.5, 4.0), true));
+}
+
+TEST(ShardStatusBoard, WithNoShardAliveKeepsTheLastFiguresAndJudgesSilenceByArrival) {
+  using namespace std::chrono_literals;
+  ShardStatusBoard board(5s);
+  const auto t0 = ShardStatusBoard::Clock::time_point{} + 100s;
+  board.Update(Shard(0, 2, 1.0, 4.0), t0);
+  board.Update(Shard(1, 2, 3.0, 4.0), t0);
+  EXPECT_TRUE(board.SetAlive(Shard(0, 2, 1.0, 4.0), false));
+  EXPECT_TRUE(board.SetAlive(Shard(1, 2, 3.0, 4.0), false));
+  const MergedStatus none = *board.Current(t0 + 6s);
+  EXPECT_TRUE(none.missing_shards.empty());
+  EXPECT_DOUBLE_EQ(none.status.covered_area_m2(), 4.0);
+  EXPECT_EQ(none.silent_shards, (std::vector<int>{0, 1}));
+}
+
+TEST(ShardStatusBoard, SetAliveIgnoresAShardItDoesNotHold) {
+  ShardStatusBoard board;
+  EXPECT_FALSE(board.SetAlive(Shard(0, 2, 1.0, 4.0), false));  // nothing held
+  board.Update(Shard(0, 2, 1.0, 4.0));
+  EXPECT_FALSE(board.SetAlive(Shard(1, 2, 1.0, 4.0), false));  // never heard
+  auto other = Shard(0, 2, 1.0, 4.0);
+  other.mission_id(9);
+  EXPECT_FALSE(board.SetAlive(other, false));  // another mission
+  EXPECT_TRUE(board.Current()->missing_shards == (std::vector<int>{1}));
 }
 
 TEST(ShardStatusBoard, SaysThatAnUnshardedTwinIsSilentAndHasNoViewBeforeAnyStatus) {
