@@ -6,9 +6,12 @@
 // covers exactly the cells of the robots' replica (which equals a single twin's map of the run:
 // tests/integration/twin_sim_test.cpp), its merged `map export` equals the replica cell by cell,
 // every robot is listed and the sources are the swarm's finds. Mid-mission shard 1 is SIGKILLed
-// and, two seconds later, restarted from its checkpoints: while it is down the CLI's status names
-// the missing shard instead of reporting a partial map; after the restart nothing is lost (the
-// robots' transient-local history refills what its last checkpoint lacked).
+// and restarted from its checkpoints: while it is down the CLI's status names the missing shard
+// instead of reporting a partial map, and `swarmtwin watch` (host 2) names it missing once its
+// status writer's liveliness runs out across hosts; after the restart watch merges it again,
+// shard 0 (which watches it) has logged shard_missing and shard_back once each and its
+// shard_not_heard alarm has cleared, and nothing is lost (the robots' transient-local history
+// refills what its last checkpoint lacked).
 #include "services/sim/scenario.hpp"
 #include "tests/multihost/bed.hpp"
 #include "tests/support/paths.hpp"
@@ -18,13 +21,17 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace test = swarmtwin::test;
 using namespace std::chrono_literals;
@@ -35,6 +42,16 @@ constexpr int kRobots = 24;
 
 using test::bed::On;
 using test::bed::ReadFile;
+
+// The lines of `swarmtwin watch --json` output whose shards_missing is `missing` (e.g. "[1]").
+std::vector<std::string> WatchLinesMissing(const std::string& output, const std::string& missing) {
+  std::vector<std::string> lines;
+  std::istringstream in(output);
+  for (std::string line; std::getline(in, line);) {
+    if (line.find("\"shards_missing\":" + missing) != std::string::npos) lines.push_back(line);
+  }
+  return lines;
+}
 
 class ShardedTwin : public test::bed::BedTest {
  protected:
@@ -77,13 +94,30 @@ TEST_F(ShardedTwin, TwoShardsOnTwoHostsAreOneMissionToTheCliAndAShardKilledMidMi
       90s))
       << last_cli_ << "\n--- sim:\n" << sim->Output();
   EXPECT_EQ(status.at("shard_count"), 2) << status.dump();
+  auto watch = std::make_unique<test::ChildProcess>(On(2, {test::bed::kCli, "watch", "--json"}), dir_ + "/watch.log");
+  ASSERT_TRUE(test::WaitUntil([&] { return !WatchLinesMissing(watch->Output(), "[]").empty(); }, 20s))
+      << watch->Output();
   shard1->Signal(SIGKILL);
   ASSERT_TRUE(shard1->WaitExit(10s).has_value());
+  const auto killed_at = std::chrono::steady_clock::now();
   const auto [down_code, down_output] = Cli({"status", "--timeout", "5"});
   EXPECT_EQ(down_code, 3) << down_output;
   EXPECT_NE(down_output.find("shards not complete: 1 of 2"), std::string::npos) << down_output;
-  std::this_thread::sleep_for(2s);
+  // The status writers' lease is 4 s (services/dds/qos.cpp); the bound leaves room for a loaded bed.
+  ASSERT_TRUE(test::WaitUntil([&] { return !WatchLinesMissing(watch->Output(), "[1]").empty(); }, 20s))
+      << watch->Output();
+  std::printf("watch named shard 1 missing %.1f s after the SIGKILL\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - killed_at).count());
   shard1 = StartShard(1, "shard-1-restarted.log");
+  // Merged again: a line with no shard missing after the first that named shard 1.
+  ASSERT_TRUE(test::WaitUntil(
+      [&] {
+        const std::string out = watch->Output();
+        const auto gone = out.find("\"shards_missing\":[1]");
+        return gone != std::string::npos && out.find("\"shards_missing\":[]", gone) != std::string::npos;
+      },
+      30s))
+      << watch->Output();
 
   // The swarm lingers after its mission (its writers' history serves late readers) until stopped.
   ASSERT_TRUE(test::WaitUntil([&] { return sim->Output().find("finished at") != std::string::npos; }, 240s))
@@ -117,6 +151,31 @@ TEST_F(ShardedTwin, TwoShardsOnTwoHostsAreOneMissionToTheCliAndAShardKilledMidMi
   EXPECT_EQ(test::DifferingCells(test::MapFromOt(*surface_, scenario_.config.coverage, ReadFile(ot)), replica, 1e-6),
             0u);
 
+  // Shard 0 watched shard 1: one shard_missing, then one shard_back, and its alarm cleared.
+  const nlohmann::json events = CliJson({"events"});
+  ASSERT_TRUE(events.is_array()) << last_cli_;
+  std::vector<std::string> shard_events;
+  for (const auto& e : events) {
+    const std::string kind = e.at("kind");
+    if (kind.rfind("shard_", 0) != 0) continue;
+    EXPECT_EQ(e.at("shard"), 0) << e.dump();
+    EXPECT_EQ(e.at("subject"), 1) << e.dump();
+    shard_events.push_back(kind);
+  }
+  EXPECT_EQ(shard_events, (std::vector<std::string>{"shard_missing", "shard_back"})) << events.dump();
+  const nlohmann::json alarms = CliJson({"alarms"});
+  ASSERT_TRUE(alarms.is_array()) << last_cli_;
+  std::size_t shard_alarms = 0;
+  for (const auto& a : alarms) {
+    if (a.at("kind") != "shard_not_heard") continue;
+    ++shard_alarms;
+    EXPECT_EQ(a.at("subject"), 1) << a.dump();
+    EXPECT_EQ(a.at("severity"), "critical") << a.dump();
+    EXPECT_FALSE(a.at("active").get<bool>()) << a.dump();
+    EXPECT_LT(a.at("alarm_id").get<std::uint64_t>(), 1'000'000'000u) << "raised by shard 0: " << a.dump();
+  }
+  EXPECT_EQ(shard_alarms, 1u) << alarms.dump();
+
   const nlohmann::json robots = CliJson({"robots"});
   ASSERT_TRUE(robots.is_array()) << last_cli_;
   EXPECT_EQ(robots.size(), static_cast<std::size_t>(kRobots));
@@ -125,6 +184,8 @@ TEST_F(ShardedTwin, TwoShardsOnTwoHostsAreOneMissionToTheCliAndAShardKilledMidMi
   const nlohmann::json result = nlohmann::json::parse(ReadFile(dir_ + "/result.json"));
   EXPECT_EQ(ExpectSourcesAreTheSwarmsFinds(dir_ + "/result.json"), result.at("sources").size()) << result.dump();
 
+  watch->Signal(SIGTERM);
+  EXPECT_TRUE(watch->WaitExit(10s).has_value());
   sim->Signal(SIGTERM);
   EXPECT_TRUE(sim->WaitExit(20s).has_value());
   for (auto* shard : {shard0.get(), shard1.get()}) {
