@@ -1,6 +1,7 @@
 // A twin sharded by region under DDS Security: both shards authenticate as the mission's twin
 // (one certificate, two participants), the swarm's robots as themselves, and the operator's CLI
-// and the gateway (operator-1) merge the two shards into one mission, over encrypted traffic only.
+// and the gateway (operator-1) merge the two shards into one mission, over encrypted traffic only,
+// and each shard watches the next one's status.
 // The merged picture equals the robots' replica cell by cell, from the CLI's `map export` and
 // from the gateway's /api/map.ot, and both name two shards and none missing.
 #include "services/scenario/site.hpp"
@@ -103,6 +104,10 @@ TEST(SecureShards, TwoSecureShardsAreOneMissionToTheCliAndTheGatewayAndEqualTheR
                 1e-6),
             0u);
 
+  // Each shard may read the status topic, so each watches the next (the shard_not_heard alarm).
+  for (const auto& shard : shards) {
+    EXPECT_EQ(shard->Output().find("not watching the other shards"), std::string::npos) << shard->Output();
+  }
   for (auto* process : {&gateway, shards[0].get(), shards[1].get()}) {
     process->Signal(SIGTERM);
     EXPECT_EQ(process->WaitExit(20s), 0) << process->Output();
