@@ -385,10 +385,16 @@ CandidateFit DeclaredField::FitCandidate(const Uv& candidate_uv_S, double residu
              &fit.chi2_without);
   fit.candidate = with.models[index];
   fit.shift_m = surface_.Distance(candidate_uv_S, fit.candidate.uv_S);
+  // A declared source is where it was declared (its anchor), not where the fit moved its model: a
+  // weak declaration's model, free to shift, is dragged towards a stronger peak beside it (a
+  // shell's side lobe, declared first, 0.5-0.7 m from its source, came to rest 0.2 m from the
+  // source's candidate), which would make that peak look like a second model of the declared one.
+  // An undeclared extra source has no place but the fit's.
   fit.nearest_other_m = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < with.models.size(); ++k) {
     if (k == index) continue;
-    fit.nearest_other_m = std::min(fit.nearest_other_m, surface_.Distance(with.models[k].uv_S, fit.candidate.uv_S));
+    const Uv& other_S = k < nearby.size() ? with.anchors[k] : with.models[k].uv_S;
+    fit.nearest_other_m = std::min(fit.nearest_other_m, surface_.Distance(other_S, fit.candidate.uv_S));
   }
   return fit;
 }
