@@ -385,16 +385,19 @@ CandidateFit DeclaredField::FitCandidate(const Uv& candidate_uv_S, double residu
              &fit.chi2_without);
   fit.candidate = with.models[index];
   fit.shift_m = surface_.Distance(candidate_uv_S, fit.candidate.uv_S);
-  // A declared source is where it was declared (its anchor), not where the fit moved its model: a
-  // weak declaration's model, free to shift, is dragged towards a stronger peak beside it (a
-  // shell's side lobe, declared first, 0.5-0.7 m from its source, came to rest 0.2 m from the
-  // source's candidate), which would make that peak look like a second model of the declared one.
-  // An undeclared extra source has no place but the fit's.
+  // A candidate is a second model of a declared source only if it lies near both where that
+  // source was declared (its anchor) and where the fit moved its model. A weak declaration's model,
+  // free to shift, is dragged towards a stronger peak beside it (a shell's side lobe, declared
+  // first 0.5-0.7 m from its source, came to rest 0.2 m from the source's candidate). A
+  // declaration made between two sources, 0.4 m from each, is fitted onto its own: the other's
+  // candidate lies near where it was declared but not near its model. An undeclared extra source
+  // has no place but the fit's.
   fit.nearest_other_m = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < with.models.size(); ++k) {
     if (k == index) continue;
-    const Uv& other_S = k < nearby.size() ? with.anchors[k] : with.models[k].uv_S;
-    fit.nearest_other_m = std::min(fit.nearest_other_m, surface_.Distance(other_S, fit.candidate.uv_S));
+    double distance_m = surface_.Distance(with.models[k].uv_S, fit.candidate.uv_S);
+    if (k < nearby.size()) distance_m = std::max(distance_m, surface_.Distance(with.anchors[k], fit.candidate.uv_S));
+    fit.nearest_other_m = std::min(fit.nearest_other_m, distance_m);
   }
   return fit;
 }

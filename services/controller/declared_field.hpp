@@ -93,7 +93,7 @@ struct CandidateFit {
   double chi2_with{0.0};           ///< the same and the candidate
   SourceModel candidate;           ///< the candidate's fitted Gaussian
   double shift_m{0.0};             ///< how far its centre moved (at most max_shift_m)
-  double nearest_other_m{0.0};     ///< from its centre to the nearest other source (a declared one where declared)
+  double nearest_other_m{0.0};     ///< from its centre to the nearest other source (a declared one: the farther of where declared and where fitted)
 };
 
 /// What DeclaredField::SplitPeak says about a peak. chi2 in noise σ units.

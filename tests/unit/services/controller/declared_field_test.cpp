@@ -238,6 +238,37 @@ TEST(DeclaredFieldJointFit, LeavesOutTheReadingsBesideTheShadowEdgeOfADeclaredSo
   EXPECT_NEAR(fit.candidate.uv_S.y(), 1.434, 0.05);
 }
 
+TEST(DeclaredFieldJointFit, ASourceBesideItsDeclaredSideLobeIsNoSecondModelOfTheLobe) {
+  const PlaneSurface surface(4.0, 4.0);
+  // A shell-like source: a narrow cusp (1/e reach 0.16 m around, 0.67 m along) with side lobes of a
+  // third of its height 0.47 m around it. The lobe below it was declared first, 0.6 m from the
+  // source. Free to shift 0.5 m, the lobe's model is dragged towards the source's peak; measured
+  // to where the lobe was declared, the source is far from it.
+  const std::vector<TrueSource> truth{{Uv(2.5, 2.0), 3.1e-4, 0.11, 0.47},
+                                      {Uv(2.03, 2.0), 1.05e-4, 0.09, 0.4},
+                                      {Uv(2.97, 2.0), 1.05e-4, 0.09, 0.4}};
+  const DeclaredField field = FieldDeclaredAt(surface, truth, 7, Uv(2.03, 2.35));
+  const Uv peak(2.5, 2.0);
+  const CandidateFit fit = field.FitCandidate(peak, field.Unexplained(peak, FieldAt(truth, peak)), JointFitParams{});
+  EXPECT_GT(fit.chi2_without - fit.chi2_with, 1e4);
+  EXPECT_NEAR(fit.candidate.uv_S.x(), 2.5, 0.05);
+  EXPECT_GE(fit.nearest_other_m, 0.5);
+}
+
+TEST(DeclaredFieldJointFit, ASourceBesideADeclarationMadeBetweenTwoIsNoSecondModelOfIt) {
+  const PlaneSurface surface(4.0, 4.0);
+  // Two sources 0.85 m apart along v and a declaration made between them, 0.42 m from each. With
+  // the stronger's candidate, the declared model is fitted onto the weaker: the candidate lies near
+  // where the declaration was made but not near its model.
+  const std::vector<TrueSource> truth{{Uv(1.0, 2.0), 6.9e-4, 0.3, 0.6}, {Uv(1.0, 2.85), 3.5e-4, 0.3, 0.6}};
+  const DeclaredField field = FieldDeclaredAt(surface, truth, 8, Uv(1.0, 2.42));
+  const Uv peak(1.0, 2.0);
+  const CandidateFit fit = field.FitCandidate(peak, field.Unexplained(peak, FieldAt(truth, peak)), JointFitParams{});
+  // Needed by far more than joint_min_chi2_drop (1000).
+  EXPECT_GT(fit.chi2_without - fit.chi2_with, 5000.0);
+  EXPECT_GE(fit.nearest_other_m, 0.5);
+}
+
 TEST(DeclaredFieldJointFit, FitsNothingWithoutADeclaredSourceNearby) {
   const PlaneSurface surface(8.0, 8.0);
   DeclaredField field(surface, kBackground, kNoise, DeclaredFieldParams{});
