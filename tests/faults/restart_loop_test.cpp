@@ -244,6 +244,7 @@ TEST_F(RestartLoop, EveryKindOfProcessRestartedAfterSigkillRejoinsAndTheTwinHold
   for (const auto& [kind, seconds] : times) {
     std::printf("| restart loop, %s | %s |\n", kind.c_str(), Percentiles(seconds).c_str());
   }
+  for (const auto& [kind, count] : failures) std::printf("| restart loop, %s | %d cycles failed |\n", kind.c_str(), count);
 
   // The end: an abort ends the mission; the robots write their replicas and exit, and the twin
   // holds every cell of them.
