@@ -45,7 +45,7 @@ DOC_HEADER = ("| set | strategy | missions | every source found | false declarat
 
 
 def set_of(scenario_column):
-    """(set, strategy) of a campaign.csv scenario label such as gen-11-42/sweep."""
+    """(set, strategy) of a campaign.csv scenario label: gen-S-I/STRATEGY (set gen-S, trial I) or a scenario name."""
     name, _, strategy = scenario_column.rpartition("/")
     generated = re.fullmatch(r"gen-(\d+)-\d+", name)
     return (f"gen-{generated.group(1)}" if generated else name), strategy
