@@ -22,17 +22,24 @@ export async function openBrowser() {
   page.on("pageerror", (e) => problems.push(`page error: ${e.message}`));
   page.on("console", (m) => { if (m.type() === "error") problems.push(`console error: ${m.text()}`); });
   // A request still in flight when the page navigates (a poll, a worker's script) fails with
-  // net::ERR_ABORTED: the navigation cut it short, not the page. Each request is stamped with the
-  // main frame's navigation count when issued, and whether a navigation was under way; an abort of a
-  // request an older document issued is not a problem. Any other failure is.
+  // net::ERR_ABORTED: the navigation cut it short, not the page. Each request is stamped with a
+  // navigation count when issued, and whether a navigation was under way; an abort of a request
+  // issued before a later navigation began is not a problem. Any other failure is. The count moves
+  // when the test calls goto/reload (about:blank issues no request, so this is the only sign of
+  // it before its commit), when the main frame requests a document, and when it commits one.
   let navigations = 0;
   let navigating = false;
+  const begin = () => { ++navigations; navigating = true; };
+  for (const method of ["goto", "reload", "goBack", "goForward"]) {
+    const original = page[method].bind(page);
+    page[method] = (...args) => { begin(); return original(...args); };
+  }
   const issued = new WeakMap();
   page.on("request", (r) => {
-    if (r.isNavigationRequest() && r.frame() === page.mainFrame()) { ++navigations; navigating = true; }
+    if (r.isNavigationRequest() && r.frame() === page.mainFrame()) begin();
     issued.set(r, { navigations, navigating });
   });
-  page.on("framenavigated", (frame) => { if (frame === page.mainFrame()) navigating = false; });
+  page.on("framenavigated", (frame) => { if (frame === page.mainFrame()) { ++navigations; navigating = false; } });
   page.on("requestfailed", (r) => {
     const stamp = issued.get(r);
     const cutShort = r.failure()?.errorText === "net::ERR_ABORTED" && stamp &&
