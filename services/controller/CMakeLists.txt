@@ -6,6 +6,7 @@ add_library(swarmtwin_controller
   directed_walk.cpp directed_walk.hpp
   levy_walk.cpp levy_walk.hpp
   motion.cpp motion.hpp
+  parameters.cpp parameters.hpp
   paper_walk.cpp paper_walk.hpp
   path_planner.cpp path_planner.hpp
   peak_bracket.cpp peak_bracket.hpp

@@ -12,34 +12,11 @@
 
 #include "services/common/error.hpp"
 #include "services/controller/paper_walk.hpp"
+#include "services/controller/parameters.hpp"
 #include "services/controller/sweep_walk.hpp"
 
 namespace swarmtwin {
 namespace {
-
-void RequireFinitePositive(double value, const std::string& name) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    throw Error(ErrorCode::kInvalidArgument, "ControllerParams::" + name +
-                                                 ": expected a finite number > 0, got " +
-                                                 FormatNumber(value));
-  }
-}
-
-void RequireFiniteNonNegative(double value, const std::string& name) {
-  if (!std::isfinite(value) || value < 0.0) {
-    throw Error(ErrorCode::kInvalidArgument, "ControllerParams::" + name +
-                                                 ": expected a finite number >= 0, got " +
-                                                 FormatNumber(value));
-  }
-}
-
-void RequireAtLeast(int value, int minimum, const std::string& name) {
-  if (value < minimum) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "ControllerParams::" + name + ": expected an integer >= " +
-                    FormatNumber(minimum) + ", got " + FormatNumber(value));
-  }
-}
 
 bool IsWalkingState(ControlState state) {
   return state == ControlState::kRandomWalk || state == ControlState::kDirectedWalk;
@@ -88,32 +65,17 @@ std::unique_ptr<DeclarationPolicy> MakeDeclarationPolicy(const Surface& surface,
 
 void ControllerParams::Validate() const {
   motion.Validate();
-  levy.Validate();
-  pso.Validate();
-  directed_walk.Validate();
-  planner.Validate();
-  collision.Validate();
-  sweep.Validate();
-  RequireFiniteNonNegative(cue.background_mps2, "cue.background_mps2");
-  RequireFiniteNonNegative(cue.noise_sigma_mps2, "cue.noise_sigma_mps2");
-  RequireFinitePositive(cue.k_sigma, "cue.k_sigma");
+  for (const ControllerParameter& parameter : ControllerParameters()) {
+    if (const std::string problem = parameter.Check(*this); !problem.empty()) {
+      throw Error(ErrorCode::kInvalidArgument, "controller." + std::string(parameter.key) + ": " + problem);
+    }
+  }
   if (!(cue.threshold_mps2() > 0.0)) {
     throw Error(ErrorCode::kInvalidArgument,
-                "ControllerParams::cue: threshold background + k_sigma * noise must be > 0, got " +
+                "controller.cue: the threshold background + k_sigma * noise must be > 0, got " +
                     FormatNumber(cue.threshold_mps2()));
   }
-  RequireAtLeast(niche.recruit_retry_steps, 1, "niche.recruit_retry_steps");
-  RequireAtLeast(niche.approach_timeout_steps, 1, "niche.approach_timeout_steps");
-  RequireFinitePositive(niche.approach_arrival_radius_m, "niche.approach_arrival_radius_m");
-  RequireAtLeast(niche.max_pso_steps, 1, "niche.max_pso_steps");
-  RequireFinitePositive(confirmation.radius_m, "confirmation.radius_m");
-  confirmation.bracket.Validate();
-  RequireFiniteNonNegative(exclusion_radius_m, "exclusion_radius_m");
-  if (!std::isfinite(coverage_threshold) || coverage_threshold <= 0.0 || coverage_threshold > 1.0) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "ControllerParams::coverage_threshold: expected a number in (0, 1], got " +
-                    FormatNumber(coverage_threshold));
-  }
+  RequireIn(coverage_threshold, Positive(1.0), "controller.coverage_threshold");
 }
 
 Controller::Controller(RobotId id, const Surface& surface, ControllerParams params,

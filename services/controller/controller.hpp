@@ -98,7 +98,9 @@ struct ControllerParams {
   /// the potential field against walls and obstacles plus right of way between robots.
   Strategy strategy{Strategy::kPaper};
   SweepParams sweep;  ///< used by Strategy::kSweep only
-  /// @throws swarmtwin::Error (kInvalidArgument) naming the offending field and its value.
+  /// Checks every row of the parameter table (parameters.hpp), the motion limits and the
+  /// coverage threshold. @throws swarmtwin::Error (kInvalidArgument) "controller.<key>: expected
+  /// a number in <range>, got <value>" for the first value out of its range.
   void Validate() const;
 };
 

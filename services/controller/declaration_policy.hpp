@@ -100,8 +100,7 @@ struct DeclaredFieldPolicyParams {
 /// a niche's peak against them.
 class DeclaredFieldPolicy final : public DeclarationPolicy {
  public:
-  /// surface must outlive the policy. @throws swarmtwin::Error (kInvalidArgument) if
-  /// params.field.Validate() throws.
+  /// surface must outlive the policy; params as ControllerParams::Validate allows.
   DeclaredFieldPolicy(const Surface& surface, const DeclaredFieldPolicyParams& params);
 
   void Observe(const std::vector<Sample>& inbox_samples, const Sample& own) override;

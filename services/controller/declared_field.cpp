@@ -8,6 +8,7 @@
 #include <string>
 
 #include "services/common/error.hpp"
+#include "services/common/range.hpp"
 #include "services/common/format.hpp"
 
 namespace swarmtwin {
@@ -186,30 +187,7 @@ JointModels FitGrowing(const Surface& surface, const std::vector<FitReading>& re
   return fit;
 }
 
-void RequirePositive(double value, const std::string& name) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    ThrowInvalidArgument(name + ": expected a finite number > 0, got " + FormatNumber(value));
-  }
-}
-
 }  // namespace
-
-void DeclaredFieldParams::Validate() const {
-  RequirePositive(radius_m, "DeclaredFieldParams::radius_m");
-  RequirePositive(floor_sigmas, "DeclaredFieldParams::floor_sigmas");
-  RequirePositive(prior_sigma_u_m, "DeclaredFieldParams::prior_sigma_u_m");
-  RequirePositive(prior_sigma_v_m, "DeclaredFieldParams::prior_sigma_v_m");
-  RequirePositive(prior_weight, "DeclaredFieldParams::prior_weight");
-  RequirePositive(trim_sigmas, "DeclaredFieldParams::trim_sigmas");
-  if (!std::isfinite(model_uncertainty) || model_uncertainty < 0.0) {
-    ThrowInvalidArgument("DeclaredFieldParams::model_uncertainty: expected a finite number >= 0, got " +
-                         FormatNumber(model_uncertainty));
-  }
-  if (max_readings < 1) {
-    ThrowInvalidArgument("DeclaredFieldParams::max_readings: expected an integer >= 1, got " +
-                         FormatNumber(max_readings));
-  }
-}
 
 DeclaredField::DeclaredField(const Surface& surface, double background_mps2, double noise_sigma_mps2,
                              DeclaredFieldParams params)
@@ -217,8 +195,7 @@ DeclaredField::DeclaredField(const Surface& surface, double background_mps2, dou
       background_mps2_(background_mps2),
       noise_sigma_mps2_(noise_sigma_mps2),
       params_(params) {
-  params_.Validate();
-  RequirePositive(noise_sigma_mps2, "DeclaredField: noise_sigma_mps2");
+  RequireIn(noise_sigma_mps2, Above(0.0), "DeclaredField: noise_sigma_mps2");
 }
 
 void DeclaredField::AddSource(const SourceDeclaration& declaration) {

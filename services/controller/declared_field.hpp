@@ -55,8 +55,6 @@ struct DeclaredFieldParams {
   double model_uncertainty{0.5};
   /// Readings kept at most (those above the floor: the cue regions'); later ones are dropped.
   int max_readings{20000};
-  /// @throws swarmtwin::Error (kInvalidArgument) naming the field, its value and the valid range.
-  void Validate() const;
 };
 
 /// One declared source's fitted Gaussian.
@@ -133,7 +131,8 @@ struct FitReading {
 
 class DeclaredField {
  public:
-  /// surface must outlive it. @throws swarmtwin::Error if params.Validate() throws.
+  /// surface must outlive it; params as ControllerParams::Validate allows (the parameter table).
+  /// @throws swarmtwin::Error (kInvalidArgument) unless noise_sigma_mps2 > 0.
   DeclaredField(const Surface& surface, double background_mps2, double noise_sigma_mps2,
                 DeclaredFieldParams params);
 

@@ -11,36 +11,11 @@
 namespace swarmtwin {
 namespace {
 
-void RequirePositive(double value, const char* name) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    throw Error(ErrorCode::kInvalidArgument, std::string("DirectedWalkParams::") + name +
-                                                 ": expected a finite number > 0, got " +
-                                                 FormatNumber(value));
-  }
-}
-
 double DistanceToRect(const RectUv& rect, const Uv& uv_S) {
   return (rect.NearestPoint(uv_S) - uv_S).norm();
 }
 
 }  // namespace
-
-void DirectedWalkParams::Validate() const {
-  RequirePositive(window_m, "window_m");
-  RequirePositive(stride_m, "stride_m");
-  RequirePositive(odds_exponent, "odds_exponent");
-  RequirePositive(arrival_radius_m, "arrival_radius_m");
-  RequirePositive(timeout_factor, "timeout_factor");
-  if (!std::isfinite(goal_clearance_m) || goal_clearance_m < 0.0) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "DirectedWalkParams::goal_clearance_m: expected a finite number >= 0, got " +
-                    FormatNumber(goal_clearance_m));
-  }
-  if (candidate_windows == 0) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "DirectedWalkParams::candidate_windows: expected an integer >= 1, got 0");
-  }
-}
 
 std::vector<double> RouletteOdds(const std::vector<RegionCoverage>& windows, double exponent) {
   std::vector<double> odds;

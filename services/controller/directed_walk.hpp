@@ -31,9 +31,6 @@ struct DirectedWalkParams {
   double arrival_radius_m{0.1};
   double goal_clearance_m{0.15};
   double timeout_factor{2.0};
-  /// @throws swarmtwin::Error (kInvalidArgument) naming the field for a non-positive window,
-  /// stride, exponent, radius or factor, a negative clearance or zero candidates.
-  void Validate() const;
 };
 
 /// Normalised roulette odds of the windows: (1 - covered_fraction)^exponent / sum. All zero

@@ -9,24 +9,6 @@
 #include "services/common/error.hpp"
 
 namespace swarmtwin {
-void LevyWalkParams::Validate() const {
-  if (!std::isfinite(exponent_mu) || exponent_mu <= 1.0 || exponent_mu > 3.0) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "LevyWalkParams::exponent_mu: expected a number in (1, 3], got " +
-                    FormatNumber(exponent_mu));
-  }
-  if (!std::isfinite(min_length_m) || min_length_m <= 0.0) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "LevyWalkParams::min_length_m: expected a finite number > 0, got " +
-                    FormatNumber(min_length_m));
-  }
-  if (!std::isfinite(max_length_m) || max_length_m <= min_length_m) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "LevyWalkParams::max_length_m: expected a finite number > min_length_m (" +
-                    FormatNumber(min_length_m) + "), got " + FormatNumber(max_length_m));
-  }
-}
-
 double LevyLengthFromUniform(const LevyWalkParams& params, double u01) {
   const double u = std::clamp(u01, 0.0, 1.0);
   const double a = params.min_length_m;

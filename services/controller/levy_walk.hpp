@@ -16,9 +16,6 @@ struct LevyWalkParams {
   double exponent_mu{2.0};
   double min_length_m{0.1};
   double max_length_m{4.0};
-  /// @throws swarmtwin::Error (kInvalidArgument) naming the field unless mu is in (1, 3] and
-  /// 0 < min_length_m < max_length_m, all finite.
-  void Validate() const;
 };
 
 /// Inverse of the truncated power-law CDF: the length whose CDF is u01 (u01 in [0, 1]).

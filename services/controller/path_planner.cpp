@@ -20,27 +20,8 @@ constexpr double kSearchRadiusM = 0.5;
 
 }  // namespace
 
-void PathPlannerParams::Validate() const {
-  if (!std::isfinite(cell_m) || cell_m <= 0.0) {
-    throw Error(
-        ErrorCode::kInvalidArgument,
-        "PathPlannerParams::cell_m: expected a finite number > 0, got " + FormatNumber(cell_m));
-  }
-  if (!std::isfinite(clearance_m) || clearance_m < 0.0) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "PathPlannerParams::clearance_m: expected a finite number >= 0, got " +
-                    FormatNumber(clearance_m));
-  }
-  if (!std::isfinite(lookahead_m) || lookahead_m <= 0.0) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "PathPlannerParams::lookahead_m: expected a finite number > 0, got " +
-                    FormatNumber(lookahead_m));
-  }
-}
-
 WavefrontPlanner::WavefrontPlanner(const Surface& surface, const PathPlannerParams& params)
     : surface_(surface), params_(params) {
-  params_.Validate();
   nu_ = std::max(1, static_cast<int>(std::ceil(surface_.u_length_m() / params_.cell_m)));
   nv_ = std::max(1, static_cast<int>(std::ceil(surface_.v_length_m() / params_.cell_m)));
   free_.assign(static_cast<std::size_t>(nu_) * nv_, false);

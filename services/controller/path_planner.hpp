@@ -22,9 +22,6 @@ struct PathPlannerParams {
   double cell_m{0.05};
   double clearance_m{0.12};
   double lookahead_m{0.25};
-  /// @throws swarmtwin::Error (kInvalidArgument) naming the field unless cell_m and lookahead_m
-  /// are finite and > 0 and clearance_m finite and >= 0.
-  void Validate() const;
 };
 
 /// Thread-compatible. Built once per robot for its map (the surface must outlive it).

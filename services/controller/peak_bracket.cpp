@@ -10,39 +10,6 @@
 
 namespace swarmtwin {
 
-void PeakBracketParams::Validate() const {
-  if (sectors < 3 || sectors > 32) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "PeakBracketParams::sectors: expected an integer in [3, 32], got " +
-                    std::to_string(sectors));
-  }
-  if (!std::isfinite(probe_min_m) || probe_min_m <= 0.0) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "PeakBracketParams::probe_min_m: expected a finite number > 0, got " +
-                    FormatNumber(probe_min_m));
-  }
-  if (!std::isfinite(probe_max_m) || probe_max_m <= probe_min_m) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "PeakBracketParams::probe_max_m: expected a finite number > probe_min_m (" +
-                    FormatNumber(probe_min_m) + "), got " + FormatNumber(probe_max_m));
-  }
-  if (!std::isfinite(improvement_margin_mps2) || improvement_margin_mps2 < 0.0) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "PeakBracketParams::improvement_margin_mps2: expected a finite number >= 0, got " +
-                    FormatNumber(improvement_margin_mps2));
-  }
-  if (!std::isfinite(lower_margin_mps2) || lower_margin_mps2 < 0.0) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "PeakBracketParams::lower_margin_mps2: expected a finite number >= 0, got " +
-                    FormatNumber(lower_margin_mps2));
-  }
-  if (!std::isfinite(blocked_clearance_m) || blocked_clearance_m < 0.0) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "PeakBracketParams::blocked_clearance_m: expected a finite number >= 0, got " +
-                    FormatNumber(blocked_clearance_m));
-  }
-}
-
 void PeakBracket::Reset() {
   best_uv_S_.reset();
   best_mps2_ = 0.0;

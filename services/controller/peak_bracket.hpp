@@ -38,9 +38,6 @@ struct PeakBracketParams {
   double improvement_margin_mps2{5e-6};
   double lower_margin_mps2{1e-5};
   double blocked_clearance_m{0.05};
-  /// @throws swarmtwin::Error (kInvalidArgument) naming the field: sectors in [3, 32],
-  /// 0 < probe_min_m < probe_max_m, margins and clearance finite and >= 0.
-  void Validate() const;
 };
 
 /// Tracks the best of a stream of readings and which sectors around it hold a clearly lower

@@ -10,20 +10,6 @@
 namespace swarmtwin {
 namespace {
 
-void ValidateKind(const RepulsionParams& params, const char* kind) {
-  if (!std::isfinite(params.weight) || params.weight < 0.0) {
-    throw Error(ErrorCode::kInvalidArgument, std::string("CollisionAvoidanceParams::") + kind +
-                                                 ".weight: expected a finite number >= 0, got " +
-                                                 FormatNumber(params.weight));
-  }
-  if (!std::isfinite(params.threshold_m) || params.threshold_m <= 0.0) {
-    throw Error(ErrorCode::kInvalidArgument,
-                std::string("CollisionAvoidanceParams::") + kind +
-                    ".threshold_m: expected a finite number > 0, got " +
-                    FormatNumber(params.threshold_m));
-  }
-}
-
 void AddTerm(const Uv& from_point_S, const RepulsionParams& params, RepulsionSum& sum) {
   const double d = from_point_S.norm();
   if (d >= params.threshold_m || d == 0.0) return;
@@ -32,12 +18,6 @@ void AddTerm(const Uv& from_point_S, const RepulsionParams& params, RepulsionSum
 }
 
 }  // namespace
-
-void CollisionAvoidanceParams::Validate() const {
-  ValidateKind(wall, "wall");
-  ValidateKind(obstacle, "obstacle");
-  ValidateKind(robot, "robot");
-}
 
 Uv Repulsion(const Uv& from_point_S, const RepulsionParams& params) {
   const double d = from_point_S.norm();

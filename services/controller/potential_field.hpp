@@ -25,9 +25,6 @@ struct CollisionAvoidanceParams {
   RepulsionParams wall{1.25e-5, 0.1};
   RepulsionParams obstacle{1.25e-5, 0.1};
   RepulsionParams robot{4.2e-5, 0.15};
-  /// @throws swarmtwin::Error (kInvalidArgument) naming the field unless every weight is finite
-  /// and >= 0 and every threshold finite and > 0.
-  void Validate() const;
 };
 
 /// Eq. 2 for one repulsor: r = c (1/d - 1/threshold) (pos - point) / d³, with

@@ -8,25 +8,6 @@
 #include "services/common/error.hpp"
 
 namespace swarmtwin {
-namespace {
-
-void RequireNonNegative(double value, const char* name) {
-  if (!std::isfinite(value) || value < 0.0) {
-    throw Error(ErrorCode::kInvalidArgument, std::string("PsoParams::") + name +
-                                                 ": expected a finite number >= 0, got " +
-                                                 FormatNumber(value));
-  }
-}
-
-}  // namespace
-
-void PsoParams::Validate() const {
-  RequireNonNegative(inertia, "inertia");
-  RequireNonNegative(c1, "c1");
-  RequireNonNegative(c2, "c2");
-  RequireNonNegative(min_step_m, "min_step_m");
-}
-
 Uv PsoVelocity(const PsoParams& params, const Uv& v_prev_S, const Uv& to_pbest_S,
                const Uv& to_gbest_S, const Eigen::Vector2d& r1, const Eigen::Vector2d& r2) {
   return params.inertia * v_prev_S + params.c1 * r1.cwiseProduct(to_pbest_S) +

@@ -20,8 +20,6 @@ struct PsoParams {
   double c1{0.35};
   double c2{0.5};
   double min_step_m{0.05};
-  /// @throws swarmtwin::Error (kInvalidArgument) naming the field unless all are finite and >= 0.
-  void Validate() const;
 };
 
 /// Eq. 1 for both dimensions j = u, v:

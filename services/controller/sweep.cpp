@@ -13,28 +13,6 @@
 namespace swarmtwin {
 namespace {
 
-void RequirePositive(double value, const std::string& name) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    throw Error(ErrorCode::kInvalidArgument,
-                name + ": expected a finite number > 0, got " + FormatNumber(value));
-  }
-}
-
-void RequireNonNegative(double value, const std::string& name) {
-  if (!std::isfinite(value) || value < 0.0) {
-    throw Error(ErrorCode::kInvalidArgument,
-                name + ": expected a finite number >= 0, got " + FormatNumber(value));
-  }
-}
-
-void RequireAtLeast(int value, int minimum, const std::string& name) {
-  if (value < minimum) {
-    throw Error(ErrorCode::kInvalidArgument, name + ": expected an integer >= " +
-                                                 FormatNumber(minimum) + ", got " +
-                                                 FormatNumber(value));
-  }
-}
-
 // Whether a step along d_S from uv_S heads towards a wall or obstacle nearer than range_m.
 bool TowardsBoundary(const Surface& surface, const Uv& uv_S, const Uv& d_S, double range_m) {
   const auto towards = [&](const Uv& point_S) {
@@ -49,39 +27,6 @@ bool TowardsBoundary(const Surface& surface, const Uv& uv_S, const Uv& d_S, doub
 }
 
 }  // namespace
-
-void RightOfWayParams::Validate() const {
-  RequirePositive(distance_m, "RightOfWayParams::distance_m");
-  if (!std::isfinite(cone_rad) || cone_rad <= 0.0 || cone_rad > 1.5707963267948966) {
-    throw Error(ErrorCode::kInvalidArgument,
-                "RightOfWayParams::cone_rad: expected a number in (0, pi/2], got " +
-                    FormatNumber(cone_rad));
-  }
-  RequireAtLeast(max_wait_steps, 0, "RightOfWayParams::max_wait_steps");
-}
-
-void SweepParams::Validate() const {
-  plan.Validate();
-  right_of_way.Validate();
-  RequirePositive(arrival_radius_m, "SweepParams::arrival_radius_m");
-  RequirePositive(direct_m, "SweepParams::direct_m");
-  RequireAtLeast(point_timeout_steps, 1, "SweepParams::point_timeout_steps");
-  RequirePositive(cue_fall_sigmas, "SweepParams::cue_fall_sigmas");
-  RequireAtLeast(track_steps, 1, "SweepParams::track_steps");
-  RequirePositive(exclusion_radius_m, "SweepParams::exclusion_radius_m");
-  RequirePositive(declared_exclusion_m, "SweepParams::declared_exclusion_m");
-  RequireAtLeast(recruit_delay_steps, 0, "SweepParams::recruit_delay_steps");
-  RequirePositive(peak_band_sigmas, "SweepParams::peak_band_sigmas");
-  declared_field.Validate();
-  RequireNonNegative(joint_min_chi2_drop, "SweepParams::joint_min_chi2_drop");
-  RequirePositive(joint.max_shift_m, "JointFitParams::max_shift_m");
-  RequirePositive(joint.adequate_chi2, "JointFitParams::adequate_chi2");
-  RequireAtLeast(joint.max_extra_sources, 0, "JointFitParams::max_extra_sources");
-  RequirePositive(revisit_radius_m, "SweepParams::revisit_radius_m");
-  RequireAtLeast(max_revisits, 0, "SweepParams::max_revisits");
-  RequirePositive(refine_min_shift_m, "SweepParams::refine_min_shift_m");
-  RequireAtLeast(refit_period_steps, 1, "SweepParams::refit_period_steps");
-}
 
 RightOfWayOutcome ApplyRightOfWay(const Surface& surface, const Uv& uv_S, const Uv& velocity_S,
                                   const std::vector<NearbyRobot>& robots, int waited_steps,
@@ -119,7 +64,6 @@ Sweeper::Sweeper(RobotId id, const Surface& surface, const SweepParams& params)
       params_(params),
       plan_(surface, params.plan),
       planner_(surface, PathPlannerParams{}) {
-  params_.Validate();
 }
 
 bool Sweeper::Covered(std::size_t point, const CoverageMap& replica) const {

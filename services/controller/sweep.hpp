@@ -42,8 +42,6 @@ struct RightOfWayParams {
   double distance_m{0.15};
   double cone_rad{1.2};
   int max_wait_steps{3};
-  /// @throws swarmtwin::Error (kInvalidArgument) naming the field.
-  void Validate() const;
 };
 
 /// Defaults and why:
@@ -137,8 +135,6 @@ struct SweepParams {
   bool declare_fitted{true};
   /// With explain_declared: the models are refitted at most once per this many steps.
   int refit_period_steps{10};
-  /// @throws swarmtwin::Error (kInvalidArgument) naming the field.
-  void Validate() const;
 };
 
 /// A peer as right of way sees it.
@@ -161,7 +157,7 @@ RightOfWayOutcome ApplyRightOfWay(const Surface& surface, const Uv& uv_S, const 
 
 class Sweeper {
  public:
-  /// surface must outlive the sweeper. @throws swarmtwin::Error if params.Validate() throws.
+  /// surface must outlive the sweeper; params as ControllerParams::Validate allows.
   Sweeper(RobotId id, const Surface& surface, const SweepParams& params);
 
   /// Where to head next from uv_S: a lane point of the current work, or a waypoint towards it.

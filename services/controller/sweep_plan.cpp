@@ -12,14 +12,6 @@
 namespace swarmtwin {
 namespace {
 
-void RequirePositive(double value, const char* name) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    throw Error(ErrorCode::kInvalidArgument, std::string("SweepPlanParams::") + name +
-                                                 ": expected a finite number > 0, got " +
-                                                 FormatNumber(value));
-  }
-}
-
 double ObstacleClearance(const Surface& surface, const Uv& uv_S) {
   double clearance = std::numeric_limits<double>::infinity();
   for (const RectUv& obstacle : surface.obstacles()) {
@@ -31,16 +23,8 @@ double ObstacleClearance(const Surface& surface, const Uv& uv_S) {
 
 }  // namespace
 
-void SweepPlanParams::Validate() const {
-  RequirePositive(lane_spacing_m, "lane_spacing_m");
-  RequirePositive(side_clearance_m, "side_clearance_m");
-  RequirePositive(end_clearance_m, "end_clearance_m");
-  RequirePositive(point_spacing_m, "point_spacing_m");
-}
-
 SweepPlan::SweepPlan(const Surface& surface, const SweepPlanParams& params)
     : surface_(surface), params_(params) {
-  params_.Validate();
   const double u_length = surface_.u_length_m();
   const double v_length = surface_.v_length_m();
   // Lane positions in u: evenly spread, at most lane_spacing_m apart; on a closed cylinder all

@@ -32,9 +32,6 @@ struct SweepPlanParams {
   double side_clearance_m{0.12};
   double end_clearance_m{0.15};
   double point_spacing_m{0.1};
-  /// @throws swarmtwin::Error (kInvalidArgument) naming the field for a non-finite or
-  /// non-positive value.
-  void Validate() const;
 };
 
 /// One point of the snake.
@@ -46,7 +43,7 @@ struct SweepPoint {
 
 class SweepPlan {
  public:
-  /// @throws swarmtwin::Error (kInvalidArgument) if params.Validate() throws.
+  /// params as ControllerParams::Validate allows (the parameter table).
   SweepPlan(const Surface& surface, const SweepPlanParams& params);
 
   const std::vector<SweepPoint>& points() const { return points_; }

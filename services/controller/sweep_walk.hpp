@@ -23,7 +23,8 @@ NicheRules SweepNicheRules(const SweepParams& sweep);
 class SweepWalk final : public WalkBehaviour {
  public:
   /// surface, goal and rng must outlive the walk (goal: see PaperWalk). noise_sigma_mps2 is the robot's sensor
-  /// noise (CueParams). @throws swarmtwin::Error (kInvalidArgument) if sweep.Validate() throws.
+  /// noise (CueParams). sweep as
+  /// ControllerParams::Validate allows.
   SweepWalk(RobotId id, const Surface& surface, const SweepParams& sweep, double noise_sigma_mps2,
             const PaperWalkParams& paper, GoalWalk& goal, std::mt19937_64& rng);
 

@@ -5,6 +5,7 @@
 
 #include "services/common/error.hpp"
 #include "services/common/format.hpp"
+#include "services/common/range.hpp"
 #include "services/geometry/surface.hpp"
 
 #include <nlohmann/json.hpp>
@@ -16,6 +17,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 namespace swarmtwin::scenario_json {
 
@@ -32,40 +34,21 @@ inline std::string Got(const json& value) {
   return text;
 }
 
-
-/// An interval of allowed values, printed like "in (0, 1]".
-struct Range {
-  double min;
-  double max;
-  bool min_open;
-  bool max_open;
-  bool Contains(double x) const {
-    return (min_open ? x > min : x >= min) && (max_open ? x < max : x <= max);
-  }
-  std::string Text() const {
-    return std::string("in ") + (min_open ? "(" : "[") + FormatNumber(min) + ", " +
-           FormatNumber(max) + (max_open ? ")" : "]");
-  }
-};
-
-inline Range Closed(double min, double max) { return Range{min, max, false, false}; }
-inline Range Positive(double max) { return Range{0.0, max, true, false}; }
-
 /// A JSON object at a path that may contain only the given keys.
 class Object {
  public:
   Object(const json& value, std::string path, std::initializer_list<const char*> allowed)
+      : Object(value, std::move(path), std::vector<std::string>(allowed.begin(), allowed.end())) {}
+
+  Object(const json& value, std::string path, const std::vector<std::string>& allowed)
       : value_(value), path_(std::move(path)) {
     if (!value_.is_object()) Fail(path_, "expected an object, got " + Got(value_));
     for (const auto& entry : value_.items()) {
       // Not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
       const std::string& key = entry.key();
-      const bool known = std::any_of(allowed.begin(), allowed.end(),
-                                     [&](const char* name) { return key == name; });
-      if (!known) {
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
         std::string expected;
-        for (const char* name : allowed)
-          expected += (expected.empty() ? "" : ", ") + std::string(name);
+        for (const std::string& name : allowed) expected += (expected.empty() ? "" : ", ") + name;
         Fail(PathOf(key), "unknown key (expected one of: " + expected + ")");
       }
     }

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "services/common/error.hpp"
+#include "services/common/range.hpp"
 
 namespace swarmtwin {
 namespace {
@@ -25,22 +26,6 @@ std::uint64_t SplitMix64(std::uint64_t x) {
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
   x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
   return x ^ (x >> 31);
-}
-
-void RequirePositive(double value, const char* name) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    throw Error(ErrorCode::kInvalidArgument, std::string("MissionParams::") + name +
-                                                 ": expected a finite number > 0, got " +
-                                                 std::to_string(value));
-  }
-}
-
-void RequireNonNegative(double value, const char* name) {
-  if (!std::isfinite(value) || value < 0.0) {
-    throw Error(ErrorCode::kInvalidArgument, std::string("MissionParams::") + name +
-                                                 ": expected a finite number >= 0, got " +
-                                                 std::to_string(value));
-  }
 }
 
 std::string UvText(const Uv& uv_S) {
@@ -71,11 +56,11 @@ void MissionParams::Validate() const {
                 "MissionParams::start_uv_S: expected none or one per robot (" +
                     std::to_string(robot_count) + "), got " + std::to_string(start_uv_S.size()));
   }
-  RequireNonNegative(start_clearance_m, "start_clearance_m");
-  RequireNonNegative(start_separation_m, "start_separation_m");
-  RequirePositive(time_limit_s, "time_limit_s");
-  RequireNonNegative(real_time_factor, "real_time_factor");
-  RequirePositive(coverage_record_period_s, "coverage_record_period_s");
+  RequireIn(start_clearance_m, AtLeast(0.0), "MissionParams::start_clearance_m");
+  RequireIn(start_separation_m, AtLeast(0.0), "MissionParams::start_separation_m");
+  RequireIn(time_limit_s, Above(0.0), "MissionParams::time_limit_s");
+  RequireIn(real_time_factor, AtLeast(0.0), "MissionParams::real_time_factor");
+  RequireIn(coverage_record_period_s, Above(0.0), "MissionParams::coverage_record_period_s");
   if (track_every_ticks < 1) {
     throw Error(ErrorCode::kInvalidArgument,
                 "MissionParams::track_every_ticks: expected an integer >= 1, got " +
@@ -88,7 +73,7 @@ void MissionParams::Validate() const {
           "MissionParams::ground_truth_uv_S: expected finite positions, got " + UvText(uv_S));
     }
   }
-  RequirePositive(source_match_radius_m, "source_match_radius_m");
+  RequireIn(source_match_radius_m, Above(0.0), "MissionParams::source_match_radius_m");
 }
 
 bool MissionResult::AllSourcesFound() const {

@@ -1,8 +1,10 @@
 #include "services/sim/scenario.hpp"
 
 #include "services/common/error.hpp"
+#include "services/controller/parameters.hpp"
 #include "services/scenario/json_reader.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <numbers>
@@ -112,108 +114,58 @@ void ParseRobots(const Object& root, Scenario& scenario) {
   }
 }
 
-void ParseRepulsion(const Object& collision, const char* key, RepulsionParams& params) {
-  const json* item = collision.Find(key);
-  if (item == nullptr) return;
-  const Object kind(*item, collision.PathOf(key), {"weight", "threshold_m"});
-  params.weight = kind.Number("weight", params.weight, Closed(0.0, 1.0));
-  params.threshold_m = kind.Number("threshold_m", params.threshold_m, Positive(10.0));
+// The rows of the controller's parameter table (services/controller/parameters.hpp) in the object
+// at prefix: a key "a.b" is "b" in the object "a", and an object holds only the table's names
+// under its prefix. Integer rows have closed ranges.
+void ReadParameters(const Object& object, const std::string& prefix, ControllerParams& params) {
+  for (const ControllerParameter& parameter : ControllerParameters()) {
+    if (!parameter.key.starts_with(prefix)) continue;
+    const std::string name(parameter.key.substr(prefix.size()));
+    if (name.find('.') != std::string::npos || object.Find(name.c_str()) == nullptr) continue;
+    const double current = parameter.get(params);
+    const Range& range = parameter.range;
+    switch (parameter.kind) {
+      case ParameterKind::kNumber:
+        parameter.set(params, object.Number(name.c_str(), current, range));
+        break;
+      case ParameterKind::kInteger:
+        parameter.set(params, static_cast<double>(object.Integer(
+                                  name.c_str(), static_cast<std::int64_t>(current),
+                                  static_cast<std::int64_t>(range.min), static_cast<std::int64_t>(range.max))));
+        break;
+      case ParameterKind::kBool:
+        parameter.set(params, object.Bool(name.c_str(), current != 0.0) ? 1.0 : 0.0);
+        break;
+    }
+  }
+  for (const std::string& name : ControllerParameterNamesUnder(prefix)) {
+    const std::string nested_prefix = prefix + name + ".";
+    const std::vector<std::string> names = ControllerParameterNamesUnder(nested_prefix);
+    const json* item = object.Find(name.c_str());
+    if (names.empty() || item == nullptr) continue;  // a value (read above), or not given
+    ReadParameters(Object(*item, object.PathOf(name), names), nested_prefix, params);
+  }
 }
 
+// "controller": the parameter table's rows, the strategy's name and coverage_threshold (the
+// mission site's: Finish copies it). A bound that another value sets (levy.max_length_m above
+// levy.min_length_m, pso.min_step_m within the body's step) is checked once every value is read.
 void ParseController(const Object& root, Scenario& scenario) {
   ControllerParams& params = scenario.config.controller;
+  params.motion = scenario.config.body.limits();
   const json* item = root.Find("controller");
   if (item == nullptr) return;
-  const Object controller(
-      *item, root.PathOf("controller"),
-      {"levy", "cue", "pso", "niche", "confirmation", "exclusion_radius_m", "directed_walk",
-       "collision_avoidance", "coverage_threshold", "wait_for_start", "strategy", "sweep"});
-  if (const json* levy_item = controller.Find("levy")) {
-    const Object levy(*levy_item, controller.PathOf("levy"),
-                      {"exponent_mu", "min_length_m", "max_length_m"});
-    params.levy.exponent_mu =
-        levy.Number("exponent_mu", params.levy.exponent_mu, Range{1.0, 3.0, true, false});
-    params.levy.min_length_m =
-        levy.Number("min_length_m", params.levy.min_length_m, Positive(100.0));
-    params.levy.max_length_m = levy.Number("max_length_m", params.levy.max_length_m,
-                                           Range{params.levy.min_length_m, 1000.0, true, false});
-  }
-  if (const json* cue_item = controller.Find("cue")) {
-    const Object cue(*cue_item, controller.PathOf("cue"),
-                     {"k_sigma", "background_mps2", "noise_sigma_mps2"});
-    params.cue.k_sigma = cue.Number("k_sigma", params.cue.k_sigma, Positive(1000.0));
-    if (cue.Find("background_mps2") != nullptr) {
-      params.cue.background_mps2 = cue.Number("background_mps2", 0.0, Closed(0.0, 100.0));
-    }
-    if (cue.Find("noise_sigma_mps2") != nullptr) {
-      params.cue.noise_sigma_mps2 = cue.Number("noise_sigma_mps2", 0.0, Closed(0.0, 100.0));
+  std::vector<std::string> names = ControllerParameterNamesUnder("");
+  names.insert(names.end(), {"strategy", "coverage_threshold"});
+  const Object controller(*item, root.PathOf("controller"), names);
+  ReadParameters(controller, "", params);
+  for (const ControllerParameter& parameter : ControllerParameters()) {
+    if (const std::string problem = parameter.Check(params); !problem.empty()) {
+      std::string path = root.PathOf("controller") + "/" + std::string(parameter.key);
+      std::replace(path.begin(), path.end(), '.', '/');
+      Fail(path, problem);
     }
   }
-  if (const json* pso_item = controller.Find("pso")) {
-    const Object pso(*pso_item, controller.PathOf("pso"), {"inertia", "c1", "c2", "min_step_m"});
-    params.pso.inertia = pso.Number("inertia", params.pso.inertia, Closed(0.0, 10.0));
-    params.pso.c1 = pso.Number("c1", params.pso.c1, Closed(0.0, 10.0));
-    params.pso.c2 = pso.Number("c2", params.pso.c2, Closed(0.0, 10.0));
-    params.pso.min_step_m = pso.Number("min_step_m", params.pso.min_step_m,
-                                       Closed(0.0, scenario.config.body.step_length_m));
-  }
-  if (const json* niche_item = controller.Find("niche")) {
-    const Object niche(*niche_item, controller.PathOf("niche"),
-                       {"recruit_retry_steps", "approach_timeout_steps",
-                        "approach_arrival_radius_m", "max_pso_steps"});
-    NicheParams& n = params.niche;
-    n.recruit_retry_steps =
-        static_cast<int>(niche.Integer("recruit_retry_steps", n.recruit_retry_steps, 1, 1000000));
-    n.approach_timeout_steps = static_cast<int>(
-        niche.Integer("approach_timeout_steps", n.approach_timeout_steps, 1, 1000000));
-    n.approach_arrival_radius_m =
-        niche.Number("approach_arrival_radius_m", n.approach_arrival_radius_m, Positive(10.0));
-    n.max_pso_steps = static_cast<int>(niche.Integer("max_pso_steps", n.max_pso_steps, 1, 1000000));
-  }
-  if (const json* confirmation_item = controller.Find("confirmation")) {
-    const Object confirmation(
-        *confirmation_item, controller.PathOf("confirmation"),
-        {"radius_m", "sectors", "probe_min_m", "probe_max_m", "improvement_margin_mps2",
-         "lower_margin_mps2", "blocked_clearance_m"});
-    ConfirmationParams& c = params.confirmation;
-    PeakBracketParams& b = c.bracket;
-    c.radius_m = confirmation.Number("radius_m", c.radius_m, Positive(10.0));
-    b.sectors = static_cast<int>(confirmation.Integer("sectors", b.sectors, 3, 32));
-    b.probe_min_m = confirmation.Number("probe_min_m", b.probe_min_m, Positive(10.0));
-    b.probe_max_m =
-        confirmation.Number("probe_max_m", b.probe_max_m, Range{b.probe_min_m, 100.0, true, false});
-    b.improvement_margin_mps2 = confirmation.Number("improvement_margin_mps2",
-                                                    b.improvement_margin_mps2, Closed(0.0, 100.0));
-    b.lower_margin_mps2 =
-        confirmation.Number("lower_margin_mps2", b.lower_margin_mps2, Closed(0.0, 100.0));
-    b.blocked_clearance_m =
-        confirmation.Number("blocked_clearance_m", b.blocked_clearance_m, Closed(0.0, 10.0));
-  }
-  params.exclusion_radius_m =
-      controller.Number("exclusion_radius_m", params.exclusion_radius_m, Closed(0.0, 100.0));
-  if (const json* dw_item = controller.Find("directed_walk")) {
-    const Object dw(*dw_item, controller.PathOf("directed_walk"),
-                    {"window_m", "stride_m", "candidate_windows", "odds_exponent",
-                     "arrival_radius_m", "goal_clearance_m", "timeout_factor"});
-    DirectedWalkParams& d = params.directed_walk;
-    d.window_m = dw.Number("window_m", d.window_m, Positive(100.0));
-    d.stride_m = dw.Number("stride_m", d.stride_m, Positive(100.0));
-    d.candidate_windows = static_cast<std::size_t>(dw.Integer(
-        "candidate_windows", static_cast<std::int64_t>(d.candidate_windows), 1, 1000000));
-    d.odds_exponent = dw.Number("odds_exponent", d.odds_exponent, Positive(10.0));
-    d.arrival_radius_m = dw.Number("arrival_radius_m", d.arrival_radius_m, Positive(10.0));
-    d.goal_clearance_m = dw.Number("goal_clearance_m", d.goal_clearance_m, Closed(0.0, 10.0));
-    d.timeout_factor = dw.Number("timeout_factor", d.timeout_factor, Positive(100.0));
-  }
-  if (const json* ca_item = controller.Find("collision_avoidance")) {
-    const Object collision(*ca_item, controller.PathOf("collision_avoidance"),
-                           {"wall", "obstacle", "robot"});
-    ParseRepulsion(collision, "wall", params.collision.wall);
-    ParseRepulsion(collision, "obstacle", params.collision.obstacle);
-    ParseRepulsion(collision, "robot", params.collision.robot);
-  }
-  // coverage_threshold is the mission site's (site.cpp); Finish copies it.
-  params.wait_for_start = controller.Bool("wait_for_start", params.wait_for_start);
   if (const std::optional<std::string> name = controller.String("strategy")) {
     const std::optional<Strategy> strategy = StrategyFromString(*name);
     if (!strategy) {
@@ -221,41 +173,6 @@ void ParseController(const Object& root, Scenario& scenario) {
            "expected one of " + std::string(kStrategyNames) + ", got \"" + *name + "\"");
     }
     params.strategy = *strategy;
-  }
-  if (const json* sweep_item = controller.Find("sweep")) {
-    const Object sweep(*sweep_item, controller.PathOf("sweep"),
-                       {"lane_spacing_m", "side_clearance_m", "end_clearance_m",
-                        "right_of_way_distance_m", "max_wait_steps", "exclusion_radius_m",
-                        "declared_exclusion_m", "recruit_delay_steps",
-                        "explain_declared", "model_uncertainty", "joint_fit",
-                        "joint_min_chi2_drop", "joint_max_shift_m", "revisit", "max_revisits", "split_peaks",
-                        "refine_declarations", "refine_min_shift_m", "declare_fitted"});
-    SweepParams& w = params.sweep;
-    w.plan.lane_spacing_m = sweep.Number("lane_spacing_m", w.plan.lane_spacing_m, Positive(10.0));
-    w.plan.side_clearance_m =
-        sweep.Number("side_clearance_m", w.plan.side_clearance_m, Positive(10.0));
-    w.plan.end_clearance_m = sweep.Number("end_clearance_m", w.plan.end_clearance_m, Positive(10.0));
-    w.right_of_way.distance_m =
-        sweep.Number("right_of_way_distance_m", w.right_of_way.distance_m, Positive(10.0));
-    w.right_of_way.max_wait_steps = static_cast<int>(
-        sweep.Integer("max_wait_steps", w.right_of_way.max_wait_steps, 0, 1000));
-    w.exclusion_radius_m = sweep.Number("exclusion_radius_m", w.exclusion_radius_m, Positive(100.0));
-    w.declared_exclusion_m =
-        sweep.Number("declared_exclusion_m", w.declared_exclusion_m, Positive(100.0));
-    w.recruit_delay_steps = static_cast<int>(
-        sweep.Integer("recruit_delay_steps", w.recruit_delay_steps, 0, 1000000));
-    w.explain_declared = sweep.Bool("explain_declared", w.explain_declared);
-    w.joint_fit = sweep.Bool("joint_fit", w.joint_fit);
-    w.joint_min_chi2_drop = sweep.Number("joint_min_chi2_drop", w.joint_min_chi2_drop, Closed(0.0, 1e12));
-    w.joint.max_shift_m = sweep.Number("joint_max_shift_m", w.joint.max_shift_m, Positive(100.0));
-    w.revisit = sweep.Bool("revisit", w.revisit);
-    w.split_peaks = sweep.Bool("split_peaks", w.split_peaks);
-    w.refine_declarations = sweep.Bool("refine_declarations", w.refine_declarations);
-    w.refine_min_shift_m = sweep.Number("refine_min_shift_m", w.refine_min_shift_m, Positive(10.0));
-    w.declare_fitted = sweep.Bool("declare_fitted", w.declare_fitted);
-    w.max_revisits = static_cast<int>(sweep.Integer("max_revisits", w.max_revisits, 0, 1000));
-    w.declared_field.model_uncertainty =
-        sweep.Number("model_uncertainty", w.declared_field.model_uncertainty, Closed(0.0, 100.0));
   }
 }
 
@@ -283,7 +200,6 @@ void Finish(Scenario& scenario, bool cue_background_given, bool cue_noise_given)
   MissionConfig& config = scenario.config;
   config.coverage = scenario.site.coverage;
   config.controller.coverage_threshold = scenario.site.completion_coverage;
-  config.controller.motion = config.body.limits();
   if (!cue_background_given) config.controller.cue.background_mps2 = scenario.field.background_mps2;
   if (!cue_noise_given) config.controller.cue.noise_sigma_mps2 = config.sensor.noise_sigma_mps2;
   config.mission.ground_truth_uv_S = scenario.site.ground_truth_uv_S;

@@ -6,25 +6,18 @@
 #include <string>
 
 #include "services/common/error.hpp"
+#include "services/common/range.hpp"
 
 namespace swarmtwin {
 namespace {
 
-void RequirePositive(double value, const char* name) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    throw Error(ErrorCode::kInvalidArgument, std::string("BodyParams::") + name +
-                                                 ": expected a finite number > 0, got " +
-                                                 std::to_string(value));
-  }
-}
-
 }  // namespace
 
 void BodyParams::Validate() const {
-  RequirePositive(step_length_m, "step_length_m");
-  RequirePositive(max_turn_rad, "max_turn_rad");
-  RequirePositive(gait_cycle_s, "gait_cycle_s");
-  RequirePositive(collision_check_m, "collision_check_m");
+  RequireIn(step_length_m, Above(0.0), "BodyParams::step_length_m");
+  RequireIn(max_turn_rad, Above(0.0), "BodyParams::max_turn_rad");
+  RequireIn(gait_cycle_s, Above(0.0), "BodyParams::gait_cycle_s");
+  RequireIn(collision_check_m, Above(0.0), "BodyParams::collision_check_m");
   if (max_turn_rad > std::numbers::pi) {
     throw Error(ErrorCode::kInvalidArgument,
                 "BodyParams::max_turn_rad: expected a number in (0, pi], got " +

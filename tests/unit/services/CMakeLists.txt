@@ -17,6 +17,9 @@ swarmtwin_add_unit_test(path_planner_test SOURCES controller/path_planner_test.c
   LIBS swarmtwin::controller)
 swarmtwin_add_unit_test(controller_test SOURCES controller/controller_test.cpp
   LIBS swarmtwin::controller)
+swarmtwin_add_unit_test(parameters_test SOURCES controller/parameters_test.cpp
+  LIBS swarmtwin::controller)
+target_compile_definitions(parameters_test PRIVATE SWARMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 swarmtwin_add_unit_test(vibration_field_test SOURCES world/vibration_field_test.cpp LIBS swarmtwin::world)
 swarmtwin_add_unit_test(inchworm_body_test SOURCES world/inchworm_body_test.cpp LIBS swarmtwin::world)

@@ -237,17 +237,5 @@ TEST(DeclaredFieldPolicy, ListsTheUnexplainedCuesOfASourceBesideADeclaredOne) {
   }
 }
 
-TEST(DeclaredFieldPolicy, RejectsInvalidFieldParamsNamingTheField) {
-  const PlaneSurface surface(4.0, 4.0);
-  DeclaredFieldPolicyParams params = Params();
-  params.field.radius_m = 0.0;
-  try {
-    DeclaredFieldPolicy policy(surface, params);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "DeclaredFieldParams::radius_m: expected a finite number > 0, got 0");
-  }
-}
-
 }  // namespace
 }  // namespace swarmtwin

@@ -379,16 +379,5 @@ TEST(DeclaredFieldSplit, FindsNoSecondSourceInOneSourcesPeak) {
   EXPECT_LT((split.one.uv_S - peak).norm(), 0.02);
 }
 
-TEST(DeclaredField, RejectsANonPositiveRadiusNamingIt) {
-  DeclaredFieldParams params;
-  params.radius_m = 0.0;
-  try {
-    params.Validate();
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "DeclaredFieldParams::radius_m: expected a finite number > 0, got 0");
-  }
-}
-
 }  // namespace
 }  // namespace swarmtwin

@@ -81,16 +81,5 @@ TEST(DirectedWalkTest, GoalAvoidsObstacles) {
   }
 }
 
-TEST(DirectedWalkTest, ValidateRejectsZeroCandidates) {
-  DirectedWalkParams params;
-  params.candidate_windows = 0;
-  try {
-    params.Validate();
-    FAIL() << "expected an Error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("candidate_windows"), std::string::npos) << e.what();
-  }
-}
-
 }  // namespace
 }  // namespace swarmtwin

@@ -61,21 +61,5 @@ TEST(LevyWalkTest, SmallerExponentGivesLongerWalks) {
             LevyMeanLength(LevyWalkParams{2.0, 0.1, 4.0}));
 }
 
-TEST(LevyWalkTest, ValidateRejectsBadExponentAndBounds) {
-  try {
-    LevyWalkParams{1.0, 0.1, 4.0}.Validate();
-    FAIL() << "expected an Error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
-    EXPECT_NE(std::string(e.what()).find("exponent_mu"), std::string::npos) << e.what();
-  }
-  try {
-    LevyWalkParams{2.0, 0.5, 0.5}.Validate();
-    FAIL() << "expected an Error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("max_length_m"), std::string::npos) << e.what();
-  }
-}
-
 }  // namespace
 }  // namespace swarmtwin

@@ -60,16 +60,5 @@ TEST(PathPlannerTest, UnreachableGoalGivesNoWaypoint) {
   EXPECT_FALSE(planner.PathLength(Uv(2.0, 1.0)).has_value());
 }
 
-TEST(PathPlannerTest, ValidateRejectsZeroCell) {
-  PathPlannerParams params;
-  params.cell_m = 0.0;
-  try {
-    params.Validate();
-    FAIL() << "expected an Error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("cell_m"), std::string::npos) << e.what();
-  }
-}
-
 }  // namespace
 }  // namespace swarmtwin

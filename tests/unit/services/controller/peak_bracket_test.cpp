@@ -132,16 +132,5 @@ TEST(PeakBracketTest, AnUphillDirectionBesideALowerReadingInItsSectorKeepsThePea
   EXPECT_TRUE(coarse.Complete(surface));  // 60° sectors: the 5° reading closed the ridge's sector
 }
 
-TEST(PeakBracketTest, ValidateRejectsInvertedRing) {
-  PeakBracketParams params;
-  params.probe_max_m = 0.01;
-  try {
-    params.Validate();
-    FAIL() << "expected an Error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("probe_max_m"), std::string::npos) << e.what();
-  }
-}
-
 }  // namespace
 }  // namespace swarmtwin

@@ -68,16 +68,5 @@ TEST(PotentialFieldTest, NothingNearMeansNoTerms) {
   EXPECT_EQ(sum.velocity_S, Uv::Zero());
 }
 
-TEST(PotentialFieldTest, ValidateNamesTheKind) {
-  CollisionAvoidanceParams params;
-  params.robot.threshold_m = 0.0;
-  try {
-    params.Validate();
-    FAIL() << "expected an Error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("robot.threshold_m"), std::string::npos) << e.what();
-  }
-}
-
 }  // namespace
 }  // namespace swarmtwin

@@ -49,16 +49,5 @@ TEST(PsoTest, SeededVersionDrawsFourUniformsInOrder) {
   EXPECT_DOUBLE_EQ(v.y(), expected.y());
 }
 
-TEST(PsoTest, ValidateRejectsNegativeWeight) {
-  PsoParams params;
-  params.c2 = -0.5;
-  try {
-    params.Validate();
-    FAIL() << "expected an Error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("PsoParams::c2"), std::string::npos) << e.what();
-  }
-}
-
 }  // namespace
 }  // namespace swarmtwin

@@ -136,27 +136,5 @@ TEST(SweeperTest, IsExhaustedWhenEveryLanePointIsCovered) {
   EXPECT_TRUE(sweeper.exhausted());
 }
 
-TEST(SweepParamsTest, ValidateNamesTheField) {
-  SweepParams params;
-  params.right_of_way.cone_rad = 2.0;
-  try {
-    params.Validate();
-    FAIL() << "expected an Error";
-  } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "RightOfWayParams::cone_rad: expected a number in (0, pi/2], got 2");
-  }
-}
-
-TEST(SweepParamsTest, RejectsAJointFitWithNoRoomToShiftNamingTheField) {
-  SweepParams params;
-  params.joint.max_shift_m = 0.0;
-  try {
-    params.Validate();
-    FAIL() << "expected an Error";
-  } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "JointFitParams::max_shift_m: expected a finite number > 0, got 0");
-  }
-}
-
 }  // namespace
 }  // namespace swarmtwin

@@ -1,14 +1,17 @@
 #include "services/sim/scenario.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "services/common/error.hpp"
+#include "services/controller/parameters.hpp"
 
 namespace swarmtwin {
 namespace {
@@ -116,6 +119,45 @@ TEST(ScenarioTest, UnknownStrategyNamesThePathAndTheValidNames) {
             "/controller/sweep/joint_max_shift_m: expected a number in (0, 100], got 0");
   EXPECT_EQ(ErrorOf(R"({"name": "x", "controller": {"sweep": {"lane_spacing_m": 0}}})"),
             "/controller/sweep/lane_spacing_m: expected a number in (0, 10], got 0");
+}
+
+// Each row of the controller's parameter table, given a value other than its default under its
+// dotted key's objects, arrives in its member.
+TEST(ScenarioTest, EveryControllerParameterIsReadFromItsKey) {
+  const ControllerParams defaults = ParseScenarioText(R"({"name": "x"})", "").config.controller;
+  for (const ControllerParameter& parameter : ControllerParameters()) {
+    const double current = parameter.get(defaults);
+    const Range allowed = parameter.RangeIn(defaults);
+    double expected = 0.0;
+    nlohmann::json controller;
+    if (parameter.kind == ParameterKind::kBool) {
+      expected = current == 0.0 ? 1.0 : 0.0;
+      controller = expected != 0.0;
+    } else if (parameter.kind == ParameterKind::kInteger) {
+      expected = current < allowed.max ? current + 1.0 : current - 1.0;
+      controller = static_cast<std::int64_t>(expected);
+    } else {
+      expected = allowed.Contains(current * 0.5) ? current * 0.5 : current + 1e-3;
+      controller = expected;
+    }
+    std::string key(parameter.key);
+    for (std::size_t dot = key.rfind('.'); dot != std::string::npos; dot = key.rfind('.')) {
+      controller = nlohmann::json{{key.substr(dot + 1), controller}};
+      key.resize(dot);
+    }
+    controller = nlohmann::json{{key, controller}};
+    const nlohmann::json document = {{"name", "x"}, {"controller", controller}};
+    const ControllerParams read = ParseScenarioText(document.dump(), "").config.controller;
+    EXPECT_EQ(parameter.get(read), expected) << parameter.key << " from " << document.dump();
+    EXPECT_NE(parameter.get(read), current) << parameter.key;
+  }
+}
+
+TEST(ScenarioTest, ABoundAnotherValueSetsNamesThePath) {
+  EXPECT_EQ(ErrorOf(R"({"name": "x", "controller": {"levy": {"min_length_m": 5}}})"),
+            "/controller/levy/max_length_m: expected a number in (5, 1000], got 4");
+  EXPECT_EQ(ErrorOf(R"({"name": "x", "controller": {"confirmation": {"probe_max_m": 0.05}}})"),
+            "/controller/confirmation/probe_max_m: expected a number in (0.05, 100], got 0.05");
 }
 
 TEST(ScenarioTest, UnknownKeyNamesThePath) {
