@@ -29,6 +29,8 @@
 #include <optional>
 #include <cstdlib>
 #include <fstream>
+#include <map>
+#include <utility>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -163,6 +165,26 @@ TEST_F(ShardedTwin, TwoShardsOnTwoHostsAreOneMissionToTheCliAndAShardKilledMidMi
     shard_events.push_back(kind);
   }
   EXPECT_EQ(shard_events, (std::vector<std::string>{"shard_missing", "shard_back"})) << events.dump();
+  // Every shard sees every robot and source; each is reported by one shard only (robot R by
+  // shard R mod 2, the sources and the phase by shard 0), so the merged view lists each once.
+  std::map<std::pair<std::string, std::uint64_t>, int> reported;
+  std::size_t sources_confirmed = 0;
+  for (const auto& e : events) {
+    const std::string kind = e.at("kind");
+    const std::uint64_t subject = e.at("subject");
+    if (kind.rfind("robot_", 0) == 0) {
+      EXPECT_EQ(e.at("shard"), subject % 2) << e.dump();
+    }
+    if (kind == "source_confirmed" || kind == "phase") {
+      EXPECT_EQ(e.at("shard"), 0) << e.dump();
+    }
+    if (kind == "robot_joined" || kind == "source_confirmed") {
+      const int times = ++reported[std::make_pair(kind, subject)];
+      EXPECT_EQ(times, 1) << "reported twice: " << e.dump();
+    }
+    if (kind == "source_confirmed") ++sources_confirmed;
+  }
+  EXPECT_GT(sources_confirmed, 0u) << events.dump();
   const nlohmann::json alarms = CliJson({"alarms"});
   ASSERT_TRUE(alarms.is_array()) << last_cli_;
   std::size_t shard_alarms = 0;

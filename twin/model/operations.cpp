@@ -33,6 +33,7 @@ OperationsParams Validated(OperationsParams params) {
   RequirePositive("rejection_event_interval_s", params.rejection_event_interval_s);
   RequirePositive("shelve_s", params.shelve_s);
   RequirePositive("shard_grace_s", params.shard_grace_s);
+  ValidateShard(params.shard, "OperationsMonitor: OperationsParams.shard");
   return params;
 }
 
@@ -113,11 +114,11 @@ void OperationsMonitor::Note(Severity severity, std::string kind, std::uint64_t 
 void OperationsMonitor::Observe(const OperationsInput& input, SteadyTime now, std::int64_t wall_ns) {
   mission_s_ = input.status.elapsed_s;
   wall_ns_ = wall_ns;
-  ObservePhase(input.status);
+  if (OwnsMission()) ObservePhase(input.status);
   ObserveRobots(input);
-  ObserveSources(input.sources);
+  if (OwnsMission()) ObserveSources(input.sources);
   ObservePersistence(input);
-  ObserveRejections(input.status, now);
+  if (OwnsMission()) ObserveRejections(input.status, now);
   ObserveCoverage(input.status);
   ObserveShard(input.watched, now);
   for (const CommandProgress& p : commands_.Observe(input.robots, now, mission_s_, wall_ns)) CommandFinished(p);
@@ -151,6 +152,7 @@ void OperationsMonitor::ObservePhase(const MissionStatus& status) {
 void OperationsMonitor::ObserveRobots(const OperationsInput& input) {
   for (const RobotView& robot : input.robots) {
     const std::uint64_t id = robot.state.robot_id.value();
+    if (!OwnsRobot(id)) continue;
     auto [it, is_new] = robots_.try_emplace(id);
     RobotTrack& track = it->second;
     if (is_new) {

@@ -17,6 +17,7 @@
 /// is the steady clock (rates), `wall_ns` the system clock in ns since the Unix epoch (stamps).
 /// Thread-compatible, not thread-safe: the service serializes calls.
 
+#include "services/coverage/region_shards.hpp"
 #include "twin/model/command_tracker.hpp"
 #include "twin/model/mission_events.hpp"
 #include "twin/model/robot_registry.hpp"
@@ -61,6 +62,14 @@ struct OperationsParams {
   double shelve_s{600.0};               ///< how long a shelved alarm stays shelved
   double shard_grace_s{10.0};           ///< wall seconds a watched shard may take to be heard first
   std::uint64_t first_alarm_id{1};      ///< ids count up from it (shards of a twin number apart)
+  /// Of a twin sharded by region, this shard (K of M). Every shard takes every robot state, source
+  /// report and rejected record (SCALE.md §7), so each shard raising what they show would list it
+  /// M times in the mission's merged view. Each is raised by one shard instead: robot R's events
+  /// and alarms (joined, lost, returned, restarted; robot_lost, robot_stuck) by shard R mod M,
+  /// the mission's phase changes, its sources' events and its rejected records (events and the
+  /// rejection-rate alarm) by shard 0. What is a shard's own stays with it: its coverage (the
+  /// threshold, coverage_stalled), its checkpoints and the shard it watches.
+  ShardId shard{};
   CommandTrackerParams commands;
 };
 
@@ -167,6 +176,11 @@ class OperationsMonitor {
   void ObserveShard(const std::optional<WatchedShard>& watched, SteadyTime now);
   /// Raises (if `holds` and no alarm is listed for the key) or clears (if it does not hold).
   void Condition(AlarmKind kind, std::uint64_t subject, bool holds, const std::string& text);
+  /// OperationsParams::shard's rule: whether this shard raises robot `id`'s events and alarms,
+  /// and the mission-wide ones.
+  bool OwnsRobot(std::uint64_t id) const { return id % static_cast<std::uint64_t>(params_.shard.count) ==
+                                                 static_cast<std::uint64_t>(params_.shard.index); }
+  bool OwnsMission() const { return params_.shard.index == 0; }
   void CloseFinished();
   void CommandFinished(const CommandProgress& progress);
 

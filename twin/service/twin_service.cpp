@@ -46,6 +46,7 @@ eprosima::fastdds::dds::DataReaderQos IngestQueueQos() {
 // one alarm of the mission: shard K counts from K * 10^9 + 1.
 OperationsParams OfShard(OperationsParams params, const ShardId& shard) {
   params.first_alarm_id = static_cast<std::uint64_t>(shard.index) * 1'000'000'000ULL + 1;
+  params.shard = shard;
   return params;
 }
 

@@ -97,6 +97,47 @@ TEST(OperationsMonitorTest, PhaseChangesAndTheThresholdAreEvents) {
   EXPECT_EQ(events[2].wall_time_ns, kWall0 + 1);
 }
 
+// Every shard of a sharded twin sees every robot: robot R's events and alarms come from shard
+// R mod M only, so the merged view lists each once.
+TEST(OperationsMonitorTest, AShardRaisesOnlyTheEventsAndAlarmsOfTheRobotsItOwns) {
+  OperationsMonitor shard1(OperationsParams{.shard = {.index = 1, .count = 2}});
+  Picture p;
+  p.robots = {Robot(1, 10, {1, 1}), Robot(2, 10, {1, 1}), Robot(3, 10, {1, 1})};
+  shard1.Observe(p.input(), kT0, kWall0);
+  p.robots = {Robot(1, 10, {1, 1}, true), Robot(2, 10, {1, 1}, true), Robot(3, 10, {1, 1}, true)};
+  shard1.Observe(p.input(), kT0, kWall0);
+  std::vector<std::uint64_t> lost;
+  for (const Alarm& alarm : shard1.alarms()) lost.push_back(alarm.subject);
+  EXPECT_EQ(lost, (std::vector<std::uint64_t>{1, 3}));
+  std::vector<std::uint64_t> lost_events;
+  for (const auto& e : shard1.events().Since(0, 100)) {
+    if (e.kind == "robot_lost") lost_events.push_back(e.subject);
+  }
+  EXPECT_EQ(lost_events, (std::vector<std::uint64_t>{1, 3}));
+}
+
+TEST(OperationsMonitorTest, OnlyShardZeroReportsThePhaseTheSourcesAndRejectedRecords) {
+  OperationsMonitor shard0(OperationsParams{.shard = {.index = 0, .count = 2}});
+  OperationsMonitor shard1(OperationsParams{.shard = {.index = 1, .count = 2}});
+  Picture p;
+  shard0.Observe(p.input(), kT0, kWall0);
+  shard1.Observe(p.input(), kT0, kWall0);
+  ConfirmedSource source;
+  source.id = SourceId(1);
+  source.uv_S = Uv(1.0, 2.0);
+  p.sources = {source};
+  p.status.phase = MissionPhase::kPaused;
+  p.status.ingest.rejected_by_reason[0] = 5;
+  shard0.Observe(p.input(), kT0 + std::chrono::seconds(20), kWall0);
+  shard1.Observe(p.input(), kT0 + std::chrono::seconds(20), kWall0);
+  EXPECT_EQ(Kinds(shard0), (std::vector<std::string>{"phase", "phase", "source_confirmed", "records_rejected"}));
+  EXPECT_TRUE(Kinds(shard1).empty()) << Kinds(shard1).size();
+}
+
+TEST(OperationsMonitorTest, RefusesAShardOutsideItsCount) {
+  EXPECT_THROW(OperationsMonitor(OperationsParams{.shard = {.index = 2, .count = 2}}), Error);
+}
+
 TEST(OperationsMonitorTest, ALostRobotRaisesACriticalAlarmThatStaysUntilAcknowledgedAndCleared) {
   OperationsMonitor monitor;
   Picture p;
