@@ -40,11 +40,18 @@ TwinClient::~TwinClient() {
 
 std::vector<std::vector<msg::QueryReply>> TwinClient::Ask(msg::QueryRequest request) {
   const std::string what = swarmtwin::dds::QueryKindName(request.kind());
-  auto shards = AskEveryShard(std::move(request));
+  auto shards = AskShards(std::move(request));
   for (const auto& replies : shards) {
     if (replies.front().error_code() != 0) Refused(replies.front(), what);
   }
   return shards;
+}
+
+std::vector<msg::QueryReply> TwinClient::AskAnyShard(msg::QueryRequest request) {
+  const std::string what = swarmtwin::dds::QueryKindName(request.kind());
+  auto replies = std::move(AskShards(std::move(request), false).front());
+  if (replies.front().error_code() != 0) Refused(replies.front(), what);
+  return replies;
 }
 
 void TwinClient::Refused(const msg::QueryReply& first, const std::string& what) {
@@ -55,7 +62,7 @@ void TwinClient::Refused(const msg::QueryReply& first, const std::string& what) 
                                "): " + first.error_msg().to_string());
 }
 
-std::vector<std::vector<msg::QueryReply>> TwinClient::AskEveryShard(msg::QueryRequest request) {
+std::vector<std::vector<msg::QueryReply>> TwinClient::AskShards(msg::QueryRequest request, bool every_shard) {
   const std::string what = swarmtwin::dds::QueryKindName(request.kind());
   // Only reads of the model have a past: commands and the operations queries are of the present.
   const bool model_read = request.kind() < msg::QUERY_KIND_COMMAND;
@@ -65,7 +72,11 @@ std::vector<std::vector<msg::QueryReply>> TwinClient::AskEveryShard(msg::QueryRe
   }
   std::vector<std::vector<msg::QueryReply>> shards;
   try {
-    shards = client_->RequestAllShards(request, options_.timeout);
+    if (every_shard) {
+      shards = client_->RequestAllShards(request, options_.timeout);
+    } else {
+      shards.push_back(client_->Request(request, options_.timeout));
+    }
   } catch (const Error& e) {
     if (e.code() != ErrorCode::kTimeout) throw;
     const double seconds = static_cast<double>(options_.timeout.count()) / 1000.0;
@@ -100,13 +111,13 @@ msg::MissionStatus TwinClient::MergedStatusOf(const std::vector<std::vector<msg:
 }
 
 // Every shard holds every robot and fuses every report (shard_status.hpp): the first shard's
-// answer is the mission's.
+// answer is the mission's, also while another shard is down (a gateway's robots' LOST flags stay
+// current through a shard's outage).
 TwinClient::Robots TwinClient::RobotList() {
   msg::QueryRequest request;
   request.kind(msg::QUERY_KIND_ROBOTS);
   Robots out;
-  const auto shards = Ask(request);
-  for (const auto& chunk : shards.front()) {
+  for (const auto& chunk : AskAnyShard(request)) {
     for (std::size_t i = 0; i < chunk.robots().size(); ++i) {
       out.robots.push_back(chunk.robots()[i]);
       out.lost.push_back(i < chunk.robots_lost().size() && chunk.robots_lost()[i]);
@@ -118,7 +129,7 @@ TwinClient::Robots TwinClient::RobotList() {
 std::vector<msg::ConfirmedSource> TwinClient::Sources() {
   msg::QueryRequest request;
   request.kind(msg::QUERY_KIND_SOURCES);
-  return Ask(request).front().front().sources();
+  return AskAnyShard(request).front().sources();
 }
 
 TwinClient::Certainty TwinClient::CertaintyAt(double u_m, double v_m) {
@@ -253,7 +264,7 @@ msg::Alarm TwinClient::AlarmAction(std::uint64_t alarm_id, msg::AlarmAction acti
   request.alarm_action(action);
   request.user(user);
   // The shard that lists the alarm applies it; the others answer "not listed".
-  const auto shards = AskEveryShard(request);
+  const auto shards = AskShards(request);
   for (const auto& replies : shards) {
     if (replies.front().error_code() == 0 && !replies.front().alarms().empty()) return replies.front().alarms().front();
   }

@@ -46,7 +46,7 @@ std::string DescribeConnection(const ConnectOptions& options);
 /// every shard and merges the answers (the status by services/wire/shard_status.hpp, the map
 /// export by MergeShardOt, a point's certainty from the shard that holds its cell, a region's
 /// coverage by MergeRegionCoverage); robots and sources, which every shard holds alike, come
-/// from the first. The least-covered windows of a sharded twin are each shard's own ranking of
+/// from the first shard to answer (so also while another is down). The least-covered windows of a sharded twin are each shard's own ranking of
 /// the windows over its cells, merged: a window across a strip boundary is ranked by the part of
 /// it each shard holds.
 /// Not thread-safe (one command uses it from one thread).
@@ -107,8 +107,11 @@ class TwinClient {
   /// missing, when the twin did not answer in time; TwinRefused (the reply's code) with the
   /// twin's message for an error reply of any shard.
   std::vector<std::vector<msg::QueryReply>> Ask(msg::QueryRequest request);
-  /// Ask without turning error replies into exceptions.
-  std::vector<std::vector<msg::QueryReply>> AskEveryShard(msg::QueryRequest request);
+  /// Ask for what every shard holds alike (robots, sources): the first shard's reply to complete,
+  /// so that a shard that is down holds nothing up. @throws as Ask.
+  std::vector<msg::QueryReply> AskAnyShard(msg::QueryRequest request);
+  /// Ask (every_shard) or AskAnyShard without turning error replies into exceptions.
+  std::vector<std::vector<msg::QueryReply>> AskShards(msg::QueryRequest request, bool every_shard = true);
   /// @throws TwinRefused for the error reply `first`.
   [[noreturn]] static void Refused(const msg::QueryReply& first, const std::string& what);
   static msg::MissionStatus MergedStatusOf(const std::vector<std::vector<msg::QueryReply>>& shards);

@@ -7,7 +7,8 @@
 // tests/integration/twin_sim_test.cpp), its merged `map export` equals the replica cell by cell,
 // every robot is listed and the sources are the swarm's finds. Mid-mission shard 1 is SIGKILLed
 // and restarted from its checkpoints: while it is down the CLI's status names the missing shard
-// instead of reporting a partial map, and `swarmtwin watch` (host 2) names it missing once its
+// instead of reporting a partial map (its robots are still listed: shard 0 holds them), and
+// `swarmtwin watch` (host 2) names it missing once its
 // status writer's liveliness runs out across hosts; after the restart watch merges it again,
 // shard 0 (which watches it) has logged shard_missing and shard_back once each and its
 // shard_not_heard alarm has cleared, and nothing is lost (the robots' transient-local history
@@ -105,6 +106,10 @@ TEST_F(ShardedTwin, TwoShardsOnTwoHostsAreOneMissionToTheCliAndAShardKilledMidMi
   const auto [down_code, down_output] = Cli({"status", "--timeout", "5"});
   EXPECT_EQ(down_code, 3) << down_output;
   EXPECT_NE(down_output.find("shards not complete: 1 of 2"), std::string::npos) << down_output;
+  // Robots, which every shard holds alike, are answered by the shard that is up.
+  const nlohmann::json robots_while_down = CliJson({"robots", "--timeout", "5"});
+  ASSERT_TRUE(robots_while_down.is_array()) << last_cli_;
+  EXPECT_EQ(robots_while_down.size(), static_cast<std::size_t>(kRobots)) << last_cli_;
   // The status writers' lease is 4 s (services/dds/qos.cpp); the bound leaves room for a loaded bed.
   ASSERT_TRUE(test::WaitUntil([&] { return !WatchLinesMissing(watch->Output(), "[1]").empty(); }, 20s))
       << watch->Output();
