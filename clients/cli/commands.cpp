@@ -8,6 +8,7 @@
 #include "clients/cli/text_table.hpp"
 #include "clients/cli/tile_check.hpp"
 #include "clients/cli/wire_json.hpp"
+#include "services/common/atomic_file.hpp"
 #include "services/common/command_line.hpp"
 #include "services/common/reject_reason.hpp"
 #include "services/dds/endpoint.hpp"
@@ -36,24 +37,6 @@ using Clock = std::chrono::steady_clock;
 int ExitCodeFor(const Error& error) {
   if (dynamic_cast<const TwinRefused*>(&error) != nullptr) return kExitFailed;
   return swarmtwin::ExitCodeFor(error);
-}
-
-void WriteFileAtomically(const std::string& path, const std::string& bytes) {
-  const std::filesystem::path target(path);
-  const std::filesystem::path temp =
-      target.parent_path() / ("." + target.filename().string() + ".tmp-" + std::to_string(getpid()));
-  auto fail = [&](const std::string& what) {
-    const std::string reason = std::strerror(errno);
-    std::error_code ignored;
-    std::filesystem::remove(temp, ignored);
-    throw Error(ErrorCode::kInternal, "writing " + path + ": " + what + " failed: " + reason);
-  };
-  std::FILE* file = std::fopen(temp.c_str(), "wb");
-  if (file == nullptr) fail("creating " + temp.string());
-  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), file) == bytes.size() &&
-                       std::fflush(file) == 0 && fsync(fileno(file)) == 0;
-  if (std::fclose(file) != 0 || !written) fail("writing " + temp.string());
-  if (std::rename(temp.c_str(), target.c_str()) != 0) fail("renaming " + temp.string());
 }
 
 namespace {

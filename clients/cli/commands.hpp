@@ -52,8 +52,4 @@ struct ReportOptions {
 };
 int RunReport(const GlobalOptions& options, const ReportOptions& report);
 
-/// Writes bytes to path atomically: a temporary file in the same folder, flushed, then renamed.
-/// @throws swarmtwin::Error (kInternal) naming the path and the system error if any step fails.
-void WriteFileAtomically(const std::string& path, const std::string& bytes);
-
 }  // namespace swarmtwin::cli

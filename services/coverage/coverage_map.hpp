@@ -143,8 +143,9 @@ class CoverageMap {
   /// threshold is set to covered_threshold, so "occupied" voxels are the covered cells.
   /// Refreshes the tree's inner nodes first: do not call concurrently with any other member.
   void WriteOt(std::ostream& out) const;
-  /// As WriteOt, to path.tmp renamed to path when complete: a reader never sees a partial file.
-  /// @throws swarmtwin::Error (kMiddleware) if writing or the rename fails (path.tmp is removed).
+  /// As WriteOt, to path atomically (services/common/atomic_file.hpp): a reader never sees a
+  /// partial file. @throws swarmtwin::Error (kMiddleware) if writing or the rename fails (the
+  /// temporary is removed), the message naming the call and the errno text.
   void WriteOtFile(const std::string& path) const;
   /// Raises this map's cells from an .ot stream written by WriteOt for the same surface/params.
   /// Probabilities within ~1e-6 of 0 (1) read as exactly 0 (1). The whole stream is checked

@@ -1,5 +1,6 @@
 #include "services/coverage/coverage_map_impl.hpp"
 
+#include "services/common/atomic_file.hpp"
 #include "services/common/error.hpp"
 #include "services/common/format.hpp"
 
@@ -7,8 +8,6 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <iterator>
 #include <limits>
 #include <memory>
@@ -246,20 +245,12 @@ void CoverageMap::WriteOt(std::ostream& out) const {
 
 void CoverageMap::WriteOtFile(const std::string& path) const {
   // Written beside and renamed over: whoever waits for the file never reads half of it.
-  const std::string tmp = path + ".tmp";
-  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-  if (!out) {
-    throw Error(ErrorCode::kMiddleware,
-                "CoverageMap::WriteOtFile(" + path + "): cannot open " + tmp + " for writing");
-  }
+  std::ostringstream out(std::ios::binary);
   WriteOt(out);
-  out.close();
-  std::error_code renamed;
-  if (out) std::filesystem::rename(tmp, path, renamed);
-  if (!out || renamed) {
-    std::filesystem::remove(tmp, renamed);
-    throw Error(ErrorCode::kMiddleware,
-                "CoverageMap::WriteOtFile(" + path + "): writing the file failed");
+  try {
+    WriteFileAtomically(path, out.view());
+  } catch (const Error& e) {
+    throw Error(ErrorCode::kMiddleware, std::string("CoverageMap::WriteOtFile: ") + e.what());
   }
 }
 

@@ -1,5 +1,6 @@
 // swarmtwin-campaign: the paper's experiments (§6, Fig. 6) as a campaign of in-process missions.
 // See services/experiments/README.md.
+#include "services/common/atomic_file.hpp"
 #include "services/common/command_line.hpp"
 #include "services/common/error.hpp"
 #include "services/experiments/box_plot_svg.hpp"
@@ -13,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 namespace swarmtwin::experiments {
 namespace {
@@ -32,13 +34,9 @@ struct Options {
 
 template <typename Write>
 void WriteFile(const std::string& path, Write write) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    write(out);
-    if (!out) throw Error(ErrorCode::kInternal, "cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
+  std::ostringstream out;
+  write(out);
+  WriteFileAtomically(path, out.view());
 }
 
 int Run(const Options& options) {

@@ -1,4 +1,5 @@
 // swarmtwin-sim: a simulated swarm running the paper's inspection algorithm over DDS.
+#include "services/common/atomic_file.hpp"
 #include "services/common/command_line.hpp"
 #include "services/dds/security.hpp"
 #include "services/dds/shutdown.hpp"
@@ -10,8 +11,6 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 
 namespace swarmtwin::sim {
 namespace {
@@ -33,13 +32,7 @@ struct Options {
 };
 
 void WriteResult(const MissionResult& result, const std::string& path) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << ToJson(result).dump(1) << "\n";
-    if (!out) throw Error(ErrorCode::kInternal, "cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
+  WriteFileAtomically(path, ToJson(result).dump(1) + "\n");
 }
 
 int Run(const Options& options) {

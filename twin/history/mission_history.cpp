@@ -1,5 +1,6 @@
 #include "twin/history/mission_history.hpp"
 
+#include "services/common/atomic_file.hpp"
 #include "services/common/error.hpp"
 #include "services/mcap/writer.hpp"
 #include "services/wire/twin_wire.hpp"
@@ -207,34 +208,32 @@ bool MissionHistory::LoadSeekFile(const std::filesystem::path& path) {
 }
 
 void MissionHistory::WriteSeekFile(const std::filesystem::path& path) const {
-  const auto temporary = path.string() + ".tmp";
   try {
-    mcap::Writer writer(temporary, mcap::WriterOptions{.profile = "", .library = "swarmtwin"});
-    writer.AddMetadata({"recording",
-                        {{"readable_bytes", std::to_string(file_.reader().readable_bytes())},
-                         {"chunks", std::to_string(file_.reader().chunks().size())},
-                         {"mission_id", std::to_string(params_.mission_id.value())},
-                         {"seek_interval_s", std::to_string(options_.seek_interval_s)}}});
-    const auto channel = writer.AddChannel(0, kSeekTopic, "swarmtwin-checkpoint", {});
-    std::vector<std::uint8_t> data;
-    for (const auto& s : seeks_) {
-      data.clear();
-      PutU64(data, s.position.chunk);
-      PutU64(data, s.position.offset);
-      std::uint64_t bits = 0;
-      std::memcpy(&bits, &s.mission_time_s, sizeof bits);
-      PutU64(data, bits);
-      data.insert(data.end(), s.checkpoint.begin(), s.checkpoint.end());
-      writer.Write({.channel_id = channel,
-                    .log_time_ns = static_cast<std::uint64_t>(s.mission_time_s * 1e9),
-                    .data = data});
-    }
-    writer.AddMetadata({"end", {{"end_s", std::to_string(end_s_)}}});
-    writer.Close();
-    std::filesystem::rename(temporary, path);
+    WriteFileAtomically(path, [&](const std::filesystem::path& temporary) {
+      mcap::Writer writer(temporary, mcap::WriterOptions{.profile = "", .library = "swarmtwin"});
+      writer.AddMetadata({"recording",
+                          {{"readable_bytes", std::to_string(file_.reader().readable_bytes())},
+                           {"chunks", std::to_string(file_.reader().chunks().size())},
+                           {"mission_id", std::to_string(params_.mission_id.value())},
+                           {"seek_interval_s", std::to_string(options_.seek_interval_s)}}});
+      const auto channel = writer.AddChannel(0, kSeekTopic, "swarmtwin-checkpoint", {});
+      std::vector<std::uint8_t> data;
+      for (const auto& s : seeks_) {
+        data.clear();
+        PutU64(data, s.position.chunk);
+        PutU64(data, s.position.offset);
+        std::uint64_t bits = 0;
+        std::memcpy(&bits, &s.mission_time_s, sizeof bits);
+        PutU64(data, bits);
+        data.insert(data.end(), s.checkpoint.begin(), s.checkpoint.end());
+        writer.Write({.channel_id = channel,
+                      .log_time_ns = static_cast<std::uint64_t>(s.mission_time_s * 1e9),
+                      .data = data});
+      }
+      writer.AddMetadata({"end", {{"end_s", std::to_string(end_s_)}}});
+      writer.Close();
+    });
   } catch (const std::exception& e) {
-    std::error_code ec;
-    std::filesystem::remove(temporary, ec);
     std::fprintf(stderr, "swarmtwin: history: cannot write the seek file %s (%s); time travel still works, slower\n",
                  path.c_str(), e.what());
   }

@@ -1,9 +1,7 @@
 #include "twin/model/checkpoint.hpp"
 
+#include "services/common/atomic_file.hpp"
 #include "services/common/error.hpp"
-
-#include <fcntl.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -424,56 +422,6 @@ TwinModelSnapshot ReadPayload(Reader& r) {
   return s;
 }
 
-// ---------------------------------------------------------------------------------------------
-// POSIX file helpers: every failure names the call and the path.
-
-[[noreturn]] void ThrowErrno(const char* call, const std::filesystem::path& path) {
-  const int error = errno;
-  throw Error(ErrorCode::kInternal, std::string("CheckpointStore: ") + call + "(" +
-                                        path.string() + ") failed: " + std::strerror(error));
-}
-
-class Fd {
- public:
-  explicit Fd(int fd) : fd_(fd) {}
-  ~Fd() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  Fd(const Fd&) = delete;
-  Fd& operator=(const Fd&) = delete;
-  int get() const { return fd_; }
-  int release() {
-    const int fd = fd_;
-    fd_ = -1;
-    return fd;
-  }
-
- private:
-  int fd_;
-};
-
-void WriteFileDurably(const std::filesystem::path& path, std::span<const std::uint8_t> bytes) {
-  Fd fd(::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
-  if (fd.get() < 0) ThrowErrno("open", path);
-  std::size_t written = 0;
-  while (written < bytes.size()) {
-    const ssize_t n = ::write(fd.get(), bytes.data() + written, bytes.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      ThrowErrno("write", path);
-    }
-    written += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd.get()) != 0) ThrowErrno("fsync", path);
-  if (::close(fd.release()) != 0) ThrowErrno("close", path);
-}
-
-void SyncDirectory(const std::filesystem::path& directory) {
-  Fd fd(::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
-  if (fd.get() < 0) ThrowErrno("open", directory);
-  if (::fsync(fd.get()) != 0) ThrowErrno("fsync", directory);
-}
-
 }  // namespace
 
 std::uint32_t Crc32(std::span<const std::uint8_t> bytes) {
@@ -602,15 +550,7 @@ std::filesystem::path CheckpointStore::Save(const TwinModelSnapshot& snapshot) {
   std::snprintf(number, sizeof(number), "%012llu", static_cast<unsigned long long>(seq));
   const std::string file = params_.prefix + "-" + number + kSuffix;
   const std::filesystem::path final_path = directory_ / file;
-  const std::filesystem::path temp_path = directory_ / ("." + file + kTempSuffix);
-  try {
-    WriteFileDurably(temp_path, bytes);
-    if (::rename(temp_path.c_str(), final_path.c_str()) != 0) ThrowErrno("rename", temp_path);
-    SyncDirectory(directory_);
-  } catch (...) {
-    ::unlink(temp_path.c_str());
-    throw;
-  }
+  WriteFileAtomically(final_path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
   // Prune: old checkpoints beyond `keep`, and temporary files a crash left behind.
   std::vector<std::filesystem::path> all = List();
   std::error_code error;

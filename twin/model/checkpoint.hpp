@@ -64,8 +64,8 @@ class CheckpointStore {
   /// contains '/', (kInternal) if the folder cannot be created.
   CheckpointStore(std::filesystem::path directory, CheckpointStoreParams params = {});
 
-  /// Writes a new checkpoint of `model` atomically (temporary file in the same folder, fsync,
-  /// rename, fsync of the folder), then deletes checkpoints beyond the newest `keep` and stale
+  /// Writes a new checkpoint of `model` atomically (services/common/atomic_file.hpp: temporary
+  /// file in the same folder, fsync, rename, fsync of the folder), then deletes checkpoints beyond the newest `keep` and stale
   /// temporary files. Returns the new file's path.
   /// @throws swarmtwin::Error (kInternal) naming the system call and path on an I/O failure; the
   /// previous checkpoints are intact then.

@@ -1,5 +1,6 @@
 #include "services/coverage/coverage_map.hpp"
 
+#include "services/common/atomic_file.hpp"
 #include "services/common/error.hpp"
 
 #include "tests/support/error_message.hpp"
@@ -375,7 +376,7 @@ TEST(CoverageMapTest, OtFileHoldsEveryCellWithItsCertaintyAndAppearsWhole) {
                                .string();
   map.WriteOtFile(path);
   // Written beside and renamed: nothing is left of the temporary file.
-  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  EXPECT_FALSE(std::filesystem::exists(AtomicTempPath(path)));
   std::unique_ptr<octomap::AbstractOcTree> read(octomap::AbstractOcTree::read(path));
   std::remove(path.c_str());
   ASSERT_NE(read, nullptr);
