@@ -18,7 +18,7 @@ project(swarmtwin VERSION 0.1.0 LANGUAGES C CXX)
 #   services/dds         swarmtwin::dds              participants, QoS, endpoints, queries   (DDS)
 #   services/wire        swarmtwin::wire             IDL types <-> domain messages            (DDS)
 #   services/history     swarmtwin::history          recordings: checked, channels, mission clock (DDS)
-#   services/sim         swarmtwin::simcore, ::scenario, ::sim_dds, swarmtwin-sim
+#   services/sim         swarmtwin::simcore, ::scenario, ::sim_dds, ::sim_result, swarmtwin-sim
 #                                                    lockstep mission; the swarm over DDS    (core: no DDS, no JSON)
 #   services/experiments swarmtwin::experiments      the experiment runner                   (JSON)
 #   twin/model           swarmtwin::registry, ::twin_model  ingest, registries, tiles, snapshots (no DDS, no JSON)

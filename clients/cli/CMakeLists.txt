@@ -8,7 +8,6 @@ add_library(swarmtwin_cli_core STATIC
   operations.cpp operations.hpp
   replay.cpp replay.hpp
   report.cpp report.hpp
-  sim_result.cpp sim_result.hpp
   surface_svg.cpp surface_svg.hpp
   text_table.cpp text_table.hpp
   tile_check.cpp tile_check.hpp
@@ -17,7 +16,7 @@ add_library(swarmtwin_cli_core STATIC
   wire_json.cpp wire_json.hpp)
 add_library(swarmtwin::cli_core ALIAS swarmtwin_cli_core)
 target_link_libraries(swarmtwin_cli_core
-  PUBLIC swarmtwin::common swarmtwin::dds swarmtwin::wire swarmtwin::history swarmtwin::scenario swarmtwin::coverage
+  PUBLIC swarmtwin::common swarmtwin::dds swarmtwin::wire swarmtwin::history swarmtwin::scenario swarmtwin::sim_result swarmtwin::coverage
     nlohmann_json::nlohmann_json
   PRIVATE swarmtwin::warnings)
 

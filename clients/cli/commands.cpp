@@ -3,7 +3,6 @@
 #include "clients/cli/heat_map.hpp"
 #include "clients/cli/inbox.hpp"
 #include "clients/cli/report.hpp"
-#include "clients/cli/sim_result.hpp"
 #include "clients/cli/surface_svg.hpp"
 #include "clients/cli/text_table.hpp"
 #include "clients/cli/tile_check.hpp"
@@ -13,6 +12,7 @@
 #include "services/common/reject_reason.hpp"
 #include "services/dds/endpoint.hpp"
 #include "services/sim/scenario.hpp"
+#include "services/sim/sim_result.hpp"
 #include "services/coverage/coverage_map.hpp"
 
 #include <sys/ioctl.h>

@@ -3,9 +3,9 @@
 /// ground truth and the simulator's own result. BuildReport makes report.json's document;
 /// PrintReport prints that same document as tables, so stdout and the file always agree.
 
-#include "clients/cli/sim_result.hpp"
 #include "services/dds/topic_traits.hpp"
 #include "services/sim/scenario.hpp"
+#include "services/sim/sim_result.hpp"
 
 #include <nlohmann/json.hpp>
 

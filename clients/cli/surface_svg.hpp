@@ -3,8 +3,8 @@
 /// tracks, true sources against found sources, a legend and axes in metres. u runs right, v up.
 /// Written by hand as plain SVG 1.1 (valid XML: every text is escaped). Pure: no DDS, no JSON.
 
-#include "clients/cli/sim_result.hpp"
 #include "services/coverage/coverage_map.hpp"
+#include "services/sim/sim_result.hpp"
 
 #include <cstdint>
 #include <optional>

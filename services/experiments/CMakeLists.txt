@@ -10,7 +10,7 @@ add_library(swarmtwin_experiments
   trial_metrics.cpp trial_metrics.hpp)
 add_library(swarmtwin::experiments ALIAS swarmtwin_experiments)
 target_link_libraries(swarmtwin_experiments
-  PUBLIC swarmtwin::scenario swarmtwin::simcore swarmtwin::common nlohmann_json::nlohmann_json
+  PUBLIC swarmtwin::scenario swarmtwin::simcore swarmtwin::sim_result swarmtwin::common nlohmann_json::nlohmann_json
   PRIVATE swarmtwin::warnings Threads::Threads)
 
 add_executable(swarmtwin_campaign campaign_main.cpp)

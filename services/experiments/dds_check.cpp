@@ -1,6 +1,7 @@
 #include "services/experiments/dds_check.hpp"
 
 #include "services/common/error.hpp"
+#include "services/sim/sim_result.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -43,47 +44,51 @@ std::string Tail(const std::string& path, std::size_t bytes) {
 
 }  // namespace
 
-std::vector<std::string> CompareWithSimResult(const nlohmann::json& sim, const TrialMetrics& trial) {
+std::vector<std::string> CompareWithSimResult(const nlohmann::json& document, const TrialMetrics& trial) {
   std::vector<std::string> diffs;
+  SimResult sim;
   try {
-    if (sim.at("seed").get<std::uint64_t>() != trial.seed) {
-      diffs.push_back("seed: simulator " + std::to_string(sim.at("seed").get<std::uint64_t>()) +
-                      ", in process " + std::to_string(trial.seed));
-    }
-    const nlohmann::json& threshold = sim.at("time_to_threshold_s");
-    if (threshold.is_null() != !trial.time_to_threshold_s ||
-        (!threshold.is_null() && !Near(threshold.get<double>(), *trial.time_to_threshold_s))) {
-      diffs.push_back("time_to_threshold_s: simulator " + (threshold.is_null() ? "not reached" : Text(threshold.get<double>())) +
-                      ", in process " + (trial.time_to_threshold_s ? Text(*trial.time_to_threshold_s) : "not reached"));
-    }
-    const nlohmann::json& sources = sim.at("sources");
-    if (sources.size() != trial.sources.size()) {
-      diffs.push_back("sources: simulator " + std::to_string(sources.size()) + ", in process " +
-                      std::to_string(trial.sources.size()));
-      return diffs;
-    }
-    for (std::size_t k = 0; k < sources.size(); ++k) {
-      const SourceMetrics& mine = trial.sources[k];
-      const std::string name = "source " + std::to_string(k + 1);
-      const bool found = sources[k].at("found").get<bool>();
-      if (found != mine.found) {
-        diffs.push_back(name + " found: simulator " + (found ? "yes" : "no") + ", in process " +
-                        (mine.found ? "yes" : "no"));
-        continue;
-      }
-      if (!found) continue;
-      const double error_m = sources[k].at("error_m").get<double>();
-      const double time_s = sources[k].at("time_found_s").get<double>();
-      if (!Near(error_m, mine.error_m)) {
-        diffs.push_back(name + " error_m: simulator " + Text(error_m) + ", in process " + Text(mine.error_m));
-      }
-      if (!Near(time_s, mine.time_found_s)) {
-        diffs.push_back(name + " time_found_s: simulator " + Text(time_s) + ", in process " +
-                        Text(mine.time_found_s));
-      }
-    }
-  } catch (const nlohmann::json::exception& e) {
+    sim = ParseSimResult(document);
+  } catch (const Error& e) {
     diffs.push_back(std::string("simulator result is not a mission result document: ") + e.what());
+    return diffs;
+  }
+  if (sim.seed != trial.seed) {
+    diffs.push_back("seed: simulator " + std::to_string(sim.seed) + ", in process " + std::to_string(trial.seed));
+  }
+  const std::optional<double>& threshold = sim.time_to_threshold_s;
+  if (threshold.has_value() != trial.time_to_threshold_s.has_value() ||
+      (threshold && !Near(*threshold, *trial.time_to_threshold_s))) {
+    diffs.push_back("time_to_threshold_s: simulator " + (threshold ? Text(*threshold) : "not reached") +
+                    ", in process " + (trial.time_to_threshold_s ? Text(*trial.time_to_threshold_s) : "not reached"));
+  }
+  if (sim.sources.size() != trial.sources.size()) {
+    diffs.push_back("sources: simulator " + std::to_string(sim.sources.size()) + ", in process " +
+                    std::to_string(trial.sources.size()));
+    return diffs;
+  }
+  for (std::size_t k = 0; k < sim.sources.size(); ++k) {
+    const SimSource& theirs = sim.sources[k];
+    const SourceMetrics& mine = trial.sources[k];
+    const std::string name = "source " + std::to_string(k + 1);
+    if (theirs.found != mine.found) {
+      diffs.push_back(name + " found: simulator " + (theirs.found ? "yes" : "no") + ", in process " +
+                      (mine.found ? "yes" : "no"));
+      continue;
+    }
+    if (!theirs.found) continue;
+    if (!theirs.error_m || !theirs.time_found_s) {
+      diffs.push_back("simulator result is not a mission result document: /sources/" + std::to_string(k) +
+                      ": a found source without error_m or time_found_s");
+      continue;
+    }
+    if (!Near(*theirs.error_m, mine.error_m)) {
+      diffs.push_back(name + " error_m: simulator " + Text(*theirs.error_m) + ", in process " + Text(mine.error_m));
+    }
+    if (!Near(*theirs.time_found_s, mine.time_found_s)) {
+      diffs.push_back(name + " time_found_s: simulator " + Text(*theirs.time_found_s) + ", in process " +
+                      Text(mine.time_found_s));
+    }
   }
   return diffs;
 }

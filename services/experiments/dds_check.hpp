@@ -18,8 +18,9 @@
 
 namespace swarmtwin::experiments {
 
-/// The differences between a simulator result document (services/sim/result_json.hpp) and the
-/// in-process trial, one human-readable line each; empty if they agree.
+/// The differences between a simulator result document (services/sim/result_json.hpp, read by
+/// services/sim/sim_result.hpp) and the in-process trial, one human-readable line each; empty if
+/// they agree. A document that does not read as a mission result is one line naming its JSON path.
 std::vector<std::string> CompareWithSimResult(const nlohmann::json& sim_result, const TrialMetrics& trial);
 
 struct DdsCheckResult {

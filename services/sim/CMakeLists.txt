@@ -10,6 +10,13 @@ target_link_libraries(swarmtwin_simcore
          swarmtwin::common
   PRIVATE swarmtwin::warnings Threads::Threads)
 
+# The one reader of the simulator's result file (result_json.hpp writes it): JSON, no simulator.
+add_library(swarmtwin_sim_result sim_result.cpp sim_result.hpp)
+add_library(swarmtwin::sim_result ALIAS swarmtwin_sim_result)
+target_link_libraries(swarmtwin_sim_result
+  PUBLIC swarmtwin::geometry swarmtwin::common nlohmann_json::nlohmann_json
+  PRIVATE swarmtwin::warnings)
+
 # The simulator's view of a scenario file: the mission site plus field, sensor, robots,
 # controller and mission limits (strict JSON; JSON stays private).
 add_library(swarmtwin_scenario scenario.cpp scenario.hpp)

@@ -10,7 +10,7 @@ set_tests_properties(inprocess_mission_test PROPERTIES LABELS e2e TIMEOUT 120
 swarmtwin_add_isolated_test(dds_mission_test LABEL e2e TIMEOUT 900
   SOURCES dds_mission_test.cpp
   LIBS swarmtwin::test_twin_client swarmtwin::test_support swarmtwin::scenario swarmtwin::sim_dds
-    swarmtwin::experiments)
+    swarmtwin::sim_result swarmtwin::experiments)
 add_dependencies(dds_mission_test swarmtwin-twin swarmtwin-sim)
 swarmtwin_add_isolated_test(mission_script_test LABEL e2e TIMEOUT 900
   SOURCES mission_script_test.cpp

@@ -7,6 +7,7 @@
 #include "services/sim/scenario.hpp"
 #include "services/sim/mission.hpp"
 #include "services/sim/result_json.hpp"
+#include "services/sim/sim_result.hpp"
 #include "tests/support/paths.hpp"
 #include "tests/support/process.hpp"
 #include "tests/support/twin_client.hpp"
@@ -50,13 +51,13 @@ TEST_P(DdsMission, ReachesTheThresholdAndFindsEverySourceAndTheTwinAgrees) {
                          dir + "/sim.log");
   ASSERT_EQ(sim.WaitExit(180s), 0) << sim.Output();
 
-  const nlohmann::json result = ReadJson(dir + "/result.json");
-  ASSERT_FALSE(result["time_to_threshold_s"].is_null()) << sim.Output();
-  EXPECT_LE(result["time_to_threshold_s"].get<double>(), 14400.0);
-  ASSERT_EQ(result["sources"].size(), 3u);
-  for (const auto& source : result["sources"]) {
-    EXPECT_TRUE(source["found"].get<bool>()) << source.dump();
-    EXPECT_LE(source["error_m"].get<double>(), 0.5) << source.dump();
+  const swarmtwin::SimResult result = swarmtwin::LoadSimResultFile(dir + "/result.json");
+  ASSERT_TRUE(result.time_to_threshold_s.has_value()) << sim.Output();
+  EXPECT_LE(*result.time_to_threshold_s, 14400.0);
+  ASSERT_EQ(result.sources.size(), 3u);
+  for (std::size_t k = 0; k < result.sources.size(); ++k) {
+    EXPECT_TRUE(result.sources[k].found) << "source " << k;
+    EXPECT_LE(result.sources[k].error_m.value_or(INFINITY), 0.5) << "source " << k;
   }
 
   sdds::Participant participant;
@@ -70,7 +71,7 @@ TEST_P(DdsMission, ReachesTheThresholdAndFindsEverySourceAndTheTwinAgrees) {
       30s))
       << "phase " << status.phase() << ", " << status.sources_confirmed() << " sources";
   EXPECT_EQ(status.samples_rejected(), 0u);
-  EXPECT_NEAR(status.time_complete_s(), result["time_to_threshold_s"].get<double>(), 3.0 + 1e-9);
+  EXPECT_NEAR(status.time_complete_s(), *result.time_to_threshold_s, 3.0 + 1e-9);
   twin.Signal(SIGTERM);
   EXPECT_EQ(twin.WaitExit(20s), 0) << twin.Output();
 }
@@ -89,11 +90,11 @@ TEST(DdsFittedSource, TheTwinConfirmsASourceThatOnlyARefinementFitFound) {
                           "--wait-for-twin", "30"},
                          dir + "/sim.log");
   ASSERT_EQ(sim.WaitExit(180s), 0) << sim.Output();
-  const nlohmann::json result = ReadJson(dir + "/result.json");
-  ASSERT_EQ(result["sources"].size(), 2u);
-  const nlohmann::json& fitted = result["sources"][1];
-  ASSERT_TRUE(fitted["found"].get<bool>()) << result["sources"].dump();
-  EXPECT_LT(fitted["error_m"].get<double>(), 0.05) << fitted.dump();
+  const swarmtwin::SimResult result = swarmtwin::LoadSimResultFile(dir + "/result.json");
+  ASSERT_EQ(result.sources.size(), 2u);
+  const swarmtwin::SimSource& fitted = result.sources[1];
+  ASSERT_TRUE(fitted.found) << "source 2 of " << dir << "/result.json";
+  EXPECT_LT(fitted.error_m.value_or(INFINITY), 0.05) << "source 2 of " << dir << "/result.json";
 
   sdds::Participant participant;
   sdds::QueryClient client(participant);
@@ -103,8 +104,8 @@ TEST(DdsFittedSource, TheTwinConfirmsASourceThatOnlyARefinementFitFound) {
   for (const auto& r : test::Ask(client, msg::QUERY_KIND_SOURCES)) {
     sources.insert(sources.end(), r.sources().begin(), r.sources().end());
   }
-  const double u = fitted["truth_uv"][0].get<double>();
-  const double v = fitted["truth_uv"][1].get<double>();
+  const double u = fitted.truth_uv_S.x();
+  const double v = fitted.truth_uv_S.y();
   const auto near = std::find_if(sources.begin(), sources.end(), [&](const msg::ConfirmedSource& s) {
     return std::hypot(s.uv().u_m() - u, s.uv().v_m() - v) < 0.05;
   });

@@ -15,7 +15,7 @@ add_dependencies(fault_loss_test swarmtwin-sim)
 
 swarmtwin_add_isolated_test(fault_crash_test LABEL faults TIMEOUT 600
   SOURCES crash_test.cpp
-  LIBS swarmtwin_test_faults swarmtwin::scenario)
+  LIBS swarmtwin_test_faults swarmtwin::scenario swarmtwin::sim_result)
 add_dependencies(fault_crash_test swarmtwin-twin swarmtwin-sim)
 
 swarmtwin_add_isolated_test(fault_disk_test LABEL faults TIMEOUT 600
@@ -30,7 +30,7 @@ add_dependencies(fault_dead_robot_test swarmtwin-twin swarmtwin-sim)
 
 swarmtwin_add_isolated_test(fault_partition_test LABEL faults TIMEOUT 600
   SOURCES partition_test.cpp
-  LIBS swarmtwin_test_faults swarmtwin::scenario)
+  LIBS swarmtwin_test_faults swarmtwin::scenario swarmtwin::sim_result)
 add_dependencies(fault_partition_test swarmtwin-twin swarmtwin-sim swarmtwin_bench_loadgen)
 
 swarmtwin_add_isolated_test(fault_overload_test LABEL faults TIMEOUT 600

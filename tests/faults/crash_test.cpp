@@ -12,6 +12,7 @@
 // written while it was down are superseded, not replayed) and whether a robot counts as alive
 // (that depends on the wall clock). Kills: $SWARMTWIN_FAULTS_KILLS (default 5; scripts/soak 20).
 #include "services/sim/scenario.hpp"
+#include "services/sim/sim_result.hpp"
 #include "tests/faults/fault_support.hpp"
 #include "tests/support/twin_client.hpp"
 
@@ -118,8 +119,7 @@ class CrashTest : public ::testing::Test {
     sim->Signal(SIGTERM);
     twin->Signal(SIGTERM);
     EXPECT_EQ(twin->WaitExit(20s), 0);
-    const auto result = nlohmann::json::parse(test::ReadFileBytes(dir_ + "/reference.json"));
-    reference_end_s_ = result.at("end_time_s").get<double>();
+    reference_end_s_ = swarmtwin::LoadSimResultFile(dir_ + "/reference.json").end_time_s;
     return p;
   }
 

@@ -15,6 +15,7 @@
 //    lost silently. At the paper's rate (one sample per 3 s gait cycle, one batch per robot and
 //    tick) 4096 batches cover 4096 x 3 s = 3.4 h of mission time.
 #include "services/sim/scenario.hpp"
+#include "services/sim/sim_result.hpp"
 #include "tests/faults/fault_support.hpp"
 #include "tests/support/twin_client.hpp"
 
@@ -85,7 +86,7 @@ TEST_F(PartitionTest, SwarmCutOffFromTheTwinCatchesUpFromTheWritersHistoryAfterT
     auto sim = StartSim("reference", 0.0);
     ASSERT_TRUE(test::WaitUntil([&] { return sim->Output().find("finished at") != std::string::npos; }, 120s));
     ASSERT_TRUE(test::WaitUntil([&] { return !test::ReadFileBytes(dir_ + "/reference.json").empty(); }, 10s));
-    end_s = nlohmann::json::parse(test::ReadFileBytes(dir_ + "/reference.json")).at("end_time_s").get<double>();
+    end_s = swarmtwin::LoadSimResultFile(dir_ + "/reference.json").end_time_s;
   }
   const double partition_s = PartitionMissionS();
   const double real_time_factor = 40.0;  // 30 s of mission time: 0.75 s of wall time

@@ -4,7 +4,7 @@
 // (source matching, SVG, heat map, sim result parsing), which need no DDS.
 #include "clients/cli/heat_map.hpp"
 #include "clients/cli/report.hpp"
-#include "clients/cli/sim_result.hpp"
+#include "services/sim/sim_result.hpp"
 #include "clients/cli/surface_svg.hpp"
 #include "services/dds/endpoint.hpp"
 #include "services/dds/request_reply.hpp"
@@ -684,7 +684,7 @@ TEST(MatchSources, RejectsANonPositiveRadius) {
 
 TEST(SurfaceSvg, IsWellFormedXmlWithEscapedTextTracksAndSources) {
   swarmtwin::CoverageMap::Raster raster{.nu = 2, .nv = 2, .pixel_m = 0.5, .values = {0.0f, 0.5f, -1.0f, 1.0f}};
-  std::vector<cli::SimRobot> robots(1);
+  std::vector<swarmtwin::SimRobot> robots(1);
   robots[0].robot_id = 4;
   robots[0].track = {{.time_s = 0, .uv_S = Uv(0.1, 0.1)}, {.time_s = 3, .uv_S = Uv(0.9, 0.9)}};
   cli::SvgInputs in;
@@ -758,46 +758,5 @@ TEST(HeatMap, RejectsARasterWhoseValuesDoNotMatchItsSize) {
   } catch (const swarmtwin::Error& e) {
     EXPECT_STREQ(e.what(),
                  "RenderHeatMap: raster of 2 x 2 pixels holds 1 values; expected a non-empty raster with nu * nv values");
-  }
-}
-
-TEST(SimResult, ParsesTheSimulatorsResult) {
-  const json doc = json::parse(R"({"seed": 3, "ticks": 100, "end_time_s": 300.0, "time_to_threshold_s": 250.5,
-    "final_covered_fraction": 0.81,
-    "sources": [{"truth_uv": [2, 3], "found": true, "found_uv": [2.1, 3.0], "error_m": 0.1, "time_found_s": 40},
-                {"truth_uv": [1, 1], "found": false, "found_uv": [0, 0], "error_m": 0, "time_found_s": 0}],
-    "robots": [{"robot_id": 1, "seconds_per_state": {"RW": 200, "PSO": 100},
-                "track": [[0, 1, 1, "RW"], [3, 1.05, 1, 1]]}],
-    "coverage": [[0, 0], [300, 0.81]], "extra": "ignored"})");
-  const cli::SimResult r = cli::ParseSimResult(doc);
-  EXPECT_EQ(r.seed, 3u);
-  EXPECT_EQ(r.ticks, 100);
-  EXPECT_EQ(r.time_to_threshold_s, 250.5);
-  ASSERT_EQ(r.sources.size(), 2u);
-  EXPECT_TRUE(r.sources[0].found);
-  EXPECT_EQ(*r.sources[0].found_uv_S, Uv(2.1, 3.0));
-  EXPECT_FALSE(r.sources[1].found_uv_S.has_value());
-  ASSERT_EQ(r.robots.size(), 1u);
-  EXPECT_EQ(r.robots[0].seconds_in_state[0], 200.0);
-  EXPECT_EQ(r.robots[0].seconds_in_state[2], 0.0);
-  ASSERT_EQ(r.robots[0].track.size(), 2u);
-  EXPECT_EQ(r.robots[0].track[1].state, swarmtwin::ControlState::kPso);
-  EXPECT_EQ(r.coverage.size(), 2u);
-}
-
-TEST(SimResult, RejectsAMissingKeyAndAnUnknownStateNamingThePath) {
-  try {
-    cli::ParseSimResult(json::parse(R"({"seed": 3})"));
-    FAIL() << "expected an error";
-  } catch (const swarmtwin::Error& e) {
-    EXPECT_STREQ(e.what(), "/ticks: expected a value (required key), got nothing");
-  }
-  try {
-    cli::ParseSimResult(json::parse(R"({"seed": 3, "ticks": 1, "end_time_s": 1, "final_covered_fraction": 0,
-      "sources": [], "robots": [{"robot_id": 1, "seconds_per_state": {}, "track": [[0, 1, 1, "FLY"]]}]})"));
-    FAIL() << "expected an error";
-  } catch (const swarmtwin::Error& e) {
-    EXPECT_STREQ(e.what(),
-                 "/robots/0/track/0/3: expected a control state (0..6 or RW, PSO, DW, CA, NICHE, PAUSED, DONE), got \"FLY\"");
   }
 }

@@ -12,7 +12,7 @@ add_dependencies(secure_twin_test swarmtwin-twin swarmtwin-sim swarmtwin_cli swa
 
 swarmtwin_add_isolated_test(secure_mission_test LABEL security TIMEOUT 600
   SOURCES secure_mission_test.cpp pki.hpp
-  LIBS swarmtwin::test_twin_client swarmtwin::test_support nlohmann_json::nlohmann_json)
+  LIBS swarmtwin::test_twin_client swarmtwin::test_support swarmtwin::sim_result nlohmann_json::nlohmann_json)
 add_dependencies(secure_mission_test swarmtwin-twin swarmtwin-sim)
 
 swarmtwin_add_isolated_test(secure_shards_test LABEL security TIMEOUT 600

@@ -2,6 +2,7 @@
 // in its own partition; the twin authenticated; everything encrypted) is the same mission as
 // without security for the same seed, and the twin agrees on it.
 #include "services/dds/request_reply.hpp"
+#include "services/sim/sim_result.hpp"
 #include "tests/security/pki.hpp"
 #include "tests/support/twin_client.hpp"
 
@@ -9,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <csignal>
+#include <optional>
 
 namespace sdds = swarmtwin::dds;
 namespace msg = swarmtwin::msg;
@@ -17,7 +19,8 @@ using namespace std::chrono_literals;
 
 namespace {
 struct MissionRun {
-  nlohmann::json result;
+  nlohmann::json result;  // the whole document, for comparing runs
+  std::optional<swarmtwin::SimResult> read;
   msg::MissionStatus status;
 };
 
@@ -38,12 +41,13 @@ MissionRun Mission(const std::string& dir, const std::string& pki) {
   EXPECT_EQ(sim_exit, 0) << sim.Output();
   if (sim_exit != 0) return run;
   run.result = nlohmann::json::parse(test::ReadFile(dir + "/result.json"));
+  run.read = swarmtwin::LoadSimResultFile(dir + "/result.json");
 
   sdds::Participant participant(
       sdds::ParticipantOptions{.name = "test operator", .security_dir = pki, .identity = "operator-1"});
   EXPECT_EQ(participant.secure(), !pki.empty());
   sdds::QueryClient client(participant);
-  const std::size_t sources = run.result["sources"].size();
+  const std::size_t sources = run.read->sources.size();
   EXPECT_TRUE(test::WaitUntil(
       [&] {
         run.status = test::QueryStatus(client, 15s);
@@ -70,7 +74,7 @@ TEST(SecureMission, SecureScenarioIIsTheSameMissionAsUnsecuredForTheSameSeed) {
   EXPECT_EQ(signed_only.status.samples_accepted(), plain.status.samples_accepted());
   ASSERT_FALSE(plain.result.is_null());
   ASSERT_FALSE(secure.result.is_null());
-  ASSERT_FALSE(secure.result["time_to_threshold_s"].is_null()) << secure.result.dump(1);
+  ASSERT_TRUE(secure.read && secure.read->time_to_threshold_s) << secure.result.dump(1);
   EXPECT_EQ(secure.result, plain.result);
   EXPECT_EQ(secure.status.samples_accepted(), plain.status.samples_accepted());
   EXPECT_EQ(secure.status.samples_rejected(), 0u);

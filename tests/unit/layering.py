@@ -22,8 +22,9 @@ TABLE_ROW = re.compile(r"^#\s+((?:idl|services|twin|clients)(?:/[\w.-]+)?)\s")
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"', re.M)
 FOREIGN = re.compile(r'^\s*#\s*include\s*[<"](fastdds/|fastrtps/|fastcdr/|nlohmann/|dds/)', re.M)
 SOURCE_SUFFIXES = {".hpp", ".cpp", ".h", ".c"}
-# The DDS and JSON files of services/sim: the swarm over DDS, its result file, its scenario loader.
-SIM_HOST = re.compile(r"^services/sim/(dds_\w+|result_json|sim_main|scenario)\.(hpp|cpp)$")
+# The DDS and JSON files of services/sim: the swarm over DDS, its result file (written and read),
+# its scenario loader.
+SIM_HOST = re.compile(r"^services/sim/(dds_\w+|result_json|sim_result|sim_main|scenario)\.(hpp|cpp)$")
 
 
 def read_table(root):

@@ -34,6 +34,8 @@ swarmtwin_add_unit_test(in_process_transport_test SOURCES sim/in_process_transpo
   LIBS swarmtwin::simcore)
 swarmtwin_add_unit_test(mission_test SOURCES sim/mission_test.cpp LIBS swarmtwin::simcore)
 swarmtwin_add_unit_test(scenario_test SOURCES sim/scenario_test.cpp LIBS swarmtwin::scenario)
+swarmtwin_add_unit_test(sim_result_test SOURCES sim/sim_result_test.cpp
+  LIBS swarmtwin::sim_result swarmtwin::sim_dds)
 target_compile_definitions(scenario_test PRIVATE SWARMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_subdirectory(experiments)

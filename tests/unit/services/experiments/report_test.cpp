@@ -154,12 +154,19 @@ TEST(BoxPlotSvg, RejectsARowWithoutPanels) {
             "WriteBoxPlotSvg: row 0 ('empty') has no panels; expected at least one");
 }
 
+// A simulator result document (services/sim/result_json.hpp) with the keys every one has.
 nlohmann::json SimResult() {
-  return {{"seed", 1},
+  const auto source = [](double error_m, double time_found_s) {
+    return nlohmann::json{{"truth_uv", {1.0, 1.0}}, {"found", true}, {"found_uv", {1.0, 1.0}},
+                          {"error_m", error_m}, {"time_found_s", time_found_s}};
+  };
+  return {{"seed", 1u},
+          {"ticks", 100},
+          {"end_time_s", 30.0},
+          {"final_covered_fraction", 0.8},
           {"time_to_threshold_s", 27.0},
-          {"sources",
-           {{{"found", true}, {"error_m", 0.125}, {"time_found_s", 12.0}},
-            {{"found", true}, {"error_m", 0.25}, {"time_found_s", 24.0}}}}};
+          {"sources", {source(0.125, 12.0), source(0.25, 24.0)}},
+          {"robots", nlohmann::json::array()}};
 }
 
 TEST(CompareWithSimResult, FindsNoDifferenceForTheSameMission) {

@@ -1,9 +1,10 @@
 #pragma once
-/// The simulator's mission result file (`swarmtwin-sim --result FILE.json`), as the report reads
-/// it: seed, ticks, end time, time to the coverage threshold, final covered fraction, one entry per
-/// ground-truth source, per-robot seconds in each control state and tracks, the coverage curve.
-/// Extra keys are ignored (the file is the simulator's output, not a config); a missing required
-/// key or a wrong type is an error naming its JSON path.
+/// The simulator's mission result file (`swarmtwin-sim --result FILE.json`, written by
+/// result_json.hpp), read: the one reader, for the CLI's report, the campaign's DDS check and the
+/// tests. It holds the seed, ticks, end time, time to the coverage threshold, final covered
+/// fraction, one entry per ground-truth source, per-robot seconds in each control state and
+/// tracks, the coverage curve. Extra keys are ignored (the file is the simulator's output, not a
+/// config); a missing required key or a wrong type is an error naming its JSON path.
 
 #include "services/common/control_state.hpp"
 #include "services/geometry/surface.hpp"
@@ -16,7 +17,7 @@
 #include <utility>
 #include <vector>
 
-namespace swarmtwin::cli {
+namespace swarmtwin {
 
 struct SimTrackPoint {
   double time_s{0.0};
@@ -56,4 +57,4 @@ SimResult ParseSimResult(const nlohmann::json& document);
 /// JSON, with the file path in front of the message.
 SimResult LoadSimResultFile(const std::string& path);
 
-}  // namespace swarmtwin::cli
+}  // namespace swarmtwin

@@ -1,11 +1,11 @@
-#include "clients/cli/sim_result.hpp"
+#include "services/sim/sim_result.hpp"
 
 #include "services/common/error.hpp"
 
 #include <fstream>
 #include <sstream>
 
-namespace swarmtwin::cli {
+namespace swarmtwin {
 
 namespace {
 using nlohmann::json;
@@ -150,4 +150,4 @@ SimResult LoadSimResultFile(const std::string& path) {
   }
 }
 
-}  // namespace swarmtwin::cli
+}  // namespace swarmtwin
