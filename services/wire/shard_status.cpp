@@ -27,6 +27,29 @@ auto Sum(const std::vector<msg::MissionStatus>& shards, Get get) {
   return total;
 }
 
+// The coverage of several shards' disjoint cells, the one merge of statuses and of region
+// answers: cells and areas add up, the covered fraction and the mean certainty weigh by area.
+class CoverageSum {
+ public:
+  void Add(std::uint32_t cells, double area_m2, double covered_area_m2, double mean_certainty) {
+    cells_ += cells;
+    area_m2_ += area_m2;
+    covered_area_m2_ += covered_area_m2;
+    certainty_area_m2_ += mean_certainty * area_m2;
+  }
+  std::uint32_t cells() const { return cells_; }
+  double area_m2() const { return area_m2_; }
+  double covered_area_m2() const { return covered_area_m2_; }
+  double covered_fraction() const { return area_m2_ > 0.0 ? std::min(1.0, covered_area_m2_ / area_m2_) : 0.0; }
+  double mean_certainty() const { return area_m2_ > 0.0 ? std::min(1.0, certainty_area_m2_ / area_m2_) : 0.0; }
+
+ private:
+  std::uint32_t cells_{0};
+  double area_m2_{0.0};
+  double covered_area_m2_{0.0};
+  double certainty_area_m2_{0.0};
+};
+
 msg::MissionPhase MergedPhase(const std::vector<msg::MissionStatus>& shards, bool reached) {
   const auto any = [&](msg::MissionPhase phase) {
     return std::any_of(shards.begin(), shards.end(), [&](const auto& s) { return s.phase() == phase; });
@@ -71,14 +94,16 @@ MergedStatus MergeShardStatuses(const std::vector<msg::MissionStatus>& shards) {
   out.shard_count(static_cast<std::uint16_t>(count));
 
   // Coverage: disjoint cells.
+  CoverageSum coverage;
+  for (const auto& s : shards) {
+    coverage.Add(s.total_cells(), s.total_area_m2(), s.covered_area_m2(), s.mean_certainty());
+  }
   out.covered_cells(Sum(shards, [](const auto& s) { return s.covered_cells(); }));
-  out.total_cells(Sum(shards, [](const auto& s) { return s.total_cells(); }));
-  out.covered_area_m2(Sum(shards, [](const auto& s) { return s.covered_area_m2(); }));
-  out.total_area_m2(Sum(shards, [](const auto& s) { return s.total_area_m2(); }));
-  const double area = out.total_area_m2();
-  out.coverage_fraction(area > 0.0 ? std::min(1.0, out.covered_area_m2() / area) : 0.0);
-  const double certainty_area = Sum(shards, [](const auto& s) { return s.mean_certainty() * s.total_area_m2(); });
-  out.mean_certainty(area > 0.0 ? std::min(1.0, certainty_area / area) : 0.0);
+  out.total_cells(coverage.cells());
+  out.covered_area_m2(coverage.covered_area_m2());
+  out.total_area_m2(coverage.area_m2());
+  out.coverage_fraction(coverage.covered_fraction());
+  out.mean_certainty(coverage.mean_certainty());
   out.coverage_threshold(first.coverage_threshold());
 
   // The same records in every shard: the most advanced one.
@@ -248,21 +273,15 @@ std::optional<msg::CoverageTile> ShardTileBoard::Update(const msg::CoverageTile&
 
 msg::RegionCoverage MergeRegionCoverage(const std::vector<msg::RegionCoverage>& parts) {
   if (parts.empty()) ThrowInvalidArgument("MergeRegionCoverage: no part to merge; expected one per shard");
-  msg::RegionCoverage out = parts.front();
-  std::uint32_t cells = 0;
-  double area = 0.0;
-  double covered = 0.0;
-  double certainty = 0.0;
+  CoverageSum coverage;
   for (const auto& part : parts) {
-    cells += part.cells();
-    area += part.area_m2();
-    covered += part.covered_fraction() * part.area_m2();
-    certainty += part.mean_certainty() * part.area_m2();
+    coverage.Add(part.cells(), part.area_m2(), part.covered_fraction() * part.area_m2(), part.mean_certainty());
   }
-  out.cells(cells);
-  out.area_m2(area);
-  out.covered_fraction(area > 0.0 ? std::min(1.0, covered / area) : 0.0);
-  out.mean_certainty(area > 0.0 ? std::min(1.0, certainty / area) : 0.0);
+  msg::RegionCoverage out = parts.front();
+  out.cells(coverage.cells());
+  out.area_m2(coverage.area_m2());
+  out.covered_fraction(coverage.covered_fraction());
+  out.mean_certainty(coverage.mean_certainty());
   return out;
 }
 
