@@ -2,7 +2,7 @@
 /// Where the interop tests find the executables they start (compile definitions from
 /// tests/interop/CMakeLists.txt) and the shared helpers to parse JSON lines.
 
-#include "tests/interop/child_process.hpp"
+#include "tests/support/process.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -14,6 +14,12 @@
 #endif
 
 namespace swarmtwin::interop {
+
+using test::ChildProcess;
+using test::Clock;
+/// How the interop tests start a child: its stdout read line by line (JSON lines), its stderr in
+/// the test's log.
+inline const test::ChildOptions kReadStdout{.pipe_stdout = true};
 
 inline std::string CycloneClient() { return SWARMTWIN_CYCLONE_CLIENT; }
 

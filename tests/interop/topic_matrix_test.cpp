@@ -6,7 +6,6 @@
 
 #include "services/dds/endpoint.hpp"
 #include "services/dds/participant.hpp"
-#include "tests/interop/child_process.hpp"
 #include "tests/interop/fastdds_json.hpp"
 #include "tests/interop/interop_paths.hpp"
 
@@ -91,13 +90,14 @@ TYPED_TEST(TopicMatrixTest, CycloneWriterReachesFastDdsReaderFieldByField) {
   dds::Reader<T> reader(FastDdsEnvironment::participant());
 
   ChildProcess publisher({CycloneClient(), "publish", "--topic", topic, "--count",
-                          std::to_string(kSamplesPerTopic), "--timeout", kChildTimeout});
+                          std::to_string(kSamplesPerTopic), "--timeout", kChildTimeout},
+                         kReadStdout);
   const auto deadline = Clock::now() + kStepTimeout;
   std::vector<json> lines;
   for (const auto& line : publisher.ReadAllLines(deadline)) {
     lines.push_back(ParseLine(line, publisher.command_line()));
   }
-  ASSERT_EQ(publisher.WaitForExit(deadline), 0)
+  ASSERT_EQ(publisher.WaitExit(deadline), 0)
       << publisher.command_line() << " failed (its message is in the log above)";
   ASSERT_FALSE(lines.empty());
   EXPECT_EQ(lines.back(), (json{{"event", "acked"}}))
@@ -118,7 +118,8 @@ TYPED_TEST(TopicMatrixTest, FastDdsWriterReachesCycloneReaderFieldByField) {
   using T = TypeParam;
   const std::string topic = TopicOf<T>();
   ChildProcess echo({CycloneClient(), "echo", "--topic", topic, "--count",
-                     std::to_string(kSamplesPerTopic), "--distinct", "--timeout", kChildTimeout});
+                     std::to_string(kSamplesPerTopic), "--distinct", "--timeout", kChildTimeout},
+                    kReadStdout);
   dds::Writer<T> writer(FastDdsEnvironment::participant());
   const auto deadline = Clock::now() + kStepTimeout;
   ASSERT_TRUE(writer.WaitForMatch(1, kStepTimeout)) << "the Cyclone reader of " << topic
@@ -154,7 +155,7 @@ TYPED_TEST(TopicMatrixTest, FastDdsWriterReachesCycloneReaderFieldByField) {
   for (const auto& line : echo.ReadAllLines(deadline)) {
     lines.push_back(ParseLine(line, echo.command_line()));
   }
-  ASSERT_EQ(echo.WaitForExit(deadline), 0)
+  ASSERT_EQ(echo.WaitExit(deadline), 0)
       << echo.command_line() << " failed (its message is in the log above)";
   ASSERT_FALSE(lines.empty());
   EXPECT_EQ(lines.front(), (json{{"event", "matched"}, {"writers", 1}}));

@@ -5,7 +5,6 @@
 
 #include "services/dds/endpoint.hpp"
 #include "services/dds/participant.hpp"
-#include "tests/interop/child_process.hpp"
 #include "tests/interop/fastdds_json.hpp"
 #include "tests/interop/interop_paths.hpp"
 
@@ -44,11 +43,11 @@ void RequireExecutable(const std::string& path) {
 
 // Runs a client to completion and parses its whole stdout as one JSON document.
 json RunJsonClient(std::vector<std::string> argv) {
-  ChildProcess client(std::move(argv));
+  ChildProcess client(std::move(argv), kReadStdout);
   const auto deadline = Clock::now() + kStepTimeout;
   std::string text;
   for (const auto& line : client.ReadAllLines(deadline)) text += line + "\n";
-  const auto code = client.WaitForExit(deadline);
+  const auto code = client.WaitExit(deadline);
   EXPECT_EQ(code, 0) << client.command_line() << " failed (its message is in the log above)";
   try {
     return json::parse(text);
@@ -103,7 +102,8 @@ RobotRun RunCycloneRobot() {
   ChildProcess robot({CycloneClient(), "robot", "--id", std::to_string(kRobotId), "--mission",
                       std::to_string(kMissionId), "--samples", std::to_string(kSampleCount),
                       "--uv", "0.5,0.5", "3.5,0.5", "3.5,3.5", "--radius", "4", "--timeout",
-                      kChildTimeout});
+                      kChildTimeout},
+                     kReadStdout);
   const auto deadline = Clock::now() + kStepTimeout;
   RobotRun run;
   for (const auto& line : robot.ReadAllLines(deadline)) {
@@ -142,7 +142,7 @@ RobotRun RunCycloneRobot() {
       run.states.push_back(state);
     }
   }
-  EXPECT_EQ(robot.WaitForExit(deadline), 0)
+  EXPECT_EQ(robot.WaitExit(deadline), 0)
       << robot.command_line() << " failed (its message is in the log above)";
   return run;
 }
@@ -157,10 +157,11 @@ class Twin {
  public:
   Twin()
       : process_({SWARMTWIN_TWIN_EXECUTABLE, "--scenario", Scenario(), "--mission-id",
-                  std::to_string(kMissionId)}) {}
+                  std::to_string(kMissionId)},
+                 kReadStdout) {}
   ~Twin() {
     process_.Terminate();
-    const auto code = process_.WaitForExit(Clock::now() + 30s);
+    const auto code = process_.WaitExit(Clock::now() + 30s);
     EXPECT_EQ(code, 0) << process_.command_line() << " did not stop cleanly on SIGTERM";
   }
 
@@ -265,8 +266,9 @@ TEST(TwinIngestTest, AWriterOfferingOnlyXcdr2NeverMatchesAndTheTwinCountsIt) {
   dds::Participant participant;
   Twin twin;
   ChildProcess robot({CycloneClient(), "robot", "--id", std::to_string(kRobotId), "--mission",
-                      std::to_string(kMissionId), "--samples", "4", "--xcdr2", "--quiet", "--timeout", "5"});
-  EXPECT_EQ(robot.WaitForExit(Clock::now() + kStepTimeout), 3)
+                      std::to_string(kMissionId), "--samples", "4", "--xcdr2", "--quiet", "--timeout", "5"},
+                     kReadStdout);
+  EXPECT_EQ(robot.WaitExit(Clock::now() + kStepTimeout), 3)
       << robot.command_line() << ": a writer offering only XCDR2 must not match the twin";
   // Both writers (samples, state) are counted, and nothing they could have sent is.
   dds::Reader<msg::MissionStatus> reader(participant);
