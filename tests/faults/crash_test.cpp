@@ -15,6 +15,7 @@
 #include "services/sim/sim_result.hpp"
 #include "tests/faults/fault_support.hpp"
 #include "tests/support/twin_client.hpp"
+#include "tests/support/twin_fixture.hpp"
 
 #include <gtest/gtest.h>
 
@@ -46,20 +47,15 @@ struct TwinPicture {
   std::vector<msg::RobotState> robots;
 };
 
-class CrashTest : public ::testing::Test {
+class CrashTest : public test::TwinFixture {
  protected:
-  void SetUp() override {
-    dir_ = test::MakeTempDir("crash");
-    scenario_ = swarmtwin::LoadScenarioFile(kScenario);
-    surface_ = swarmtwin::BuildSurface(scenario_.site);
-  }
+  CrashTest() : TwinFixture("crash", kScenario) {}
 
   std::unique_ptr<test::ChildProcess> StartTwin(const std::string& state, const std::string& log,
                                                 double checkpoint_period_s = 0.5) {
-    return std::make_unique<test::ChildProcess>(
-        std::vector<std::string>{test::kTwinExecutable, "--scenario", kScenario, "--state-dir", dir_ + "/" + state,
-                                 "--checkpoint-period", std::to_string(checkpoint_period_s), "--lease", "600"},
-        dir_ + "/" + log);
+    return TwinFixture::StartTwin({"--state-dir", dir_ + "/" + state, "--checkpoint-period",
+                                   std::to_string(checkpoint_period_s), "--lease", "600"},
+                                  log);
   }
 
   std::unique_ptr<test::ChildProcess> StartSim(const std::string& name, double real_time_factor) {
@@ -155,9 +151,6 @@ class CrashTest : public ::testing::Test {
     }
   }
 
-  std::string dir_;
-  swarmtwin::Scenario scenario_;
-  std::unique_ptr<swarmtwin::Surface> surface_;
   sdds::Participant participant_;
   double reference_end_s_{0.0};
 };

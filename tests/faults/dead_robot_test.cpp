@@ -8,6 +8,7 @@
 #include "services/sim/scenario.hpp"
 #include "tests/faults/fault_support.hpp"
 #include "tests/support/twin_client.hpp"
+#include "tests/support/twin_fixture.hpp"
 
 #include <gtest/gtest.h>
 
@@ -26,9 +27,9 @@ constexpr double kLeaseS = 2.0;
 constexpr int kRobots = 4;
 constexpr std::uint32_t kVictim = 3;
 
-class DeadRobotTest : public ::testing::Test {
+class DeadRobotTest : public test::TwinFixture {
  protected:
-  void SetUp() override { dir_ = test::MakeTempDir("dead-robot"); }
+  DeadRobotTest() : TwinFixture("dead-robot", kScenario) {}
 
   std::unique_ptr<test::ChildProcess> StartRobot(std::uint32_t id, const std::string& log) {
     return std::make_unique<test::ChildProcess>(
@@ -41,9 +42,7 @@ class DeadRobotTest : public ::testing::Test {
   // Starts the twin and the robots; returns once all are alive and coverage passed 20 %; then
   // kills robot kVictim and measures how long until the twin marks it LOST.
   void StartAndKillTheVictim() {
-    twin_ = std::make_unique<test::ChildProcess>(
-        std::vector<std::string>{test::kTwinExecutable, "--scenario", kScenario, "--lease", std::to_string(kLeaseS)},
-        dir_ + "/twin.log");
+    twin_ = StartTwin({"--lease", std::to_string(kLeaseS)}, "twin.log");
     for (std::uint32_t id = 1; id <= kRobots; ++id) robots_.push_back(StartRobot(id, "robot-" + std::to_string(id)));
     test::WaitForStatus(
         client_, [](const auto& s) { return s.robots_alive() == kRobots && s.coverage_fraction() > 0.2; }, 120s,
@@ -76,13 +75,9 @@ class DeadRobotTest : public ::testing::Test {
 
   void TearDown() override {
     for (auto& robot : robots_) robot->Signal(SIGTERM);
-    if (twin_) {
-      twin_->Signal(SIGTERM);
-      EXPECT_EQ(twin_->WaitExit(20s), 0) << twin_->Output();
-    }
+    if (twin_) ExpectCleanStop(*twin_);
   }
 
-  std::string dir_;
   sdds::Participant participant_;
   sdds::QueryClient client_{participant_};
   std::unique_ptr<test::ChildProcess> twin_;

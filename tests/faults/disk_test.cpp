@@ -8,6 +8,7 @@
 #include "services/sim/scenario.hpp"
 #include "tests/faults/fault_support.hpp"
 #include "tests/support/twin_client.hpp"
+#include "tests/support/twin_fixture.hpp"
 #include "twin/model/checkpoint.hpp"
 
 #include <gtest/gtest.h>
@@ -61,21 +62,18 @@ void ExpectEveryCheckpointValid(const std::map<std::string, std::string>& files)
   }
 }
 
-class DiskTest : public ::testing::Test {
+class DiskTest : public test::TwinFixture {
  protected:
+  DiskTest() : TwinFixture("disk", kScenario) {}
   void SetUp() override {
-    dir_ = test::MakeTempDir("disk");
+    TwinFixture::SetUp();
     state_ = dir_ + "/state";
     fs::create_directories(state_);
-    scenario_ = swarmtwin::LoadScenarioFile(kScenario);
-    surface_ = swarmtwin::BuildSurface(scenario_.site);
   }
 
   std::unique_ptr<test::ChildProcess> StartTwin(const std::string& log, double period_s = 0.2) {
-    return std::make_unique<test::ChildProcess>(
-        std::vector<std::string>{test::kTwinExecutable, "--scenario", kScenario, "--state-dir", state_,
-                                 "--checkpoint-period", std::to_string(period_s), "--lease", "600"},
-        dir_ + "/" + log);
+    return TwinFixture::StartTwin(
+        {"--state-dir", state_, "--checkpoint-period", std::to_string(period_s), "--lease", "600"}, log);
   }
 
   std::unique_ptr<test::ChildProcess> StartSim(double real_time_factor) {
@@ -103,10 +101,7 @@ class DiskTest : public ::testing::Test {
     EXPECT_EQ(test::DifferingCells(map, replica, 1e-6), 0u);
   }
 
-  std::string dir_;
   std::string state_;
-  swarmtwin::Scenario scenario_;
-  std::unique_ptr<swarmtwin::Surface> surface_;
   sdds::Participant participant_;
 };
 }  // namespace

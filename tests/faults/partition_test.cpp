@@ -18,6 +18,7 @@
 #include "services/sim/sim_result.hpp"
 #include "tests/faults/fault_support.hpp"
 #include "tests/support/twin_client.hpp"
+#include "tests/support/twin_fixture.hpp"
 
 #include <gtest/gtest.h>
 
@@ -55,14 +56,10 @@ void CutOff(pid_t pid) {
 
 void Heal() { test::Nft("delete table inet swarmtwin_partition"); }
 
-class PartitionTest : public ::testing::Test {
+class PartitionTest : public test::TwinFixture {
  protected:
+  PartitionTest() : TwinFixture("partition", kScenario) {}
   static void SetUpTestSuite() { setenv("SWARMTWIN_DDS_TEST_LOSS", "0", 1); }  // UDP only, no loss
-  void SetUp() override {
-    dir_ = test::MakeTempDir("partition");
-    scenario_ = swarmtwin::LoadScenarioFile(kScenario);
-    surface_ = swarmtwin::BuildSurface(scenario_.site);
-  }
 
   std::unique_ptr<test::ChildProcess> StartSim(const std::string& name, double real_time_factor) {
     return std::make_unique<test::ChildProcess>(
@@ -71,10 +68,6 @@ class PartitionTest : public ::testing::Test {
                                  "--result", dir_ + "/" + name + ".json", "--replica-out", dir_ + "/" + name + ".ot"},
         dir_ + "/" + name + ".log");
   }
-
-  std::string dir_;
-  swarmtwin::Scenario scenario_;
-  std::unique_ptr<swarmtwin::Surface> surface_;
 };
 }  // namespace
 
@@ -82,7 +75,7 @@ TEST_F(PartitionTest, SwarmCutOffFromTheTwinCatchesUpFromTheWritersHistoryAfterT
   // The uncut run of the seed.
   double end_s = 0.0;
   {
-    test::ChildProcess twin({test::kTwinExecutable, "--scenario", kScenario, "--lease", "600"}, dir_ + "/twin-ref.log");
+    const auto twin = StartTwin({"--lease", "600"}, "twin-ref.log");
     auto sim = StartSim("reference", 0.0);
     ASSERT_TRUE(test::WaitUntil([&] { return sim->Output().find("finished at") != std::string::npos; }, 120s));
     ASSERT_TRUE(test::WaitUntil([&] { return !test::ReadFileBytes(dir_ + "/reference.json").empty(); }, 10s));
@@ -93,7 +86,7 @@ TEST_F(PartitionTest, SwarmCutOffFromTheTwinCatchesUpFromTheWritersHistoryAfterT
   const double wall_s = end_s / real_time_factor;
   ASSERT_GT(wall_s, partition_s / real_time_factor + 4.0) << "the mission is too short to cut it off mid-way";
 
-  test::ChildProcess twin({test::kTwinExecutable, "--scenario", kScenario, "--lease", "600"}, dir_ + "/twin.log");
+  const auto twin = StartTwin({"--lease", "600"}, "twin.log");
   auto sim = StartSim("cut", real_time_factor);
   sdds::Participant participant;
   sdds::QueryClient client(participant);
@@ -133,8 +126,7 @@ TEST_F(PartitionTest, SwarmCutOffFromTheTwinCatchesUpFromTheWritersHistoryAfterT
               static_cast<unsigned long long>(caught_up.sample_gaps()),
               catch_up_s);
   sim->Signal(SIGTERM);
-  twin.Signal(SIGTERM);
-  EXPECT_EQ(twin.WaitExit(20s), 0) << twin.Output();
+  ExpectCleanStop(*twin);
 }
 
 TEST_F(PartitionTest, PartitionLongerThanTheWritersHistoryIsACountedGap) {
@@ -183,7 +175,7 @@ TEST_F(PartitionTest, OneRobotCutOffFromEveryoneDeliversItsSamplesAfterTheHeal) 
   constexpr int kRobots = 4;
   constexpr double kRealTimeFactor = 60.0;
   const double partition_s = PartitionMissionS();
-  test::ChildProcess twin({test::kTwinExecutable, "--scenario", kScenario, "--lease", "600"}, dir_ + "/twin.log");
+  const auto twin = StartTwin({"--lease", "600"}, "twin.log");
   std::vector<std::unique_ptr<test::ChildProcess>> robots;
   for (int id = 1; id <= kRobots; ++id) {
     const std::string name = "robot-" + std::to_string(id);
@@ -238,6 +230,5 @@ TEST_F(PartitionTest, OneRobotCutOffFromEveryoneDeliversItsSamplesAfterTheHeal) 
               static_cast<unsigned long long>(reported),
               static_cast<unsigned long long>(end.sample_gaps()), merged.covered_cells());
   (void)before;
-  twin.Signal(SIGTERM);
-  EXPECT_EQ(twin.WaitExit(20s), 0) << twin.Output();
+  ExpectCleanStop(*twin);
 }

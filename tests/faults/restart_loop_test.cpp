@@ -23,6 +23,7 @@
 #include "services/sim/scenario.hpp"
 #include "tests/faults/fault_support.hpp"
 #include "tests/support/twin_client.hpp"
+#include "tests/support/twin_fixture.hpp"
 
 #include <gtest/gtest.h>
 
@@ -78,15 +79,14 @@ std::string Percentiles(std::vector<double> v) {
   return text;
 }
 
-class RestartLoop : public ::testing::Test {
+class RestartLoop : public test::TwinFixture {
  protected:
-  void SetUp() override { dir_ = test::MakeTempDir("restart-loop"); }
+  RestartLoop() : TwinFixture("restart-loop", kScenario) {}
 
   std::unique_ptr<test::ChildProcess> StartTwin(const std::string& log) {
-    std::vector<std::string> argv{test::kTwinExecutable, "--scenario", kScenario, "--state-dir", dir_ + "/state",
-                                  "--checkpoint-period", "1", "--lease", "600"};
-    if (std::getenv("SWARMTWIN_RESTART_TWIN_SHM")) argv.push_back("--shared-memory");
-    return std::make_unique<test::ChildProcess>(argv, dir_ + "/" + log);
+    std::vector<std::string> flags{"--state-dir", dir_ + "/state", "--checkpoint-period", "1", "--lease", "600"};
+    if (std::getenv("SWARMTWIN_RESTART_TWIN_SHM")) flags.push_back("--shared-memory");
+    return TwinFixture::StartTwin(flags, log);
   }
   std::unique_ptr<test::ChildProcess> StartRobot(int id, const std::string& log) {
     return std::make_unique<test::ChildProcess>(
@@ -135,7 +135,6 @@ class RestartLoop : public ::testing::Test {
     }
   }
 
-  std::string dir_;
   std::string url_;
 };
 }  // namespace
@@ -250,8 +249,8 @@ TEST_F(RestartLoop, EveryKindOfProcessRestartedAfterSigkillRejoinsAndTheTwinHold
   // holds every cell of them.
   ASSERT_TRUE(test::WaitUntil([&] { return Command(client, msg::COMMAND_KIND_ABORT); }, 30s));
   for (auto& robot : robots) EXPECT_EQ(robot->WaitExit(120s), 0) << robot->Output();
-  const auto scenario = swarmtwin::LoadScenarioFile(kScenario);
-  const auto surface = swarmtwin::BuildSurface(scenario.site);
+  const swarmtwin::Scenario& scenario = scenario_;
+  const std::unique_ptr<swarmtwin::Surface>& surface = surface_;
   std::optional<swarmtwin::CoverageMap> merged;
   for (int id = 1; id <= kRobots; ++id) {
     for (int k = 0; k <= incarnation[id]; ++k) {

@@ -7,6 +7,7 @@
 #include "tests/support/paths.hpp"
 #include "tests/support/process.hpp"
 #include "tests/support/twin_client.hpp"
+#include "tests/support/twin_fixture.hpp"
 
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <gtest/gtest.h>
@@ -75,20 +76,14 @@ constexpr std::size_t kFirstSampleAt = 4 + 24;
 constexpr std::size_t kSampleBytes = 64;
 constexpr std::size_t kAmplitudeAt = 56;
 
-class ForeignWriterTest : public ::testing::Test {
+class ForeignWriterTest : public test::TwinFixture {
  protected:
+  ForeignWriterTest() : TwinFixture("foreign-writer", kScenario) {}
   void SetUp() override {
-    dir_ = test::MakeTempDir("foreign-writer");
-    scenario_ = swarmtwin::LoadScenarioFile(kScenario);
-    surface_ = swarmtwin::BuildSurface(scenario_.site);
-    twin_ = std::make_unique<test::ChildProcess>(
-        std::vector<std::string>{test::kTwinExecutable, "--scenario", kScenario, "--mission-id", "1"},
-        dir_ + "/twin.log");
+    TwinFixture::SetUp();
+    twin_ = StartTwin({"--mission-id", "1"}, "twin.log");
   }
-  void TearDown() override {
-    twin_->Signal(SIGTERM);
-    EXPECT_EQ(twin_->WaitExit(20s), 0) << twin_->Output();
-  }
+  void TearDown() override { ExpectCleanStop(*twin_); }
 
   // A writer of raw bytes on `topic` with that topic's QoS (deleted with the participant).
   fdds::DataWriter* RawWriter(sdds::TopicId topic, const std::string& type_name) {
@@ -137,9 +132,6 @@ class ForeignWriterTest : public ::testing::Test {
   }
 
   static inline const std::string kScenario = test::ScenarioPath("scenario-1-short");
-  std::string dir_;
-  swarmtwin::Scenario scenario_;
-  std::unique_ptr<swarmtwin::Surface> surface_;
   std::unique_ptr<test::ChildProcess> twin_;
   sdds::Participant raw_participant_;
   sdds::Participant query_participant_;

@@ -5,6 +5,7 @@
 #include "tests/support/paths.hpp"
 #include "tests/support/process.hpp"
 #include "tests/support/twin_client.hpp"
+#include "tests/support/twin_fixture.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,23 +20,17 @@ namespace test = swarmtwin::test;
 using namespace std::chrono_literals;
 
 namespace {
-const std::string& kTwin = test::kTwinExecutable;
 const std::string& kSim = test::kSimExecutable;
 const std::string kScenario = test::ScenarioPath("scenario-1-short");
 
-class TwinServiceTest : public ::testing::Test {
+class TwinServiceTest : public test::TwinFixture {
  protected:
+  TwinServiceTest() : TwinFixture("twin-service", kScenario) {}
   void SetUp() override {
-    dir_ = test::MakeTempDir("twin-service");
-    scenario_ = swarmtwin::LoadScenarioFile(kScenario);
-    surface_ = swarmtwin::BuildSurface(scenario_.site);
-    twin_ = std::make_unique<test::ChildProcess>(
-        std::vector<std::string>{kTwin, "--scenario", kScenario, "--mission-id", "1"}, dir_ + "/twin.log");
+    TwinFixture::SetUp();
+    twin_ = StartTwin({"--mission-id", "1"}, "twin.log");
   }
-  void TearDown() override {
-    twin_->Signal(SIGTERM);
-    EXPECT_EQ(twin_->WaitExit(20s), 0) << twin_->Output();
-  }
+  void TearDown() override { ExpectCleanStop(*twin_); }
 
   msg::VibrationSample Sample(std::uint64_t seq, double u, double v, double amplitude) const {
     msg::VibrationSample s;
@@ -68,9 +63,6 @@ class TwinServiceTest : public ::testing::Test {
     return status;
   }
 
-  std::string dir_;
-  swarmtwin::Scenario scenario_;
-  std::unique_ptr<swarmtwin::Surface> surface_;
   std::unique_ptr<test::ChildProcess> twin_;
   sdds::Participant participant_;
 };

@@ -5,6 +5,7 @@
 #include "tests/support/paths.hpp"
 #include "tests/support/process.hpp"
 #include "tests/support/twin_client.hpp"
+#include "tests/support/twin_fixture.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,7 +21,6 @@ namespace test = swarmtwin::test;
 using namespace std::chrono_literals;
 
 namespace {
-const std::string& kTwin = test::kTwinExecutable;
 const std::string& kSim = test::kSimExecutable;
 const std::string kScenario = test::ScenarioPath("scenario-1-short");
 
@@ -31,19 +31,14 @@ std::string ReadFile(const std::string& path) {
   return ss.str();
 }
 
-class TwinSimTest : public ::testing::Test {
+class TwinSimTest : public test::TwinFixture {
  protected:
-  void SetUp() override {
-    dir_ = test::MakeTempDir("twin-sim");
-    scenario_ = swarmtwin::LoadScenarioFile(kScenario);
-    surface_ = swarmtwin::BuildSurface(scenario_.site);
-  }
+  TwinSimTest() : TwinFixture("twin-sim", kScenario) {}
 
   std::unique_ptr<test::ChildProcess> StartTwin(const std::string& log, bool restore = true) {
-    std::vector<std::string> argv{kTwin, "--scenario", kScenario, "--state-dir", dir_ + "/state",
-                                  "--checkpoint-period", "0.2"};
-    if (!restore) argv.push_back("--no-restore");
-    return std::make_unique<test::ChildProcess>(argv, dir_ + "/" + log);
+    std::vector<std::string> flags{"--state-dir", dir_ + "/state", "--checkpoint-period", "0.2"};
+    if (!restore) flags.push_back("--no-restore");
+    return TwinFixture::StartTwin(flags, log);
   }
 
   std::unique_ptr<test::ChildProcess> StartSim(std::vector<std::string> extra) {
@@ -86,9 +81,6 @@ class TwinSimTest : public ::testing::Test {
     return test::MapFromOt(*surface_, scenario_.config.coverage, test::ExportMap(client));
   }
 
-  std::string dir_;
-  swarmtwin::Scenario scenario_;
-  std::unique_ptr<swarmtwin::Surface> surface_;
   sdds::Participant participant_;
 };
 }  // namespace
