@@ -26,6 +26,7 @@ struct Options {
   std::string result_path;
   std::string replica_path;
   double wait_for_twin_s{0.0};
+  int twin_shards{1};  // status writers to wait for: the shards of a twin sharded by region
   double linger_s{0.0};
   double progress_every_s{300.0};
   std::string security_dir;
@@ -71,10 +72,13 @@ int Run(const Options& options) {
   dds::Participant& participant = shared ? *shared : *robot_participants.front();
   if (options.wait_for_twin_s > 0.0) {
     dds::Reader<msg::MissionStatus> status(participant);
-    if (!status.WaitForMatch(1, std::chrono::milliseconds(static_cast<int64_t>(options.wait_for_twin_s * 1000)))) {
-      throw Error(ErrorCode::kTimeout, "no twin (swarmtwin/twin/status writer) appeared on domain " +
+    if (!status.WaitForMatch(options.twin_shards,
+                             std::chrono::milliseconds(static_cast<int64_t>(options.wait_for_twin_s * 1000)))) {
+      throw Error(ErrorCode::kTimeout, "not " + std::to_string(options.twin_shards) +
+                                           " twin (swarmtwin/twin/status writer) on domain " +
                                            std::to_string(participant.domain_id()) + " within " +
-                                           std::to_string(options.wait_for_twin_s) + " s");
+                                           std::to_string(options.wait_for_twin_s) + " s (" +
+                                           std::to_string(status.matched()) + " appeared)");
     }
   }
   DdsSwarmTransport transport(participant, *surface, robots,
@@ -147,6 +151,11 @@ int main(int argc, char** argv) {
                  "write the robots' coverage replica as an OctoMap .ot file at the end");
   app.add_option("--wait-for-twin", options.wait_for_twin_s,
                  "wait up to this many seconds for a twin before starting (0: do not wait)")
+      ->capture_default_str();
+  app.add_option("--twin-shards", options.twin_shards,
+                 "with --wait-for-twin: wait for this many twins' status writers (a sharded twin's M "
+                 "shards: a shard that matches after the start misses what the robots' history no longer holds)")
+      ->check(CLI::Range(1, 256))
       ->capture_default_str();
   app.add_option("--linger", options.linger_s,
                  "keep the robots' writers (and their history) alive this long after the mission")

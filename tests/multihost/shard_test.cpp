@@ -75,7 +75,7 @@ TEST_F(ShardedTwin, TwoShardsOnTwoHostsAreOneMissionToTheCliAndAShardKilledMidMi
   auto shard1 = StartShard(1, "shard-1.log");
   auto sim = std::make_unique<test::ChildProcess>(
       On(2, {test::kSimExecutable, "--scenario", kScenario, "--robots", std::to_string(kRobots), "--wait-for-twin",
-             "30", "--seed", "2", "--real-time-factor", "20", "--linger", "60", "--replica-out", dir_ + "/replica.ot",
+             "30", "--twin-shards", "2", "--seed", "2", "--real-time-factor", "20", "--linger", "60", "--replica-out", dir_ + "/replica.ot",
              "--result",
              dir_ + "/result.json"}),
       dir_ + "/sim.log");

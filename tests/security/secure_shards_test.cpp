@@ -52,7 +52,7 @@ TEST(SecureShards, TwoSecureShardsAreOneMissionToTheCliAndTheGatewayAndEqualTheR
                               kGateway, "--scenario", kScenario, "--listen", "127.0.0.1:0"},
                              dir + "/gateway.log");
   test::ChildProcess sim({test::kSimExecutable, "--scenario", kScenario, "--seed", "3", "--security", pki,
-                          "--wait-for-twin", "60", "--replica-out", dir + "/replica.ot", "--result", dir + "/result.json"},
+                          "--wait-for-twin", "60", "--twin-shards", "2", "--replica-out", dir + "/replica.ot", "--result", dir + "/result.json"},
                          dir + "/sim.log");
   ASSERT_EQ(sim.WaitExit(240s), 0) << sim.Output() << "\n--- shard 0:\n" << shards[0]->Output();
   const auto scenario = swarmtwin::LoadScenarioFile(kScenario);
